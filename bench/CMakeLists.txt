@@ -1,0 +1,7 @@
+# Benchmarks (make bench). Speeds are reported as ratios to a baseline measured in the same run.
+file(GLOB OCTEX_BENCH_SOURCES CONFIGURE_DEPENDS *.cpp)
+if(OCTEX_BENCH_SOURCES)
+  add_executable(octex_bench ${OCTEX_BENCH_SOURCES})
+  target_link_libraries(octex_bench PRIVATE octex benchmark::benchmark TBB::tbb octex_warnings)
+  target_compile_definitions(octex_bench PRIVATE OCTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,85 @@
+// The shell of every octex tool (DESIGN.md §11): flag parsing with CLI11, the
+// common flags, and the mapping of everything that can go wrong to one
+// message on stderr and one of the exit codes of exit_codes.h.
+//
+//     int main(int argc, char** argv) {
+//         octex::cli::Command cmd("oct-mip", "Compute node averages and normal flags");
+//         std::string input, output;
+//         cmd.app().add_option("INPUT", input, "texture to read ('-' = stdin)")->required();
+//         cmd.app().add_option("-o,--output", output, "texture to write ('-' = stdout)")
+//             ->required();
+//         cmd.addThreads();
+//         return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
+//             OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(input));
+//             OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, true));
+//             ...  // read, work, write to *out
+//             return out->commit();
+//         });
+//     }
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "octex/status.h"
+#include "octex_cli/context.h"
+#include "octex_cli/exit_codes.h"
+
+namespace octex::cli {
+
+/// One tool's command line. Declares -h/--help, --version, -q/--quiet and
+/// -v/--verbose; --threads and --json on request. The --help epilogue lists
+/// the exit codes.
+class Command {
+public:
+    /// `toolName` is used in every message and in --version; `description`
+    /// is one line, the first of --help.
+    Command(std::string toolName, std::string description);
+    Command(const Command&) = delete;
+    Command& operator=(const Command&) = delete;
+
+    /// The parser, to declare the tool's own options and positionals.
+    CLI::App& app() { return m_app; }
+
+    /// Adds `-j,--threads N`: worker threads, 0 (the default) = all cores.
+    void addThreads();
+    /// Adds `--json`: a machine-readable report (see json_report.h).
+    void addJson();
+    /// What --version lists after `formats:`, e.g. "oct 1.0 octr 1.0".
+    void setFormatVersions(std::string versions);
+
+    /// Runs the tool and returns its exit code, for main() to return:
+    ///  1. Sets the C locale (numbers print and parse with '.' whatever the
+    ///     environment says).
+    ///  2. Parses. --help: the help on stdout, kExitOk. --version:
+    ///     `TOOL VERSION (liboctex VERSION) formats: ...` on stdout, kExitOk.
+    ///     Any parse error: `TOOL: error: MESSAGE` and `See 'TOOL --help'.`
+    ///     on stderr, kExitUsage. CLI11's own codes never escape.
+    ///  3. Calls `body`. An error Status: `TOOL: error: MESSAGE` on stderr and
+    ///     exitCodeFor(status). std::bad_alloc: "out of memory", kExitSystem.
+    ///     Any other exception: "internal error: WHAT", kExitInvalid. Ok with
+    ///     Context::failGate() called: kExitGate.
+    ///  4. Flushes stdout: when that or an earlier stdout write failed and the
+    ///     run had otherwise succeeded (ok or gate), an error and kExitSystem.
+    /// Call it once.
+    int run(int argc, char** argv, std::function<Status(Context&)> body);
+
+private:
+    std::optional<int> parse(int argc, char** argv);
+    int runBody(Context& ctx, const std::function<Status(Context&)>& body) const;
+    int finishStdout(int code) const;
+    std::string versionLine() const;
+    Verbosity verbosity() const;
+
+    const std::string m_name;
+    std::string m_formats;
+    CLI::App m_app;
+    bool m_quiet = false;
+    bool m_verbose = false;
+    bool m_json = false;
+    unsigned m_threads = 0;
+};
+
+}  // namespace octex::cli

@@ -1,0 +1,27 @@
+# Every dependency comes from a Debian package (scripts/install-deps.sh installs them).
+find_package(TBB CONFIG REQUIRED)
+find_package(Imath CONFIG REQUIRED)
+find_package(zstd CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+
+# Debian's OpenImageIO config needs openimageio-tools installed, and lists
+# /usr/include/opencv4 (absent without libopencv-dev): strip that path.
+find_package(OpenImageIO CONFIG REQUIRED)
+foreach(_prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
+  get_target_property(_dirs OpenImageIO::OpenImageIO ${_prop})
+  if(_dirs)
+    list(FILTER _dirs EXCLUDE REGEX "opencv4")
+    set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${_prop} "${_dirs}")
+  endif()
+endforeach()
+
+if(OCTEX_BUILD_TESTS)
+  find_package(GTest CONFIG REQUIRED)
+endif()
+if(OCTEX_BUILD_BENCH)
+  find_package(benchmark CONFIG REQUIRED)
+endif()

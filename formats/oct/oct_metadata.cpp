@@ -1,0 +1,39 @@
+// Canonical metadata JSON: sorted keys, compact, the layout member derived from the header.
+#include "oct_metadata.h"
+
+#include <nlohmann/json.hpp>
+
+namespace octex {
+
+namespace {
+nlohmann::json layoutJson(const ChannelLayout& l) {
+    return {{"channels", l.channels},
+            {"sample_type", toString(l.type)},
+            {"colour_space", toString(l.space)},
+            {"role", toString(l.role)},
+            {"alpha", l.hasAlpha}};
+}
+}  // namespace
+
+Result<std::string> canonicalOctMetadata(const std::string& metadata, const ChannelLayout& layout) {
+    nlohmann::json j = nlohmann::json::parse(metadata.empty() ? "{}" : metadata, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) return invalidArgument("metadata is not a JSON object");
+    j["layout"] = layoutJson(layout);
+    try {
+        return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::strict);
+    } catch (const nlohmann::json::exception&) {
+        return invalidArgument("metadata holds a string that is not UTF-8");
+    }
+}
+
+Status checkOctMetadata(const std::string& metadata, const ChannelLayout& layout) {
+    const nlohmann::json j = nlohmann::json::parse(metadata, nullptr, false);
+    if (j.is_discarded()) return invalidData("metadata is not valid JSON");
+    if (!j.is_object()) return invalidData("metadata is not a JSON object");
+    const auto it = j.find("layout");
+    if (it == j.end()) return invalidData("metadata has no \"layout\" member");
+    if (*it != layoutJson(layout)) return invalidData("metadata \"layout\" disagrees with the header");
+    return Status::ok();
+}
+
+}  // namespace octex

@@ -1,0 +1,95 @@
+// writeOct: header, canonical metadata, depth-first node records, checksum trailer.
+#include <nlohmann/json.hpp>
+
+#include <cstring>
+
+#include "../io/body_codec.h"
+#include "../io/hashed_io.h"
+#include "../io/little_endian.h"
+#include "oct_metadata.h"
+#include "oct_wire.h"
+#include "octex/oct_file.h"
+
+namespace octex {
+
+namespace {
+
+using namespace octwire;
+
+void encodeHeader(const Octree& tree, const OctWriteOptions& options, uint32_t metadataBytes,
+                  uint8_t* h) {
+    std::memset(h, 0, kHeaderSize);
+    std::memcpy(h + kOffMagic, kMagic, 8);
+    le::put<uint16_t>(h + kOffVersionMajor, kOctVersionMajor);
+    le::put<uint16_t>(h + kOffVersionMinor, kOctVersionMinor);
+    le::put<uint32_t>(h + kOffHeaderSize, kHeaderSize);
+    const ChannelLayout& l = tree.layout();
+    h[kOffChannels] = l.channels;
+    h[kOffSampleType] = uint8_t(l.type);
+    h[kOffColorSpace] = uint8_t(l.space);
+    h[kOffRole] = uint8_t(l.role);
+    h[kOffChannelFlags] = l.hasAlpha ? kChannelFlagAlpha : 0;
+    h[kOffMaxDepth] = uint8_t(tree.maxDepth());
+    h[kOffEncoding] = uint8_t(options.encoding);
+    for (int a = 0; a < 3; ++a) le::put<double>(h + kOffRootOrigin + 8 * a, tree.root().origin[a]);
+    le::put<double>(h + kOffRootEdge, tree.root().edge);
+    const OctreeStats s = tree.stats();
+    le::put<uint64_t>(h + kOffNodeCount, s.nodes);
+    le::put<uint64_t>(h + kOffLeafCount, s.leaves);
+    le::put<uint64_t>(h + kOffHeldCount, s.heldValues);
+    le::put<uint64_t>(h + kOffMipCount, s.mipValues);
+    le::put<uint32_t>(h + kOffMetadataBytes, metadataBytes);
+}
+
+// Writes node n's record, then its interior children's, depth-first.
+Status writeRecords(const Octree& tree, Octree::NodeIndex n, BodyWriter& body) {
+    const size_t bpv = tree.bytesPerValue();
+    uint8_t record[3 + 10 * 16];
+    size_t size = 0;
+    record[size++] = tree.childMask(n);
+    record[size++] = tree.leafMask(n);
+    record[size++] = uint8_t(tree.normalFlags(n) | (tree.hasHeldValue(n) ? kRecordHeld : 0) |
+                             (tree.hasMipValue(n) ? kRecordMip : 0));
+    if (const uint8_t* held = tree.heldValue(n)) std::memcpy(record + size, held, bpv), size += bpv;
+    if (const uint8_t* mip = tree.mipValue(n)) std::memcpy(record + size, mip, bpv), size += bpv;
+    for (int c = 0; c < 8; ++c) {
+        if (tree.leafMask(n) >> c & 1u) {
+            std::memcpy(record + size, tree.leafValue(n, c), bpv);
+            size += bpv;
+        }
+    }
+    OCTEX_RETURN_IF_ERROR(body.write(record, size));
+    for (int c = 0; c < 8; ++c) {
+        if (tree.interiorMask(n) >> c & 1u)
+            OCTEX_RETURN_IF_ERROR(writeRecords(tree, tree.childNode(n, c), body));
+    }
+    return Status::ok();
+}
+
+}  // namespace
+
+Status writeOct(OutputStream& out, const Octree& tree, const std::string& metadata,
+                const OctWriteOptions& options) {
+    OCTEX_ASSIGN_OR_RETURN(const std::string canonical, canonicalOctMetadata(metadata, tree.layout()));
+    if (canonical.size() > UINT32_MAX) return invalidArgument("metadata is larger than 4 GiB");
+    if (options.encoding == OctBodyEncoding::Zstd && (options.zstdLevel < 1 || options.zstdLevel > 19))
+        return invalidArgument("zstd level " + std::to_string(options.zstdLevel) + " is not 1..19");
+
+    HashingWriter w(out);
+    uint8_t header[kHeaderSize];
+    encodeHeader(tree, options, uint32_t(canonical.size()), header);
+    OCTEX_RETURN_IF_ERROR(w.write(header, sizeof header));
+    OCTEX_RETURN_IF_ERROR(w.write(canonical.data(), canonical.size()));
+
+    BodyWriter body(w, options.encoding == OctBodyEncoding::Zstd ? options.zstdLevel : 0);
+    OCTEX_RETURN_IF_ERROR(writeRecords(tree, Octree::kRoot, body));
+    OCTEX_RETURN_IF_ERROR(body.finish());
+
+    OCTEX_RETURN_IF_ERROR(w.write(kEndMark, sizeof kEndMark));
+    uint8_t checksum[8];
+    le::put<uint64_t>(checksum, w.digest());
+    OCTEX_RETURN_IF_ERROR(w.writeUnhashed(checksum, sizeof checksum));
+    return out.flush();
+}
+
+}  // namespace octex

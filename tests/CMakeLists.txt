@@ -1,0 +1,18 @@
+# Unit tests (GoogleTest, one binary) and command-line tests (shell scripts run by ctest).
+include(GoogleTest)
+file(GLOB OCTEX_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
+add_executable(octex_unit_tests ${OCTEX_UNIT_TESTS})
+target_link_libraries(octex_unit_tests PRIVATE octex GTest::gtest_main TBB::tbb octex_warnings)
+target_compile_definitions(octex_unit_tests PRIVATE
+  OCTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}" OCTEX_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+gtest_discover_tests(octex_unit_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
+
+# Each tests/cli/NAME.sh runs with the tools' folder as $1, from the project root.
+file(GLOB OCTEX_CLI_TESTS CONFIGURE_DEPENDS cli/*.sh)
+foreach(script ${OCTEX_CLI_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${script} ${PROJECT_BINARY_DIR}/bin
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 300)
+endforeach()
