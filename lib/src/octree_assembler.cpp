@@ -17,7 +17,7 @@ OctreeAssembler::OctreeAssembler(const ChannelLayout& layout, const RootCube& ro
                                  const OctreeLimits& limits)
     : m_tree(layout, root, maxDepth), m_limits(limits) {}
 
-int OctreeAssembler::nextDepth() const { return int(m_pending.size()); }
+int OctreeAssembler::nextDepth() const { return m_pending.empty() ? 0 : m_pending.back().depth; }
 
 Status OctreeAssembler::addNode(uint8_t childMask, uint8_t leafMask, uint8_t normalFlags,
                                 const uint8_t* held, const uint8_t* mip,
@@ -53,11 +53,7 @@ Status OctreeAssembler::addNode(uint8_t childMask, uint8_t leafMask, uint8_t nor
         t.leafCount() + leaves > std::numeric_limits<uint32_t>::max())
         return limitExceeded("tree exceeds 2^32 nodes or leaves");
 
-    uint32_t slot = Octree::kRoot;
-    if (m_started) {
-        slot = m_pending.back().next++;
-        if (m_pending.back().next == m_pending.back().end) m_pending.pop_back();
-    }
+    const uint32_t slot = m_started ? m_pending.back().next++ : Octree::kRoot;
     m_started = true;
 
     if (heldStorage && t.m_heldValues.empty()) t.m_heldValues.resize(nodes * bpv);
@@ -80,8 +76,10 @@ Status OctreeAssembler::addNode(uint8_t childMask, uint8_t leafMask, uint8_t nor
         t.m_firstLeaf.resize(nodes + interior, 0);
         if (heldStorage) t.m_heldValues.resize((nodes + interior) * bpv);
         if (mipStorage) t.m_mipValues.resize((nodes + interior) * bpv);
-        m_pending.push_back({uint32_t(nodes), uint32_t(nodes + interior)});
+        m_pending.push_back({uint32_t(nodes), uint32_t(nodes + interior), depth + 1});
     }
+    // A level whose slots are all filled is closed once its last subtree is.
+    while (!m_pending.empty() && m_pending.back().next == m_pending.back().end) m_pending.pop_back();
     return Status::ok();
 }
 

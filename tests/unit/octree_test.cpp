@@ -234,6 +234,17 @@ TEST(Octree, AssemblerRejectsInconsistentRecords) {
         EXPECT_EQ(a.addNode(0x00, 0x00, 0, nullptr, nullptr, v).code(), Errc::InvalidData);  // childless
     }
     {
+        // A chain of last-children: the depth of each record is still counted right.
+        OctreeAssembler a(rgb8(), RootCube{}, 3);
+        EXPECT_TRUE(a.addNode(0x81, 0x01, 0, nullptr, nullptr, v));
+        EXPECT_EQ(a.nextDepth(), 1);
+        EXPECT_TRUE(a.addNode(0x80, 0x00, 0, nullptr, nullptr, v));
+        EXPECT_EQ(a.nextDepth(), 2);
+        EXPECT_TRUE(a.addNode(0x80, 0x00, 0, nullptr, nullptr, v));
+        EXPECT_EQ(a.nextDepth(), 3);
+        EXPECT_EQ(a.addNode(0x80, 0x80, 0, nullptr, nullptr, v).code(), Errc::InvalidData);  // below depth 3
+    }
+    {
         OctreeAssembler a(rgb8(), RootCube{}, 3);
         EXPECT_TRUE(a.addNode(0x01, 0x01, 0, nullptr, nullptr, v));
         EXPECT_TRUE(a.complete());

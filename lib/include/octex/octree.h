@@ -216,12 +216,13 @@ public:
 
 private:
     struct PendingRange {
-        uint32_t next, end;
+        uint32_t next, end;  // node slots of one node's interior children, not yet filled
+        int depth;           // their depth
     };
     Octree m_tree;
     OctreeLimits m_limits;
     bool m_started = false;
-    std::vector<PendingRange> m_pending;  // one range of unfilled child slots per open level
+    std::vector<PendingRange> m_pending;  // the open levels of the path being filled, root first
 };
 
 /// One leaf to build a tree from.
