@@ -8,6 +8,9 @@
 #include <iostream>
 #include <locale>
 #include <new>
+#include <optional>
+
+#include <tbb/global_control.h>
 
 #include "octex/version.h"
 
@@ -75,6 +78,10 @@ std::optional<int> Command::parse(int argc, char** argv) {
 }
 
 int Command::runBody(Context& ctx, const std::function<Status(Context&)>& body) const {
+    // --threads N caps every oneTBB algorithm the library runs; outputs do not depend on it.
+    std::optional<tbb::global_control> threadLimit;
+    if (ctx.threads() > 0)
+        threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(ctx.threads()));
     try {
         const Status status = body(ctx);
         if (!status.isOk()) {
