@@ -6,6 +6,29 @@
 namespace octex {
 
 namespace {
+
+// nlohmann's parser and dump() recurse per level: refuse deep nesting before parsing.
+constexpr int kMaxNesting = 64;
+
+bool nestsTooDeep(const std::string& text) {
+    int depth = 0;
+    bool inString = false, escaped = false;
+    for (const char ch : text) {
+        if (inString) {
+            if (escaped) escaped = false;
+            else if (ch == '\\') escaped = true;
+            else if (ch == '"') inString = false;
+        } else if (ch == '"') {
+            inString = true;
+        } else if (ch == '{' || ch == '[') {
+            if (++depth > kMaxNesting) return true;
+        } else if (ch == '}' || ch == ']') {
+            --depth;
+        }
+    }
+    return false;
+}
+
 nlohmann::json layoutJson(const ChannelLayout& l) {
     return {{"channels", l.channels},
             {"sample_type", toString(l.type)},
@@ -16,6 +39,8 @@ nlohmann::json layoutJson(const ChannelLayout& l) {
 }  // namespace
 
 Result<std::string> canonicalOctMetadata(const std::string& metadata, const ChannelLayout& layout) {
+    if (nestsTooDeep(metadata))
+        return invalidArgument("metadata nests deeper than " + std::to_string(kMaxNesting) + " levels");
     nlohmann::json j = nlohmann::json::parse(metadata.empty() ? "{}" : metadata, nullptr, false);
     if (j.is_discarded() || !j.is_object()) return invalidArgument("metadata is not a JSON object");
     j["layout"] = layoutJson(layout);
@@ -27,6 +52,8 @@ Result<std::string> canonicalOctMetadata(const std::string& metadata, const Chan
 }
 
 Status checkOctMetadata(const std::string& metadata, const ChannelLayout& layout) {
+    if (nestsTooDeep(metadata))
+        return invalidData("metadata nests deeper than " + std::to_string(kMaxNesting) + " levels");
     const nlohmann::json j = nlohmann::json::parse(metadata, nullptr, false);
     if (j.is_discarded()) return invalidData("metadata is not valid JSON");
     if (!j.is_object()) return invalidData("metadata is not a JSON object");

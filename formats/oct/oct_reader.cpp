@@ -33,7 +33,8 @@ Result<OctHeader> readHeader(HashingReader& r) {
     hd.versionMajor = le::get<uint16_t>(h + kOffVersionMajor);
     hd.versionMinor = le::get<uint16_t>(h + kOffVersionMinor);
     hd.headerSize = le::get<uint32_t>(h + kOffHeaderSize);
-    if (hd.versionMajor > kOctVersionMajor || hd.versionMajor == 0)
+    if (hd.versionMajor == 0) return invalidData("format version 0 does not exist");
+    if (hd.versionMajor > kOctVersionMajor)
         return unsupported("format version " + versionString(hd.versionMajor, hd.versionMinor) +
                                        " is not readable by this octex (reads 1.x up to " +
                                        versionString(kOctVersionMajor, kOctVersionMinor) + ")");
@@ -68,9 +69,7 @@ Result<OctHeader> readHeader(HashingReader& r) {
         return invalidData("header: reserved fields are not zero");
     for (int a = 0; a < 3; ++a) hd.root.origin[a] = le::get<double>(h + kOffRootOrigin + 8 * a);
     hd.root.edge = le::get<double>(h + kOffRootEdge);
-    if (!std::isfinite(hd.root.origin[0]) || !std::isfinite(hd.root.origin[1]) ||
-        !std::isfinite(hd.root.origin[2]) || !std::isfinite(hd.root.edge) || !(hd.root.edge > 0.0))
-        return invalidData("header: root cube is not finite with a positive edge");
+    if (!isValidRootCube(hd.root)) return invalidData("header: root cube is not finite with a positive edge");
     hd.nodeCount = le::get<uint64_t>(h + kOffNodeCount);
     hd.leafCount = le::get<uint64_t>(h + kOffLeafCount);
     hd.heldCount = le::get<uint64_t>(h + kOffHeldCount);

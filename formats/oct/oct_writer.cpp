@@ -1,6 +1,4 @@
 // writeOct: header, canonical metadata, depth-first node records, checksum trailer.
-#include <nlohmann/json.hpp>
-
 #include <cstring>
 
 #include "../io/body_codec.h"
@@ -70,8 +68,15 @@ Status writeRecords(const Octree& tree, Octree::NodeIndex n, BodyWriter& body) {
 
 Status writeOct(OutputStream& out, const Octree& tree, const std::string& metadata,
                 const OctWriteOptions& options) {
+    OCTEX_RETURN_IF_ERROR(tree.layout().validate());
+    if (tree.maxDepth() < 1 || tree.maxDepth() > kMaxDepth)
+        return invalidArgument("maximum depth " + std::to_string(tree.maxDepth()) + " is not 1.." +
+                               std::to_string(kMaxDepth));
+    if (!isValidRootCube(tree.root())) return invalidArgument("root cube is not finite with a positive edge");
     OCTEX_ASSIGN_OR_RETURN(const std::string canonical, canonicalOctMetadata(metadata, tree.layout()));
-    if (canonical.size() > UINT32_MAX) return invalidArgument("metadata is larger than 4 GiB");
+    if (canonical.size() > kMaxMetadataBytes)
+        return invalidArgument("metadata of " + std::to_string(canonical.size()) + " bytes exceeds " +
+                               std::to_string(kMaxMetadataBytes));
     if (options.encoding == OctBodyEncoding::Zstd && (options.zstdLevel < 1 || options.zstdLevel > 19))
         return invalidArgument("zstd level " + std::to_string(options.zstdLevel) + " is not 1..19");
 

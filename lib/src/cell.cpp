@@ -75,6 +75,14 @@ RootCube RootCube::around(const std::array<double, 3>& boxMin, const std::array<
     return cube;
 }
 
+bool isValidRootCube(const RootCube& cube) {
+    for (int a = 0; a < 3; ++a) {
+        if (!std::isfinite(cube.origin[size_t(a)]) || !std::isfinite(cube.origin[size_t(a)] + cube.edge))
+            return false;
+    }
+    return std::isfinite(cube.edge) && cube.edge > 0.0;
+}
+
 double RootCube::cellEdge(int depth) const { return std::ldexp(edge, -depth); }
 
 std::array<double, 3> RootCube::cellMin(const CellCoord& c) const {

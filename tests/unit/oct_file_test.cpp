@@ -208,3 +208,26 @@ TEST(OctFile, TheReadersMemoryLimitBoundsTheTree) {
 
 }  // namespace
 }  // namespace octex
+
+namespace octex {
+namespace {
+
+TEST(OctFile, WriterRefusesWhatNoReaderWouldAccept) {
+    MemoryOutputStream out;
+    ChannelLayout five;
+    five.channels = 5;
+    EXPECT_EQ(writeOct(out, Octree(five, RootCube{}, 4), "{}").code(), Errc::InvalidArgument);
+    EXPECT_EQ(writeOct(out, Octree(ChannelLayout{}, RootCube{}, 21), "{}").code(), Errc::InvalidArgument);
+    EXPECT_EQ(writeOct(out, Octree(ChannelLayout{}, RootCube{{0, 0, 0}, -1.0}, 4), "{}").code(),
+              Errc::InvalidArgument);
+    EXPECT_EQ(writeOct(out, Octree(ChannelLayout{}, RootCube{{1e308, 0, 0}, 1e308}, 4), "{}").code(),
+              Errc::InvalidArgument);
+    const std::string deep = std::string(100, '[') + std::string(100, ']');
+    EXPECT_EQ(writeOct(out, Octree(ChannelLayout{}, RootCube{}, 4), "{\"a\":" + deep + "}").code(),
+              Errc::InvalidArgument);
+    EXPECT_EQ(out.bytesWritten(), 0u);
+    EXPECT_TRUE(writeOct(out, Octree(ChannelLayout{}, RootCube{}, 4), R"({"a":"[[[[\"]]"})"));
+}
+
+}  // namespace
+}  // namespace octex

@@ -57,16 +57,21 @@ struct OctWriteOptions {
     int zstdLevel = 9;  ///< 1..19 when encoding is Zstd
 };
 
+/// The largest metadata block the writer writes, and the reader's default limit.
+inline constexpr uint32_t kMaxMetadataBytes = 16u << 20;
+
 struct OctReadOptions {
     OctreeLimits limits;                            ///< bounds the tree the file may grow
-    uint32_t maxMetadataBytes = 16u << 20;          ///< bounds the JSON block
+    uint32_t maxMetadataBytes = kMaxMetadataBytes;  ///< bounds the JSON block
 };
 
 /// Writes `tree` with `metadata` (a JSON object, any key order and spacing;
 /// it is written compact with sorted keys, and its "layout" member is set from
 /// the tree's channel layout, so that it always agrees with the header).
 /// Same tree and metadata, same bytes. InvalidArgument when metadata is not a
-/// JSON object; the stream's error when a write fails.
+/// JSON object (or nests deeper than 64 levels, or exceeds kMaxMetadataBytes),
+/// or the tree's layout, depth or root cube is invalid; the stream's error
+/// when a write fails.
 Status writeOct(OutputStream& out, const Octree& tree, const std::string& metadata,
                 const OctWriteOptions& options = {});
 

@@ -66,7 +66,8 @@ struct RootCube {
 
     /// The cube of DESIGN.md §1 around a bounding box: centred on it, its edge
     /// the largest extent plus one cell of depth `maxDepth` of margin on every
-    /// side. A degenerate (flat or point) box still gets a positive edge.
+    /// side (at maxDepth 1, where that is impossible, a depth-2 cell). A
+    /// degenerate (flat or point) box still gets a positive edge.
     static RootCube around(const std::array<double, 3>& boxMin, const std::array<double, 3>& boxMax,
                            int maxDepth);
 
@@ -83,5 +84,8 @@ struct RootCube {
     bool operator==(const RootCube& o) const { return origin == o.origin && edge == o.edge; }
     bool operator!=(const RootCube& o) const { return !(*this == o); }
 };
+
+/// Whether the cube's origin and far corner are finite and its edge positive.
+bool isValidRootCube(const RootCube& cube);
 
 }  // namespace octex
