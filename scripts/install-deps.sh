@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  cmake g++ make pkg-config
+  cmake ninja-build g++ make pkg-config
   libopenimageio-dev openimageio-tools libopenexr-dev
   libtinygltf-dev libstb-dev nlohmann-json3-dev
   libosd-dev libembree-dev libtbb-dev

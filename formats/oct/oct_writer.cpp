@@ -48,13 +48,14 @@ Status writeRecords(const Octree& tree, Octree::NodeIndex n, BodyWriter& body) {
     record[size++] = tree.leafMask(n);
     record[size++] = uint8_t(tree.normalFlags(n) | (tree.hasHeldValue(n) ? kRecordHeld : 0) |
                              (tree.hasMipValue(n) ? kRecordMip : 0));
-    if (const uint8_t* held = tree.heldValue(n)) std::memcpy(record + size, held, bpv), size += bpv;
-    if (const uint8_t* mip = tree.mipValue(n)) std::memcpy(record + size, mip, bpv), size += bpv;
+    const auto append = [&](const uint8_t* value) {
+        std::memcpy(record + size, value, bpv);
+        size += bpv;
+    };
+    if (tree.hasHeldValue(n)) append(tree.heldValue(n));
+    if (tree.hasMipValue(n)) append(tree.mipValue(n));
     for (int c = 0; c < 8; ++c) {
-        if (tree.leafMask(n) >> c & 1u) {
-            std::memcpy(record + size, tree.leafValue(n, c), bpv);
-            size += bpv;
-        }
+        if (tree.leafMask(n) >> c & 1u) append(tree.leafValue(n, c));
     }
     OCTEX_RETURN_IF_ERROR(body.write(record, size));
     for (int c = 0; c < 8; ++c) {
