@@ -5,8 +5,13 @@ install(TARGETS octex_core octex EXPORT octexTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS ${OCTEX_TOOLS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY lib/include/ formats/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# oct-selftest-cli is a test fixture (tests/cli/common_conventions.sh), not a tool.
+set(OCTEX_INSTALLED_TOOLS ${OCTEX_TOOLS})
+list(REMOVE_ITEM OCTEX_INSTALLED_TOOLS oct-selftest-cli)
+install(TARGETS ${OCTEX_INSTALLED_TOOLS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# version.h is generated (below); its template stays out.
+install(DIRECTORY lib/include/ formats/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  PATTERN "*.in" EXCLUDE)
 install(FILES ${PROJECT_BINARY_DIR}/lib/include/octex/version.h
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/octex)
 install(EXPORT octexTargets NAMESPACE octex:: FILE octexTargets.cmake

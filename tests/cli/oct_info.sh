@@ -8,10 +8,15 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
+# Bad files run under a 4 GB address-space cap, so an allocation sized from a lying
+# header would fail; sanitizer builds reserve more than that up front, so they run uncapped.
+cap=4000000
+(ulimit -v "$cap"; "$bin/oct-info" --version) >/dev/null 2>&1 || cap=unlimited
+
 # Runs oct-info --check on $1 and expects exit $2 and (for errors) one stderr line.
 expect() {
   local file=$1 want=$2 rc=0
-  (ulimit -v 4000000; "$bin/oct-info" --check "$file" >"$tmp/out" 2>"$tmp/err") || rc=$?
+  (ulimit -v "$cap"; "$bin/oct-info" --check "$file" >"$tmp/out" 2>"$tmp/err") || rc=$?
   [ "$rc" = "$want" ] || fail "oct-info --check $file: exit $rc, wanted $want: $(cat "$tmp/err")"
   if [ "$want" != 0 ]; then
     [ "$(wc -l <"$tmp/err")" = 1 ] || fail "$file: wanted one line on stderr, got: $(cat "$tmp/err")"

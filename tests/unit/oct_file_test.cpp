@@ -20,6 +20,7 @@ Octree randomTree(uint32_t seed, const ChannelLayout& layout, int maxDepth) {
         uint8_t child = uint8_t(rng() | 1u);
         uint8_t leaf = depth + 1 >= maxDepth ? child : uint8_t(child & rng());
         if (depth == 0) leaf &= 0x0f;  // keep some nodes below the root
+        if (depth >= 3) leaf |= uint8_t(child & (child - 1));  // below depth 3, one path goes on
         for (auto& v : values) v = uint8_t(rng());
         const bool held = rng() % 3 == 0, mip = rng() % 2 == 0;
         const Status s = a.addNode(child, leaf, uint8_t(rng() & kNormalAll), held ? values.data() : nullptr,
@@ -55,6 +56,11 @@ struct LayoutCase {
     ChannelLayout layout;
     int maxDepth;
 };
+
+void PrintTo(const LayoutCase& c, std::ostream* os) {
+    *os << int(c.layout.channels) << "x" << toString(c.layout.type) << " " << toString(c.layout.space)
+        << (c.layout.hasAlpha ? " alpha" : "") << " depth " << c.maxDepth;
+}
 
 class OctRoundTrip : public ::testing::TestWithParam<LayoutCase> {};
 

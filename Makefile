@@ -1,0 +1,91 @@
+# octex: a thin wrapper over CMake + Ninja. All build logic lives in CMake;
+# these targets only install the dependencies, configure, build and run.
+#
+#   make [build]        deps, configure $(BUILD) (Release, -Werror), build on all cores
+#   make test           build, then run every test (ctest), failing when any fails
+#   make demo           build, then run pipeline_examples/demo.sh
+#   make bench          build, then run the benchmarks (when they are built)
+#   make test-sanitize  configure $(BUILD_SANITIZE) (Debug, ASan+UBSan), build, test
+#   make install        build, then install into $(PREFIX)
+#   make clean          remove the build folders
+#
+# Overridable: BUILD, BUILD_SANITIZE, PREFIX, JOBS, CTEST_JOBS, GENERATOR,
+# CMAKE_ARGS (extra -D flags for both configures), CTEST_ARGS (e.g. -R octree),
+# DETECT_LEAKS (0 to turn LeakSanitizer off).
+
+BUILD          ?= build
+BUILD_SANITIZE ?= build-sanitize
+PREFIX         ?= /usr/local
+JOBS           ?= $(shell nproc 2>/dev/null || echo 2)
+CTEST_JOBS     ?= 2
+CMAKE          ?= cmake
+CTEST          ?= ctest
+CMAKE_ARGS     ?=
+CTEST_ARGS     ?=
+# Ninja when it is installed (scripts/install-deps.sh does not list it), Make otherwise.
+GENERATOR      ?= $(if $(shell command -v ninja 2>/dev/null),Ninja,Unix Makefiles)
+
+# LeakSanitizer needs ptrace-like access to the process, which some sandboxes
+# deny ("LeakSanitizer has encountered a fatal error"). It was checked to work
+# here (a deliberate leak is reported), so leaks are detected; pass
+# DETECT_LEAKS=0 on a machine where it does not work.
+DETECT_LEAKS   ?= 1
+SANITIZE_ENV    = ASAN_OPTIONS=detect_leaks=$(DETECT_LEAKS) \
+                  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+
+.DEFAULT_GOAL := build
+.PHONY: all build deps configure test demo bench test-sanitize install clean
+
+# run_ctest DIR [ENV...]: every test in DIR, the failures' output shown, and a
+# list of what failed at the end; fails when a test fails or none is found.
+define run_ctest
+	@$(2) $(CTEST) --test-dir $(1) --output-on-failure --no-tests=error -j$(CTEST_JOBS) $(CTEST_ARGS) || { \
+	  echo; \
+	  echo "==================== make $@: FAILED ===================="; \
+	  if [ -s $(1)/Testing/Temporary/LastTestsFailed.log ]; then \
+	    echo "These tests failed (their output is above):"; \
+	    sed 's/^[0-9]*:/  /' $(1)/Testing/Temporary/LastTestsFailed.log; \
+	  else \
+	    echo "ctest failed before running the tests (see above)."; \
+	  fi; \
+	  echo "Rerun one with: $(CTEST) --test-dir $(1) --output-on-failure -R NAME"; \
+	  exit 1; }
+	@echo "make $@: all tests passed ($(1))"
+endef
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+configure: deps
+	$(CMAKE) -S . -B $(BUILD) -G "$(GENERATOR)" -DCMAKE_BUILD_TYPE=Release -DOCTEX_WERROR=ON $(CMAKE_ARGS)
+
+build: configure
+	$(CMAKE) --build $(BUILD) -j $(JOBS)
+
+test: build
+	$(call run_ctest,$(BUILD))
+
+demo: build
+	bash pipeline_examples/demo.sh $(BUILD)/bin
+
+bench: build
+	@if [ -x $(BUILD)/bench/octex_bench ]; then \
+	  echo "$(BUILD)/bench/octex_bench --benchmark_min_time=0.05"; \
+	  $(BUILD)/bench/octex_bench --benchmark_min_time=0.05; \
+	else \
+	  echo "make bench: no benchmarks built ($(BUILD)/bench/octex_bench is missing)"; \
+	fi
+
+test-sanitize: deps
+	$(CMAKE) -S . -B $(BUILD_SANITIZE) -G "$(GENERATOR)" -DCMAKE_BUILD_TYPE=Debug \
+	  -DOCTEX_SANITIZE=address,undefined -DOCTEX_BUILD_BENCH=OFF $(CMAKE_ARGS)
+	$(CMAKE) --build $(BUILD_SANITIZE) -j $(JOBS)
+	$(call run_ctest,$(BUILD_SANITIZE),$(SANITIZE_ENV))
+
+install: build
+	$(CMAKE) --install $(BUILD) --prefix $(PREFIX)
+
+clean:
+	rm -rf $(BUILD) $(BUILD_SANITIZE)
