@@ -1,0 +1,750 @@
+// The tinygltf reader adapter (DESIGN.md §10: tinygltf types stay in formats/gltf).
+#include "octex/gltf_read.h"
+
+#include <tiny_gltf.h>
+#include <xxhash.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <map>
+#include <sstream>
+
+namespace octex {
+
+std::array<double, 2> GltfTextureTransform::apply(const std::array<double, 2>& uv) const {
+    const double c = std::cos(rotation), s = std::sin(rotation);
+    const double x = uv[0] * scale[0], y = uv[1] * scale[1];
+    return {{c * x + s * y + offset[0], -s * x + c * y + offset[1]}};
+}
+
+const GltfTextureRef* GltfMaterial::map(GltfMapRole role) const {
+    const std::optional<GltfTextureRef>* m = nullptr;
+    switch (role) {
+        case GltfMapRole::BaseColor: m = &baseColor; break;
+        case GltfMapRole::Emissive: m = &emissive; break;
+        case GltfMapRole::MetallicRoughness: m = &metallicRoughness; break;
+        case GltfMapRole::Occlusion: m = &occlusion; break;
+    }
+    return m && m->has_value() ? &**m : nullptr;
+}
+
+uint64_t GltfScene::triangleCount() const {
+    uint64_t n = 0;
+    for (const GltfPrimitive& p : primitives) n += p.mesh.triangles.size();
+    return n;
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+using Mat4 = std::array<double, 16>;  // column-major, like glTF
+using Vec3 = std::array<double, 3>;
+
+constexpr Mat4 kIdentity{{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}};
+
+Mat4 mul(const Mat4& a, const Mat4& b) {
+    Mat4 r{};
+    for (int c = 0; c < 4; ++c)
+        for (int row = 0; row < 4; ++row) {
+            double s = 0;
+            for (int k = 0; k < 4; ++k) s += a[k * 4 + row] * b[c * 4 + k];
+            r[c * 4 + row] = s;
+        }
+    return r;
+}
+
+Vec3 transformPoint(const Mat4& m, const Vec3& p) {
+    return {{m[0] * p[0] + m[4] * p[1] + m[8] * p[2] + m[12], m[1] * p[0] + m[5] * p[1] + m[9] * p[2] + m[13],
+             m[2] * p[0] + m[6] * p[1] + m[10] * p[2] + m[14]}};
+}
+
+double det3(const Mat4& m) {
+    return m[0] * (m[5] * m[10] - m[9] * m[6]) - m[4] * (m[1] * m[10] - m[9] * m[2]) +
+           m[8] * (m[1] * m[6] - m[5] * m[2]);
+}
+
+/// The normal matrix (inverse transpose of the upper 3x3) up to a positive
+/// factor: the cofactor matrix, negated when the determinant is negative.
+std::array<double, 9> normalMatrix(const Mat4& m) {
+    auto e = [&](int row, int col) { return m[col * 4 + row]; };
+    std::array<double, 9> c{};  // row-major
+    for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) {
+            const int r1 = (r + 1) % 3, r2 = (r + 2) % 3, k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+            c[r * 3 + k] = e(r1, k1) * e(r2, k2) - e(r1, k2) * e(r2, k1);
+        }
+    if (det3(m) < 0)
+        for (double& v : c) v = -v;
+    return c;
+}
+
+Vec3 transformNormal(const std::array<double, 9>& c, const Vec3& n) {
+    Vec3 r{{c[0] * n[0] + c[1] * n[1] + c[2] * n[2], c[3] * n[0] + c[4] * n[1] + c[5] * n[2],
+            c[6] * n[0] + c[7] * n[1] + c[8] * n[2]}};
+    const double len = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    if (len > 0 && std::isfinite(len))
+        for (double& v : r) v /= len;
+    return r;
+}
+
+Mat4 localMatrix(const tinygltf::Node& node) {
+    if (node.matrix.size() == 16) {
+        Mat4 m{};
+        std::copy(node.matrix.begin(), node.matrix.end(), m.begin());
+        return m;
+    }
+    Mat4 t = kIdentity, r = kIdentity, s = kIdentity;
+    if (node.translation.size() == 3) {
+        t[12] = node.translation[0];
+        t[13] = node.translation[1];
+        t[14] = node.translation[2];
+    }
+    if (node.rotation.size() == 4) {
+        double x = node.rotation[0], y = node.rotation[1], z = node.rotation[2], w = node.rotation[3];
+        const double len = std::sqrt(x * x + y * y + z * z + w * w);
+        if (len > 0) x /= len, y /= len, z /= len, w /= len;
+        r[0] = 1 - 2 * (y * y + z * z);
+        r[1] = 2 * (x * y + z * w);
+        r[2] = 2 * (x * z - y * w);
+        r[4] = 2 * (x * y - z * w);
+        r[5] = 1 - 2 * (x * x + z * z);
+        r[6] = 2 * (y * z + x * w);
+        r[8] = 2 * (x * z + y * w);
+        r[9] = 2 * (y * z - x * w);
+        r[10] = 1 - 2 * (x * x + y * y);
+    }
+    if (node.scale.size() == 3) {
+        s[0] = node.scale[0];
+        s[5] = node.scale[1];
+        s[10] = node.scale[2];
+    }
+    return mul(t, mul(r, s));
+}
+
+/// tinygltf's messages are multi-line: one line, separated by "; ".
+std::string oneLine(const std::string& text) {
+    std::string out;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+        while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+        if (line.empty()) continue;
+        if (!out.empty()) out += "; ";
+        out += line;
+    }
+    return out.empty() ? "malformed glTF" : out;
+}
+
+std::string percentDecode(const std::string& s) {
+    std::string out;
+    for (size_t i = 0; i < s.size(); ++i) {
+        if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
+            std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
+            out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
+            i += 2;
+        } else {
+            out += s[i];
+        }
+    }
+    return out;
+}
+
+/// Keeps the encoded bytes of embedded images (no URI), decodes nothing.
+bool keepEncodedImage(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                      const unsigned char* bytes, int size, void*) {
+    if (image->uri.empty() && bytes && size > 0) {
+        image->image.assign(bytes, bytes + size);
+        image->as_is = true;
+    }
+    return true;
+}
+
+int componentSize(int type) {
+    switch (type) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+        case TINYGLTF_COMPONENT_TYPE_SHORT:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+        case TINYGLTF_COMPONENT_TYPE_INT:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+        case TINYGLTF_COMPONENT_TYPE_DOUBLE: return 8;
+        default: return 0;
+    }
+}
+
+int componentCount(int type) {
+    switch (type) {
+        case TINYGLTF_TYPE_SCALAR: return 1;
+        case TINYGLTF_TYPE_VEC2: return 2;
+        case TINYGLTF_TYPE_VEC3: return 3;
+        case TINYGLTF_TYPE_VEC4: return 4;
+        case TINYGLTF_TYPE_MAT2: return 4;
+        case TINYGLTF_TYPE_MAT3: return 9;
+        case TINYGLTF_TYPE_MAT4: return 16;
+        default: return 0;
+    }
+}
+
+double readComponent(const unsigned char* p, int type, bool normalized) {
+    switch (type) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE: {
+            int8_t v;
+            std::memcpy(&v, p, 1);
+            return normalized ? std::max(v / 127.0, -1.0) : v;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? p[0] / 255.0 : p[0];
+        case TINYGLTF_COMPONENT_TYPE_SHORT: {
+            int16_t v;
+            std::memcpy(&v, p, 2);
+            return normalized ? std::max(v / 32767.0, -1.0) : v;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            uint16_t v;
+            std::memcpy(&v, p, 2);
+            return normalized ? v / 65535.0 : v;
+        }
+        case TINYGLTF_COMPONENT_TYPE_INT: {
+            int32_t v;
+            std::memcpy(&v, p, 4);
+            return v;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+            uint32_t v;
+            std::memcpy(&v, p, 4);
+            return normalized ? v / 4294967295.0 : v;
+        }
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+            float v;
+            std::memcpy(&v, p, 4);
+            return v;
+        }
+        case TINYGLTF_COMPONENT_TYPE_DOUBLE: {
+            double v;
+            std::memcpy(&v, p, 8);
+            return v;
+        }
+        default: return 0;
+    }
+}
+
+/// An accessor's values, `components` per element, flattened.
+struct Values {
+    std::vector<double> data;
+    size_t count = 0;
+    int components = 0;
+    double at(size_t i, int c) const { return data[i * static_cast<size_t>(components) + static_cast<size_t>(c)]; }
+};
+
+/// Reads `count` elements of a view after checking every byte is inside it.
+Status readView(const tinygltf::Model& model, int viewIndex, size_t byteOffset, size_t count, int compType,
+                int comps, bool normalized, const std::string& what, double* out) {
+    if (viewIndex < 0 || static_cast<size_t>(viewIndex) >= model.bufferViews.size())
+        return invalidData(what + ": buffer view " + std::to_string(viewIndex) + " does not exist");
+    const tinygltf::BufferView& view = model.bufferViews[static_cast<size_t>(viewIndex)];
+    if (view.buffer < 0 || static_cast<size_t>(view.buffer) >= model.buffers.size())
+        return invalidData(what + ": buffer view " + std::to_string(viewIndex) + " names buffer " +
+                           std::to_string(view.buffer) + ", which does not exist");
+    const tinygltf::Buffer& buffer = model.buffers[static_cast<size_t>(view.buffer)];
+    if (view.byteOffset > buffer.data.size() || view.byteLength > buffer.data.size() - view.byteOffset)
+        return invalidData(what + ": buffer view " + std::to_string(viewIndex) + " lies outside buffer " +
+                           std::to_string(view.buffer) + " (" + std::to_string(buffer.data.size()) + " bytes)");
+    const size_t elem = static_cast<size_t>(componentSize(compType)) * static_cast<size_t>(comps);
+    const size_t stride = view.byteStride ? view.byteStride : elem;
+    if (stride < elem) return invalidData(what + ": byte stride " + std::to_string(stride) + " is below the element size");
+    if (count > 0) {
+        const size_t limit = view.byteLength;
+        // byteOffset + stride * (count - 1) + elem <= limit, without overflow
+        if (byteOffset > limit || elem > limit - byteOffset ||
+            (count - 1) > (limit - byteOffset - elem) / stride)
+            return invalidData(what + " points outside buffer " + std::to_string(view.buffer) + " (buffer view " +
+                               std::to_string(viewIndex) + ")");
+    }
+    const unsigned char* base = buffer.data.data() + view.byteOffset + byteOffset;
+    const size_t cs = static_cast<size_t>(componentSize(compType));
+    for (size_t i = 0; i < count; ++i)
+        for (int c = 0; c < comps; ++c)
+            out[i * static_cast<size_t>(comps) + static_cast<size_t>(c)] =
+                readComponent(base + i * stride + static_cast<size_t>(c) * cs, compType, normalized);
+    return Status::ok();
+}
+
+Result<Values> readAccessor(const tinygltf::Model& model, int index, const std::string& context) {
+    const std::string what = context + "accessor " + std::to_string(index);
+    if (index < 0 || static_cast<size_t>(index) >= model.accessors.size())
+        return invalidData(what + " does not exist");
+    const tinygltf::Accessor& acc = model.accessors[static_cast<size_t>(index)];
+    const int comps = componentCount(acc.type);
+    if (comps == 0 || componentSize(acc.componentType) == 0)
+        return invalidData(what + ": unknown type or component type");
+    if (acc.count > (size_t{1} << 32)) return invalidData(what + ": count " + std::to_string(acc.count) + " is too large");
+    Values v;
+    v.count = acc.count;
+    v.components = comps;
+    v.data.assign(acc.count * static_cast<size_t>(comps), 0.0);
+    if (acc.bufferView >= 0)
+        OCTEX_RETURN_IF_ERROR(readView(model, acc.bufferView, acc.byteOffset, acc.count, acc.componentType, comps,
+                                       acc.normalized, what, v.data.data()));
+    if (acc.sparse.isSparse) {
+        const size_t n = static_cast<size_t>(std::max(acc.sparse.count, 0));
+        std::vector<double> idx(n), vals(n * static_cast<size_t>(comps));
+        OCTEX_RETURN_IF_ERROR(readView(model, acc.sparse.indices.bufferView,
+                                       static_cast<size_t>(std::max(acc.sparse.indices.byteOffset, 0)), n,
+                                       acc.sparse.indices.componentType, 1, false, what + " sparse indices", idx.data()));
+        OCTEX_RETURN_IF_ERROR(readView(model, acc.sparse.values.bufferView,
+                                       static_cast<size_t>(std::max(acc.sparse.values.byteOffset, 0)), n,
+                                       acc.componentType, comps, acc.normalized, what + " sparse values", vals.data()));
+        for (size_t i = 0; i < n; ++i) {
+            const double target = idx[i];
+            if (!(target >= 0 && target < static_cast<double>(acc.count)))
+                return invalidData(what + ": sparse index " + std::to_string(target) + " out of range");
+            const size_t t = static_cast<size_t>(target);
+            for (int c = 0; c < comps; ++c)
+                v.data[t * static_cast<size_t>(comps) + static_cast<size_t>(c)] =
+                    vals[i * static_cast<size_t>(comps) + static_cast<size_t>(c)];
+        }
+    }
+    return v;
+}
+
+double numberAt(const tinygltf::Value& v, int i, double fallback) {
+    if (!v.IsArray() || i >= static_cast<int>(v.ArrayLen())) return fallback;
+    const tinygltf::Value& e = v.Get(i);
+    return e.IsNumber() ? e.GetNumberAsDouble() : fallback;
+}
+
+Result<GltfTextureRef> textureRef(const tinygltf::Model& model, const std::string& baseDir, int textureIndex,
+                                  int texCoord, const tinygltf::ExtensionMap& extensions, const std::string& what) {
+    if (textureIndex < 0 || static_cast<size_t>(textureIndex) >= model.textures.size())
+        return invalidData(what + ": texture " + std::to_string(textureIndex) + " does not exist");
+    const tinygltf::Texture& tex = model.textures[static_cast<size_t>(textureIndex)];
+    GltfTextureRef ref;
+    ref.texture = textureIndex;
+    ref.texCoord = texCoord;
+    if (tex.source < 0 || static_cast<size_t>(tex.source) >= model.images.size())
+        return invalidData(what + ": texture " + std::to_string(textureIndex) + " has no image");
+    ref.image = tex.source;
+    const tinygltf::Image& img = model.images[static_cast<size_t>(tex.source)];
+    ref.mimeType = img.mimeType;
+    if (!img.uri.empty()) {
+        fs::path p(percentDecode(img.uri));
+        ref.imagePath = (p.is_absolute() || baseDir.empty()) ? p.string() : (fs::path(baseDir) / p).string();
+    } else {
+        ref.encodedBytes.assign(img.image.begin(), img.image.end());
+        if (ref.encodedBytes.empty())
+            return invalidData(what + ": image " + std::to_string(tex.source) + " has no data");
+    }
+    if (tex.sampler >= 0) {
+        if (static_cast<size_t>(tex.sampler) >= model.samplers.size())
+            return invalidData(what + ": sampler " + std::to_string(tex.sampler) + " does not exist");
+        const tinygltf::Sampler& s = model.samplers[static_cast<size_t>(tex.sampler)];
+        ref.wrapS = s.wrapS;
+        ref.wrapT = s.wrapT;
+    }
+    auto it = extensions.find("KHR_texture_transform");
+    if (it != extensions.end() && it->second.IsObject()) {
+        const tinygltf::Value& e = it->second;
+        GltfTextureTransform t;
+        if (e.Has("offset")) t.offset = {{numberAt(e.Get("offset"), 0, 0.0), numberAt(e.Get("offset"), 1, 0.0)}};
+        if (e.Has("scale")) t.scale = {{numberAt(e.Get("scale"), 0, 1.0), numberAt(e.Get("scale"), 1, 1.0)}};
+        if (e.Has("rotation") && e.Get("rotation").IsNumber()) t.rotation = e.Get("rotation").GetNumberAsDouble();
+        if (e.Has("texCoord") && e.Get("texCoord").IsNumber()) t.texCoord = e.Get("texCoord").GetNumberAsInt();
+        ref.transform = t;
+    }
+    return ref;
+}
+
+Result<GltfMaterial> material(const tinygltf::Model& model, const std::string& baseDir, size_t index) {
+    const tinygltf::Material& m = model.materials[index];
+    const std::string what = "material " + std::to_string(index);
+    GltfMaterial out;
+    out.name = m.name;
+    out.doubleSided = m.doubleSided;
+    const auto& pbr = m.pbrMetallicRoughness;
+    for (size_t i = 0; i < 4 && i < pbr.baseColorFactor.size(); ++i) out.baseColorFactor[i] = pbr.baseColorFactor[i];
+    for (size_t i = 0; i < 3 && i < m.emissiveFactor.size(); ++i) out.emissiveFactor[i] = m.emissiveFactor[i];
+    out.metallicFactor = pbr.metallicFactor;
+    out.roughnessFactor = pbr.roughnessFactor;
+    out.occlusionStrength = m.occlusionTexture.strength;
+    if (pbr.baseColorTexture.index >= 0) {
+        OCTEX_ASSIGN_OR_RETURN(out.baseColor, textureRef(model, baseDir, pbr.baseColorTexture.index,
+                                                         pbr.baseColorTexture.texCoord,
+                                                         pbr.baseColorTexture.extensions, what + " baseColor"));
+    }
+    if (m.emissiveTexture.index >= 0) {
+        OCTEX_ASSIGN_OR_RETURN(out.emissive, textureRef(model, baseDir, m.emissiveTexture.index,
+                                                        m.emissiveTexture.texCoord, m.emissiveTexture.extensions,
+                                                        what + " emissive"));
+    }
+    if (pbr.metallicRoughnessTexture.index >= 0) {
+        OCTEX_ASSIGN_OR_RETURN(out.metallicRoughness,
+                               textureRef(model, baseDir, pbr.metallicRoughnessTexture.index,
+                                          pbr.metallicRoughnessTexture.texCoord,
+                                          pbr.metallicRoughnessTexture.extensions, what + " metallicRoughness"));
+    }
+    if (m.occlusionTexture.index >= 0) {
+        OCTEX_ASSIGN_OR_RETURN(out.occlusion, textureRef(model, baseDir, m.occlusionTexture.index,
+                                                         m.occlusionTexture.texCoord, m.occlusionTexture.extensions,
+                                                         what + " occlusion"));
+    }
+    return out;
+}
+
+class Loader {
+public:
+    Loader(const tinygltf::Model& model, std::vector<Mat4> world, GltfScene& scene)
+        : m_model(model), m_world(std::move(world)), m_scene(scene) {}
+
+    Status primitive(int nodeIndex, int meshIndex, int primIndex) {
+        const tinygltf::Mesh& mesh = m_model.meshes[static_cast<size_t>(meshIndex)];
+        const tinygltf::Primitive& prim = mesh.primitives[static_cast<size_t>(primIndex)];
+        const std::string ctx = "mesh " + std::to_string(meshIndex) + " primitive " + std::to_string(primIndex);
+        const std::string actx = ctx + ": ";
+        const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+        if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+            mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+            ++m_scene.skippedPrimitives;
+            return Status::ok();
+        }
+        auto posIt = prim.attributes.find("POSITION");
+        if (posIt == prim.attributes.end()) return invalidData(ctx + ": no POSITION attribute");
+        OCTEX_ASSIGN_OR_RETURN(Values pos, readAccessor(m_model, posIt->second, actx));
+        if (pos.components != 3) return invalidData(ctx + ": POSITION is not VEC3");
+        const size_t n = pos.count;
+
+        GltfPrimitive out;
+        out.meshIndex = meshIndex;
+        out.primitiveIndex = primIndex;
+        out.node = nodeIndex;
+        out.material = prim.material;
+        if (prim.material >= static_cast<int>(m_scene.materials.size()))
+            return invalidData(ctx + ": material " + std::to_string(prim.material) + " does not exist");
+
+        // Vertex indices of the primitive's corners, in the primitive's order.
+        std::vector<uint32_t> corners;
+        if (prim.indices >= 0) {
+            OCTEX_ASSIGN_OR_RETURN(Values idx, readAccessor(m_model, prim.indices, actx + "indices: "));
+            const int ct = m_model.accessors[static_cast<size_t>(prim.indices)].componentType;
+            if (idx.components != 1 ||
+                (ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+                 ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
+                return invalidData(ctx + ": indices are not unsigned integer scalars");
+            corners.resize(idx.count);
+            for (size_t i = 0; i < idx.count; ++i) {
+                const double v = idx.data[i];
+                if (v >= static_cast<double>(n))
+                    return invalidData(ctx + ": index " + std::to_string(static_cast<uint64_t>(v)) +
+                                       " is past the " + std::to_string(n) + " vertices");
+                corners[i] = static_cast<uint32_t>(v);
+            }
+        } else {
+            corners.resize(n);
+            for (size_t i = 0; i < n; ++i) corners[i] = static_cast<uint32_t>(i);
+        }
+        std::vector<std::array<uint32_t, 3>> tris;
+        if (mode == TINYGLTF_MODE_TRIANGLES) {
+            tris.reserve(corners.size() / 3);
+            for (size_t i = 0; i + 2 < corners.size(); i += 3) tris.push_back({{corners[i], corners[i + 1], corners[i + 2]}});
+        } else {
+            for (size_t i = 0; i + 2 < corners.size(); ++i) {
+                std::array<uint32_t, 3> t;
+                if (mode == TINYGLTF_MODE_TRIANGLE_STRIP)
+                    t = (i % 2 == 0) ? std::array<uint32_t, 3>{{corners[i], corners[i + 1], corners[i + 2]}}
+                                     : std::array<uint32_t, 3>{{corners[i + 1], corners[i], corners[i + 2]}};
+                else
+                    t = {{corners[i + 1], corners[i + 2], corners[0]}};
+                if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;  // strip restarts
+                tris.push_back(t);
+            }
+        }
+        if (tris.empty()) {
+            ++m_scene.skippedPrimitives;
+            return Status::ok();
+        }
+
+        std::optional<Values> normals;
+        auto nIt = prim.attributes.find("NORMAL");
+        if (nIt != prim.attributes.end()) {
+            OCTEX_ASSIGN_OR_RETURN(Values nv, readAccessor(m_model, nIt->second, actx + "NORMAL: "));
+            if (nv.components != 3 || nv.count != n)
+                return invalidData(ctx + ": NORMAL is not VEC3 with one per vertex");
+            normals = std::move(nv);
+        }
+        for (int set = 0;; ++set) {
+            auto it = prim.attributes.find("TEXCOORD_" + std::to_string(set));
+            if (it == prim.attributes.end()) break;
+            OCTEX_ASSIGN_OR_RETURN(Values uv, readAccessor(m_model, it->second,
+                                                           actx + "TEXCOORD_" + std::to_string(set) + ": "));
+            if (uv.components != 2 || uv.count != n)
+                return invalidData(ctx + ": TEXCOORD_" + std::to_string(set) + " is not VEC2 with one per vertex");
+            std::vector<std::array<float, 2>> uvs(n);
+            for (size_t i = 0; i < n; ++i) {
+                uvs[i] = {{static_cast<float>(uv.at(i, 0)), static_cast<float>(uv.at(i, 1))}};
+                if (!std::isfinite(uvs[i][0]) || !std::isfinite(uvs[i][1]))
+                    return invalidData(ctx + ": TEXCOORD_" + std::to_string(set) + " vertex " + std::to_string(i) +
+                                       " is not finite");
+            }
+            out.uvSets.push_back(std::move(uvs));
+        }
+        if (prim.material >= 0) {
+            const GltfMaterial& mat = m_scene.materials[static_cast<size_t>(prim.material)];
+            const std::pair<GltfMapRole, const char*> roles[] = {{GltfMapRole::BaseColor, "baseColor"},
+                                                                 {GltfMapRole::Emissive, "emissive"},
+                                                                 {GltfMapRole::MetallicRoughness, "metallicRoughness"},
+                                                                 {GltfMapRole::Occlusion, "occlusion"}};
+            for (const auto& [role, name] : roles) {
+                const GltfTextureRef* ref = mat.map(role);
+                if (ref && (ref->uvSet() < 0 || static_cast<size_t>(ref->uvSet()) >= out.uvSets.size()))
+                    return invalidData(ctx + ": material " + std::to_string(prim.material) + "'s " + name +
+                                       " map needs TEXCOORD_" + std::to_string(ref->uvSet()) +
+                                       ", which the primitive lacks");
+            }
+        }
+
+        // Per-vertex texture-space matrices.
+        const tinygltf::Node& node = m_model.nodes[static_cast<size_t>(nodeIndex)];
+        const Mat4& nodeWorld = m_world[static_cast<size_t>(nodeIndex)];
+        std::vector<Mat4> skinMats;  // empty: every vertex uses nodeWorld
+        if (node.skin >= 0) OCTEX_RETURN_IF_ERROR(skinMatrices(node, prim, n, ctx, nodeWorld, skinMats));
+        const std::array<double, 9> nodeNormal = normalMatrix(nodeWorld);
+        const bool nodeMirrored = det3(nodeWorld) < 0;
+
+        out.mesh.positions.resize(n);
+        if (normals) out.mesh.normals.resize(n);
+        for (size_t i = 0; i < n; ++i) {
+            const Mat4& m = skinMats.empty() ? nodeWorld : skinMats[i];
+            const Vec3 p = transformPoint(m, {{pos.at(i, 0), pos.at(i, 1), pos.at(i, 2)}});
+            for (int c = 0; c < 3; ++c) {
+                const float f = static_cast<float>(p[static_cast<size_t>(c)]);
+                if (!std::isfinite(f))
+                    return invalidData(ctx + ": position " + std::to_string(i) + " is not finite");
+                out.mesh.positions[i][static_cast<size_t>(c)] = f;
+            }
+            if (normals) {
+                const Vec3 nn = transformNormal(skinMats.empty() ? nodeNormal : normalMatrix(m),
+                                                {{normals->at(i, 0), normals->at(i, 1), normals->at(i, 2)}});
+                out.mesh.normals[i] = {{static_cast<float>(nn[0]), static_cast<float>(nn[1]), static_cast<float>(nn[2])}};
+            }
+        }
+        for (auto& t : tris) {
+            bool mirrored = nodeMirrored;
+            if (!skinMats.empty())
+                mirrored = det3(skinMats[t[0]]) + det3(skinMats[t[1]]) + det3(skinMats[t[2]]) < 0;
+            if (mirrored) std::swap(t[1], t[2]);
+        }
+        out.mesh.triangles = std::move(tris);
+        m_scene.primitives.push_back(std::move(out));
+        return Status::ok();
+    }
+
+private:
+    Status skinMatrices(const tinygltf::Node& node, const tinygltf::Primitive& prim, size_t n, const std::string& ctx,
+                        const Mat4& nodeWorld, std::vector<Mat4>& out) {
+        if (static_cast<size_t>(node.skin) >= m_model.skins.size())
+            return invalidData(ctx + ": skin " + std::to_string(node.skin) + " does not exist");
+        const tinygltf::Skin& skin = m_model.skins[static_cast<size_t>(node.skin)];
+        const std::string sctx = ctx + ": skin " + std::to_string(node.skin);
+        auto jIt = prim.attributes.find("JOINTS_0");
+        auto wIt = prim.attributes.find("WEIGHTS_0");
+        if (jIt == prim.attributes.end() || wIt == prim.attributes.end()) return Status::ok();  // not skinned
+        std::vector<Mat4> jointMats(skin.joints.size(), kIdentity);
+        std::optional<Values> ibm;
+        if (skin.inverseBindMatrices >= 0) {
+            OCTEX_ASSIGN_OR_RETURN(Values v, readAccessor(m_model, skin.inverseBindMatrices, sctx + ": inverse bind matrices "));
+            if (v.components != 16 || v.count < skin.joints.size())
+                return invalidData(sctx + ": inverse bind matrices are not one MAT4 per joint");
+            ibm = std::move(v);
+        }
+        for (size_t j = 0; j < skin.joints.size(); ++j) {
+            const int jn = skin.joints[j];
+            if (jn < 0 || static_cast<size_t>(jn) >= m_world.size())
+                return invalidData(sctx + ": joint node " + std::to_string(jn) + " does not exist");
+            Mat4 inv = kIdentity;
+            if (ibm)
+                for (int k = 0; k < 16; ++k) inv[static_cast<size_t>(k)] = ibm->at(j, k);
+            jointMats[j] = mul(m_world[static_cast<size_t>(jn)], inv);
+        }
+        OCTEX_ASSIGN_OR_RETURN(Values joints, readAccessor(m_model, jIt->second, ctx + ": JOINTS_0: "));
+        OCTEX_ASSIGN_OR_RETURN(Values weights, readAccessor(m_model, wIt->second, ctx + ": WEIGHTS_0: "));
+        if (joints.components != 4 || weights.components != 4 || joints.count != n || weights.count != n)
+            return invalidData(ctx + ": JOINTS_0 / WEIGHTS_0 are not VEC4 with one per vertex");
+        out.assign(n, kIdentity);
+        for (size_t i = 0; i < n; ++i) {
+            Mat4 m{};
+            double sum = 0;
+            for (int k = 0; k < 4; ++k) {
+                const double w = weights.at(i, k);
+                if (w == 0) continue;
+                const double jd = joints.at(i, k);
+                if (!(jd >= 0 && jd < static_cast<double>(jointMats.size())))
+                    return invalidData(ctx + ": vertex " + std::to_string(i) + " names joint " +
+                                       std::to_string(static_cast<int64_t>(jd)) + ", past the skin's " +
+                                       std::to_string(jointMats.size()) + " joints");
+                const Mat4& jm = jointMats[static_cast<size_t>(jd)];
+                for (size_t e = 0; e < 16; ++e) m[e] += w * jm[e];
+                sum += w;
+            }
+            if (sum > 0 && std::isfinite(sum)) {
+                for (double& e : m) e /= sum;
+                out[i] = m;
+            } else {
+                out[i] = nodeWorld;
+            }
+        }
+        return Status::ok();
+    }
+
+    const tinygltf::Model& m_model;
+    std::vector<Mat4> m_world;
+    GltfScene& m_scene;
+};
+
+void putU64(XXH3_state_t* st, uint64_t v) {
+    unsigned char b[8];
+    for (int i = 0; i < 8; ++i) b[i] = static_cast<unsigned char>(v >> (8 * i));
+    XXH3_64bits_update(st, b, 8);
+}
+
+std::string fingerprint(const GltfScene& scene) {
+    XXH3_state_t* st = XXH3_createState();
+    XXH3_64bits_reset(st);
+    std::vector<unsigned char> buf;
+    for (const GltfPrimitive& p : scene.primitives) {
+        putU64(st, p.mesh.positions.size());
+        putU64(st, p.mesh.triangles.size());
+        buf.clear();
+        buf.reserve(p.mesh.positions.size() * 24);
+        for (const auto& pos : p.mesh.positions)
+            for (float f : pos) {
+                const double d = f;
+                uint64_t bits;
+                std::memcpy(&bits, &d, 8);
+                for (int i = 0; i < 8; ++i) buf.push_back(static_cast<unsigned char>(bits >> (8 * i)));
+            }
+        for (const auto& t : p.mesh.triangles)
+            for (uint32_t v : t)
+                for (int i = 0; i < 4; ++i) buf.push_back(static_cast<unsigned char>(v >> (8 * i)));
+        XXH3_64bits_update(st, buf.data(), buf.size());
+    }
+    const uint64_t h = XXH3_64bits_digest(st);
+    XXH3_freeState(st);
+    static const char kHex[] = "0123456789abcdef";
+    std::string out(16, '0');
+    for (int i = 0; i < 16; ++i) out[static_cast<size_t>(i)] = kHex[(h >> (60 - 4 * i)) & 15];
+    return out;
+}
+
+Result<GltfScene> load(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::error_code ec;
+    if (!in || fs::is_directory(path, ec)) return ioError("cannot open the file");
+    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (in.bad()) return ioError("cannot read the file");
+    if (bytes.size() > std::numeric_limits<unsigned int>::max()) return invalidData("file is too large");
+    const std::string baseDir = fs::path(path).parent_path().string();
+
+    tinygltf::TinyGLTF loader;
+    loader.SetImageLoader(keepEncodedImage, nullptr);
+    tinygltf::Model model;
+    std::string err, warn;
+    bool ok = false;
+    const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+    try {
+        if (glb)
+            ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()),
+                                             baseDir);
+        else
+            ok = loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
+                                            static_cast<unsigned int>(bytes.size()), baseDir);
+    } catch (const std::exception& e) {
+        return invalidData(std::string("malformed glTF: ") + e.what());
+    }
+    if (!ok) return invalidData(oneLine(err.empty() ? warn : err));
+
+    GltfScene scene;
+    scene.path = path;
+    for (size_t i = 0; i < model.materials.size(); ++i) {
+        OCTEX_ASSIGN_OR_RETURN(GltfMaterial m, material(model, baseDir, i));
+        scene.materials.push_back(std::move(m));
+    }
+
+    // World matrices of every node (joints may sit outside the scene).
+    const size_t nodeCount = model.nodes.size();
+    std::vector<int> parent(nodeCount, -1);
+    for (size_t i = 0; i < nodeCount; ++i)
+        for (int c : model.nodes[i].children) {
+            if (c < 0 || static_cast<size_t>(c) >= nodeCount)
+                return invalidData("node " + std::to_string(i) + ": child " + std::to_string(c) + " does not exist");
+            if (parent[static_cast<size_t>(c)] >= 0)
+                return invalidData("node " + std::to_string(c) + " has two parents");
+            parent[static_cast<size_t>(c)] = static_cast<int>(i);
+        }
+    std::vector<Mat4> world(nodeCount);
+    std::vector<char> done(nodeCount, 0);
+    for (size_t i = 0; i < nodeCount; ++i) {
+        std::vector<size_t> chain;
+        size_t k = i;
+        while (!done[k]) {
+            chain.push_back(k);
+            if (chain.size() > nodeCount) return invalidData("node " + std::to_string(i) + ": the hierarchy has a cycle");
+            if (parent[k] < 0) break;
+            k = static_cast<size_t>(parent[k]);
+        }
+        for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+            const Mat4 local = localMatrix(model.nodes[*it]);
+            world[*it] = parent[*it] < 0 ? local : mul(world[static_cast<size_t>(parent[*it])], local);
+            done[*it] = 1;
+        }
+    }
+
+    std::vector<int> roots;
+    if (!model.scenes.empty()) {
+        const size_t s = (model.defaultScene >= 0 && static_cast<size_t>(model.defaultScene) < model.scenes.size())
+                             ? static_cast<size_t>(model.defaultScene)
+                             : 0;
+        roots = model.scenes[s].nodes;
+    } else {
+        for (size_t i = 0; i < nodeCount; ++i)
+            if (parent[i] < 0) roots.push_back(static_cast<int>(i));
+    }
+
+    Loader l(model, std::move(world), scene);
+    std::vector<int> stack(roots.rbegin(), roots.rend());
+    std::vector<char> visited(nodeCount, 0);
+    while (!stack.empty()) {
+        const int ni = stack.back();
+        stack.pop_back();
+        if (ni < 0 || static_cast<size_t>(ni) >= nodeCount) return invalidData("scene node " + std::to_string(ni) + " does not exist");
+        if (visited[static_cast<size_t>(ni)]) continue;
+        visited[static_cast<size_t>(ni)] = 1;
+        const tinygltf::Node& node = model.nodes[static_cast<size_t>(ni)];
+        if (node.mesh >= 0) {
+            if (static_cast<size_t>(node.mesh) >= model.meshes.size())
+                return invalidData("node " + std::to_string(ni) + ": mesh " + std::to_string(node.mesh) + " does not exist");
+            const size_t pc = model.meshes[static_cast<size_t>(node.mesh)].primitives.size();
+            for (size_t p = 0; p < pc; ++p) OCTEX_RETURN_IF_ERROR(l.primitive(ni, node.mesh, static_cast<int>(p)));
+        }
+        for (auto it = node.children.rbegin(); it != node.children.rend(); ++it) stack.push_back(*it);
+    }
+    if (scene.triangleCount() == 0) return invalidData("no triangles");
+    for (const GltfPrimitive& p : scene.primitives)
+        for (const auto& pos : p.mesh.positions) scene.bounds.extend({{pos[0], pos[1], pos[2]}});
+    scene.meshFingerprint = fingerprint(scene);
+    return scene;
+}
+
+}  // namespace
+
+Result<GltfScene> loadGltfScene(const std::string& path) {
+    Result<GltfScene> r = load(path);
+    if (!r.isOk()) return r.status().withContext(path);
+    return r;
+}
+
+}  // namespace octex
