@@ -1,0 +1,112 @@
+// Rasterizing a textured surface into the cells of one depth (DESIGN.md §4, §7).
+//
+// Every triangle goes into every cell at the target depth that it overlaps
+// (triangleBoxOverlap on the closed cell box; candidates come from the
+// triangle's bounding box). A cell's value is the area-weighted average, in
+// linear light, of the colour over the parts of all triangles inside it, then
+// encoded with encodeValue(); its normal flags are the OR of normalFlagFor()
+// of the normals of the triangles in it (buildOctree ORs them upward).
+//
+// Integration. The clipped polygon of a triangle in a cell is fan-triangulated
+// from its first vertex; each sub-triangle is split into n × n congruent
+// triangles whose centroids are sampled with equal weights (the centroid rule:
+// exact for colours linear over the surface, second order otherwise). n is
+// `RasterOptions::samplesPerEdge`, raised where the triangle has UVs and
+// `RasterOptions::uvSpacing` > 0 to ceil(longest UV edge of the sub-triangle /
+// uvSpacing) so that every texel footprint gets samples, capped at
+// `maxSamplesPerEdge`.
+//
+// Touching cells. Cells are closed, so a triangle that touches a cell only
+// along an edge or at a point (zero area inside) still puts it in the tree:
+// the leaf set is exactly the set of cells the overlap test accepts. Such a
+// cell, where no triangle has area inside it, takes the plain average of the
+// colour at the centroid of each triangle's touching part.
+//
+// Determinism. Triangles are processed in parallel (oneTBB); each
+// (cell, triangle) pair yields one record computed by one task, and the records
+// are sorted by (cell, triangle) and reduced in that order, so the result is
+// the same bytes for any thread count or schedule.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <utility>
+#include <vector>
+
+#include "octex/cell.h"
+#include "octex/channels.h"
+#include "octex/octree.h"
+#include "octex/status.h"
+
+namespace octex {
+
+/// One point of the surface where the colour is asked for.
+struct SurfaceSample {
+    uint32_t triangle = 0;                 ///< index into RasterInput::triangles
+    std::array<double, 3> position{};      ///< texture space
+    std::array<double, 3> bary{};          ///< barycentric w.r.t. the triangle's corners
+    std::array<double, 2> uv{};            ///< interpolated corner UVs (0,0 when there are none)
+};
+
+/// Where the colour comes from (uv2oct: a texture sampler mapping the UV into
+/// the 2D map). Called concurrently from several threads: must be thread-safe.
+class ColorSource {
+public:
+    virtual ~ColorSource() = default;
+    /// Writes the linear colour of each of the `count` samples (all of one
+    /// triangle, `samples[i].triangle`) into out[4·i .. 4·i + channels); the
+    /// channels past the layout's are ignored.
+    virtual void sample(const SurfaceSample* samples, size_t count, float* out) const = 0;
+};
+
+/// A ColorSource calling a function once per sample.
+class FunctionColorSource : public ColorSource {
+public:
+    using Function = std::function<void(const SurfaceSample&, float* linearRgba)>;
+    explicit FunctionColorSource(Function f) : m_f(std::move(f)) {}
+    void sample(const SurfaceSample* samples, size_t count, float* out) const override {
+        for (size_t i = 0; i < count; ++i) m_f(samples[i], out + 4 * i);
+    }
+
+private:
+    Function m_f;
+};
+
+/// A triangle to rasterize: its corners in texture space.
+using RasterTriangle = std::array<std::array<double, 3>, 3>;
+
+struct RasterInput {
+    std::vector<RasterTriangle> triangles;
+    /// Empty, or one entry per triangle: the UVs of its three corners.
+    std::vector<std::array<std::array<double, 2>, 3>> cornerUvs;
+    ChannelLayout layout;
+    RootCube root;
+    int depth = 8;                        ///< target depth, 1..kMaxDepth; every leaf is there
+    const ColorSource* color = nullptr;   ///< required
+};
+
+struct RasterOptions {
+    int samplesPerEdge = 4;      ///< n of the centroid rule per fan sub-triangle (>= 1)
+    double uvSpacing = 0.0;      ///< > 0: at most this UV distance between samples (e.g. 0.5 / map width)
+    int maxSamplesPerEdge = 64;  ///< cap on n (>= samplesPerEdge)
+    OctreeLimits limits;
+};
+
+struct RasterReport {
+    uint64_t triangles = 0;          ///< triangles given
+    uint64_t skippedDegenerate = 0;  ///< zero area (to rounding: |ab × ac| <= 1e-14 · longest edge²)
+    uint64_t skippedNonFinite = 0;   ///< a NaN or infinite position or UV
+    uint64_t cells = 0;              ///< leaves of the result
+    uint64_t pairs = 0;              ///< (cell, triangle) overlaps found
+};
+
+/// Rasterizes the triangles into an octree whose leaves are all at input.depth.
+/// InvalidArgument for a bad layout, root cube, depth, sample counts, a missing
+/// colour source or cornerUvs of the wrong size; LimitExceeded past
+/// options.limits. `report`, when given, is filled in on success.
+Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& options,
+                                RasterReport* report = nullptr);
+
+}  // namespace octex

@@ -1,0 +1,290 @@
+// Surface rasterization into the cells of one depth (see rasterize.h).
+#include "octex/rasterize.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "octex/triangle_box.h"
+
+namespace octex {
+namespace {
+
+// The colour of one triangle in one cell.
+struct Record {
+    uint64_t morton;   // the cell, at the target depth
+    uint32_t triangle;
+    uint8_t flags;
+    double area;       // of the triangle's part inside the cell
+    double colour[4];  // area > 0: ∫ colour dA over that part; area == 0: the colour at the touching part
+
+    bool operator<(const Record& o) const {
+        return morton != o.morton ? morton < o.morton : triangle < o.triangle;
+    }
+};
+
+Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec3d cross(const Vec3d& a, const Vec3d& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double norm(const Vec3d& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+
+bool finite3(const Vec3d& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
+
+// Per-thread scratch space.
+struct Scratch {
+    std::vector<Record> records;
+    std::vector<SurfaceSample> samples;
+    std::vector<float> colours;
+};
+
+class TriangleRasterizer {
+public:
+    TriangleRasterizer(const RasterInput& in, const RasterOptions& opt) : m_in(in), m_opt(opt) {
+        m_edge = in.root.cellEdge(in.depth);
+        m_cells = int64_t(1) << in.depth;
+    }
+
+    void run(uint32_t t, Scratch& s) const {
+        const RasterTriangle& tri = m_in.triangles[t];
+        const Vec3d normal = cross(sub(tri[1], tri[0]), sub(tri[2], tri[0]));
+        const uint8_t flags = normalFlagFor(normal);
+        int64_t lo[3], hi[3];
+        for (int a = 0; a < 3; ++a) {
+            const double mn = std::min({tri[0][a], tri[1][a], tri[2][a]});
+            const double mx = std::max({tri[0][a], tri[1][a], tri[2][a]});
+            // Closed cells: a coordinate on (or within rounding of) a cell
+            // boundary also reaches the cell on the other side; the exact
+            // test below decides.
+            const double tl = std::clamp((mn - m_in.root.origin[a]) / m_edge, -2.0, double(m_cells) + 2.0);
+            const double th = std::clamp((mx - m_in.root.origin[a]) / m_edge, -2.0, double(m_cells) + 2.0);
+            lo[a] = int64_t(std::floor(tl));
+            if (tl - double(lo[a]) < 1e-7) --lo[a];
+            hi[a] = int64_t(std::floor(th));
+            if (double(hi[a] + 1) - th < 1e-7) ++hi[a];
+            lo[a] = std::max<int64_t>(lo[a], 0);
+            hi[a] = std::min<int64_t>(hi[a], m_cells - 1);
+            if (lo[a] > hi[a]) return;
+        }
+        for (int64_t k = lo[2]; k <= hi[2]; ++k)
+            for (int64_t j = lo[1]; j <= hi[1]; ++j)
+                for (int64_t i = lo[0]; i <= hi[0]; ++i) {
+                    const int64_t ijk[3] = {i, j, k};
+                    Vec3d bmin, bmax;
+                    for (int a = 0; a < 3; ++a) {
+                        bmin[a] = m_in.root.origin[a] + double(ijk[a]) * m_edge;
+                        bmax[a] = m_in.root.origin[a] + double(ijk[a] + 1) * m_edge;
+                    }
+                    if (!triangleBoxOverlap(tri[0], tri[1], tri[2], bmin, bmax)) continue;
+                    Record r{};
+                    r.morton = mortonEncode(uint32_t(i), uint32_t(j), uint32_t(k));
+                    r.triangle = t;
+                    r.flags = flags;
+                    integrate(t, clipTriangleToBox(tri[0], tri[1], tri[2], bmin, bmax), r, s);
+                    s.records.push_back(r);
+                }
+    }
+
+private:
+    SurfaceSample sampleAt(uint32_t t, const std::array<double, 3>& bary) const {
+        const RasterTriangle& tri = m_in.triangles[t];
+        SurfaceSample p;
+        p.triangle = t;
+        p.bary = bary;
+        for (int a = 0; a < 3; ++a)
+            p.position[a] = bary[0] * tri[0][a] + bary[1] * tri[1][a] + bary[2] * tri[2][a];
+        if (!m_in.cornerUvs.empty()) {
+            const auto& uv = m_in.cornerUvs[t];
+            for (int a = 0; a < 2; ++a) p.uv[a] = bary[0] * uv[0][a] + bary[1] * uv[1][a] + bary[2] * uv[2][a];
+        }
+        return p;
+    }
+
+    std::array<double, 2> uvAt(uint32_t t, const std::array<double, 3>& b) const {
+        const auto& uv = m_in.cornerUvs[t];
+        return {b[0] * uv[0][0] + b[1] * uv[1][0] + b[2] * uv[2][0],
+                b[0] * uv[0][1] + b[1] * uv[1][1] + b[2] * uv[2][1]};
+    }
+
+    int samplesPerEdge(uint32_t t, const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2) const {
+        int n = m_opt.samplesPerEdge;
+        if (m_opt.uvSpacing > 0.0 && !m_in.cornerUvs.empty()) {
+            const std::array<double, 2> uv[3] = {uvAt(t, v0.bary), uvAt(t, v1.bary), uvAt(t, v2.bary)};
+            double longest = 0.0;
+            for (int e = 0; e < 3; ++e) {
+                const auto& p = uv[e];
+                const auto& q = uv[(e + 1) % 3];
+                longest = std::max(longest, std::hypot(q[0] - p[0], q[1] - p[1]));
+            }
+            const double want = std::ceil(longest / m_opt.uvSpacing);
+            if (want > double(n)) n = want >= double(m_opt.maxSamplesPerEdge) ? m_opt.maxSamplesPerEdge : int(want);
+        }
+        return std::min(n, m_opt.maxSamplesPerEdge);
+    }
+
+    void integrate(uint32_t t, const ClippedPolygon& poly, Record& r, Scratch& s) const {
+        if (poly.area > 0.0) {
+            const ClipVertex& v0 = poly.vertices[0];
+            for (size_t f = 1; f + 1 < poly.count; ++f) {
+                const ClipVertex& v1 = poly.vertices[f];
+                const ClipVertex& v2 = poly.vertices[f + 1];
+                const double area = 0.5 * norm(cross(sub(v1.position, v0.position), sub(v2.position, v0.position)));
+                if (!(area > 0.0)) continue;
+                const int n = samplesPerEdge(t, v0, v1, v2);
+                // Centroids of the n × n sub-triangles, in the fan triangle's (s, t) parameters.
+                s.samples.clear();
+                const double inv = 1.0 / double(n);
+                auto add = [&](double ps, double pt) {
+                    std::array<double, 3> b;
+                    for (int a = 0; a < 3; ++a)
+                        b[a] = v0.bary[a] + ps * (v1.bary[a] - v0.bary[a]) + pt * (v2.bary[a] - v0.bary[a]);
+                    s.samples.push_back(sampleAt(t, b));
+                };
+                for (int i = 0; i < n; ++i)
+                    for (int j = 0; i + j < n; ++j) {
+                        add((i + 1.0 / 3.0) * inv, (j + 1.0 / 3.0) * inv);
+                        if (i + j <= n - 2) add((i + 2.0 / 3.0) * inv, (j + 2.0 / 3.0) * inv);
+                    }
+                s.colours.assign(4 * s.samples.size(), 0.0f);
+                m_in.color->sample(s.samples.data(), s.samples.size(), s.colours.data());
+                double sum[4] = {0.0, 0.0, 0.0, 0.0};
+                for (size_t q = 0; q < s.samples.size(); ++q)
+                    for (int c = 0; c < 4; ++c) sum[c] += double(s.colours[4 * q + c]);
+                const double w = area / double(s.samples.size());
+                for (int c = 0; c < 4; ++c) r.colour[c] += w * sum[c];
+                r.area += area;
+            }
+            if (r.area > 0.0) return;
+        }
+        // Touching only (or a part too thin for any sub-triangle to have area):
+        // the colour at the part's centroid, or, where rounding left no part,
+        // at the triangle's centroid.
+        std::array<double, 3> b{1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
+        if (poly.count > 0) {
+            b = {0.0, 0.0, 0.0};
+            for (size_t v = 0; v < poly.count; ++v)
+                for (int a = 0; a < 3; ++a) b[a] += poly.vertices[v].bary[a] / double(poly.count);
+        }
+        const SurfaceSample p = sampleAt(t, b);
+        float col[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+        m_in.color->sample(&p, 1, col);
+        r.area = 0.0;
+        for (int c = 0; c < 4; ++c) r.colour[c] = double(col[c]);
+    }
+
+    const RasterInput& m_in;
+    const RasterOptions& m_opt;
+    double m_edge = 1.0;
+    int64_t m_cells = 1;
+};
+
+Status validate(const RasterInput& in, const RasterOptions& opt) {
+    OCTEX_RETURN_IF_ERROR(in.layout.validate());
+    if (!isValidRootCube(in.root)) return invalidArgument("rasterize: invalid root cube");
+    if (in.depth < 1 || in.depth > kMaxDepth)
+        return invalidArgument("rasterize: depth " + std::to_string(in.depth) + " outside 1.." +
+                               std::to_string(kMaxDepth));
+    if (in.color == nullptr) return invalidArgument("rasterize: no colour source");
+    if (!in.cornerUvs.empty() && in.cornerUvs.size() != in.triangles.size())
+        return invalidArgument("rasterize: " + std::to_string(in.cornerUvs.size()) + " corner UV sets for " +
+                               std::to_string(in.triangles.size()) + " triangles");
+    if (in.triangles.size() > size_t(UINT32_MAX)) return invalidArgument("rasterize: too many triangles");
+    if (opt.samplesPerEdge < 1) return invalidArgument("rasterize: samplesPerEdge must be >= 1");
+    if (opt.maxSamplesPerEdge < opt.samplesPerEdge)
+        return invalidArgument("rasterize: maxSamplesPerEdge must be >= samplesPerEdge");
+    if (!(opt.uvSpacing >= 0.0) || !std::isfinite(opt.uvSpacing))
+        return invalidArgument("rasterize: uvSpacing must be finite and >= 0");
+    return Status::ok();
+}
+
+}  // namespace
+
+Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& options, RasterReport* report) {
+    OCTEX_RETURN_IF_ERROR(validate(input, options));
+    RasterReport rep;
+    rep.triangles = input.triangles.size();
+
+    // Triangles to rasterize: finite and of nonzero area.
+    std::vector<uint32_t> valid;
+    valid.reserve(input.triangles.size());
+    for (size_t t = 0; t < input.triangles.size(); ++t) {
+        const RasterTriangle& tri = input.triangles[t];
+        bool finite = finite3(tri[0]) && finite3(tri[1]) && finite3(tri[2]);
+        if (finite && !input.cornerUvs.empty())
+            for (const auto& uv : input.cornerUvs[t]) finite = finite && std::isfinite(uv[0]) && std::isfinite(uv[1]);
+        if (!finite) {
+            ++rep.skippedNonFinite;
+            continue;
+        }
+        const Vec3d e0 = sub(tri[1], tri[0]), e1 = sub(tri[2], tri[0]), e2 = sub(tri[2], tri[1]);
+        const double longest2 = std::max({e0[0] * e0[0] + e0[1] * e0[1] + e0[2] * e0[2],
+                                          e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2],
+                                          e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2]});
+        const double n = norm(cross(e0, e1));
+        if (!(n > 1e-14 * longest2)) {
+            ++rep.skippedDegenerate;
+            continue;
+        }
+        valid.push_back(uint32_t(t));
+    }
+
+    // Records, in parallel; their order across threads does not matter (sorted below).
+    const TriangleRasterizer rasterizer(input, options);
+    tbb::enumerable_thread_specific<Scratch> scratch;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, valid.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
+        Scratch& s = scratch.local();
+        for (size_t v = r.begin(); v != r.end(); ++v) rasterizer.run(valid[v], s);
+    });
+    std::vector<Record> records;
+    {
+        size_t total = 0;
+        for (const Scratch& s : scratch) total += s.records.size();
+        records.reserve(total);
+        for (Scratch& s : scratch) {
+            records.insert(records.end(), s.records.begin(), s.records.end());
+            std::vector<Record>().swap(s.records);
+        }
+    }
+    // (cell, triangle) pairs are unique, so this order is total and the reduction below fixed.
+    tbb::parallel_sort(records.begin(), records.end());
+    rep.pairs = records.size();
+
+    std::vector<LeafSample> leaves;
+    for (size_t b = 0; b < records.size();) {
+        size_t e = b;
+        double area = 0.0;
+        double sum[4] = {0.0, 0.0, 0.0, 0.0};
+        double touch[4] = {0.0, 0.0, 0.0, 0.0};
+        uint8_t flags = 0;
+        for (; e < records.size() && records[e].morton == records[b].morton; ++e) {
+            const Record& r = records[e];
+            flags |= r.flags;
+            for (int c = 0; c < 4; ++c) (r.area > 0.0 ? sum : touch)[c] += r.colour[c];
+            area += r.area;
+        }
+        float value[4];
+        for (int c = 0; c < 4; ++c)
+            value[c] = float(area > 0.0 ? sum[c] / area : touch[c] / double(e - b));
+        LeafSample leaf;
+        uint32_t i, j, k;
+        mortonDecode(records[b].morton, i, j, k);
+        leaf.cell = {input.depth, i, j, k};
+        encodeValue(input.layout, value, leaf.value.data());
+        leaf.normalFlags = flags;
+        leaves.push_back(leaf);
+        b = e;
+    }
+    rep.cells = leaves.size();
+    std::vector<Record>().swap(records);
+
+    Result<Octree> tree = buildOctree(input.layout, input.root, input.depth, std::move(leaves), options.limits);
+    if (tree.isOk() && report != nullptr) *report = rep;
+    return tree;
+}
+
+}  // namespace octex

@@ -1,0 +1,117 @@
+// Triangle–box overlap (separating axes) and Sutherland–Hodgman clipping.
+#include "octex/triangle_box.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace octex {
+namespace {
+
+Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec3d cross(const Vec3d& a, const Vec3d& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+double norm(const Vec3d& a) { return std::sqrt(dot(a, a)); }
+
+// Whether `axis` separates the triangle (vertices relative to the box centre)
+// from the box of half-extents h: strictly apart projections only.
+bool separates(const Vec3d& axis, const Vec3d& v0, const Vec3d& v1, const Vec3d& v2, const Vec3d& h) {
+    const double p0 = dot(axis, v0), p1 = dot(axis, v1), p2 = dot(axis, v2);
+    const double r = h[0] * std::fabs(axis[0]) + h[1] * std::fabs(axis[1]) + h[2] * std::fabs(axis[2]);
+    const double lo = std::min({p0, p1, p2}), hi = std::max({p0, p1, p2});
+    return lo > r || hi < -r;
+}
+
+}  // namespace
+
+double triangleArea(const Vec3d& a, const Vec3d& b, const Vec3d& c) {
+    return 0.5 * norm(cross(sub(b, a), sub(c, a)));
+}
+
+bool triangleBoxOverlap(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& boxMin,
+                        const Vec3d& boxMax) {
+    // Box axes first: the cheap bounding-box rejection, done on the original
+    // coordinates so that it is exact (no centring rounding).
+    for (int k = 0; k < 3; ++k) {
+        if (std::min({a[k], b[k], c[k]}) > boxMax[k]) return false;
+        if (std::max({a[k], b[k], c[k]}) < boxMin[k]) return false;
+    }
+    Vec3d centre, h;
+    for (int k = 0; k < 3; ++k) {
+        centre[k] = 0.5 * (boxMin[k] + boxMax[k]);
+        h[k] = 0.5 * (boxMax[k] - boxMin[k]);
+    }
+    const Vec3d v0 = sub(a, centre), v1 = sub(b, centre), v2 = sub(c, centre);
+    const Vec3d e[3] = {sub(v1, v0), sub(v2, v1), sub(v0, v2)};
+    // The triangle's plane.
+    if (separates(cross(e[0], e[1]), v0, v1, v2, h)) return false;
+    // Edge × box axis.
+    for (const Vec3d& edge : e) {
+        const Vec3d axes[3] = {{0.0, -edge[2], edge[1]}, {edge[2], 0.0, -edge[0]}, {-edge[1], edge[0], 0.0}};
+        for (const Vec3d& axis : axes)
+            if (separates(axis, v0, v1, v2, h)) return false;
+    }
+    return true;
+}
+
+ClippedPolygon clipTriangleToBox(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& boxMin,
+                                 const Vec3d& boxMax) {
+    ClippedPolygon poly;
+    // Clipping 3 vertices by 6 planes adds at most one vertex per plane; the
+    // working buffers hold one more than kMaxVertices for safety.
+    std::array<ClipVertex, ClippedPolygon::kMaxVertices + 1> buf[2];
+    size_t n = 3;
+    buf[0][0] = {a, {1.0, 0.0, 0.0}};
+    buf[0][1] = {b, {0.0, 1.0, 0.0}};
+    buf[0][2] = {c, {0.0, 0.0, 1.0}};
+    int cur = 0;
+    for (int plane = 0; plane < 6 && n > 0; ++plane) {
+        const int axis = plane >> 1;
+        const bool isMin = (plane & 1) == 0;
+        const double bound = isMin ? boxMin[axis] : boxMax[axis];
+        // Signed distance inside the half-space (>= 0 is kept: closed boxes).
+        auto dist = [&](const ClipVertex& v) {
+            return isMin ? v.position[axis] - bound : bound - v.position[axis];
+        };
+        const auto& in = buf[cur];
+        auto& out = buf[cur ^ 1];
+        size_t m = 0;
+        for (size_t i = 0; i < n; ++i) {
+            const ClipVertex& p = in[i];
+            const ClipVertex& q = in[(i + 1) % n];
+            const double dp = dist(p), dq = dist(q);
+            if (dp >= 0.0) out[m++] = p;
+            if ((dp >= 0.0) != (dq >= 0.0)) {
+                // The edge crosses the plane strictly inside (dp, dq of opposite signs, one nonzero).
+                const double t = dp / (dp - dq);
+                ClipVertex v;
+                for (int k = 0; k < 3; ++k) {
+                    v.position[k] = p.position[k] + t * (q.position[k] - p.position[k]);
+                    v.bary[k] = p.bary[k] + t * (q.bary[k] - p.bary[k]);
+                }
+                v.position[axis] = bound;
+                // Keep the rounding inside the planes already clipped against.
+                for (int k = 0; k < axis; ++k) v.position[k] = std::clamp(v.position[k], boxMin[k], boxMax[k]);
+                if (m < out.size()) out[m++] = v;
+            }
+        }
+        n = m;
+        cur ^= 1;
+    }
+    n = std::min(n, ClippedPolygon::kMaxVertices);
+    poly.count = n;
+    for (size_t i = 0; i < n; ++i) poly.vertices[i] = buf[cur][i];
+    if (n >= 3) {
+        Vec3d sum{0.0, 0.0, 0.0};
+        const Vec3d& o = poly.vertices[0].position;
+        for (size_t i = 1; i + 1 < n; ++i) {
+            const Vec3d cr = cross(sub(poly.vertices[i].position, o), sub(poly.vertices[i + 1].position, o));
+            for (int k = 0; k < 3; ++k) sum[k] += cr[k];
+        }
+        poly.area = 0.5 * norm(sum);
+    }
+    return poly;
+}
+
+}  // namespace octex
