@@ -14,5 +14,6 @@ foreach(script ${OCTEX_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli.${name} COMMAND bash ${script} ${PROJECT_BINARY_DIR}/bin
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 300)
+  # Sanitizer builds start each tool slowly: the rejection loops need the headroom.
+  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 1200)
 endforeach()
