@@ -9,18 +9,11 @@
 #include <cstring>
 #include <vector>
 
+#include "octex/file_mode.h"
+
 namespace octex::cli {
 namespace {
 
-// The umask, read once: umask() can only be read by setting it.
-mode_t processUmask() {
-    static const mode_t mask = [] {
-        const mode_t m = ::umask(0);
-        ::umask(m);
-        return m;
-    }();
-    return mask;
-}
 
 Status systemError(const std::string& path, const char* what, int err) {
     return ioError(path + ": " + what + std::strerror(err));
@@ -44,7 +37,7 @@ Result<std::unique_ptr<AtomicOutput>> AtomicOutput::create(const std::string& pa
     const int fd = ::mkstemp(temp.data());
     if (fd < 0) return systemError(path, "cannot create a temporary file: ", errno);
     std::FILE* file = nullptr;
-    if (::fchmod(fd, 0666 & ~processUmask()) != 0 || !(file = ::fdopen(fd, "wb"))) {
+    if (::fchmod(fd, newFileMode()) != 0 || !(file = ::fdopen(fd, "wb"))) {
         const int err = errno;
         ::close(fd);
         ::unlink(temp.data());

@@ -1,6 +1,8 @@
 // The tinygltf reader adapter (DESIGN.md §10: tinygltf types stay in formats/gltf).
 #include "octex/gltf_read.h"
 
+#include "../io/little_endian.h"
+
 #include <tiny_gltf.h>
 #include <xxhash.h>
 
@@ -195,41 +197,25 @@ int componentCount(int type) {
 double readComponent(const unsigned char* p, int type, bool normalized) {
     switch (type) {
         case TINYGLTF_COMPONENT_TYPE_BYTE: {
-            int8_t v;
-            std::memcpy(&v, p, 1);
+            const double v = le::get<int8_t>(p);
             return normalized ? std::max(v / 127.0, -1.0) : v;
         }
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? p[0] / 255.0 : p[0];
         case TINYGLTF_COMPONENT_TYPE_SHORT: {
-            int16_t v;
-            std::memcpy(&v, p, 2);
+            const double v = le::get<int16_t>(p);
             return normalized ? std::max(v / 32767.0, -1.0) : v;
         }
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-            uint16_t v;
-            std::memcpy(&v, p, 2);
+            const double v = le::get<uint16_t>(p);
             return normalized ? v / 65535.0 : v;
         }
-        case TINYGLTF_COMPONENT_TYPE_INT: {
-            int32_t v;
-            std::memcpy(&v, p, 4);
-            return v;
-        }
+        case TINYGLTF_COMPONENT_TYPE_INT: return le::get<int32_t>(p);
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
-            uint32_t v;
-            std::memcpy(&v, p, 4);
+            const double v = le::get<uint32_t>(p);
             return normalized ? v / 4294967295.0 : v;
         }
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: {
-            float v;
-            std::memcpy(&v, p, 4);
-            return v;
-        }
-        case TINYGLTF_COMPONENT_TYPE_DOUBLE: {
-            double v;
-            std::memcpy(&v, p, 8);
-            return v;
-        }
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: return le::get<float>(p);
+        case TINYGLTF_COMPONENT_TYPE_DOUBLE: return le::get<double>(p);
         default: return 0;
     }
 }

@@ -1,5 +1,6 @@
 // The OpenImageIO adapter (DESIGN.md §10: OIIO types stay in this file).
 #include "octex/image_io.h"
+#include "octex/file_mode.h"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -25,14 +26,6 @@ std::string orUnknown(std::string message) {
     return message.empty() ? "unknown error" : message;
 }
 
-mode_t processUmask() {
-    static const mode_t mask = [] {
-        const mode_t m = ::umask(0);
-        ::umask(m);
-        return m;
-    }();
-    return mask;
-}
 
 }  // namespace
 
@@ -57,7 +50,7 @@ Status writeImage(const Image& image, const std::string& path) {
     const int fd = ::mkstemp(temp.data());
     if (fd < 0) return ioError(path + ": cannot create a temporary file: " + std::strerror(errno));
     const std::string tempPath = temp.data();
-    const bool chmodOk = ::fchmod(fd, 0666 & ~processUmask()) == 0;
+    const bool chmodOk = ::fchmod(fd, newFileMode()) == 0;
     const int chmodErr = errno;
     ::close(fd);
     if (!chmodOk) {

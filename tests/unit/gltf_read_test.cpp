@@ -19,6 +19,7 @@
 #include "octex/gltf_read.h"
 #include "octex/gltf_write.h"
 #include "octex/sample_asset.h"
+#include "scratch_dir.h"
 
 namespace {
 
@@ -35,22 +36,7 @@ std::string assetPath(const std::string& name) {
     ASSERT_TRUE(var##_r.isOk()) << var##_r.status().message();                         \
     const GltfScene& var = var##_r.value()
 
-struct ScratchDir {
-    std::string path;
-    ScratchDir() {
-        std::string pattern = ::testing::TempDir() + "octex_gltf_read_XXXXXX";
-        std::vector<char> buf(pattern.begin(), pattern.end());
-        buf.push_back('\0');
-        const char* made = ::mkdtemp(buf.data());
-        EXPECT_NE(made, nullptr);
-        path = made ? made : "";
-    }
-    ~ScratchDir() {
-        std::error_code ec;
-        if (!path.empty()) fs::remove_all(path, ec);
-    }
-    std::string file(const std::string& name) const { return path + "/" + name; }
-};
+using octex::test_support::ScratchDir;
 
 void writeFile(const std::string& path, const std::string& bytes) {
     std::ofstream out(path, std::ios::binary);

@@ -19,6 +19,7 @@
 #include "octex/image_io.h"
 #include "octex/mesh.h"
 #include "octex/sample_asset.h"
+#include "scratch_dir.h"
 
 namespace {
 
@@ -47,28 +48,7 @@ std::string describe(const SampleAssetOptions& o) {
     return "textureSize " + std::to_string(o.textureSize) + ", tessellation " + std::to_string(o.tessellation);
 }
 
-/// A fresh directory under the test temporary directory, removed afterwards.
-struct ScratchDir {
-    std::string path;
-    ScratchDir() {
-        std::string pattern = ::testing::TempDir() + "octex_sample_asset_XXXXXX";
-        std::vector<char> buf(pattern.begin(), pattern.end());
-        buf.push_back('\0');
-        const char* made = ::mkdtemp(buf.data());
-        EXPECT_NE(made, nullptr);
-        path = made ? made : "";
-    }
-    ~ScratchDir() {
-        std::error_code ec;
-        if (!path.empty()) fs::remove_all(path, ec);
-    }
-    std::string file(const std::string& name) const { return path + "/" + name; }
-    std::set<std::string> entries() const {
-        std::set<std::string> names;
-        for (const auto& e : fs::directory_iterator(path)) names.insert(e.path().filename().string());
-        return names;
-    }
-};
+using octex::test_support::ScratchDir;
 
 Vec3 toDouble(const std::array<float, 3>& p) { return {p[0], p[1], p[2]}; }
 Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
