@@ -7,8 +7,11 @@
 
 #include <string>
 
+#include <vector>
+
 #include "octex/mesh.h"
 #include "octex/status.h"
+#include "octex/texture_map.h"
 
 namespace octex {
 
@@ -24,5 +27,23 @@ Status writeImage(const Image& image, const std::string& path);
 ///  - InvalidData: not an image file this build can decode, or corrupt.
 ///  - Unsupported: not 8 bits per sample (for now), or more than 4 channels.
 Result<Image> readImage(const std::string& path);
+
+/// A map decoded for baking, and what its file stored.
+struct DecodedMap {
+    TextureMap map;
+    int channels = 0;        ///< channels in the file (1..4)
+    int bitsPerChannel = 0;  ///< 8, 16, 32 ...
+    bool isFloat = false;    ///< float samples (EXR, float TIFF): already linear
+};
+
+/// Decodes the image at `path` (PNG 8/16-bit, JPEG, EXR, TIFF, ...) into
+/// linear float RGBA. When `srgb`, the colour channels of an integer image
+/// are decoded from sRGB (float images are linear already); alpha is straight
+/// and linear. Errors as readImage, naming the file.
+Result<DecodedMap> readTextureMap(const std::string& path, bool srgb);
+
+/// The same from encoded bytes (an image embedded in a .glb or a data URI);
+/// `name` is used in messages.
+Result<DecodedMap> readTextureMap(const std::vector<uint8_t>& encoded, const std::string& name, bool srgb);
 
 }  // namespace octex

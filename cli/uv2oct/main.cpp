@@ -1,0 +1,92 @@
+// uv2oct: converts a UV-textured glTF model's 2D map into an octree texture (paper §5).
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "octex/gltf_bake.h"
+#include "octex/oct_file.h"
+#include "octex/version.h"
+#include "octex_cli/command.h"
+#include "octex_cli/json_report.h"
+
+int main(int argc, char** argv) {
+    octex::cli::Command cmd("uv2oct", "Convert a UV-textured glTF model's 2D map into an octree texture");
+    cmd.setFormatVersions("oct " + std::to_string(octex::kOctVersionMajor) + "." +
+                          std::to_string(octex::kOctVersionMinor));
+    cmd.addThreads();
+    cmd.addJson();
+    std::string model, output, mapName = "baseColor";
+    int depth = 0;
+    bool matchTexels = false, compress = false;
+    const std::map<std::string, octex::GltfMapRole> roles = {
+        {"baseColor", octex::GltfMapRole::BaseColor},
+        {"emissive", octex::GltfMapRole::Emissive},
+        {"metallicRoughness", octex::GltfMapRole::MetallicRoughness},
+        {"occlusion", octex::GltfMapRole::Occlusion}};
+    CLI::App& app = cmd.app();
+    app.add_option("MODEL", model, "glTF model (.gltf or .glb)")->required();
+    app.add_option("-o,--output", output, "octree texture to write (.oct, '-' = stdout)")->required();
+    auto* depthOption = app.add_option("--depth", depth, "depth of every leaf")
+                            ->check(CLI::Range(1, octex::kMaxDepth));
+    app.add_flag("--match-texels", matchTexels,
+                 "the depth whose cells match the maps' median texel on the surface (the default)")
+        ->excludes(depthOption);
+    app.add_option("--map", mapName, "the material map to convert")
+        ->check(CLI::IsMember({"baseColor", "emissive", "metallicRoughness", "occlusion"}))
+        ->capture_default_str();
+    app.add_flag("--compress", compress, "store the node records as a zstd frame");
+
+    return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
+        const auto start = std::chrono::steady_clock::now();
+        OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, true));
+        OCTEX_ASSIGN_OR_RETURN(const octex::GltfScene scene, octex::loadGltfScene(model));
+        const octex::GltfMapRole role = roles.at(mapName);
+        OCTEX_ASSIGN_OR_RETURN(const auto job, octex::prepareUvBake(scene, role, depth));
+        octex::RasterReport raster;
+        OCTEX_ASSIGN_OR_RETURN(const octex::Octree tree, octex::bakeUvMaps(job->input, &raster));
+        if (raster.skippedDegenerate + raster.skippedNonFinite > 0)
+            ctx.warn(model + ": skipped " + std::to_string(raster.skippedDegenerate) + " degenerate and " +
+                     std::to_string(raster.skippedNonFinite) + " non-finite triangles");
+
+        const std::string asset = std::filesystem::path(model).filename().string();
+        const octex::cli::Report metadata = {
+            {"source", {{"asset", asset}, {"mesh_fingerprint", scene.meshFingerprint}}},
+            {"history",
+             {{{"tool", "uv2oct"},
+               {"version", OCTEX_VERSION_STRING},
+               {"settings", {{"map", mapName}, {"depth", tree.maxDepth()}, {"depth_from", depth ? "--depth" : "texels"},
+                             {"maps", job->mapNames}}}}}}};
+        octex::OctWriteOptions options;
+        if (compress) options.encoding = octex::OctBodyEncoding::Zstd;
+        OCTEX_RETURN_IF_ERROR(octex::writeOct(*out, tree, metadata.dump(), options).withContext(out->name()));
+        const uint64_t bytes = out->bytesWritten();
+        OCTEX_RETURN_IF_ERROR(out->commit());
+
+        const octex::OctreeStats s = tree.stats();
+        ctx.info("wrote " + out->name() + ": depth " + std::to_string(tree.maxDepth()) + ", " +
+                 std::to_string(s.leaves) + " leaves, " + std::to_string(bytes) + " bytes");
+        if (ctx.json()) {
+            octex::cli::Report levels = octex::cli::Report::array();
+            for (int d = 0; d <= std::max(s.deepestLeaf, 0); ++d)
+                levels.push_back({{"nodes", s.nodesPerDepth[size_t(d)]}, {"leaves", s.leavesPerDepth[size_t(d)]}});
+            octex::cli::printJsonReport(
+                ctx, {{"model", model},
+                      {"output", out->name()},
+                      {"map", mapName},
+                      {"depth", tree.maxDepth()},
+                      {"matched_depth", job->matchedDepth},
+                      {"median_texel", job->texelSize},
+                      {"triangles", raster.triangles},
+                      {"skipped", {{"degenerate", raster.skippedDegenerate},
+                                   {"non_finite", raster.skippedNonFinite},
+                                   {"primitives", scene.skippedPrimitives}}},
+                      {"levels", levels},
+                      {"nodes", s.nodes},
+                      {"leaves", s.leaves},
+                      {"bytes", bytes},
+                      {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}});
+        }
+        return octex::Status::ok();
+    });
+}

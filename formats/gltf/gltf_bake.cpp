@@ -1,0 +1,150 @@
+// prepareUvBake: decode the maps of one role and describe every material for the baker.
+#include "octex/gltf_bake.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+
+namespace octex {
+
+const char* toString(GltfMapRole role) {
+    switch (role) {
+        case GltfMapRole::BaseColor: return "baseColor";
+        case GltfMapRole::Emissive: return "emissive";
+        case GltfMapRole::MetallicRoughness: return "metallicRoughness";
+        case GltfMapRole::Occlusion: return "occlusion";
+    }
+    return "invalid";
+}
+
+namespace {
+
+WrapMode wrapOf(int gltfWrap) {
+    if (gltfWrap == kGltfWrapClampToEdge) return WrapMode::ClampToEdge;
+    if (gltfWrap == kGltfWrapMirroredRepeat) return WrapMode::MirroredRepeat;
+    return WrapMode::Repeat;
+}
+
+UvAffine affineOf(const std::optional<GltfTextureTransform>& t) {
+    UvAffine a;
+    if (!t) return a;
+    const auto o = t->apply({0, 0}), u = t->apply({1, 0}), v = t->apply({0, 1});
+    a.m = {u[0] - o[0], v[0] - o[0], o[0], u[1] - o[1], v[1] - o[1], o[1]};
+    return a;
+}
+
+bool isSrgb(GltfMapRole role) { return role == GltfMapRole::BaseColor || role == GltfMapRole::Emissive; }
+
+// The factor a material applies to its map (BakeMaterial's scale and offset).
+void setFactors(const GltfMaterial& m, GltfMapRole role, BakeMaterial& b) {
+    switch (role) {
+        case GltfMapRole::BaseColor:
+            for (int c = 0; c < 4; ++c) b.scale[size_t(c)] = float(m.baseColorFactor[size_t(c)]);
+            break;
+        case GltfMapRole::Emissive:
+            for (int c = 0; c < 3; ++c) b.scale[size_t(c)] = float(m.emissiveFactor[size_t(c)]);
+            break;
+        case GltfMapRole::MetallicRoughness:
+            b.scale = {1.0f, float(m.roughnessFactor), float(m.metallicFactor), 1.0f};
+            break;
+        case GltfMapRole::Occlusion: {
+            const float s = float(m.occlusionStrength);
+            b.scale = {s, s, s, 1.0f};
+            b.offset = {1.0f - s, 1.0f - s, 1.0f - s, 0.0f};
+            break;
+        }
+    }
+}
+
+}  // namespace
+
+Result<std::unique_ptr<UvBakeJob>> prepareUvBake(const GltfScene& scene, GltfMapRole role, int depth) {
+    if (depth < 0 || depth > kMaxDepth)
+        return invalidArgument("depth " + std::to_string(depth) + " is not 1.." + std::to_string(kMaxDepth));
+    auto job = std::make_unique<UvBakeJob>();
+    BakeInput& in = job->input;
+    const std::string model = std::filesystem::path(scene.path).filename().string();
+
+    // One BakeMaterial per glTF material, then the default material (white, no maps).
+    std::map<int, const DecodedMap*> decoded;  // by glTF image index
+    bool anyMap = false, alpha = false;
+    SampleType type = SampleType::U8;
+    for (size_t mi = 0; mi < scene.materials.size(); ++mi) {
+        const GltfMaterial& m = scene.materials[mi];
+        BakeMaterial b;
+        setFactors(m, role, b);
+        if (role == GltfMapRole::BaseColor && m.baseColorFactor[3] < 1.0) alpha = true;
+        if (const GltfTextureRef* ref = m.map(role)) {
+            anyMap = true;
+            auto found = decoded.find(ref->image);
+            if (found == decoded.end()) {
+                const std::string name = ref->imagePath.empty()
+                                             ? "image " + std::to_string(ref->image) + " (embedded)"
+                                             : std::filesystem::path(ref->imagePath).filename().string();
+                const std::string what = "material " + std::to_string(mi) + ": image '" + name + "'";
+                if (ref->imagePath.empty() && ref->encodedBytes.empty())
+                    return invalidData(model + ": " + what + " has no data");
+                if (!ref->imagePath.empty() && !std::filesystem::exists(ref->imagePath))
+                    return invalidData(model + ": " + what + " not found");
+                Result<DecodedMap> map = ref->imagePath.empty()
+                                             ? readTextureMap(ref->encodedBytes, name, isSrgb(role))
+                                             : readTextureMap(ref->imagePath, isSrgb(role));
+                if (!map) return invalidData(model + ": material " + std::to_string(mi) + ": " + map.status().message());
+                job->maps.push_back(std::make_unique<DecodedMap>(std::move(map).value()));
+                job->mapNames.push_back(name);
+                found = decoded.emplace(ref->image, job->maps.back().get()).first;
+            }
+            const DecodedMap& d = *found->second;
+            if (d.channels == 2 || d.channels == 4) alpha = alpha || role == GltfMapRole::BaseColor;
+            if (d.isFloat) type = SampleType::F16;
+            else if (d.bitsPerChannel > 8 && type == SampleType::U8) type = SampleType::U16;
+            b.map = &d.map;
+            b.wrapS = wrapOf(ref->wrapS);
+            b.wrapT = wrapOf(ref->wrapT);
+        }
+        in.materials.push_back(b);
+    }
+    if (!anyMap) return invalidData(model + ": no material has a " + std::string(toString(role)) + " texture");
+    in.materials.push_back(BakeMaterial{});
+    const int defaultMaterial = int(in.materials.size()) - 1;
+
+    for (size_t pi = 0; pi < scene.primitives.size(); ++pi) {
+        const GltfPrimitive& p = scene.primitives[pi];
+        BakePrimitive b;
+        b.mesh = &p.mesh;
+        b.material = p.material >= 0 ? p.material : defaultMaterial;
+        if (p.material >= 0) {
+            if (const GltfTextureRef* ref = scene.materials[size_t(p.material)].map(role)) {
+                const int set = ref->uvSet();
+                if (set < 0 || size_t(set) >= p.uvSets.size())
+                    return invalidData(model + ": mesh " + std::to_string(p.meshIndex) + " primitive " +
+                                       std::to_string(p.primitiveIndex) + ": no TEXCOORD_" + std::to_string(set) +
+                                       " for its " + toString(role) + " map");
+                b.uvs = &p.uvSets[size_t(set)];
+                b.uvTransform = affineOf(ref->transform);
+            }
+        }
+        in.primitives.push_back(b);
+    }
+
+    switch (role) {
+        case GltfMapRole::BaseColor:
+            in.layout = {uint8_t(alpha ? 4 : 3), type, ColorSpace::Srgb, Role::BaseColor, alpha};
+            break;
+        case GltfMapRole::Emissive: in.layout = {3, type, ColorSpace::Srgb, Role::Emissive, false}; break;
+        case GltfMapRole::MetallicRoughness:
+            in.layout = {3, type, ColorSpace::Data, Role::MetallicRoughness, false};
+            break;
+        case GltfMapRole::Occlusion: in.layout = {1, type, ColorSpace::Data, Role::Occlusion, false}; break;
+    }
+
+    const Aabb& box = scene.bounds;
+    const std::array<double, 3> extent = box.extent();
+    job->texelSize = medianTexelSize(in);
+    job->matchedDepth = depthMatchingTexels(job->texelSize, std::max({extent[0], extent[1], extent[2]}));
+    in.depth = depth > 0 ? depth : job->matchedDepth;
+    in.root = RootCube::around(box.min, box.max, in.depth);
+    return job;
+}
+
+}  // namespace octex

@@ -1,0 +1,73 @@
+// Baking UV-mapped 2D maps into an octree texture (paper §5, DESIGN.md §7).
+//
+// Every triangle is rasterized into every cell at the target depth it
+// overlaps (rasterize.h: exact triangle–box test); each cell takes the
+// area-weighted average, in linear light, of its material's map over the part
+// of the surface inside it, sampled bilinearly through the sampler's wrap
+// modes at a spacing of half the finest map's texel, and the normal flags of
+// the triangles in it. Deterministic for any thread count.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "octex/mesh.h"
+#include "octex/octree.h"
+#include "octex/rasterize.h"
+#include "octex/status.h"
+#include "octex/texture_map.h"
+
+namespace octex {
+
+/// What a material contributes: `offset + scale · map(uv)` per RGBA channel,
+/// in linear light, or `offset + scale` where it has no map. (baseColor:
+/// scale = baseColorFactor; occlusion: scale = strength, offset = 1 − strength;
+/// metallicRoughness: scale = (1, roughness, metallic, 1).)
+struct BakeMaterial {
+    const TextureMap* map = nullptr;
+    WrapMode wrapS = WrapMode::Repeat, wrapT = WrapMode::Repeat;
+    std::array<float, 4> scale{{1, 1, 1, 1}};
+    std::array<float, 4> offset{{0, 0, 0, 0}};
+};
+
+/// uv' = (a·u + b·v + c, d·u + e·v + f): a texture transform as an affine map.
+struct UvAffine {
+    std::array<double, 6> m{{1, 0, 0, 0, 1, 0}};
+    std::array<double, 2> apply(const std::array<double, 2>& uv) const {
+        return {m[0] * uv[0] + m[1] * uv[1] + m[2], m[3] * uv[0] + m[4] * uv[1] + m[5]};
+    }
+};
+
+/// One mesh with one material.
+struct BakePrimitive {
+    const TriangleMesh* mesh = nullptr;                      ///< positions in texture space
+    const std::vector<std::array<float, 2>>* uvs = nullptr;  ///< the map's UV set; null without a map
+    UvAffine uvTransform;
+    int material = 0;  ///< index into BakeInput::materials
+};
+
+struct BakeInput {
+    std::vector<BakePrimitive> primitives;
+    std::vector<BakeMaterial> materials;
+    ChannelLayout layout;  ///< stores the first `channels` of RGBA (1: R, 3: RGB, 4: RGBA)
+    RootCube root;
+    int depth = 10;
+};
+
+/// The area-weighted median edge of a texel on the surface: per triangle with
+/// a map, sqrt(area in texture space / (area in UV · width · height)), weighted
+/// by the triangle's area. 0 when no triangle has a map with UV area.
+double medianTexelSize(const BakeInput& input);
+
+/// The depth whose cell edge for a model of largest extent `extent` is
+/// nearest, in log2, to `texelSize` (ties go deeper), with the root cube of
+/// RootCube::around at that depth; clamped to 1..kMaxDepth.
+int depthMatchingTexels(double texelSize, double extent);
+
+/// Bakes the input. InvalidArgument for an inconsistent input (a material
+/// index out of range, UVs missing or of the wrong count); the rasterizer's
+/// errors otherwise. `report` receives the rasterizer's counts.
+Result<Octree> bakeUvMaps(const BakeInput& input, RasterReport* report = nullptr);
+
+}  // namespace octex

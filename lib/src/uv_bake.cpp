@@ -1,0 +1,118 @@
+// bakeUvMaps: triangles with UV-mapped materials → rasterizer input and colour source.
+#include "octex/uv_bake.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace octex {
+
+namespace {
+
+using Vec3 = std::array<double, 3>;
+
+double triangleArea3(const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const Vec3 n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    return 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+}
+
+Vec3 corner(const TriangleMesh& m, uint32_t vertex) {
+    const auto& p = m.positions[vertex];
+    return {p[0], p[1], p[2]};
+}
+
+std::array<double, 2> uvOf(const BakePrimitive& p, uint32_t vertex) {
+    const auto& uv = (*p.uvs)[vertex];
+    return p.uvTransform.apply({uv[0], uv[1]});
+}
+
+// Looks up the material of each triangle and samples it.
+class MaterialColorSource final : public ColorSource {
+public:
+    MaterialColorSource(const std::vector<BakeMaterial>& materials, std::vector<uint32_t> triangleMaterial)
+        : m_materials(materials), m_triangleMaterial(std::move(triangleMaterial)) {}
+
+    void sample(const SurfaceSample* samples, size_t count, float* out) const override {
+        for (size_t i = 0; i < count; ++i) {
+            const BakeMaterial& m = m_materials[m_triangleMaterial[samples[i].triangle]];
+            float texel[4] = {1, 1, 1, 1};
+            if (m.map) m.map->sampleBilinear(samples[i].uv[0], samples[i].uv[1], m.wrapS, m.wrapT, texel);
+            for (int c = 0; c < 4; ++c) out[4 * i + size_t(c)] = m.offset[size_t(c)] + m.scale[size_t(c)] * texel[c];
+        }
+    }
+
+private:
+    const std::vector<BakeMaterial>& m_materials;
+    std::vector<uint32_t> m_triangleMaterial;
+};
+
+}  // namespace
+
+double medianTexelSize(const BakeInput& input) {
+    std::vector<std::pair<double, double>> sizeAndWeight;
+    for (const BakePrimitive& p : input.primitives) {
+        const TextureMap* map = input.materials[size_t(p.material)].map;
+        if (!map || !p.uvs) continue;
+        for (const auto& t : p.mesh->triangles) {
+            const double area = triangleArea3(corner(*p.mesh, t[0]), corner(*p.mesh, t[1]), corner(*p.mesh, t[2]));
+            const auto a = uvOf(p, t[0]), b = uvOf(p, t[1]), c = uvOf(p, t[2]);
+            const double uvArea =
+                0.5 * std::abs((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]));
+            const double texels = uvArea * map->width * map->height;
+            if (!(area > 0.0) || !(texels > 0.0) || !std::isfinite(area / texels)) continue;
+            sizeAndWeight.emplace_back(std::sqrt(area / texels), area);
+        }
+    }
+    if (sizeAndWeight.empty()) return 0.0;
+    std::sort(sizeAndWeight.begin(), sizeAndWeight.end());
+    double total = 0.0;
+    for (const auto& s : sizeAndWeight) total += s.second;
+    double running = 0.0;
+    for (const auto& s : sizeAndWeight) {
+        running += s.second;
+        if (running >= 0.5 * total) return s.first;
+    }
+    return sizeAndWeight.back().first;
+}
+
+int depthMatchingTexels(double texelSize, double extent) {
+    if (!(texelSize > 0.0) || !(extent > 0.0)) return 1;
+    // The root edge depends on the depth through its margin: settle the two together.
+    int depth = 1;
+    for (int round = 0; round < 4; ++round) {
+        const double edge = RootCube::around({0, 0, 0}, {extent, extent, extent}, depth).edge;
+        depth = std::clamp(int(std::floor(std::log2(edge / texelSize) + 0.5)), 1, kMaxDepth);
+    }
+    return depth;
+}
+
+Result<Octree> bakeUvMaps(const BakeInput& input, RasterReport* report) {
+    RasterInput raster;
+    raster.layout = input.layout;
+    raster.root = input.root;
+    raster.depth = input.depth;
+    std::vector<uint32_t> triangleMaterial;
+    int finestMap = 0;
+    for (size_t pi = 0; pi < input.primitives.size(); ++pi) {
+        const BakePrimitive& p = input.primitives[pi];
+        if (!p.mesh || p.material < 0 || size_t(p.material) >= input.materials.size())
+            return invalidArgument("primitive " + std::to_string(pi) + ": no mesh or material out of range");
+        const TextureMap* map = input.materials[size_t(p.material)].map;
+        if (map && (!p.uvs || p.uvs->size() != p.mesh->positions.size()))
+            return invalidArgument("primitive " + std::to_string(pi) + ": its map needs one UV per vertex");
+        if (map) finestMap = std::max({finestMap, map->width, map->height});
+        for (const auto& t : p.mesh->triangles) {
+            raster.triangles.push_back({corner(*p.mesh, t[0]), corner(*p.mesh, t[1]), corner(*p.mesh, t[2])});
+            raster.cornerUvs.push_back(map ? std::array<std::array<double, 2>, 3>{uvOf(p, t[0]), uvOf(p, t[1]), uvOf(p, t[2])}
+                                           : std::array<std::array<double, 2>, 3>{});
+            triangleMaterial.push_back(uint32_t(p.material));
+        }
+    }
+    const MaterialColorSource color(input.materials, std::move(triangleMaterial));
+    raster.color = &color;
+    RasterOptions options;
+    if (finestMap > 0) options.uvSpacing = 0.5 / finestMap;
+    return rasterizeSurface(raster, options, report);
+}
+
+}  // namespace octex
