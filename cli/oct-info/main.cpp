@@ -1,9 +1,16 @@
 // oct-info: a texture file's header, metadata, cells per depth and sizes, as
-// stable `key: value` text or JSON; --check verifies it and exits 1 on any fault.
+// stable `key: value` text or JSON; --check verifies it and exits 1 on any fault;
+// --compare-2d sizes it against the 2D maps of a glTF model (exit 4 over --max-ratio).
+#include <algorithm>
 #include <cinttypes>
 #include <cstdio>
+#include <map>
+#include <optional>
 #include <string>
+#include <vector>
 
+#include "octex/gltf_read.h"
+#include "octex/image_probe.h"
 #include "octex/oct_file.h"
 #include "octex_cli/command.h"
 #include "octex_cli/json_report.h"
@@ -54,6 +61,86 @@ Report describe(const std::string& name, const octex::OctFile& f) {
     return r;
 }
 
+// The map roles --map accepts, by the names toString(Role) gives.
+const std::map<std::string, octex::GltfMapRole> kMapRoles = {
+    {"baseColor", octex::GltfMapRole::BaseColor},
+    {"emissive", octex::GltfMapRole::Emissive},
+    {"metallicRoughness", octex::GltfMapRole::MetallicRoughness},
+    {"occlusion", octex::GltfMapRole::Occlusion},
+};
+
+std::string baseName(const std::string& path) {
+    const size_t slash = path.rfind('/');
+    return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+/// The "compare_2d" member: the octree's bytes beside the distinct images the
+/// model's primitives use for `roleName` (deduplicated by resolved path, or by
+/// image index for embedded images), and the ratios octree / 2D.
+octex::Result<Report> compare2d(const octex::OctFile& f, const std::string& modelPath,
+                                const std::string& roleName) {
+    const octex::GltfMapRole role = kMapRoles.at(roleName);
+    OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadGltfScene(modelPath));
+
+    // The materials the scene's primitives use, in first-use order; a model
+    // whose primitives use none falls back to every material of the file.
+    std::vector<int> materials;
+    for (const octex::GltfPrimitive& p : scene.primitives)
+        if (p.material >= 0 && size_t(p.material) < scene.materials.size() &&
+            std::find(materials.begin(), materials.end(), p.material) == materials.end())
+            materials.push_back(p.material);
+    if (materials.empty())
+        for (size_t m = 0; m < scene.materials.size(); ++m) materials.push_back(int(m));
+
+    Report images = Report::array();
+    std::vector<std::string> seen;
+    uint64_t diskTotal = 0, rawTotal = 0;
+    for (const int m : materials) {
+        const octex::GltfTextureRef* ref = scene.materials[size_t(m)].map(role);
+        if (!ref) continue;
+        const bool embedded = ref->imagePath.empty();
+        const std::string key = embedded ? "#" + std::to_string(ref->image) : ref->imagePath;
+        if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
+        seen.push_back(key);
+        const std::string name = embedded ? "image " + std::to_string(ref->image) + " (embedded)"
+                                          : baseName(ref->imagePath);
+        auto probe = embedded ? octex::probeImage(ref->encodedBytes, modelPath + ": " + name, ref->mimeType)
+                              : octex::probeImage(ref->imagePath);
+        if (!probe) {
+            // A missing or unreadable map is the model's fault, not the system's.
+            const octex::Status s = probe.status();
+            return octex::Status(s.code() == octex::Errc::Io ? octex::Errc::InvalidData : s.code(),
+                                 embedded ? s.message() : modelPath + ": material " + std::to_string(m) + ": " +
+                                                              s.message());
+        }
+        diskTotal += probe->bytesOnDisk;
+        rawTotal += probe->rawBytes();
+        images.push_back({{"name", name},
+                          {"image", ref->image},
+                          {"width", probe->width},
+                          {"height", probe->height},
+                          {"channels", probe->channels},
+                          {"bits_per_channel", probe->bitsPerChannel},
+                          {"on_disk", probe->bytesOnDisk},
+                          {"raw", probe->rawBytes()}});
+    }
+    if (images.empty())
+        return octex::invalidData(modelPath + ": no material has a map for role '" + roleName + "'");
+
+    const octex::OctreeStats s = f.tree.stats();
+    const uint64_t bpv = f.header.layout.bytesPerValue();
+    const uint64_t octRaw = (s.leaves + s.heldValues + s.mipValues) * bpv;
+
+    Report r;
+    r["model"] = modelPath;
+    r["map"] = roleName;
+    r["images"] = images;
+    r["maps_2d"] = {{"count", images.size()}, {"on_disk", diskTotal}, {"raw", rawTotal}};
+    r["octree"] = {{"on_disk", f.fileBytes}, {"raw", octRaw}};
+    r["ratio"] = {{"on_disk", ratio(f.fileBytes, diskTotal)}, {"raw", ratio(octRaw, rawTotal)}};
+    return r;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -70,6 +157,19 @@ int main(int argc, char** argv) {
     app.add_option("--max-memory-mb", maxMemoryMb, "refuse a tree larger than this in memory")
         ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
         ->capture_default_str();
+    std::string model, mapRole;
+    double maxRatio = 0.0;
+    CLI::Option* compareOpt = app.add_option("--compare-2d", model,
+                                             "size the texture against this glTF model's 2D maps");
+    std::vector<std::string> roleNames;
+    for (const auto& entry : kMapRoles) roleNames.push_back(entry.first);
+    app.add_option("--map", mapRole, "the maps to compare with (default: the texture's role)")
+        ->check(CLI::IsMember(roleNames))
+        ->needs(compareOpt);
+    CLI::Option* maxRatioOpt =
+        app.add_option("--max-ratio", maxRatio, "exit 4 when the octree is over R times the 2D maps on disk")
+            ->check(CLI::PositiveNumber)
+            ->needs(compareOpt);
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(input));
@@ -79,7 +179,26 @@ int main(int argc, char** argv) {
         if (!file) return file.status().withContext(in->name());
         Report report = describe(in->name(), *file);
         if (check) report["check"] = "ok";
+        if (!model.empty()) {
+            std::string role = mapRole;
+            if (role.empty()) {
+                role = octex::toString(file->header.layout.role);
+                if (kMapRoles.find(role) == kMapRoles.end())
+                    return octex::invalidArgument(in->name() + ": the texture's role is '" + role +
+                                                  "'; name the maps to compare with --map");
+            }
+            OCTEX_ASSIGN_OR_RETURN(report["compare_2d"], compare2d(*file, model, role));
+        }
         octex::cli::printReport(ctx, report, {"metadata"});
+        if (*maxRatioOpt) {
+            const double onDisk = report["compare_2d"]["ratio"]["on_disk"].get<double>();
+            if (onDisk > maxRatio) {
+                char text[160];
+                std::snprintf(text, sizeof text, "octree texture is %.3g\u00d7 its 2D maps on disk, over --max-ratio %g",
+                              onDisk, maxRatio);
+                ctx.failGate(text);
+            }
+        }
         return octex::Status::ok();
     });
 }

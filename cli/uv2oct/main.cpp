@@ -44,7 +44,11 @@ int main(int argc, char** argv) {
         const octex::GltfMapRole role = roles.at(mapName);
         OCTEX_ASSIGN_OR_RETURN(const auto job, octex::prepareUvBake(scene, role, depth));
         octex::RasterReport raster;
-        OCTEX_ASSIGN_OR_RETURN(const octex::Octree tree, octex::bakeUvMaps(job->input, &raster));
+        octex::cli::Progress progress = ctx.progress("rasterizing", scene.triangleCount());
+        OCTEX_ASSIGN_OR_RETURN(const octex::Octree tree,
+                               octex::bakeUvMaps(job->input, &raster,
+                                                 [&](uint64_t done, uint64_t) { progress.update(done); }));
+        progress.finish();
         if (raster.skippedDegenerate + raster.skippedNonFinite > 0)
             ctx.warn(model + ": skipped " + std::to_string(raster.skippedDegenerate) + " degenerate and " +
                      std::to_string(raster.skippedNonFinite) + " non-finite triangles");

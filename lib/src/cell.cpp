@@ -99,9 +99,9 @@ std::optional<CellCoord> RootCube::cellAt(const std::array<double, 3>& p, int de
     const double cells = std::ldexp(1.0, depth);
     uint32_t ijk[3];
     for (int a = 0; a < 3; ++a) {
-        const double t = (p[a] - origin[a]) / edge;
-        if (!(t >= 0.0 && t <= 1.0)) return std::nullopt;  // outside, or NaN
-        ijk[a] = uint32_t(std::min(std::floor(t * cells), cells - 1.0));
+        const double u = cellUnits(p[size_t(a)], a, depth);
+        if (!(u >= 0.0 && u <= cells)) return std::nullopt;  // outside, or NaN
+        ijk[a] = uint32_t(std::min(std::floor(u), cells - 1.0));
     }
     return CellCoord{depth, ijk[0], ijk[1], ijk[2]};
 }

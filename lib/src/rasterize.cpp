@@ -7,6 +7,7 @@
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <string>
 
@@ -45,48 +46,41 @@ struct Scratch {
 
 class TriangleRasterizer {
 public:
-    TriangleRasterizer(const RasterInput& in, const RasterOptions& opt) : m_in(in), m_opt(opt) {
-        m_edge = in.root.cellEdge(in.depth);
-        m_cells = int64_t(1) << in.depth;
-    }
+    TriangleRasterizer(const RasterInput& in, const RasterOptions& opt)
+        : m_in(in), m_opt(opt), m_cells(int64_t(1) << in.depth) {}
 
+    // Works in cell units (RootCube::cellUnits), where cell (i, j, k) is the box
+    // [i, i+1] × [j, j+1] × [k, k+1] exactly, so that which cell holds a part of
+    // the surface agrees with Octree::locate bit for bit.
     void run(uint32_t t, Scratch& s) const {
-        const RasterTriangle& tri = m_in.triangles[t];
-        const Vec3d normal = cross(sub(tri[1], tri[0]), sub(tri[2], tri[0]));
+        const RasterTriangle& world = m_in.triangles[t];
+        const Vec3d normal = cross(sub(world[1], world[0]), sub(world[2], world[0]));
         const uint8_t flags = normalFlagFor(normal);
+        RasterTriangle tri;
+        for (int v = 0; v < 3; ++v)
+            for (int a = 0; a < 3; ++a) tri[v][a] = m_in.root.cellUnits(world[v][a], a, m_in.depth);
         int64_t lo[3], hi[3];
         for (int a = 0; a < 3; ++a) {
             const double mn = std::min({tri[0][a], tri[1][a], tri[2][a]});
             const double mx = std::max({tri[0][a], tri[1][a], tri[2][a]});
-            // Closed cells: a coordinate on (or within rounding of) a cell
-            // boundary also reaches the cell on the other side; the exact
-            // test below decides.
-            const double tl = std::clamp((mn - m_in.root.origin[a]) / m_edge, -2.0, double(m_cells) + 2.0);
-            const double th = std::clamp((mx - m_in.root.origin[a]) / m_edge, -2.0, double(m_cells) + 2.0);
-            lo[a] = int64_t(std::floor(tl));
-            if (tl - double(lo[a]) < 1e-7) --lo[a];
-            hi[a] = int64_t(std::floor(th));
-            if (double(hi[a] + 1) - th < 1e-7) ++hi[a];
-            lo[a] = std::max<int64_t>(lo[a], 0);
-            hi[a] = std::min<int64_t>(hi[a], m_cells - 1);
+            // Cells are half-open: a triangle reaching up to a boundary has no area above it.
+            lo[a] = std::max<int64_t>(int64_t(std::floor(std::clamp(mn, -2.0, double(m_cells) + 2.0))), 0);
+            hi[a] = std::min<int64_t>(int64_t(std::floor(std::clamp(mx, -2.0, double(m_cells) + 2.0))), m_cells - 1);
             if (lo[a] > hi[a]) return;
         }
         for (int64_t k = lo[2]; k <= hi[2]; ++k)
             for (int64_t j = lo[1]; j <= hi[1]; ++j)
                 for (int64_t i = lo[0]; i <= hi[0]; ++i) {
-                    const int64_t ijk[3] = {i, j, k};
-                    Vec3d bmin, bmax;
-                    for (int a = 0; a < 3; ++a) {
-                        bmin[a] = m_in.root.origin[a] + double(ijk[a]) * m_edge;
-                        bmax[a] = m_in.root.origin[a] + double(ijk[a] + 1) * m_edge;
-                    }
+                    const Vec3d bmin{double(i), double(j), double(k)};
+                    const Vec3d bmax{double(i + 1), double(j + 1), double(k + 1)};
                     if (!triangleBoxOverlap(tri[0], tri[1], tri[2], bmin, bmax)) continue;
+                    const ClippedPolygon part = clipTriangleToBox(tri[0], tri[1], tri[2], bmin, bmax);
+                    if (!cellOwnsPart(part, bmax)) continue;
                     Record r{};
                     r.morton = mortonEncode(uint32_t(i), uint32_t(j), uint32_t(k));
                     r.triangle = t;
                     r.flags = flags;
-                    integrate(t, clipTriangleToBox(tri[0], tri[1], tri[2], bmin, bmax), r, s);
-                    s.records.push_back(r);
+                    if (integrate(t, part, r, s)) s.records.push_back(r);
                 }
     }
 
@@ -127,8 +121,9 @@ private:
         return std::min(n, m_opt.maxSamplesPerEdge);
     }
 
-    void integrate(uint32_t t, const ClippedPolygon& poly, Record& r, Scratch& s) const {
-        if (poly.area > 0.0) {
+    // Integrates the colour over the part; false when rounding left no sub-triangle with area.
+    bool integrate(uint32_t t, const ClippedPolygon& poly, Record& r, Scratch& s) const {
+        {
             const ClipVertex& v0 = poly.vertices[0];
             for (size_t f = 1; f + 1 < poly.count; ++f) {
                 const ClipVertex& v1 = poly.vertices[f];
@@ -159,28 +154,13 @@ private:
                 for (int c = 0; c < 4; ++c) r.colour[c] += w * sum[c];
                 r.area += area;
             }
-            if (r.area > 0.0) return;
         }
-        // Touching only (or a part too thin for any sub-triangle to have area):
-        // the colour at the part's centroid, or, where rounding left no part,
-        // at the triangle's centroid.
-        std::array<double, 3> b{1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
-        if (poly.count > 0) {
-            b = {0.0, 0.0, 0.0};
-            for (size_t v = 0; v < poly.count; ++v)
-                for (int a = 0; a < 3; ++a) b[a] += poly.vertices[v].bary[a] / double(poly.count);
-        }
-        const SurfaceSample p = sampleAt(t, b);
-        float col[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-        m_in.color->sample(&p, 1, col);
-        r.area = 0.0;
-        for (int c = 0; c < 4; ++c) r.colour[c] = double(col[c]);
+        return r.area > 0.0;
     }
 
     const RasterInput& m_in;
     const RasterOptions& m_opt;
-    double m_edge = 1.0;
-    int64_t m_cells = 1;
+    int64_t m_cells;
 };
 
 Status validate(const RasterInput& in, const RasterOptions& opt) {
@@ -236,9 +216,12 @@ Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& o
     // Records, in parallel; their order across threads does not matter (sorted below).
     const TriangleRasterizer rasterizer(input, options);
     tbb::enumerable_thread_specific<Scratch> scratch;
+    std::atomic<uint64_t> done{0};
     tbb::parallel_for(tbb::blocked_range<size_t>(0, valid.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
         Scratch& s = scratch.local();
         for (size_t v = r.begin(); v != r.end(); ++v) rasterizer.run(valid[v], s);
+        const uint64_t now = done += r.size();
+        if (options.progress) options.progress(now, valid.size());
     });
     std::vector<Record> records;
     {

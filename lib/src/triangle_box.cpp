@@ -114,4 +114,15 @@ ClippedPolygon clipTriangleToBox(const Vec3d& a, const Vec3d& b, const Vec3d& c,
     return poly;
 }
 
+bool cellOwnsPart(const ClippedPolygon& part, const Vec3d& boxMax) {
+    if (!(part.area > 0.0)) return false;
+    for (int a = 0; a < 3; ++a) {
+        bool onUpperFace = true;
+        for (size_t v = 0; v < part.count && onUpperFace; ++v)
+            onUpperFace = part.vertices[v].position[size_t(a)] == boxMax[size_t(a)];
+        if (onUpperFace) return false;
+    }
+    return true;
+}
+
 }  // namespace octex

@@ -86,7 +86,8 @@ int depthMatchingTexels(double texelSize, double extent) {
     return depth;
 }
 
-Result<Octree> bakeUvMaps(const BakeInput& input, RasterReport* report) {
+Result<Octree> bakeUvMaps(const BakeInput& input, RasterReport* report,
+                          std::function<void(uint64_t done, uint64_t total)> progress) {
     RasterInput raster;
     raster.layout = input.layout;
     raster.root = input.root;
@@ -112,6 +113,7 @@ Result<Octree> bakeUvMaps(const BakeInput& input, RasterReport* report) {
     raster.color = &color;
     RasterOptions options;
     if (finestMap > 0) options.uvSpacing = 0.5 / finestMap;
+    options.progress = std::move(progress);
     return rasterizeSurface(raster, options, report);
 }
 

@@ -63,7 +63,13 @@ for field in 56:8 64:8 72:8 80:8 88:4; do
   expect "$tmp/lying.oct" 1
 done
 
-# Every truncation and a flipped bit in every byte, of the raw and the compressed file.
+# Truncations and flipped bits, of the raw and the compressed file, through the CLI:
+# at every byte of the fixed header fields up to the header size and of the trailer,
+# and every fifth byte between
+# (the library's reader is tested at every byte of both in tests/unit/oct_file_test.cpp;
+# each oct-info start loads OpenImageIO's libraries, so every byte here would take minutes).
+export bin tmp cap
+export -f expect fail
 for src in small.oct small.z.oct; do
   size=$(stat -c %s "$tmp/$src")
   python3 - "$tmp/$src" "$tmp/cases" <<'PY'
@@ -71,14 +77,14 @@ import os, sys
 data = open(sys.argv[1], "rb").read()
 os.makedirs(sys.argv[2], exist_ok=True)
 for n in range(len(data)):
+    if not (n < 24 or n >= len(data) - 16 or n % 5 == 0):
+        continue
     open(f"{sys.argv[2]}/cut{n}", "wb").write(data[:n])
     flipped = bytearray(data); flipped[n] ^= 1 << (n % 8)
     open(f"{sys.argv[2]}/flip{n}", "wb").write(bytes(flipped))
 PY
-  for ((n = 0; n < size; n++)); do
-    expect "$tmp/cases/cut$n" 1
-    expect "$tmp/cases/flip$n" 1
-  done
+  # Each case gets its own out/err files (the cases run two at a time).
+  ls "$tmp/cases" | xargs -P 2 -I{} bash -c 'tmp=$(mktemp -d -p "'"$tmp"'"); expect "$0" 1; rm -rf "$tmp"' "$tmp/cases/{}"
   rm -rf "$tmp/cases"
 done
 

@@ -299,7 +299,24 @@ TEST(Rasterize, CornerUvsAreInterpolated) {
     }
 }
 
-TEST(Rasterize, LeafSetEqualsOverlapSet) {
+TEST(Rasterize, ASurfaceOnACellBoundaryFillsOneLayer) {
+    // A square in the plane z = 0.5, a cell boundary at every depth: only the cells above it.
+    const std::vector<Tri> square = {{{{0.1, 0.1, 0.5}, {0.9, 0.1, 0.5}, {0.9, 0.9, 0.5}}},
+                                     {{{0.1, 0.1, 0.5}, {0.9, 0.9, 0.5}, {0.1, 0.9, 0.5}}}};
+    const FunctionColorSource colour([](const SurfaceSample&, float* out) { out[0] = 1.0f; });
+    auto tree = rasterizeSurface(unitInput(square, 4, &colour, linearF32(1)), {});
+    ASSERT_TRUE(tree.isOk());
+    std::set<uint32_t> layers;
+    size_t cells = 0;
+    for (const auto& [cell, v] : dumpLeaves(*tree).values) {
+        layers.insert(std::get<2>(cell));
+        ++cells;
+    }
+    EXPECT_EQ(layers, std::set<uint32_t>{8});
+    EXPECT_EQ(cells, 14u * 14u);  // x and y from 0.1 to 0.9: cells 1..14
+}
+
+TEST(Rasterize, LeafSetEqualsOwnedOverlapSet) {
     std::mt19937 rng(5);
     std::vector<Tri> tris = randomMesh(rng, 25, 0.2);
     // Triangles with vertices and edges exactly on cell boundaries (touching cases).
@@ -318,7 +335,8 @@ TEST(Rasterize, LeafSetEqualsOverlapSet) {
                 const Vec3d lo{double(i) / n, double(j) / n, double(k) / n};
                 const Vec3d hi{double(i + 1) / n, double(j + 1) / n, double(k + 1) / n};
                 for (const Tri& t : tris)
-                    if (triangleBoxOverlap(t[0], t[1], t[2], lo, hi)) {
+                    if (triangleBoxOverlap(t[0], t[1], t[2], lo, hi) &&
+                        cellOwnsPart(clipTriangleToBox(t[0], t[1], t[2], lo, hi), hi)) {
                         expected.insert({i, j, k});
                         ++pairs;
                     }

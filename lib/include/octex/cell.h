@@ -8,6 +8,8 @@
 #pragma once
 
 #include <array>
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 
@@ -77,6 +79,12 @@ struct RootCube {
     std::array<double, 3> cellMin(const CellCoord& c) const;
     /// Centre of a cell.
     std::array<double, 3> cellCenter(const CellCoord& c) const;
+    /// Coordinate x on `axis` in units of cells at `depth`: the cell holding x
+    /// is its floor. Every computation of which cell holds a point uses this
+    /// one expression, so they agree bit for bit on cell boundaries.
+    double cellUnits(double x, int axis, int depth) const {
+        return std::ldexp((x - origin[size_t(axis)]) / edge, depth);
+    }
     /// The cell at `depth` holding point p (closed at the cube's far faces),
     /// or nothing when p is outside the cube or not finite.
     std::optional<CellCoord> cellAt(const std::array<double, 3>& p, int depth) const;

@@ -1,8 +1,8 @@
 // Rasterizing a textured surface into the cells of one depth (DESIGN.md §4, §7).
 //
-// Every triangle goes into every cell at the target depth that it overlaps
-// (triangleBoxOverlap on the closed cell box; candidates come from the
-// triangle's bounding box). A cell's value is the area-weighted average, in
+// Every triangle goes into every cell at the target depth that holds part of
+// its area (triangleBoxOverlap on the cell box, then cellOwnsPart on the
+// clipped part; candidates come from the triangle's bounding box). A cell's value is the area-weighted average, in
 // linear light, of the colour over the parts of all triangles inside it, then
 // encoded with encodeValue(); its normal flags are the OR of normalFlagFor()
 // of the normals of the triangles in it (buildOctree ORs them upward).
@@ -16,11 +16,11 @@
 // uvSpacing) so that every texel footprint gets samples, capped at
 // `maxSamplesPerEdge`.
 //
-// Touching cells. Cells are closed, so a triangle that touches a cell only
-// along an edge or at a point (zero area inside) still puts it in the tree:
-// the leaf set is exactly the set of cells the overlap test accepts. Such a
-// cell, where no triangle has area inside it, takes the plain average of the
-// colour at the centroid of each triangle's touching part.
+// Boundaries. Cells are half-open, as RootCube::cellAt finds them: a cell a
+// triangle only touches along an edge or at a point gets nothing from it, and
+// a triangle lying in a cell boundary plane goes to the cell above the plane
+// only. So a face on the model's bounding box (which RootCube::around puts on
+// a cell boundary) fills one layer of cells, not two.
 //
 // Determinism. Triangles are processed in parallel (oneTBB); each
 // (cell, triangle) pair yields one record computed by one task, and the records
@@ -90,8 +90,11 @@ struct RasterInput {
 struct RasterOptions {
     int samplesPerEdge = 4;      ///< n of the centroid rule per fan sub-triangle (>= 1)
     double uvSpacing = 0.0;      ///< > 0: at most this UV distance between samples (e.g. 0.5 / map width)
-    int maxSamplesPerEdge = 64;  ///< cap on n (>= samplesPerEdge)
+    int maxSamplesPerEdge = 16;  ///< cap on n (>= samplesPerEdge): bounds the cost where a map is minified (tiling)
     OctreeLimits limits;
+    /// Called as triangles are done, from worker threads (so it must be
+    /// thread-safe), with the triangles done so far and the total; may be empty.
+    std::function<void(uint64_t done, uint64_t total)> progress;
 };
 
 struct RasterReport {

@@ -57,6 +57,14 @@ struct ClippedPolygon {
 ClippedPolygon clipTriangleToBox(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& boxMin,
                                  const Vec3d& boxMax);
 
+/// Whether the part of a triangle clipped to a cell belongs to that cell, with
+/// cells half-open like RootCube::cellAt ([min, max) per axis): the part has
+/// area, and does not lie wholly in one of the cell's upper faces (x, y or z =
+/// boxMax), which belong to the next cell. So a surface on a cell boundary
+/// fills one layer of cells, not two, and a cell it only touches along an edge
+/// or at a point holds none of it.
+bool cellOwnsPart(const ClippedPolygon& part, const Vec3d& boxMax);
+
 /// Area of triangle (a, b, c).
 double triangleArea(const Vec3d& a, const Vec3d& b, const Vec3d& c);
 

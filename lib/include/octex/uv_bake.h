@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "octex/mesh.h"
@@ -67,7 +68,9 @@ int depthMatchingTexels(double texelSize, double extent);
 
 /// Bakes the input. InvalidArgument for an inconsistent input (a material
 /// index out of range, UVs missing or of the wrong count); the rasterizer's
-/// errors otherwise. `report` receives the rasterizer's counts.
-Result<Octree> bakeUvMaps(const BakeInput& input, RasterReport* report = nullptr);
+/// errors otherwise. `report` receives the rasterizer's counts; `progress` is
+/// RasterOptions::progress.
+Result<Octree> bakeUvMaps(const BakeInput& input, RasterReport* report = nullptr,
+                          std::function<void(uint64_t done, uint64_t total)> progress = {});
 
 }  // namespace octex

@@ -1,0 +1,177 @@
+#!/usr/bin/env bash
+# uv2oct: the generated sample asset converts and checks, the output is the same
+# bytes for any --threads (also to stdout), the --json report, bad input (one
+# line on stderr naming the file, exit 1, no output left), exit codes 2 and 3,
+# and every model of ../shared/assets (when present) at --depth 8 and --match-texels.
+set -euo pipefail
+bin=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+uv() { "$bin/uv2oct" "$@"; }
+
+"$bin/octex-sample-asset" -o "$tmp/s.gltf" --size 256 >/dev/null
+png=$tmp/s_baseColor.png
+[ -f "$png" ] || png=$(ls "$tmp"/*.png | head -1)
+[ -f "$png" ] || fail "the sample asset wrote no PNG"
+bin_file=$(ls "$tmp"/*.bin 2>/dev/null | head -1 || true)
+
+# Converts, and the file checks.
+uv "$tmp/s.gltf" -o "$tmp/a.oct" --depth 6 2>"$tmp/err" || fail "convert: $(cat "$tmp/err")"
+"$bin/oct-info" "$tmp/a.oct" --check >/dev/null 2>"$tmp/err" || fail "oct-info --check: $(cat "$tmp/err")"
+
+# Deterministic: the same bytes for any thread count, to a file and to stdout.
+uv "$tmp/s.gltf" -o "$tmp/t1.oct" --depth 6 --threads 1 2>/dev/null || fail "--threads 1"
+uv "$tmp/s.gltf" -o "$tmp/t2.oct" --depth 6 --threads 2 2>/dev/null || fail "--threads 2"
+cmp -s "$tmp/t1.oct" "$tmp/t2.oct" || fail "--threads 1 and 2 differ"
+cmp -s "$tmp/a.oct" "$tmp/t1.oct" || fail "default threads and --threads 1 differ"
+uv "$tmp/s.gltf" -o - --depth 6 --threads 1 >"$tmp/s1.oct" 2>/dev/null || fail "-o - --threads 1"
+uv "$tmp/s.gltf" -o - --depth 6 --threads 2 >"$tmp/s2.oct" 2>/dev/null || fail "-o - --threads 2"
+cmp -s "$tmp/s1.oct" "$tmp/s2.oct" || fail "-o -: --threads 1 and 2 differ"
+cmp -s "$tmp/s1.oct" "$tmp/t1.oct" || fail "-o - differs from the file"
+uv "$tmp/s.gltf" -o "$tmp/c1.oct" --depth 6 --threads 1 --compress 2>/dev/null || fail "--compress"
+uv "$tmp/s.gltf" -o "$tmp/c2.oct" --depth 6 --threads 2 --compress 2>/dev/null || fail "--compress 2"
+cmp -s "$tmp/c1.oct" "$tmp/c2.oct" || fail "--compress: --threads 1 and 2 differ"
+"$bin/oct-info" "$tmp/c1.oct" --check >/dev/null 2>"$tmp/err" || fail "compressed --check: $(cat "$tmp/err")"
+
+# --json: triangles, levels, bytes.
+uv "$tmp/s.gltf" -o "$tmp/j.oct" --depth 6 --json >"$tmp/j.json" 2>"$tmp/err" || fail "--json: $(cat "$tmp/err")"
+python3 - "$tmp/j.json" "$(stat -c %s "$tmp/j.oct")" <<'PY' || fail "--json report: $(cat "$tmp/j.json")"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["triangles"] > 0, r
+assert r["depth"] == 6, r
+assert r["bytes"] == int(sys.argv[2]), (r["bytes"], sys.argv[2])
+levels = r["levels"]
+assert isinstance(levels, list) and len(levels) == 7, levels
+assert levels[6]["leaves"] == r["leaves"] > 0, (levels, r["leaves"])
+assert sum(l["nodes"] for l in levels) == r["nodes"], r
+PY
+
+# Bad input: one line on stderr naming the file, exit 1, no output left behind.
+bad() {  # bad WHAT MODEL NAME_PATTERN [flags...]
+    local what=$1 model=$2 pattern=$3
+    shift 3
+    rm -f "$tmp/bad.oct"
+    local rc=0
+    uv "$model" -o "$tmp/bad.oct" --depth 6 "$@" >"$tmp/bad.out" 2>"$tmp/bad.err" || rc=$?
+    [ "$rc" = 1 ] || fail "$what: exit $rc, wanted 1 ($(cat "$tmp/bad.err"))"
+    [ "$(wc -l <"$tmp/bad.err")" = 1 ] || fail "$what: wanted one line on stderr: $(cat "$tmp/bad.err")"
+    grep -Eq "$pattern" "$tmp/bad.err" || fail "$what: the message does not name the file: $(cat "$tmp/bad.err")"
+    [ ! -e "$tmp/bad.oct" ] || fail "$what: output file left behind"
+    [ -z "$(ls "$tmp" | grep -E '^bad\.oct.' || true)" ] || fail "$what: temporary file left: $(ls "$tmp")"
+}
+fresh() {  # a fresh copy of the sample asset in $tmp/$1/
+    rm -rf "${tmp:?}/$1"
+    mkdir "$tmp/$1"
+    cp "$tmp"/s.gltf "$tmp/$1/"
+    cp "$tmp"/*.png "$tmp/$1/"
+    [ -z "$bin_file" ] || cp "$bin_file" "$tmp/$1/"
+}
+pngname=$(basename "$png")
+
+fresh noimg && rm "$tmp/noimg/$pngname"
+bad "missing image" "$tmp/noimg/s.gltf" "$pngname"
+fresh junkimg && printf 'this is not a PNG\n' >"$tmp/junkimg/$pngname"
+bad "unreadable image" "$tmp/junkimg/s.gltf" "$pngname"
+mkdir "$tmp/notjson" && printf '{"asset": {"version": "2.0"' >"$tmp/notjson/n.gltf"
+bad "not JSON" "$tmp/notjson/n.gltf" "n\.gltf"
+if [ -n "$bin_file" ]; then
+    binname=$(basename "$bin_file")
+    fresh trunc && head -c 100 "$bin_file" >"$tmp/trunc/$binname"
+    bad "truncated .bin" "$tmp/trunc/s.gltf" "s\.gltf|$binname"
+    # NaN positions: the POSITION accessor's first float.
+    fresh nan
+    python3 - "$tmp/nan/s.gltf" "$tmp/nan/$binname" <<'PY'
+import json, struct, sys
+g = json.load(open(sys.argv[1]))
+acc = g["accessors"][g["meshes"][0]["primitives"][0]["attributes"]["POSITION"]]
+view = g["bufferViews"][acc["bufferView"]]
+off = view.get("byteOffset", 0) + acc.get("byteOffset", 0)
+data = bytearray(open(sys.argv[2], "rb").read())
+for i in range(3):
+    data[off + 4 * i: off + 4 * i + 4] = struct.pack("<f", float("nan"))
+open(sys.argv[2], "wb").write(data)
+PY
+    bad "NaN positions" "$tmp/nan/s.gltf" "s\.gltf"
+else
+    echo "note: the sample asset has no external .bin; truncated .bin and NaN cases skipped" >&2
+fi
+fresh outside
+python3 - "$tmp/outside/s.gltf" <<'PY'
+import json, sys
+g = json.load(open(sys.argv[1]))
+acc = g["accessors"][g["meshes"][0]["primitives"][0]["attributes"]["POSITION"]]
+acc["byteOffset"] = acc.get("byteOffset", 0) + (1 << 24)
+json.dump(g, open(sys.argv[1], "w"))
+PY
+bad "accessor outside its buffer" "$tmp/outside/s.gltf" "s\.gltf"
+fresh nouv
+python3 - "$tmp/nouv/s.gltf" <<'PY'
+import json, sys
+g = json.load(open(sys.argv[1]))
+for m in g["meshes"]:
+    for p in m["primitives"]:
+        p["attributes"].pop("TEXCOORD_0", None)
+json.dump(g, open(sys.argv[1], "w"))
+PY
+bad "no TEXCOORD_0" "$tmp/nouv/s.gltf" "s\.gltf"
+bad "no emissive map" "$tmp/s.gltf" "s\.gltf" --map emissive
+assets=../shared/assets
+if [ -f "$assets/RiggedFigure/RiggedFigure.gltf" ]; then
+    bad "no texture" "$assets/RiggedFigure/RiggedFigure.gltf" "RiggedFigure"
+    grep -qi "texture" "$tmp/bad.err" || fail "RiggedFigure: not the no-texture error: $(cat "$tmp/bad.err")"
+fi
+
+# Exit codes: a model that cannot be opened 3, bad flag values 2.
+code() {  # code WANTED args...
+    local want=$1 rc=0
+    shift
+    rm -f "$tmp/x.oct"
+    uv "$@" >/dev/null 2>"$tmp/x.err" || rc=$?
+    [ "$rc" = "$want" ] || fail "uv2oct $*: exit $rc, wanted $want ($(cat "$tmp/x.err"))"
+    [ ! -e "$tmp/x.oct" ] || fail "uv2oct $*: output file left behind"
+}
+code 3 "$tmp/does-not-exist.gltf" -o "$tmp/x.oct" --depth 6
+code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 21
+code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 0
+code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 5 --match-texels
+code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --map normal
+
+# Every model of ../shared/assets: --depth 8 and --match-texels. Models that
+# take too long for the suite (Release, 2 cores: SheenCloth ~100 s at depth 8
+# and ~200 s at depth 12; Avocado, WaterBottle ~10 s, CesiumMan, NegativeScaleTest
+# ~4 s at depth 10) are left
+# out unless OCTEX_UV2OCT_ALL=1.
+[ -d "$assets" ] || exit 0
+slow() {  # slow NAME MODE
+    [ "${OCTEX_UV2OCT_ALL:-0}" = 1 ] && return 1
+    case "$1 $2" in
+        "SheenCloth "*) return 0 ;;
+        "Avocado --match-texels" | "WaterBottle --match-texels" | "CesiumMan --match-texels" | "NegativeScaleTest --match-texels") return 0 ;;
+    esac
+    return 1
+}
+for gltf in "$assets"/*/*.gltf "$assets"/*/*.glb; do
+    [ -f "$gltf" ] || continue
+    name=$(basename "${gltf%.*}")
+    [ "$name" != RiggedFigure ] || continue
+    for mode in "--depth 8" "--match-texels"; do
+        if slow "$name" "$mode"; then echo "$name $mode: skipped (slow; OCTEX_UV2OCT_ALL=1 runs it)"; continue; fi
+        # shellcheck disable=SC2086
+        uv "$gltf" -o "$tmp/m.oct" $mode --json >"$tmp/m.json" 2>"$tmp/m.err" || fail "$name $mode: $(cat "$tmp/m.err")"
+        if [ "$mode" = "--depth 8" ]; then  # (the larger match-texels files only through the report, for time)
+            "$bin/oct-info" "$tmp/m.oct" --check >/dev/null 2>"$tmp/err" || fail "$name $mode: --check: $(cat "$tmp/err")"
+        fi
+        python3 - "$tmp/m.json" "$name" "$mode" <<'PY' || fail "$name $mode: report"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["leaves"] > 0 and r["triangles"] > 0, r
+if sys.argv[3] == "--match-texels":
+    assert r["depth"] == r["matched_depth"], r
+print(f"{sys.argv[2]:24s} {sys.argv[3]:15s} depth {r['depth']:2d} leaves {r['leaves']:9d} "
+      f"bytes {r['bytes']:10d} seconds {r['seconds']:.2f}")
+PY
+    done
+done
+echo "uv2oct: all checks passed"
