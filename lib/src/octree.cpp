@@ -2,6 +2,7 @@
 #include "octex/octree.h"
 
 #include <cmath>
+#include <cstring>
 
 namespace octex {
 
@@ -22,6 +23,29 @@ uint8_t normalFlagFor(const std::array<double, 3>& n) {
 Octree::Octree(const ChannelLayout& layout, const RootCube& root, int maxDepth)
     : m_layout(layout), m_root(root), m_maxDepth(maxDepth), m_bytesPerValue(layout.bytesPerValue()),
       m_nodes(1), m_firstChild(1, 1), m_firstLeaf(1, 0) {}
+
+void Octree::setNodeValue(std::vector<uint8_t>& slots, uint8_t bit, NodeIndex n,
+                          const uint8_t* value) {
+    if (slots.empty()) slots.resize(m_nodes.size() * m_bytesPerValue);
+    std::memcpy(&slots[size_t(n) * m_bytesPerValue], value, m_bytesPerValue);
+    m_nodes[n].flags |= bit;
+}
+
+void Octree::setHeldValue(NodeIndex n, const uint8_t* value) { setNodeValue(m_heldValues, kHeldBit, n, value); }
+void Octree::setMipValue(NodeIndex n, const uint8_t* value) { setNodeValue(m_mipValues, kMipBit, n, value); }
+
+NodeBlock Octree::nodeBlock() const {
+    NodeBlock b;
+    b.nodes = m_nodes.data();
+    b.firstChild = m_firstChild.data();
+    b.firstLeaf = m_firstLeaf.data();
+    b.leafValues = m_leafValues.data();
+    b.heldValues = m_heldValues.empty() ? nullptr : m_heldValues.data();
+    b.mipValues = m_mipValues.empty() ? nullptr : m_mipValues.data();
+    b.nodeCount = m_nodes.size();
+    b.bytesPerValue = m_bytesPerValue;
+    return b;
+}
 
 Octree::Location Octree::locate(const CellCoord& target) const {
     NodeIndex n = kRoot;

@@ -41,7 +41,7 @@ Status OctreeAssembler::addNode(uint8_t childMask, uint8_t leafMask, uint8_t nor
     const size_t nodes = t.m_nodes.size();
     const bool heldStorage = !t.m_heldValues.empty() || held;
     const bool mipStorage = !t.m_mipValues.empty() || mip;
-    const size_t nodeBytes = sizeof(Octree::NodeHeader) + 2 * sizeof(uint32_t) +
+    const size_t nodeBytes = sizeof(NodeHeader) + 2 * sizeof(uint32_t) +
                              (heldStorage ? bpv : 0) + (mipStorage ? bpv : 0);
     const size_t grownBytes = (heldStorage && t.m_heldValues.empty() ? nodes * bpv : 0) +
                               (mipStorage && t.m_mipValues.empty() ? nodes * bpv : 0) +
@@ -59,7 +59,7 @@ Status OctreeAssembler::addNode(uint8_t childMask, uint8_t leafMask, uint8_t nor
     if (heldStorage && t.m_heldValues.empty()) t.m_heldValues.resize(nodes * bpv);
     if (mipStorage && t.m_mipValues.empty()) t.m_mipValues.resize(nodes * bpv);
 
-    Octree::NodeHeader& h = t.m_nodes[slot];
+    NodeHeader& h = t.m_nodes[slot];
     h.childMask = childMask;
     h.leafMask = leafMask;
     h.flags = uint8_t(normalFlags | (held ? Octree::kHeldBit : 0) | (mip ? Octree::kMipBit : 0));

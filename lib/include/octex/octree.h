@@ -32,6 +32,7 @@
 
 #include "octex/cell.h"
 #include "octex/channels.h"
+#include "octex/node_block.h"
 #include "octex/status.h"
 
 namespace octex {
@@ -101,8 +102,8 @@ public:
     /// Children present that are nodes, not leaves.
     uint8_t interiorMask(NodeIndex n) const { return m_nodes[n].childMask & ~m_nodes[n].leafMask; }
     uint8_t normalFlags(NodeIndex n) const { return m_nodes[n].flags & kNormalAll; }
-    bool hasHeldValue(NodeIndex n) const { return (m_nodes[n].flags & kHeldBit) != 0; }
-    bool hasMipValue(NodeIndex n) const { return (m_nodes[n].flags & kMipBit) != 0; }
+    bool hasHeldValue(NodeIndex n) const { return m_nodes[n].hasHeld(); }
+    bool hasMipValue(NodeIndex n) const { return m_nodes[n].hasMip(); }
     /// The held / mip value of node n, or nullptr when it has none.
     const uint8_t* heldValue(NodeIndex n) const {
         return hasHeldValue(n) ? &m_heldValues[n * m_bytesPerValue] : nullptr;
@@ -110,6 +111,15 @@ public:
     const uint8_t* mipValue(NodeIndex n) const {
         return hasMipValue(n) ? &m_mipValues[n * m_bytesPerValue] : nullptr;
     }
+
+    /// Sets node n's held / mip value (`bytesPerValue()` bytes), allocating the
+    /// slot array on first use. Changes no cell, so node numbers stay valid.
+    void setHeldValue(NodeIndex n, const uint8_t* value);
+    void setMipValue(NodeIndex n, const uint8_t* value);
+
+    /// The node arrays as one block (node 0 the root, no links), for look-ups.
+    /// Valid until the tree is changed or destroyed.
+    NodeBlock nodeBlock() const;
 
     /// The node of interior child c of node n. Precondition: bit c of interiorMask(n).
     NodeIndex childNode(NodeIndex n, int c) const {
@@ -148,19 +158,10 @@ public:
 
 private:
     friend class OctreeAssembler;
-    static constexpr uint8_t kHeldBit = 1u << 6;
-    static constexpr uint8_t kMipBit = 1u << 7;
+    static constexpr uint8_t kHeldBit = NodeHeader::kHeldBit;
+    static constexpr uint8_t kMipBit = NodeHeader::kMipBit;
 
-    struct NodeHeader {
-        uint8_t childMask = 0, leafMask = 0, flags = 0;
-        bool operator==(const NodeHeader& o) const {
-            return childMask == o.childMask && leafMask == o.leafMask && flags == o.flags;
-        }
-    };
-
-    static uint32_t rankBelow(uint8_t mask, int c) {
-        return uint32_t(__builtin_popcount(unsigned(mask) & ((1u << c) - 1u)));
-    }
+    void setNodeValue(std::vector<uint8_t>& slots, uint8_t bit, NodeIndex n, const uint8_t* value);
 
     template <typename Visitor>
     void visitNode(NodeIndex n, const CellCoord& cell, Visitor& visitor) const {

@@ -1,0 +1,183 @@
+// Point look-ups of an octree texture (paper §3.4, DESIGN.md §3).
+//
+// The descent. A neighbourhood of N×N×N cells (N = 3, or 5 for Filter::Quartic)
+// centred on the cell holding the point is carried from the root toward the
+// point. Each step replaces it by the N×N×N cells one level down around the
+// point. A child cell is
+//  - the real child where its parent is a node (a leaf, a node, or empty where
+//    the child is absent);
+//  - otherwise (the parent is a leaf, a virtual cell or empty) a *virtual*
+//    cell: the refinement of the parents around it, per axis 3/4 and 1/4
+//    (the paper's rule; weights 27/64, 9/64, 3/64, 1/64 in 3D) for N = 3, and
+//    10/16, 5/16, 1/16 for N = 5.
+// A node contributes to a virtual cell its held value, or nothing (empty)
+// when it has none. The descent stops at the first level where no cell of the
+// neighbourhood is a node.
+//
+// The finish (measured, see tests/unit/lookup_invariants_test.cpp): those
+// weights are the refinement rule of the uniform B-spline of degree 2 (N = 3)
+// or 4 (N = 5) whose coefficients are the cells' values, and the N×N×N cells
+// are exactly its support at the point. So octex finishes by evaluating that
+// B-spline at the stopping level. The value then does not depend on where the
+// descent stops: it is continuous across every change of resolution (C¹ in a
+// full neighbourhood for N = 3), reproduces linear functions exactly at any
+// mix of depths, and refining a leaf into the values the rule gives it (its
+// value kept as the node's held value) changes no look-up. Finishing
+// trilinearly over the 2×2×2 nearest cells, as the paper writes, depends on
+// the stopping depth and jumps where it changes.
+//
+// Empty cells. Every cell carries premultiplied colour and coverage: a leaf
+// or a held value is (c, 1), an empty cell (0, 0), a virtual cell whatever the
+// refinement gives. Colour and coverage are evaluated with the same weights
+// and divided at the end, so values beside empty cells are continuous too.
+// Where the coverage at the point is 0 the look-up has no colour: every
+// channel is NaN. Points outside the root cube have no colour.
+//
+// Values are filtered in linear light (sRGB channels decoded first) and
+// returned linear; toStoredSpace() re-encodes them for reports.
+//
+// Coherence. A Sampler keeps the neighbourhood of every level of its last
+// descent. The neighbourhood of a level depends only on the cell holding the
+// point at that level, so the next look-up restarts from the deepest level
+// whose cell it shares with the previous point: a renderer's rays, visiting
+// neighbouring points in turn, mostly redo the last level or two. The answer
+// is bit for bit the same as a descent from the root.
+//
+// Threads: a Sampler is used by one thread at a time; a TextureAccess may be
+// shared by any number of Samplers on any threads.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "octex/cell.h"
+#include "octex/channels.h"
+#include "octex/node_block.h"
+#include "octex/status.h"
+
+namespace octex {
+
+class Octree;
+
+/// How a point look-up reconstructs the texture.
+enum class Filter : uint8_t {
+    Nearest = 0,  ///< the leaf holding the point; NaN in an empty cell
+    Smooth = 1,   ///< 3×3×3 descent, tri-quadratic B-spline (the default)
+    Quartic = 2,  ///< 5×5×5 descent, tri-quartic B-spline
+};
+
+/// "nearest", "smooth", "quartic".
+const char* toString(Filter f);
+
+/// What a texture is: the layout of its values, its root cube and depth.
+struct TextureInfo {
+    ChannelLayout layout;
+    RootCube root;
+    int maxDepth = 1;
+};
+
+/// One reader's view of a texture's node blocks. A look-up holds on to every
+/// block it is given until reset() or destruction, so blocks stay valid while
+/// a neighbourhood points into them.
+class NodeSession {
+public:
+    virtual ~NodeSession() = default;
+    /// The block holding the root.
+    virtual const NodeBlock& top() = 0;
+    /// The block whose root is link number `link` of a block's link depth.
+    /// An error (e.g. a tile that fails its checksum) ends the look-up with it.
+    virtual Result<const NodeBlock*> linked(uint32_t link) = 0;
+    /// Lets go of the blocks held so far (no NodeBlock from before may be used).
+    virtual void release() {}
+};
+
+/// A texture look-ups can read: shareable across threads.
+class TextureAccess {
+public:
+    virtual ~TextureAccess() = default;
+    virtual const TextureInfo& info() const = 0;
+    /// A new session for one Sampler.
+    virtual std::unique_ptr<NodeSession> newSession() const = 0;
+};
+
+/// An in-memory Octree as a TextureAccess (one block, no links). The tree
+/// must outlive it and stay unchanged.
+class OctreeAccess final : public TextureAccess {
+public:
+    explicit OctreeAccess(const Octree& tree);
+    const TextureInfo& info() const override { return m_info; }
+    std::unique_ptr<NodeSession> newSession() const override;
+
+private:
+    TextureInfo m_info;
+    NodeBlock m_block;
+};
+
+/// The cells a look-up finished with: its stencil.
+struct Stencil {
+    int size = 0;   ///< N: 3 or 5 (0 before the first look-up or for Nearest)
+    int depth = 0;  ///< the level where the descent stopped
+    std::array<int64_t, 3> centre{};  ///< the cell holding the point at that depth
+    std::array<double, 3> local{};    ///< the point inside that cell, each in [0, 1]
+    /// Per cell, x fastest: the premultiplied linear channels and the coverage.
+    std::vector<std::array<float, 4>> premultiplied;
+    std::vector<float> coverage;
+};
+
+/// Counts of the work done, for benchmarks and tests.
+struct SamplerStats {
+    uint64_t lookups = 0;
+    uint64_t levelsComputed = 0;  ///< neighbourhood levels built
+    uint64_t levelsReused = 0;    ///< levels taken from the previous look-up
+};
+
+/// Point look-ups with a neighbourhood cache (see the top of this file).
+class Sampler {
+public:
+    explicit Sampler(const TextureAccess& texture);
+    ~Sampler();
+    Sampler(const Sampler&) = delete;
+    Sampler& operator=(const Sampler&) = delete;
+
+    const TextureInfo& info() const;
+
+    /// Looks up point p (texture space): writes layout.channels linear values
+    /// to out, NaN in every channel where there is no colour. An error only
+    /// when the texture's storage fails (a tile that cannot be loaded).
+    Status sample(const std::array<double, 3>& p, Filter filter, float* out);
+
+    /// The stencil of the last Smooth or Quartic look-up that had a neighbourhood.
+    const Stencil& lastStencil() const;
+
+    /// Forgets the cached neighbourhoods and lets go of the blocks held.
+    void reset();
+
+    const SamplerStats& stats() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> m_impl;
+};
+
+/// Options of sampleBatch().
+struct BatchOptions {
+    /// Points per task: consecutive points share one Sampler, so they keep
+    /// the benefit of coherent order.
+    size_t pointsPerTask = 4096;
+};
+
+/// Looks up `count` points (x y z each, consecutive) into out (channels
+/// floats each), in parallel on the oneTBB arena of the caller. The values do
+/// not depend on the number of threads.
+Status sampleBatch(const TextureAccess& texture, const double* xyz, size_t count, Filter filter,
+                   float* out, const BatchOptions& options = {});
+
+/// Re-encodes linear values (as sample() returns them) into the layout's
+/// colour space, without quantizing: sRGB colour channels get the sRGB
+/// curve, others are left as they are. NaN stays NaN.
+void toStoredSpace(const ChannelLayout& layout, float* values);
+
+}  // namespace octex

@@ -1,0 +1,74 @@
+// A read-only view of node arrays: what a look-up walks (DESIGN.md §2, §3).
+//
+// The in-memory Octree is one block. A render file (.octr) is many: the top
+// of the tree and one block per tile, each decoded into these arrays when it
+// is loaded (paper §3.6: "expanded back up to the two pointer form when
+// reading"). A block's node 0 is its root. Interior children of a node are
+// consecutive nodes starting at firstChild, its leaves consecutive values
+// starting at firstLeaf, both in child-index order; a child is found with a
+// popcount of the mask below it.
+//
+// Links. In a block whose nodes at depth `linkDepth` have their interior
+// children in other blocks (the top of a tiled file), `firstChild + rank` of
+// such a node is not a node of this block but the number of the block whose
+// root is that child (resolved through a NodeSource, lookup.h).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace octex {
+
+/// The masks and flags of one node: 3 bytes.
+struct NodeHeader {
+    /// Bits of `flags`: six normal flags (NormalFlag, octree.h), then whether
+    /// the node has a held value and whether it has a mip value.
+    static constexpr uint8_t kHeldBit = 1u << 6;
+    static constexpr uint8_t kMipBit = 1u << 7;
+
+    uint8_t childMask = 0, leafMask = 0, flags = 0;
+
+    uint8_t interiorMask() const { return uint8_t(childMask & ~leafMask); }
+    bool hasHeld() const { return (flags & kHeldBit) != 0; }
+    bool hasMip() const { return (flags & kMipBit) != 0; }
+    bool operator==(const NodeHeader& o) const {
+        return childMask == o.childMask && leafMask == o.leafMask && flags == o.flags;
+    }
+};
+static_assert(sizeof(NodeHeader) == 3, "NodeHeader is three bytes");
+
+/// How many set bits of `mask` lie below bit c.
+inline uint32_t rankBelow(uint8_t mask, int c) {
+    return uint32_t(__builtin_popcount(unsigned(mask) & ((1u << c) - 1u)));
+}
+
+/// Node arrays the caller keeps alive.
+struct NodeBlock {
+    const NodeHeader* nodes = nullptr;
+    const uint32_t* firstChild = nullptr;
+    const uint32_t* firstLeaf = nullptr;
+    const uint8_t* leafValues = nullptr;  ///< bytesPerValue bytes per leaf
+    const uint8_t* heldValues = nullptr;  ///< one slot per node, or nullptr when no node has one
+    const uint8_t* mipValues = nullptr;   ///< one slot per node, or nullptr when no node has one
+    size_t nodeCount = 0;
+    size_t bytesPerValue = 0;
+    int rootDepth = 0;   ///< depth of node 0 in the whole tree
+    int linkDepth = -1;  ///< depth whose nodes' interior children are other blocks; -1: none
+
+    /// Node or link number of interior child c of node n (precondition: bit c of its interior mask).
+    uint32_t child(uint32_t n, int c) const { return firstChild[n] + rankBelow(nodes[n].interiorMask(), c); }
+    /// Value of leaf child c of node n (precondition: bit c of its leaf mask).
+    const uint8_t* leaf(uint32_t n, int c) const {
+        return leafValues + size_t(firstLeaf[n] + rankBelow(nodes[n].leafMask, c)) * bytesPerValue;
+    }
+    /// The held value of node n, or nullptr.
+    const uint8_t* held(uint32_t n) const {
+        return nodes[n].hasHeld() ? heldValues + size_t(n) * bytesPerValue : nullptr;
+    }
+    /// The mip value of node n, or nullptr.
+    const uint8_t* mip(uint32_t n) const {
+        return nodes[n].hasMip() ? mipValues + size_t(n) * bytesPerValue : nullptr;
+    }
+};
+
+}  // namespace octex
