@@ -1,13 +1,21 @@
-// computeMipValues: surface-weighted averages of each node's children, bottom-up.
+// computeMipValues, nodeAverages: surface-weighted averages of each node's children, bottom-up.
 #include "octex/mip.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <vector>
 
 namespace octex {
 
-size_t computeMipValues(Octree& tree) {
+namespace {
+
+// Calls store(node, encoded average) for every node, children before parents.
+// With keepMipValues, a node that has a mip value stands for it in its
+// parent's average and is not stored.
+template <typename Store>
+void averageBottomUp(const Octree& tree, bool keepMipValues, Store&& store) {
     const size_t nodes = tree.nodeCount();
     const ChannelLayout& layout = tree.layout();
     const int channels = layout.channels;
@@ -25,7 +33,6 @@ size_t computeMipValues(Octree& tree) {
     std::vector<double> weight(nodes, 0.0);
     std::vector<std::array<double, 4>> average(nodes);
     std::vector<uint8_t> encoded(tree.bytesPerValue());
-    size_t computed = 0;
     for (size_t m = nodes; m-- > 0;) {
         const auto n = Octree::NodeIndex(m);
         std::array<double, 4> sum{};
@@ -47,7 +54,7 @@ size_t computeMipValues(Octree& tree) {
             total += w;
         }
         weight[n] = total;
-        if (const uint8_t* kept = tree.mipValue(n)) {
+        if (const uint8_t* kept = keepMipValues ? tree.mipValue(n) : nullptr) {
             decodeValue(layout, kept, decoded);
             for (int ch = 0; ch < channels; ++ch) average[n][ch] = decoded[ch];
             continue;
@@ -55,10 +62,28 @@ size_t computeMipValues(Octree& tree) {
         for (int ch = 0; ch < channels; ++ch) average[n][ch] = total > 0.0 ? sum[ch] / total : 0.0;
         for (int ch = 0; ch < channels; ++ch) decoded[ch] = float(average[n][ch]);
         encodeValue(layout, decoded, encoded.data());
-        tree.setMipValue(n, encoded.data());
-        ++computed;
+        store(n, encoded.data());
     }
+}
+
+}  // namespace
+
+size_t computeMipValues(Octree& tree) {
+    size_t computed = 0;
+    averageBottomUp(tree, true, [&](Octree::NodeIndex n, const uint8_t* value) {
+        tree.setMipValue(n, value);
+        ++computed;
+    });
     return computed;
+}
+
+std::vector<uint8_t> nodeAverages(const Octree& tree) {
+    const size_t bytes = tree.bytesPerValue();
+    std::vector<uint8_t> out(tree.nodeCount() * bytes);
+    averageBottomUp(tree, false, [&](Octree::NodeIndex n, const uint8_t* value) {
+        std::copy(value, value + bytes, out.begin() + ptrdiff_t(n * bytes));
+    });
+    return out;
 }
 
 }  // namespace octex

@@ -77,20 +77,27 @@ struct TextureInfo {
     ChannelLayout layout;
     RootCube root;
     int maxDepth = 1;
+    /// Whether any node may have a held value; false lets a look-up skip
+    /// looking for them (a texture straight from uv2oct has none).
+    bool hasHeldValues = true;
 };
 
-/// One reader's view of a texture's node blocks. A look-up holds on to every
-/// block it is given until reset() or destruction, so blocks stay valid while
-/// a neighbourhood points into them.
+/// One reader's view of a texture's node blocks. Every block it returns stays
+/// valid (pinned) until release() or destruction, since a Sampler's cached
+/// neighbourhoods point into them; the Sampler calls release() (and forgets
+/// its neighbourhoods) before a look-up once heldBlocks() exceeds
+/// Sampler::kMaxHeldBlocks, so a session pins a bounded number of blocks.
 class NodeSession {
 public:
     virtual ~NodeSession() = default;
-    /// The block holding the root.
+    /// The block holding the root (always valid, never counted as held).
     virtual const NodeBlock& top() = 0;
     /// The block whose root is link number `link` of a block's link depth.
     /// An error (e.g. a tile that fails its checksum) ends the look-up with it.
     virtual Result<const NodeBlock*> linked(uint32_t link) = 0;
-    /// Lets go of the blocks held so far (no NodeBlock from before may be used).
+    /// How many distinct blocks other than top() are pinned now.
+    virtual size_t heldBlocks() const { return 0; }
+    /// Lets go of the blocks held so far (no NodeBlock from linked() may be used).
     virtual void release() {}
 };
 
@@ -137,6 +144,9 @@ struct SamplerStats {
 /// Point look-ups with a neighbourhood cache (see the top of this file).
 class Sampler {
 public:
+    /// A session holding more blocks than this is released before the next look-up.
+    static constexpr size_t kMaxHeldBlocks = 256;
+
     explicit Sampler(const TextureAccess& texture);
     ~Sampler();
     Sampler(const Sampler&) = delete;

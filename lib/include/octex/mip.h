@@ -14,6 +14,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 #include "octex/octree.h"
 
@@ -24,5 +26,11 @@ namespace octex {
 /// Returns how many values were computed. Deterministic; changes no held
 /// value, leaf or flag, so no point look-up.
 size_t computeMipValues(Octree& tree);
+
+/// The average above for every node, encoded as computeMipValues() would set
+/// it, but over the leaves alone: mip values already present are ignored.
+/// `bytesPerValue()` bytes per node, indexed by node number. (`uv2oct
+/// --adaptive` uses it for the values of merged leaves and held values.)
+std::vector<uint8_t> nodeAverages(const Octree& tree);
 
 }  // namespace octex

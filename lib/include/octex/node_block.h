@@ -37,10 +37,18 @@ struct NodeHeader {
 };
 static_assert(sizeof(NodeHeader) == 3, "NodeHeader is three bytes");
 
+/// Set bits of each byte value: a table, since the generic x86-64 target has
+/// no popcount instruction and the look-up ranks children at every level.
+struct BitCounts {
+    uint8_t of[256];
+    constexpr BitCounts() : of() {
+        for (int m = 0; m < 256; ++m) of[m] = uint8_t((m & 1) + of[m >> 1]);
+    }
+};
+inline constexpr BitCounts kBitCounts{};
+
 /// How many set bits of `mask` lie below bit c.
-inline uint32_t rankBelow(uint8_t mask, int c) {
-    return uint32_t(__builtin_popcount(unsigned(mask) & ((1u << c) - 1u)));
-}
+inline uint32_t rankBelow(uint8_t mask, int c) { return kBitCounts.of[mask & ((1u << c) - 1u)]; }
 
 /// Node arrays the caller keeps alive.
 struct NodeBlock {

@@ -1,0 +1,462 @@
+// mergeAdaptive: bottom-up merges checked on stored values and on look-ups at
+// probe points; surfaceCentroids: the probes of a bake.
+#include "octex/adaptive.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <utility>
+
+#include "octex/lookup.h"
+#include "octex/mip.h"
+#include "octex/rasterize.h"
+
+namespace octex {
+
+namespace {
+
+using Vec3 = std::array<double, 3>;
+using Value = std::array<uint8_t, 16>;
+
+// The channels of a stored value in its stored encoding scaled to [0,1].
+void storedScaled(const ChannelLayout& layout, const uint8_t* stored, float* out) {
+    decodeValue(layout, stored, out);
+    toStoredSpace(layout, out);
+}
+
+// Largest channel difference; infinite where exactly one of them has no colour.
+double difference(int channels, const float* a, const float* b) {
+    double d = 0.0;
+    for (int c = 0; c < channels; ++c) {
+        if (std::isnan(a[c]) || std::isnan(b[c])) {
+            if (std::isnan(a[c]) != std::isnan(b[c])) return std::numeric_limits<double>::infinity();
+            continue;
+        }
+        d = std::max(d, std::abs(double(a[c]) - double(b[c])));
+    }
+    return d;
+}
+
+// The cell at `depth` offset by (dx, dy, dz) from c, when it is inside the cube.
+std::optional<CellCoord> offsetCell(const CellCoord& c, int dx, int dy, int dz) {
+    const int64_t n = int64_t(1) << c.depth;
+    const int64_t i = int64_t(c.i) + dx, j = int64_t(c.j) + dy, k = int64_t(c.k) + dz;
+    if (i < 0 || j < 0 || k < 0 || i >= n || j >= n || k >= n) return std::nullopt;
+    return CellCoord{c.depth, uint32_t(i), uint32_t(j), uint32_t(k)};
+}
+
+// A node that may become a leaf.
+struct Candidate {
+    CellCoord cell;
+    Octree::NodeIndex node = 0;  // in the tree of the level being merged
+    uint8_t flags = 0;
+};
+
+class Merger {
+public:
+    Merger(const Octree& input, const AdaptiveOptions& options, const OctreeLimits& limits)
+        : m_input(input), m_layout(input.layout()), m_channels(input.layout().channels),
+          m_bytes(input.bytesPerValue()), m_limit(options.tolerance + kAdaptiveFloatSlack),
+          m_limits(limits), m_averages(nodeAverages(input)) {}
+
+    Result<Octree> run(const std::vector<Vec3>& probes, AdaptiveReport& report);
+
+private:
+    // The input's average of the node at `cell` (a node of the input: every
+    // node of a merged tree is one).
+    const uint8_t* average(const CellCoord& cell) const {
+        return &m_averages[size_t(m_input.locate(cell).node) * m_bytes];
+    }
+    Value valueOf(const uint8_t* v) const {
+        Value out{};
+        std::copy(v, v + m_bytes, out.begin());
+        return out;
+    }
+
+    Status sampleProbes(const Octree& tree, const std::vector<size_t>& which, std::vector<float>& out) const;
+    bool valuesReproduced(const Octree& tree, const Candidate& cand) const;
+    std::vector<LeafSample> mergedLeaves(const std::vector<Candidate>& merged, int depth) const;
+    std::vector<CellCoord> heldBeside(const Octree& tree, const std::vector<Candidate>& merged,
+                                      const std::vector<uint64_t>& mergedKeys) const;
+    Result<Octree> build(const std::vector<LeafSample>& leaves, const std::vector<CellCoord>& extraHeld) const;
+    std::vector<size_t> probesNear(const std::vector<CellCoord>& changed, int depth) const;
+    Status mergeLevel(int depth, Octree& tree, AdaptiveLevel& level, uint64_t& checks);
+
+    const Octree& m_input;
+    const ChannelLayout& m_layout;
+    const int m_channels;
+    const size_t m_bytes;
+    const double m_limit;
+    const OctreeLimits m_limits;
+    const std::vector<uint8_t> m_averages;  // nodeAverages(m_input)
+
+    std::vector<Vec3> m_probes;      // inside the cube, sorted
+    std::vector<float> m_reference;  // the input's look-ups at m_probes, stored encoding
+    std::vector<LeafSample> m_leaves;              // the current tree's leaves, depth-first
+    std::unordered_map<uint64_t, Value> m_held;    // cellKey -> held value of the current tree's nodes
+};
+
+Status Merger::sampleProbes(const Octree& tree, const std::vector<size_t>& which, std::vector<float>& out) const {
+    std::vector<double> xyz(which.size() * 3);
+    for (size_t n = 0; n < which.size(); ++n)
+        std::copy(m_probes[which[n]].begin(), m_probes[which[n]].end(), xyz.begin() + ptrdiff_t(3 * n));
+    out.assign(which.size() * size_t(m_channels), 0.0f);
+    const OctreeAccess access(tree);
+    OCTEX_RETURN_IF_ERROR(sampleBatch(access, xyz.data(), which.size(), Filter::Smooth, out.data()));
+    for (size_t n = 0; n < which.size(); ++n) toStoredSpace(m_layout, &out[n * size_t(m_channels)]);
+    return Status::ok();
+}
+
+// Test (1): each present child against the virtual child the merged node
+// gives it, its neighbours at the node's level as they will be.
+bool Merger::valuesReproduced(const Octree& tree, const Candidate& cand) const {
+    // The 3×3×3 cells around the candidate: linear value and coverage.
+    float value[27][4] = {};
+    float coverage[27] = {};
+    for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                const int slot = (dx + 1) + 3 * (dy + 1) + 9 * (dz + 1);
+                const uint8_t* v = nullptr;
+                if (dx == 0 && dy == 0 && dz == 0) {
+                    v = average(cand.cell);
+                } else if (const auto nb = offsetCell(cand.cell, dx, dy, dz)) {
+                    const Octree::Location loc = tree.locate(*nb);
+                    if (loc.kind == Octree::Location::Kind::Node) {
+                        const uint8_t* held = tree.heldValue(loc.node);
+                        v = held ? held : average(loc.cell);
+                    } else if (loc.kind == Octree::Location::Kind::Leaf) {
+                        // A leaf above this level stands in for the virtual cell it makes here.
+                        v = tree.leafValue(loc.node, loc.child);
+                    }
+                }
+                if (!v) continue;
+                decodeValue(m_layout, v, value[slot]);
+                coverage[slot] = 1.0f;
+            }
+    const uint8_t mask = tree.childMask(cand.node);
+    for (int c = 0; c < 8; ++c) {
+        if (!(mask >> c & 1u)) continue;
+        const int side[3] = {(c & 1) ? 1 : -1, (c & 2) ? 1 : -1, (c & 4) ? 1 : -1};
+        double sum[4] = {}, cov = 0.0;
+        for (int t = 0; t < 8; ++t) {
+            const int o[3] = {(t & 1) ? side[0] : 0, (t & 2) ? side[1] : 0, (t & 4) ? side[2] : 0};
+            const double w = ((t & 1) ? 0.25 : 0.75) * ((t & 2) ? 0.25 : 0.75) * ((t & 4) ? 0.25 : 0.75);
+            const int slot = (o[0] + 1) + 3 * (o[1] + 1) + 9 * (o[2] + 1);
+            if (coverage[slot] == 0.0f) continue;
+            for (int ch = 0; ch < m_channels; ++ch) sum[ch] += w * double(value[slot][ch]);
+            cov += w;
+        }
+        float rebuilt[4], stored[4];
+        for (int ch = 0; ch < m_channels; ++ch) rebuilt[ch] = float(sum[ch] / cov);
+        toStoredSpace(m_layout, rebuilt);
+        storedScaled(m_layout, tree.leafValue(cand.node, c), stored);
+        if (difference(m_channels, rebuilt, stored) > m_limit) return false;
+    }
+    return true;
+}
+
+// The current leaves with every merged node's children replaced by the node
+// (children of a candidate are consecutive in depth-first order).
+std::vector<LeafSample> Merger::mergedLeaves(const std::vector<Candidate>& merged, int depth) const {
+    std::unordered_map<uint64_t, const Candidate*> byKey;
+    for (const Candidate& c : merged) byKey.emplace(cellKey(c.cell), &c);
+    std::vector<LeafSample> out;
+    out.reserve(m_leaves.size());
+    uint64_t last = 0;  // the merged node last emitted (keys are never 0)
+    for (const LeafSample& leaf : m_leaves) {
+        if (leaf.cell.depth == depth + 1) {
+            const uint64_t key = cellKey(leaf.cell.parent());
+            const auto it = byKey.find(key);
+            if (it != byKey.end()) {
+                if (key != last) {
+                    LeafSample s;
+                    s.cell = it->second->cell;
+                    s.value = valueOf(average(s.cell));
+                    s.normalFlags = it->second->flags;
+                    out.push_back(s);
+                    last = key;
+                }
+                continue;
+            }
+        }
+        out.push_back(leaf);
+    }
+    return out;
+}
+
+// Nodes at the merged level, beside a merged node, staying nodes, without a held value.
+std::vector<CellCoord> Merger::heldBeside(const Octree& tree, const std::vector<Candidate>& merged,
+                                          const std::vector<uint64_t>& mergedKeys) const {
+    std::vector<CellCoord> out;
+    for (const Candidate& m : merged)
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const auto nb = offsetCell(m.cell, dx, dy, dz);
+                    if (!nb || (dx == 0 && dy == 0 && dz == 0)) continue;
+                    const uint64_t key = cellKey(*nb);
+                    if (std::binary_search(mergedKeys.begin(), mergedKeys.end(), key) || m_held.count(key)) continue;
+                    if (tree.locate(*nb).kind == Octree::Location::Kind::Node) out.push_back(*nb);
+                }
+    std::sort(out.begin(), out.end(), [](const CellCoord& a, const CellCoord& b) { return cellKey(a) < cellKey(b); });
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+}
+
+Result<Octree> Merger::build(const std::vector<LeafSample>& leaves, const std::vector<CellCoord>& extraHeld) const {
+    OCTEX_ASSIGN_OR_RETURN(Octree tree, buildOctree(m_layout, m_input.root(), m_input.maxDepth(),
+                                                    leaves, m_limits));
+    for (const auto& [key, value] : m_held) tree.setHeldValue(tree.locate(cellFromKey(key)).node, value.data());
+    for (const CellCoord& c : extraHeld) tree.setHeldValue(tree.locate(c).node, average(c));
+    return tree;
+}
+
+// The probes whose look-up a change of the cells `changed` (at `depth`) can
+// alter: within two cells of one at that depth, so within one cell of its
+// parent one level up.
+std::vector<size_t> Merger::probesNear(const std::vector<CellCoord>& changed, int depth) const {
+    std::vector<uint64_t> near;
+    near.reserve(changed.size() * 27);
+    for (const CellCoord& c : changed)
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    if (const auto nb = offsetCell(c.parent(), dx, dy, dz)) near.push_back(cellKey(*nb));
+    std::sort(near.begin(), near.end());
+    near.erase(std::unique(near.begin(), near.end()), near.end());
+    std::vector<size_t> out;
+    const RootCube& root = m_input.root();
+    for (size_t n = 0; n < m_probes.size(); ++n)
+        if (std::binary_search(near.begin(), near.end(), cellKey(*root.cellAt(m_probes[n], depth - 1))))
+            out.push_back(n);
+    return out;
+}
+
+Status Merger::mergeLevel(int depth, Octree& tree, AdaptiveLevel& level, uint64_t& checks) {
+    std::vector<Candidate> cands;
+    struct Finder {
+        const Octree& t;
+        int depth;
+        std::vector<Candidate>& out;
+        void node(Octree::NodeIndex n, const CellCoord& cell) {
+            if (cell.depth == depth && t.childMask(n) != 0 && t.interiorMask(n) == 0)
+                out.push_back({cell, n, t.normalFlags(n)});
+        }
+        void leaf(Octree::NodeIndex, int, const CellCoord&, const uint8_t*) {}
+    };
+    tree.visitDepthFirst(Finder{tree, depth, cands});
+    level.depth = depth;
+    level.candidates = cands.size();
+    if (cands.empty()) return Status::ok();
+
+    std::vector<uint8_t> pass(cands.size());
+    tbb::parallel_for(size_t(0), cands.size(), [&](size_t n) { pass[n] = valuesReproduced(tree, cands[n]); });
+    std::vector<Candidate> merged;
+    for (size_t n = 0; n < cands.size(); ++n)
+        if (pass[n]) merged.push_back(cands[n]);
+    level.valueRejected = cands.size() - merged.size();
+
+    // Test (2): merge, check the probes around what changed, revert the
+    // merges a failing probe blames, until none fails.
+    std::vector<CellCoord> changed;
+    for (const Candidate& c : merged) changed.push_back(c.cell);
+    std::vector<uint64_t> keys;
+    std::vector<CellCoord> held;
+    std::vector<LeafSample> leaves;
+    std::optional<Octree> next;
+    std::vector<float> values;
+    const RootCube& root = m_input.root();
+    while (!merged.empty()) {
+        keys.clear();
+        for (const Candidate& c : merged) keys.push_back(cellKey(c.cell));
+        std::sort(keys.begin(), keys.end());
+        held = heldBeside(tree, merged, keys);
+        leaves = mergedLeaves(merged, depth);
+        OCTEX_ASSIGN_OR_RETURN(next, build(leaves, held));
+
+        const std::vector<size_t> which = probesNear(changed, depth);
+        OCTEX_RETURN_IF_ERROR(sampleProbes(*next, which, values));
+        checks += which.size();
+        std::vector<uint64_t> revert;
+        for (size_t n = 0; n < which.size(); ++n) {
+            const float* ref = &m_reference[which[n] * size_t(m_channels)];
+            if (difference(m_channels, &values[n * size_t(m_channels)], ref) <= m_limit) continue;
+            const CellCoord at = *root.cellAt(m_probes[which[n]], depth);
+            // Its own cell, else the merged cells one away, else two away.
+            for (int r = 0; r <= 2; ++r) {
+                size_t found = 0;
+                for (int dz = -r; dz <= r; ++dz)
+                    for (int dy = -r; dy <= r; ++dy)
+                        for (int dx = -r; dx <= r; ++dx) {
+                            if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) != r) continue;
+                            const auto nb = offsetCell(at, dx, dy, dz);
+                            if (!nb || !std::binary_search(keys.begin(), keys.end(), cellKey(*nb))) continue;
+                            revert.push_back(cellKey(*nb));
+                            ++found;
+                        }
+                if (found) break;
+            }
+        }
+        if (revert.empty()) break;
+        std::sort(revert.begin(), revert.end());
+        revert.erase(std::unique(revert.begin(), revert.end()), revert.end());
+        level.lookupReverted += revert.size();
+        changed.clear();
+        std::vector<Candidate> kept;
+        for (const Candidate& c : merged) {
+            if (std::binary_search(revert.begin(), revert.end(), cellKey(c.cell)))
+                changed.push_back(c.cell);
+            else
+                kept.push_back(c);
+        }
+        merged = std::move(kept);
+    }
+    level.merged = merged.size();
+    if (merged.empty()) return Status::ok();
+    m_leaves = std::move(leaves);
+    for (const Candidate& c : merged) m_held.erase(cellKey(c.cell));
+    for (const CellCoord& c : held) m_held.emplace(cellKey(c), valueOf(average(c)));
+    tree = std::move(*next);
+    return Status::ok();
+}
+
+Result<Octree> Merger::run(const std::vector<Vec3>& probes, AdaptiveReport& report) {
+    const RootCube& root = m_input.root();
+    const int maxDepth = m_input.maxDepth();
+    // Probes in a canonical order (Morton at the finest depth, then by
+    // coordinates): coherent for the Sampler, and the result does not depend
+    // on the order they were given in.
+    std::vector<std::pair<uint64_t, Vec3>> sorted;
+    for (const Vec3& p : probes)
+        if (const auto cell = root.cellAt(p, maxDepth)) sorted.emplace_back(mortonEncode(cell->i, cell->j, cell->k), p);
+    std::sort(sorted.begin(), sorted.end());
+    for (const auto& s : sorted) m_probes.push_back(s.second);
+    std::vector<size_t> all(m_probes.size());
+    for (size_t n = 0; n < all.size(); ++n) all[n] = n;
+    OCTEX_RETURN_IF_ERROR(sampleProbes(m_input, all, m_reference));
+
+    struct Collector {
+        const Octree& t;
+        std::vector<LeafSample>& leaves;
+        std::unordered_map<uint64_t, Value>& held;
+        size_t bytes;
+        void node(Octree::NodeIndex n, const CellCoord& cell) {
+            if (const uint8_t* h = t.heldValue(n)) {
+                Value v{};
+                std::copy(h, h + bytes, v.begin());
+                held.emplace(cellKey(cell), v);
+            }
+        }
+        void leaf(Octree::NodeIndex parent, int, const CellCoord& cell, const uint8_t* value) {
+            LeafSample s;
+            s.cell = cell;
+            std::copy(value, value + bytes, s.value.begin());
+            s.normalFlags = t.normalFlags(parent);
+            leaves.push_back(s);
+        }
+    };
+    m_input.visitDepthFirst(Collector{m_input, m_leaves, m_held, m_bytes});
+
+    Octree tree = m_input;
+    uint64_t checks = 0;
+    for (int depth = m_input.stats().deepestLeaf - 1; depth >= 1; --depth) {
+        AdaptiveLevel level;
+        OCTEX_RETURN_IF_ERROR(mergeLevel(depth, tree, level, checks));
+        if (level.candidates) report.levels.push_back(level);
+    }
+    // Mip values of the input stay on the nodes that remain.
+    struct MipCarrier {
+        const Octree& input;
+        Octree& out;
+        void node(Octree::NodeIndex n, const CellCoord& cell) {
+            const Octree::Location loc = input.locate(cell);
+            if (const uint8_t* mip = input.mipValue(loc.node)) out.setMipValue(n, mip);
+        }
+        void leaf(Octree::NodeIndex, int, const CellCoord&, const uint8_t*) {}
+    };
+    if (m_input.stats().mipValues) tree.visitDepthFirst(MipCarrier{m_input, tree});
+
+    std::vector<float> after;
+    OCTEX_RETURN_IF_ERROR(sampleProbes(tree, all, after));
+    double sum = 0.0;
+    for (size_t n = 0; n < all.size(); ++n) {
+        const double d = difference(m_channels, &after[n * size_t(m_channels)], &m_reference[n * size_t(m_channels)]);
+        report.maxLookupChange = std::max(report.maxLookupChange, d);
+        sum += d;
+    }
+    report.meanLookupChange = all.empty() ? 0.0 : sum / double(all.size());
+    report.probes = m_probes.size();
+    report.probeChecks = checks;
+    report.leavesBefore = m_input.leafCount();
+    report.leavesAfter = tree.leafCount();
+    report.heldValuesAdded = tree.stats().heldValues - m_input.stats().heldValues;
+    return tree;
+}
+
+// The rasterizer's colour source giving each surface sample its position.
+class PositionSource final : public ColorSource {
+public:
+    void sample(const SurfaceSample* samples, size_t count, float* out) const override {
+        for (size_t i = 0; i < count; ++i)
+            for (int c = 0; c < 3; ++c) out[4 * i + size_t(c)] = float(samples[i].position[size_t(c)]);
+    }
+};
+
+}  // namespace
+
+Result<Octree> mergeAdaptive(const Octree& tree, const std::vector<Vec3>& probes, const AdaptiveOptions& options,
+                             AdaptiveReport* report, const OctreeLimits& limits) {
+    if (!std::isfinite(options.tolerance) || options.tolerance < 0.0)
+        return invalidArgument("adaptive tolerance " + std::to_string(options.tolerance) +
+                               ": must be finite and >= 0");
+    AdaptiveReport local;
+    Merger merger(tree, options, limits);
+    return merger.run(probes, report ? *report : local);
+}
+
+Result<std::vector<Vec3>> surfaceCentroids(const BakeInput& input, const OctreeLimits& limits) {
+    RasterInput raster;
+    for (size_t pi = 0; pi < input.primitives.size(); ++pi) {
+        const TriangleMesh* mesh = input.primitives[pi].mesh;
+        if (!mesh) return invalidArgument("primitive " + std::to_string(pi) + ": no mesh");
+        for (const auto& t : mesh->triangles) {
+            RasterTriangle tri;
+            for (int v = 0; v < 3; ++v) {
+                const auto& p = mesh->positions[t[size_t(v)]];
+                tri[size_t(v)] = {p[0], p[1], p[2]};
+            }
+            raster.triangles.push_back(tri);
+        }
+    }
+    raster.layout = ChannelLayout{3, SampleType::F32, ColorSpace::Data, Role::Other, false};
+    raster.root = input.root;
+    raster.depth = input.depth;
+    const PositionSource source;
+    raster.color = &source;
+    RasterOptions options;
+    options.samplesPerEdge = 1;  // the centroid rule is exact for a position, linear over each piece
+    options.limits = limits;
+    OCTEX_ASSIGN_OR_RETURN(const Octree centroids, rasterizeSurface(raster, options));
+    std::vector<Vec3> out;
+    out.reserve(centroids.leafCount());
+    struct Collector {
+        const ChannelLayout& layout;
+        std::vector<Vec3>& out;
+        void node(Octree::NodeIndex, const CellCoord&) {}
+        void leaf(Octree::NodeIndex, int, const CellCoord&, const uint8_t* value) {
+            float p[3];
+            decodeValue(layout, value, p);
+            out.push_back({p[0], p[1], p[2]});
+        }
+    };
+    centroids.visitDepthFirst(Collector{centroids.layout(), out});
+    return out;
+}
+
+}  // namespace octex

@@ -1,0 +1,591 @@
+// Sampler: the N×N×N descent with one neighbourhood kept per level, and the nearest descent.
+#include "octex/lookup.h"
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "value_decoder.h"
+
+namespace octex {
+
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// One cell of a neighbourhood: premultiplied linear channels and coverage, and
+// the node it is when it is one (block != nullptr).
+struct Cell {
+    float v[4];
+    float w;
+    uint32_t node;
+    const NodeBlock* block;
+};
+
+struct Tap {
+    int index;
+    float weight;
+};
+
+// Where child i of the next neighbourhood comes from, on one axis: its main
+// parent, which child of it it is (parity), and the parents its virtual value
+// refines.
+struct AxisChild {
+    int main, parity, taps;
+    Tap tap[3];
+};
+
+// The children of one main parent on one axis: kids first..first+count-1.
+struct AxisGroup {
+    int main, first, count;
+    unsigned parities;  // bit p: some kid of the group is child p of its main parent on this axis
+};
+
+template <int N>
+struct AxisTable {
+    AxisChild child[2][N];  // [the point's child bit][child]
+    AxisGroup group[2][N];  // [the point's child bit][group], `groups[b]` of them
+    int groups[2];
+    // The kids that are main parents of the next step when the point's next
+    // child bit is b: kids nextFirst[b] .. nextFirst[b] + nextCount - 1.
+    int nextFirst[2];
+    int nextCount;
+};
+
+// Child indices c = x | y << 1 | z << 2 with x, y, z in the given parity sets.
+struct ChildSets {
+    uint8_t mask[4][4][4];
+    constexpr ChildSets() : mask() {
+        for (unsigned sx = 0; sx < 4; ++sx)
+            for (unsigned sy = 0; sy < 4; ++sy)
+                for (unsigned sz = 0; sz < 4; ++sz)
+                    for (unsigned c = 0; c < 8; ++c)
+                        if ((sx >> (c & 1) & 1) && (sy >> (c >> 1 & 1) & 1) && (sz >> (c >> 2) & 1))
+                            mask[sx][sy][sz] = uint8_t(mask[sx][sy][sz] | 1u << c);
+    }
+};
+constexpr ChildSets kChildSets{};
+
+// The refinement of the degree-(N-1) B-spline per axis: 3/4, 1/4 (N = 3) or
+// 10/16, 5/16, 1/16 (N = 5), the largest weight on the main parent, the next
+// on the parent toward the child's side.
+template <int N>
+AxisTable<N> makeAxisTable() {
+    constexpr int R = N / 2;
+    AxisTable<N> t{};
+    for (int b = 0; b < 2; ++b) {
+        for (int i = 0; i < N; ++i) {
+            const int f = b - R + i;  // the child's index relative to twice the parent centre
+            const int parity = f & 1;
+            const int main = (f - parity) / 2 + R;
+            const int toward = parity ? 1 : -1;
+            AxisChild& a = t.child[b][i];
+            a.main = main;
+            a.parity = parity;
+            if (N == 3) {
+                a.taps = 2;
+                a.tap[0] = {main, 0.75f};
+                a.tap[1] = {main + toward, 0.25f};
+            } else {
+                a.taps = 3;
+                a.tap[0] = {main, 10.0f / 16.0f};
+                a.tap[1] = {main + toward, 5.0f / 16.0f};
+                a.tap[2] = {main - toward, 1.0f / 16.0f};
+            }
+            // Kids of one main parent are consecutive.
+            int& g = t.groups[b];
+            if (i == 0 || t.group[b][g - 1].main != main)
+                t.group[b][g++] = {main, i, 1, 0u};
+            else
+                ++t.group[b][g - 1].count;
+            t.group[b][g - 1].parities |= 1u << parity;
+        }
+        // The next step's main parents are the kids its groups name.
+        t.nextFirst[b] = t.group[b][0].main;
+        t.nextCount = t.group[b][t.groups[b] - 1].main - t.group[b][0].main + 1;
+    }
+    return t;
+}
+
+// The uniform B-spline basis of degree N-1 on the cell holding the point, at
+// local coordinate t in [0, 1], for the N cells around it.
+void basis(int n, double t, float* w) {
+    if (n == 3) {
+        const double s = 1.0 - t;
+        w[0] = float(0.5 * s * s);
+        w[1] = float(0.75 - (t - 0.5) * (t - 0.5));
+        w[2] = float(0.5 * t * t);
+        return;
+    }
+    const double t2 = t * t, t3 = t2 * t, t4 = t3 * t, s = 1.0 - t;
+    w[0] = float(s * s * s * s / 24.0);
+    w[1] = float((-4.0 * t4 + 12.0 * t3 - 6.0 * t2 - 12.0 * t + 11.0) / 24.0);
+    w[2] = float((6.0 * t4 - 12.0 * t3 - 6.0 * t2 + 12.0 * t + 11.0) / 24.0);
+    w[3] = float((-4.0 * t4 + 4.0 * t3 + 6.0 * t2 + 4.0 * t + 1.0) / 24.0);
+    w[4] = float(t4 / 24.0);
+}
+
+template <int N>
+struct Level {
+    std::array<int64_t, 3> centre;
+    bool anyNode;    // some cell the descent goes on from is a node
+    bool anyColour;  // some cell has coverage: virtual cells below may too
+    // No cell has colour, and only the next step's main parents were built
+    // (the other cells are empty or nodes without held values, and stale).
+    bool sparse;
+    Cell cells[N * N * N];
+};
+
+// The neighbourhoods of the last descent, one per level.
+template <int N>
+struct Stack {
+    std::vector<Level<N>> levels;
+    int top = -1;  // deepest level built by the last descent; -1: none
+};
+
+struct PathNode {
+    const NodeBlock* block;
+    uint32_t node;
+};
+
+}  // namespace
+
+struct Sampler::Impl {
+    explicit Impl(const TextureAccess& texture)
+        : info(texture.info()), session(texture.newSession()), decoder(info.layout),
+          depth(info.maxDepth) {}
+
+    TextureInfo info;
+    std::unique_ptr<NodeSession> session;
+    ValueDecoder decoder;
+    int depth;                       // the texture's max depth: q is in cells of this depth
+    std::array<int64_t, 3> q{};      // the point's cell at `depth`
+    std::array<double, 3> units{};   // the point in cells of `depth`
+    std::array<int64_t, 3> lastQ{};  // the previous point's, for the cache
+    Stack<3> smooth;
+    Stack<5> quartic;
+    std::vector<PathNode> path;  // nearest: the nodes of its last descent
+    int pathTop = -1;
+    SamplerStats stats;
+
+    // What lastStencil() reports, built on demand.
+    const Cell* stencilCells = nullptr;
+    int stencilSize = 0, stencilDepth = 0;
+    std::array<int64_t, 3> stencilCentre{};
+    std::array<double, 3> stencilLocal{};
+    mutable Stencil stencil;
+    mutable bool stencilStale = true;
+
+    void forget() {
+        smooth.top = quartic.top = pathTop = -1;
+        stencilCells = nullptr;
+        stencilSize = 0;
+        stencilStale = true;
+    }
+
+    // Levels 0..shared hold the same cells for this point as for the last one.
+    int sharedDepth() const {
+        const uint64_t diff = uint64_t(q[0] ^ lastQ[0]) | uint64_t(q[1] ^ lastQ[1]) |
+                              uint64_t(q[2] ^ lastQ[2]);
+        const int bits = diff ? 64 - __builtin_clzll(diff) : 0;
+        return depth - bits;
+    }
+
+    int childBits(int d) const {
+        const int s = depth - d - 1;
+        return int((q[0] >> s) & 1) | int((q[1] >> s) & 1) << 1 | int((q[2] >> s) & 1) << 2;
+    }
+
+    void setLeaf(Cell& c, const uint8_t* value) const {
+        decoder.decode(value, c.v);
+        for (int ch = decoder.channels(); ch < 4; ++ch) c.v[ch] = 0.0f;
+        c.w = 1.0f;
+        c.block = nullptr;
+    }
+    static void setEmpty(Cell& c) {
+        c.v[0] = c.v[1] = c.v[2] = c.v[3] = 0.0f;
+        c.w = 0.0f;
+        c.block = nullptr;
+    }
+    // A node: its held value at its level, or empty there when it has none.
+    void setNode(Cell& c, const NodeBlock* block, uint32_t node) const {
+        const uint8_t* held = block->heldValues ? block->held(node) : nullptr;
+        if (held)
+            setLeaf(c, held);
+        else
+            setEmpty(c);
+        c.block = block;
+        c.node = node;
+    }
+
+    // The node of interior child `child` of node `parent` at depth d.
+    Result<PathNode> interiorChild(const NodeBlock* block, uint32_t parent, int child, int d) {
+        const uint32_t number = block->child(parent, child);
+        if (block->linkDepth != d) return PathNode{block, number};
+        Result<const NodeBlock*> linked = session->linked(number);
+        if (!linked) return linked.status();
+        return PathNode{*linked, 0};
+    }
+
+    template <int N>
+    void startLevel(Level<N>& level) {
+        constexpr int R = N / 2;
+        level.centre = {0, 0, 0};
+        for (Cell& c : level.cells) setEmpty(c);
+        Cell& root = level.cells[R + N * (R + N * R)];
+        setNode(root, &session->top(), 0);
+        level.anyNode = true;
+        level.anyColour = root.w != 0.0f;
+        level.sparse = false;
+    }
+
+    template <int N>
+    static const AxisTable<N>& axisTable() {
+        static const AxisTable<N> table = makeAxisTable<N>();
+        return table;
+    }
+
+    // Builds level d + 1 from level d around the point.
+    template <int N>
+    Status step(const Level<N>& parents, Level<N>& kids, int d) {
+        if (!parents.anyColour) {
+            Result<bool> colour = kidsHaveColour(parents, d);
+            if (!colour) return colour.status();
+            if (!*colour) return sparseStep(parents, kids, d);
+        }
+        return fullStep(parents, kids, d);
+    }
+
+    // Whether a kid of level d + 1 is a leaf or a node with a held value,
+    // given that level d has no colour (so virtual kids have none).
+    template <int N>
+    Result<bool> kidsHaveColour(const Level<N>& parents, int d) {
+        const AxisTable<N>& table = axisTable<N>();
+        const int bits = childBits(d);
+        const int bx = bits & 1, by = bits >> 1 & 1, bz = bits >> 2 & 1;
+        for (int gz = 0; gz < table.groups[bz]; ++gz) {
+            const AxisGroup& z = table.group[bz][gz];
+            for (int gy = 0; gy < table.groups[by]; ++gy) {
+                const AxisGroup& y = table.group[by][gy];
+                for (int gx = 0; gx < table.groups[bx]; ++gx) {
+                    const AxisGroup& x = table.group[bx][gx];
+                    const Cell& parent = parents.cells[x.main + N * (y.main + N * z.main)];
+                    if (!parent.block) continue;
+                    const NodeHeader& h = parent.block->nodes[parent.node];
+                    const uint8_t kids = kChildSets.mask[x.parities][y.parities][z.parities];
+                    if (h.leafMask & kids) return true;
+                    if (!info.hasHeldValues) continue;
+                    const uint8_t interior = h.interiorMask() & kids;
+                    for (int c = 0; c < 8; ++c) {
+                        if (!(interior >> c & 1u)) continue;
+                        Result<PathNode> child = interiorChild(parent.block, parent.node, c, d);
+                        if (!child) return child.status();
+                        if (child->block->nodes[child->node].hasHeld()) return true;
+                    }
+                }
+            }
+        }
+        return false;
+    }
+
+    // Level d + 1 without colour: only the main parents of the next step.
+    template <int N>
+    Status sparseStep(const Level<N>& parents, Level<N>& kids, int d) {
+        const AxisTable<N>& table = axisTable<N>();
+        const int bits = childBits(d);
+        const int shift = depth - d - 1;
+        for (int a = 0; a < 3; ++a) kids.centre[size_t(a)] = q[size_t(a)] >> shift;
+        kids.sparse = true;
+        kids.anyColour = false;
+        kids.anyNode = false;
+        if (d + 1 >= depth) return Status::ok();  // the last level: nothing below
+        const AxisChild* ax = table.child[bits & 1];
+        const AxisChild* ay = table.child[bits >> 1 & 1];
+        const AxisChild* az = table.child[bits >> 2 & 1];
+        const int next = childBits(d + 1);
+        const int fx = table.nextFirst[next & 1], fy = table.nextFirst[next >> 1 & 1],
+                  fz = table.nextFirst[next >> 2 & 1];
+        const int n = table.nextCount;
+        bool anyNode = false;
+        for (int iz = fz; iz < fz + n; ++iz) {
+            for (int iy = fy; iy < fy + n; ++iy) {
+                for (int ix = fx; ix < fx + n; ++ix) {
+                    Cell& kid = kids.cells[ix + N * (iy + N * iz)];
+                    const Cell& parent = parents.cells[ax[ix].main + N * (ay[iy].main + N * az[iz].main)];
+                    const int c = ax[ix].parity | ay[iy].parity << 1 | az[iz].parity << 2;
+                    if (!parent.block || !(parent.block->nodes[parent.node].interiorMask() >> c & 1u)) {
+                        setEmpty(kid);
+                        continue;
+                    }
+                    Result<PathNode> child = interiorChild(parent.block, parent.node, c, d);
+                    if (!child) return child.status();
+                    setEmpty(kid);
+                    kid.block = child->block;
+                    kid.node = child->node;
+                    anyNode = true;
+                }
+            }
+        }
+        kids.anyNode = anyNode;
+        return Status::ok();
+    }
+
+    // Builds every cell of level d + 1, one main parent at a time: a node's
+    // kids are its children, other kids virtual cells.
+    template <int N>
+    Status fullStep(const Level<N>& parents, Level<N>& kids, int d) {
+        const AxisTable<N>& table = axisTable<N>();
+        const int bits = childBits(d);
+        const int shift = depth - d - 1;
+        for (int a = 0; a < 3; ++a) kids.centre[size_t(a)] = q[size_t(a)] >> shift;
+        const int bx = bits & 1, by = bits >> 1 & 1, bz = bits >> 2 & 1;
+        const AxisChild* ax = table.child[bx];
+        const AxisChild* ay = table.child[by];
+        const AxisChild* az = table.child[bz];
+        bool anyNode = false;
+        for (int gz = 0; gz < table.groups[bz]; ++gz) {
+            const AxisGroup& z = table.group[bz][gz];
+            for (int gy = 0; gy < table.groups[by]; ++gy) {
+                const AxisGroup& y = table.group[by][gy];
+                for (int gx = 0; gx < table.groups[bx]; ++gx) {
+                    const AxisGroup& x = table.group[bx][gx];
+                    const Cell& parent = parents.cells[x.main + N * (y.main + N * z.main)];
+                    if (!parent.block) {
+                        for (int iz = z.first; iz < z.first + z.count; ++iz)
+                            for (int iy = y.first; iy < y.first + y.count; ++iy)
+                                for (int ix = x.first; ix < x.first + x.count; ++ix) {
+                                    Cell& kid = kids.cells[ix + N * (iy + N * iz)];
+                                    if (parents.anyColour)
+                                        refine(parents, ax[ix], ay[iy], az[iz], kid);
+                                    else
+                                        setEmpty(kid);
+                                }
+                        continue;
+                    }
+                    const NodeBlock& block = *parent.block;
+                    const NodeHeader h = block.nodes[parent.node];
+                    for (int iz = z.first; iz < z.first + z.count; ++iz) {
+                        for (int iy = y.first; iy < y.first + y.count; ++iy) {
+                            for (int ix = x.first; ix < x.first + x.count; ++ix) {
+                                Cell& kid = kids.cells[ix + N * (iy + N * iz)];
+                                const int c = ax[ix].parity | ay[iy].parity << 1 | az[iz].parity << 2;
+                                if (!(h.childMask >> c & 1u)) {
+                                    setEmpty(kid);
+                                } else if (h.leafMask >> c & 1u) {
+                                    setLeaf(kid, block.leaf(parent.node, c));
+                                } else {
+                                    Result<PathNode> child = interiorChild(parent.block, parent.node, c, d);
+                                    if (!child) return child.status();
+                                    setNode(kid, child->block, child->node);
+                                    anyNode = true;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        kids.anyNode = anyNode;
+        kids.sparse = false;
+        bool anyColour = false;
+        for (const Cell& c : kids.cells) anyColour |= c.w != 0.0f;
+        kids.anyColour = anyColour;
+        return Status::ok();
+    }
+
+    // A virtual cell: the refinement of the parents around it.
+    template <int N>
+    static void refine(const Level<N>& parents, const AxisChild& ax, const AxisChild& ay,
+                       const AxisChild& az, Cell& out) {
+        float v0 = 0.0f, v1 = 0.0f, v2 = 0.0f, v3 = 0.0f, w = 0.0f;
+        for (int tz = 0; tz < az.taps; ++tz) {
+            for (int ty = 0; ty < ay.taps; ++ty) {
+                const float wyz = ay.tap[ty].weight * az.tap[tz].weight;
+                const Cell* row = &parents.cells[N * (ay.tap[ty].index + N * az.tap[tz].index)];
+                for (int tx = 0; tx < ax.taps; ++tx) {
+                    const Cell& s = row[ax.tap[tx].index];
+                    if (s.w == 0.0f) continue;  // empty: contributes nothing (its colour is 0 too)
+                    const float k = wyz * ax.tap[tx].weight;
+                    v0 += k * s.v[0];
+                    v1 += k * s.v[1];
+                    v2 += k * s.v[2];
+                    v3 += k * s.v[3];
+                    w += k * s.w;
+                }
+            }
+        }
+        out.v[0] = v0;
+        out.v[1] = v1;
+        out.v[2] = v2;
+        out.v[3] = v3;
+        out.w = w;
+        out.block = nullptr;
+    }
+
+    template <int N>
+    Status smoothLookup(Stack<N>& st, float* out) {
+        if (st.levels.empty()) st.levels.resize(size_t(depth) + 1);
+        int d;
+        if (st.top < 0) {
+            startLevel(st.levels[0]);
+            d = 0;
+            ++stats.levelsComputed;
+        } else {
+            const int shared = sharedDepth();
+            d = std::min(shared, st.top);
+            // A sparse level kept only the main parents toward the last point's
+            // next cell; where the next cell differs, rebuild it.
+            if (d == shared && shared < depth && st.levels[size_t(d)].sparse) --d;
+            stats.levelsReused += uint64_t(d) + 1;
+        }
+        st.top = -1;  // until the descent below completes
+        for (; d < depth && st.levels[size_t(d)].anyNode; ++d) {
+            OCTEX_RETURN_IF_ERROR(step(st.levels[size_t(d)], st.levels[size_t(d) + 1], d));
+            ++stats.levelsComputed;
+        }
+        st.top = d;
+
+        const Level<N>& level = st.levels[size_t(d)];
+        if (level.sparse) {  // no colour anywhere in the neighbourhood
+            for (int ch = 0; ch < decoder.channels(); ++ch) out[ch] = kNaN;
+            stencilCells = nullptr;
+            stencilSize = N;
+            stencilDepth = d;
+            stencilCentre = level.centre;
+            stencilStale = true;
+            return Status::ok();
+        }
+        std::array<double, 3> local;
+        float w[3][N];
+        for (int a = 0; a < 3; ++a) {
+            local[size_t(a)] = std::ldexp(units[size_t(a)], d - depth) - double(level.centre[size_t(a)]);
+            basis(N, local[size_t(a)], w[a]);
+        }
+        float v0 = 0.0f, v1 = 0.0f, v2 = 0.0f, v3 = 0.0f, cov = 0.0f;
+        const Cell* c = level.cells;
+        for (int iz = 0; iz < N; ++iz) {
+            for (int iy = 0; iy < N; ++iy) {
+                const float wyz = w[1][iy] * w[2][iz];
+                for (int ix = 0; ix < N; ++ix, ++c) {
+                    if (c->w == 0.0f) continue;
+                    const float k = wyz * w[0][ix];
+                    v0 += k * c->v[0];
+                    v1 += k * c->v[1];
+                    v2 += k * c->v[2];
+                    v3 += k * c->v[3];
+                    cov += k * c->w;
+                }
+            }
+        }
+        const float v[4] = {v0, v1, v2, v3};
+        for (int ch = 0; ch < decoder.channels(); ++ch) out[ch] = cov > 0.0f ? v[ch] / cov : kNaN;
+
+        stencilCells = level.cells;
+        stencilSize = N;
+        stencilDepth = d;
+        stencilCentre = level.centre;
+        stencilLocal = local;
+        stencilStale = true;
+        return Status::ok();
+    }
+
+    Status nearestLookup(float* out) {
+        if (path.empty()) path.resize(size_t(depth) + 1);
+        int d;
+        if (pathTop < 0) {
+            path[0] = {&session->top(), 0};
+            d = 0;
+        } else {
+            d = std::min(sharedDepth(), pathTop);
+        }
+        pathTop = -1;
+        for (;; ++d) {
+            if (d >= depth) return invalidData("a node at the maximum depth " + std::to_string(depth));
+            const PathNode& at = path[size_t(d)];
+            const NodeHeader& h = at.block->nodes[at.node];
+            const int c = childBits(d);
+            if (!(h.childMask >> c & 1u)) {
+                for (int ch = 0; ch < decoder.channels(); ++ch) out[ch] = kNaN;
+                break;
+            }
+            if (h.leafMask >> c & 1u) {
+                decoder.decode(at.block->leaf(at.node, c), out);
+                break;
+            }
+            Result<PathNode> child = interiorChild(at.block, at.node, c, d);
+            if (!child) return child.status();
+            path[size_t(d) + 1] = *child;
+        }
+        pathTop = d;
+        return Status::ok();
+    }
+
+    Status sample(const std::array<double, 3>& p, Filter filter, float* out) {
+        ++stats.lookups;
+        if (session->heldBlocks() > kMaxHeldBlocks) {
+            forget();
+            session->release();
+        }
+        const double cells = std::ldexp(1.0, depth);
+        for (int a = 0; a < 3; ++a) {
+            const double u = info.root.cellUnits(p[size_t(a)], a, depth);
+            if (!(u >= 0.0 && u <= cells)) {  // outside the cube, or NaN
+                for (int ch = 0; ch < decoder.channels(); ++ch) out[ch] = kNaN;
+                return Status::ok();
+            }
+            units[size_t(a)] = u;
+            q[size_t(a)] = std::min(int64_t(u), int64_t(cells) - 1);  // closed at the far faces
+        }
+        Status s;
+        switch (filter) {
+            case Filter::Nearest: s = nearestLookup(out); break;
+            case Filter::Smooth: s = smoothLookup(smooth, out); break;
+            case Filter::Quartic: s = smoothLookup(quartic, out); break;
+            default: s = invalidArgument("unknown filter " + std::to_string(int(filter)));
+        }
+        if (!s) {
+            forget();
+            return s;
+        }
+        lastQ = q;
+        return s;
+    }
+
+    const Stencil& buildStencil() const {
+        if (!stencilStale) return stencil;
+        stencilStale = false;
+        const size_t cells = size_t(stencilSize) * size_t(stencilSize) * size_t(stencilSize);
+        stencil.size = stencilSize;
+        stencil.depth = stencilDepth;
+        stencil.centre = stencilCentre;
+        stencil.local = stencilLocal;
+        stencil.premultiplied.resize(cells);
+        stencil.coverage.resize(cells);
+        for (size_t n = 0; n < cells; ++n) {  // no cells kept: a neighbourhood without colour
+            for (int ch = 0; ch < 4; ++ch)
+                stencil.premultiplied[n][size_t(ch)] = stencilCells ? stencilCells[n].v[ch] : 0.0f;
+            stencil.coverage[n] = stencilCells ? stencilCells[n].w : 0.0f;
+        }
+        return stencil;
+    }
+};
+
+Sampler::Sampler(const TextureAccess& texture) : m_impl(std::make_unique<Impl>(texture)) {}
+Sampler::~Sampler() = default;
+
+const TextureInfo& Sampler::info() const { return m_impl->info; }
+
+Status Sampler::sample(const std::array<double, 3>& p, Filter filter, float* out) {
+    return m_impl->sample(p, filter, out);
+}
+
+const Stencil& Sampler::lastStencil() const { return m_impl->buildStencil(); }
+
+void Sampler::reset() {
+    m_impl->forget();
+    m_impl->session->release();
+}
+
+const SamplerStats& Sampler::stats() const { return m_impl->stats; }
+
+}  // namespace octex

@@ -1,0 +1,46 @@
+// ValueDecoder: decodeValue() with a table for 8-bit samples (internal to the look-up).
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "octex/channels.h"
+
+namespace octex {
+
+/// Decodes stored values to linear floats exactly as decodeValue() does, an
+/// 8-bit sample by table look-up instead of the sRGB curve.
+class ValueDecoder {
+public:
+    explicit ValueDecoder(const ChannelLayout& layout) : m_layout(layout) {
+        if (layout.type != SampleType::U8) return;
+        for (int c = 0; c < layout.channels; ++c) m_table[size_t(c)] = layout.isSrgbChannel(c) ? 1 : 0;
+        ChannelLayout one = layout;
+        one.channels = 1;
+        one.hasAlpha = false;
+        for (int curve = 0; curve < 2; ++curve) {
+            one.space = curve ? ColorSpace::Srgb : ColorSpace::Linear;
+            for (int b = 0; b < 256; ++b) {
+                const uint8_t byte = uint8_t(b);
+                decodeValue(one, &byte, &m_u8[size_t(curve)][size_t(b)]);
+            }
+        }
+    }
+
+    int channels() const { return m_layout.channels; }
+
+    void decode(const uint8_t* stored, float* out) const {
+        if (m_layout.type == SampleType::U8) {
+            for (int c = 0; c < m_layout.channels; ++c) out[c] = m_u8[m_table[size_t(c)]][stored[c]];
+            return;
+        }
+        decodeValue(m_layout, stored, out);
+    }
+
+private:
+    ChannelLayout m_layout;
+    std::array<uint8_t, 4> m_table{};  // per channel: 1 for the sRGB table
+    std::array<std::array<float, 256>, 2> m_u8{};
+};
+
+}  // namespace octex
