@@ -44,12 +44,10 @@ struct AxisGroup {
 template <int N>
 struct AxisTable {
     AxisChild child[2][N];  // [the point's child bit][child]
-    AxisGroup group[2][N];  // [the point's child bit][group], `groups[b]` of them
-    int groups[2];
+    AxisGroup group[2][N / 2 + 1];  // [the point's child bit][main parent]
     // The kids that are main parents of the next step when the point's next
-    // child bit is b: kids nextFirst[b] .. nextFirst[b] + nextCount - 1.
+    // child bit is b: kids nextFirst[b] .. nextFirst[b] + N / 2.
     int nextFirst[2];
-    int nextCount;
 };
 
 // Child indices c = x | y << 1 | z << 2 with x, y, z in the given parity sets.
@@ -74,6 +72,7 @@ AxisTable<N> makeAxisTable() {
     constexpr int R = N / 2;
     AxisTable<N> t{};
     for (int b = 0; b < 2; ++b) {
+        int g = 0;  // groups so far
         for (int i = 0; i < N; ++i) {
             const int f = b - R + i;  // the child's index relative to twice the parent centre
             const int parity = f & 1;
@@ -93,16 +92,14 @@ AxisTable<N> makeAxisTable() {
                 a.tap[2] = {main - toward, 1.0f / 16.0f};
             }
             // Kids of one main parent are consecutive.
-            int& g = t.groups[b];
             if (i == 0 || t.group[b][g - 1].main != main)
                 t.group[b][g++] = {main, i, 1, 0u};
             else
                 ++t.group[b][g - 1].count;
             t.group[b][g - 1].parities |= 1u << parity;
         }
-        // The next step's main parents are the kids its groups name.
+        // The next step's main parents are the kids its groups name: N/2 + 1 of them.
         t.nextFirst[b] = t.group[b][0].main;
-        t.nextCount = t.group[b][t.groups[b] - 1].main - t.group[b][0].main + 1;
     }
     return t;
 }
@@ -153,7 +150,9 @@ struct PathNode {
 struct Sampler::Impl {
     explicit Impl(const TextureAccess& texture)
         : info(texture.info()), session(texture.newSession()), decoder(info.layout),
-          depth(info.maxDepth) {}
+          depth(info.maxDepth) {
+        for (int k = 0; k <= kMaxDepth; ++k) unitScale[size_t(k)] = std::ldexp(1.0, -k);
+    }
 
     TextureInfo info;
     std::unique_ptr<NodeSession> session;
@@ -167,6 +166,9 @@ struct Sampler::Impl {
     std::vector<PathNode> path;  // nearest: the nodes of its last descent
     int pathTop = -1;
     SamplerStats stats;
+    Status failure;                                  // why interiorChild() failed
+    std::array<double, kMaxDepth + 1> unitScale{};  // 2^-k
+
 
     // What lastStencil() reports, built on demand.
     const Cell* stencilCells = nullptr;
@@ -197,8 +199,8 @@ struct Sampler::Impl {
     }
 
     void setLeaf(Cell& c, const uint8_t* value) const {
+        c.v[1] = c.v[2] = c.v[3] = 0.0f;  // the channels a layout lacks stay 0
         decoder.decode(value, c.v);
-        for (int ch = decoder.channels(); ch < 4; ++ch) c.v[ch] = 0.0f;
         c.w = 1.0f;
         c.block = nullptr;
     }
@@ -218,13 +220,21 @@ struct Sampler::Impl {
         c.node = node;
     }
 
-    // The node of interior child `child` of node `parent` at depth d.
-    Result<PathNode> interiorChild(const NodeBlock* block, uint32_t parent, int child, int d) {
+    // The node of interior child `child` of node `parent` at depth d, into
+    // `out`; false with `failure` set when its block cannot be loaded.
+    bool interiorChild(const NodeBlock* block, uint32_t parent, int child, int d, PathNode& out) {
         const uint32_t number = block->child(parent, child);
-        if (block->linkDepth != d) return PathNode{block, number};
+        if (__builtin_expect(block->linkDepth != d, 1)) {
+            out = {block, number};
+            return true;
+        }
         Result<const NodeBlock*> linked = session->linked(number);
-        if (!linked) return linked.status();
-        return PathNode{*linked, 0};
+        if (!linked) {
+            failure = linked.status();
+            return false;
+        }
+        out = {*linked, 0};
+        return true;
     }
 
     template <int N>
@@ -263,11 +273,12 @@ struct Sampler::Impl {
         const AxisTable<N>& table = axisTable<N>();
         const int bits = childBits(d);
         const int bx = bits & 1, by = bits >> 1 & 1, bz = bits >> 2 & 1;
-        for (int gz = 0; gz < table.groups[bz]; ++gz) {
+        constexpr int G = N / 2 + 1;  // main parents per axis
+        for (int gz = 0; gz < G; ++gz) {
             const AxisGroup& z = table.group[bz][gz];
-            for (int gy = 0; gy < table.groups[by]; ++gy) {
+            for (int gy = 0; gy < G; ++gy) {
                 const AxisGroup& y = table.group[by][gy];
-                for (int gx = 0; gx < table.groups[bx]; ++gx) {
+                for (int gx = 0; gx < G; ++gx) {
                     const AxisGroup& x = table.group[bx][gx];
                     const Cell& parent = parents.cells[x.main + N * (y.main + N * z.main)];
                     if (!parent.block) continue;
@@ -278,9 +289,9 @@ struct Sampler::Impl {
                     const uint8_t interior = h.interiorMask() & kids;
                     for (int c = 0; c < 8; ++c) {
                         if (!(interior >> c & 1u)) continue;
-                        Result<PathNode> child = interiorChild(parent.block, parent.node, c, d);
-                        if (!child) return child.status();
-                        if (child->block->nodes[child->node].hasHeld()) return true;
+                        PathNode child;
+                        if (!interiorChild(parent.block, parent.node, c, d, child)) return failure;
+                        if (child.block->nodes[child.node].hasHeld()) return true;
                     }
                 }
             }
@@ -305,7 +316,7 @@ struct Sampler::Impl {
         const int next = childBits(d + 1);
         const int fx = table.nextFirst[next & 1], fy = table.nextFirst[next >> 1 & 1],
                   fz = table.nextFirst[next >> 2 & 1];
-        const int n = table.nextCount;
+        constexpr int n = N / 2 + 1;  // main parents per axis of the next step
         bool anyNode = false;
         for (int iz = fz; iz < fz + n; ++iz) {
             for (int iy = fy; iy < fy + n; ++iy) {
@@ -317,11 +328,11 @@ struct Sampler::Impl {
                         setEmpty(kid);
                         continue;
                     }
-                    Result<PathNode> child = interiorChild(parent.block, parent.node, c, d);
-                    if (!child) return child.status();
+                    PathNode child;
+                    if (!interiorChild(parent.block, parent.node, c, d, child)) return failure;
                     setEmpty(kid);
-                    kid.block = child->block;
-                    kid.node = child->node;
+                    kid.block = child.block;
+                    kid.node = child.node;
                     anyNode = true;
                 }
             }
@@ -343,11 +354,12 @@ struct Sampler::Impl {
         const AxisChild* ay = table.child[by];
         const AxisChild* az = table.child[bz];
         bool anyNode = false;
-        for (int gz = 0; gz < table.groups[bz]; ++gz) {
+        constexpr int G = N / 2 + 1;  // main parents per axis
+        for (int gz = 0; gz < G; ++gz) {
             const AxisGroup& z = table.group[bz][gz];
-            for (int gy = 0; gy < table.groups[by]; ++gy) {
+            for (int gy = 0; gy < G; ++gy) {
                 const AxisGroup& y = table.group[by][gy];
-                for (int gx = 0; gx < table.groups[bx]; ++gx) {
+                for (int gx = 0; gx < G; ++gx) {
                     const AxisGroup& x = table.group[bx][gx];
                     const Cell& parent = parents.cells[x.main + N * (y.main + N * z.main)];
                     if (!parent.block) {
@@ -374,9 +386,10 @@ struct Sampler::Impl {
                                 } else if (h.leafMask >> c & 1u) {
                                     setLeaf(kid, block.leaf(parent.node, c));
                                 } else {
-                                    Result<PathNode> child = interiorChild(parent.block, parent.node, c, d);
-                                    if (!child) return child.status();
-                                    setNode(kid, child->block, child->node);
+                                    PathNode child;
+                                    if (!interiorChild(parent.block, parent.node, c, d, child))
+                                        return failure;
+                                    setNode(kid, child.block, child.node);
                                     anyNode = true;
                                 }
                             }
@@ -458,7 +471,8 @@ struct Sampler::Impl {
         std::array<double, 3> local;
         float w[3][N];
         for (int a = 0; a < 3; ++a) {
-            local[size_t(a)] = std::ldexp(units[size_t(a)], d - depth) - double(level.centre[size_t(a)]);
+            // Scaling by a power of two is exact: the same units as cellUnits at depth d.
+            local[size_t(a)] = units[size_t(a)] * unitScale[size_t(depth - d)] - double(level.centre[size_t(a)]);
             basis(N, local[size_t(a)], w[a]);
         }
         float v0 = 0.0f, v1 = 0.0f, v2 = 0.0f, v3 = 0.0f, cov = 0.0f;
@@ -512,9 +526,7 @@ struct Sampler::Impl {
                 decoder.decode(at.block->leaf(at.node, c), out);
                 break;
             }
-            Result<PathNode> child = interiorChild(at.block, at.node, c, d);
-            if (!child) return child.status();
-            path[size_t(d) + 1] = *child;
+            if (!interiorChild(at.block, at.node, c, d, path[size_t(d) + 1])) return failure;
         }
         pathTop = d;
         return Status::ok();
@@ -526,7 +538,7 @@ struct Sampler::Impl {
             forget();
             session->release();
         }
-        const double cells = std::ldexp(1.0, depth);
+        const double cells = unitScale[0] / unitScale[size_t(depth)];
         for (int a = 0; a < 3; ++a) {
             const double u = info.root.cellUnits(p[size_t(a)], a, depth);
             if (!(u >= 0.0 && u <= cells)) {  // outside the cube, or NaN
