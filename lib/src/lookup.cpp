@@ -104,6 +104,61 @@ AxisTable<N> makeAxisTable() {
     return t;
 }
 
+// The same per step, flattened over the N×N×N kids for each of the 8 ways the
+// point's child bits can fall: loops of fixed length with no nesting.
+template <int N>
+struct StepTable {
+    static constexpr int kCells = N * N * N;
+    static constexpr int kMains = (N / 2 + 1) * (N / 2 + 1) * (N / 2 + 1);
+    struct Kid {
+        uint8_t parent, child;  // the main parent (a cell of the level above) and which child
+        uint8_t x, y, z;        // the kid's position, for its virtual value
+    };
+    struct Main {
+        uint8_t parent, kids;  // a main parent and the mask of its children among the kids
+    };
+    struct Next {
+        uint8_t kid, parent, child;  // a main parent of the next step, and where it comes from
+    };
+    AxisTable<N> axis;
+    Kid kid[8][kCells];        // [bits]
+    Main main[8][kMains];      // [bits]
+    Next next[8][8][kMains];   // [bits][the next step's bits]
+};
+
+template <int N>
+StepTable<N> makeStepTable() {
+    StepTable<N> t{};
+    t.axis = makeAxisTable<N>();
+    constexpr int G = N / 2 + 1;
+    for (int bits = 0; bits < 8; ++bits) {
+        const AxisChild* a[3] = {t.axis.child[bits & 1], t.axis.child[bits >> 1 & 1],
+                                 t.axis.child[bits >> 2 & 1]};
+        for (int k = 0; k < StepTable<N>::kCells; ++k) {
+            const int x = k % N, y = k / N % N, z = k / (N * N);
+            t.kid[bits][k] = {uint8_t(a[0][x].main + N * (a[1][y].main + N * a[2][z].main)),
+                              uint8_t(a[0][x].parity | a[1][y].parity << 1 | a[2][z].parity << 2),
+                              uint8_t(x), uint8_t(y), uint8_t(z)};
+        }
+        const AxisGroup* g[3] = {t.axis.group[bits & 1], t.axis.group[bits >> 1 & 1],
+                                 t.axis.group[bits >> 2 & 1]};
+        for (int m = 0; m < StepTable<N>::kMains; ++m) {
+            const AxisGroup &gx = g[0][m % G], &gy = g[1][m / G % G], &gz = g[2][m / (G * G)];
+            t.main[bits][m] = {uint8_t(gx.main + N * (gy.main + N * gz.main)),
+                               kChildSets.mask[gx.parities][gy.parities][gz.parities]};
+        }
+        for (int next = 0; next < 8; ++next) {
+            const int f[3] = {t.axis.nextFirst[next & 1], t.axis.nextFirst[next >> 1 & 1],
+                              t.axis.nextFirst[next >> 2 & 1]};
+            for (int m = 0; m < StepTable<N>::kMains; ++m) {
+                const int kid = (f[0] + m % G) + N * ((f[1] + m / G % G) + N * (f[2] + m / (G * G)));
+                t.next[bits][next][m] = {uint8_t(kid), t.kid[bits][kid].parent, t.kid[bits][kid].child};
+            }
+        }
+    }
+    return t;
+}
+
 // The uniform B-spline basis of degree N-1 on the cell holding the point, at
 // local coordinate t in [0, 1], for the N cells around it.
 void basis(int n, double t, float* w) {
@@ -222,7 +277,8 @@ struct Sampler::Impl {
 
     // The node of interior child `child` of node `parent` at depth d, into
     // `out`; false with `failure` set when its block cannot be loaded.
-    bool interiorChild(const NodeBlock* block, uint32_t parent, int child, int d, PathNode& out) {
+    __attribute__((always_inline)) bool interiorChild(const NodeBlock* block, uint32_t parent,
+                                                      int child, int d, PathNode& out) {
         const uint32_t number = block->child(parent, child);
         if (__builtin_expect(block->linkDepth != d, 1)) {
             out = {block, number};
@@ -250,160 +306,116 @@ struct Sampler::Impl {
     }
 
     template <int N>
-    static const AxisTable<N>& axisTable() {
-        static const AxisTable<N> table = makeAxisTable<N>();
+    static const StepTable<N>& stepTable() {
+        static const StepTable<N> table = makeStepTable<N>();
         return table;
     }
 
-    // Builds level d + 1 from level d around the point.
+    // Builds level d + 1 from level d around the point; false with `failure`
+    // set when a block cannot be loaded.
     template <int N>
-    Status step(const Level<N>& parents, Level<N>& kids, int d) {
+    bool step(const Level<N>& parents, Level<N>& kids, int d) {
+        const StepTable<N>& table = stepTable<N>();
+        const int bits = childBits(d);
+        const int shift = depth - d - 1;
+        for (int a = 0; a < 3; ++a) kids.centre[size_t(a)] = q[size_t(a)] >> shift;
         if (!parents.anyColour) {
-            Result<bool> colour = kidsHaveColour(parents, d);
-            if (!colour) return colour.status();
-            if (!*colour) return sparseStep(parents, kids, d);
+            bool colour;
+            if (!kidsHaveColour(table.main[bits], parents, d, colour)) return false;
+            if (!colour) return sparseStep(table, bits, parents, kids, d);
         }
-        return fullStep(parents, kids, d);
+        return fullStep(table, bits, parents, kids, d);
     }
 
     // Whether a kid of level d + 1 is a leaf or a node with a held value,
     // given that level d has no colour (so virtual kids have none).
     template <int N>
-    Result<bool> kidsHaveColour(const Level<N>& parents, int d) {
-        const AxisTable<N>& table = axisTable<N>();
-        const int bits = childBits(d);
-        const int bx = bits & 1, by = bits >> 1 & 1, bz = bits >> 2 & 1;
-        constexpr int G = N / 2 + 1;  // main parents per axis
-        for (int gz = 0; gz < G; ++gz) {
-            const AxisGroup& z = table.group[bz][gz];
-            for (int gy = 0; gy < G; ++gy) {
-                const AxisGroup& y = table.group[by][gy];
-                for (int gx = 0; gx < G; ++gx) {
-                    const AxisGroup& x = table.group[bx][gx];
-                    const Cell& parent = parents.cells[x.main + N * (y.main + N * z.main)];
-                    if (!parent.block) continue;
-                    const NodeHeader& h = parent.block->nodes[parent.node];
-                    const uint8_t kids = kChildSets.mask[x.parities][y.parities][z.parities];
-                    if (h.leafMask & kids) return true;
-                    if (!info.hasHeldValues) continue;
-                    const uint8_t interior = h.interiorMask() & kids;
-                    for (int c = 0; c < 8; ++c) {
-                        if (!(interior >> c & 1u)) continue;
-                        PathNode child;
-                        if (!interiorChild(parent.block, parent.node, c, d, child)) return failure;
-                        if (child.block->nodes[child.node].hasHeld()) return true;
-                    }
-                }
+    bool kidsHaveColour(const typename StepTable<N>::Main* mains, const Level<N>& parents, int d,
+                        bool& colour) {
+        colour = true;
+        for (int m = 0; m < StepTable<N>::kMains; ++m) {
+            const Cell& parent = parents.cells[mains[m].parent];
+            if (!parent.block) continue;
+            const NodeHeader& h = parent.block->nodes[parent.node];
+            if (h.leafMask & mains[m].kids) return true;
+            if (!info.hasHeldValues) continue;
+            const uint8_t interior = h.interiorMask() & mains[m].kids;
+            for (int c = 0; c < 8; ++c) {
+                if (!(interior >> c & 1u)) continue;
+                PathNode child;
+                if (!interiorChild(parent.block, parent.node, c, d, child)) return false;
+                if (child.block->nodes[child.node].hasHeld()) return true;
             }
         }
-        return false;
+        colour = false;
+        return true;
     }
 
     // Level d + 1 without colour: only the main parents of the next step.
     template <int N>
-    Status sparseStep(const Level<N>& parents, Level<N>& kids, int d) {
-        const AxisTable<N>& table = axisTable<N>();
-        const int bits = childBits(d);
-        const int shift = depth - d - 1;
-        for (int a = 0; a < 3; ++a) kids.centre[size_t(a)] = q[size_t(a)] >> shift;
+    bool sparseStep(const StepTable<N>& table, int bits, const Level<N>& parents, Level<N>& kids,
+                    int d) {
         kids.sparse = true;
         kids.anyColour = false;
         kids.anyNode = false;
-        if (d + 1 >= depth) return Status::ok();  // the last level: nothing below
-        const AxisChild* ax = table.child[bits & 1];
-        const AxisChild* ay = table.child[bits >> 1 & 1];
-        const AxisChild* az = table.child[bits >> 2 & 1];
-        const int next = childBits(d + 1);
-        const int fx = table.nextFirst[next & 1], fy = table.nextFirst[next >> 1 & 1],
-                  fz = table.nextFirst[next >> 2 & 1];
-        constexpr int n = N / 2 + 1;  // main parents per axis of the next step
+        if (d + 1 >= depth) return true;  // the last level: nothing below
+        const typename StepTable<N>::Next* next = table.next[bits][childBits(d + 1)];
         bool anyNode = false;
-        for (int iz = fz; iz < fz + n; ++iz) {
-            for (int iy = fy; iy < fy + n; ++iy) {
-                for (int ix = fx; ix < fx + n; ++ix) {
-                    Cell& kid = kids.cells[ix + N * (iy + N * iz)];
-                    const Cell& parent = parents.cells[ax[ix].main + N * (ay[iy].main + N * az[iz].main)];
-                    const int c = ax[ix].parity | ay[iy].parity << 1 | az[iz].parity << 2;
-                    if (!parent.block || !(parent.block->nodes[parent.node].interiorMask() >> c & 1u)) {
-                        setEmpty(kid);
-                        continue;
-                    }
-                    PathNode child;
-                    if (!interiorChild(parent.block, parent.node, c, d, child)) return failure;
+        for (int m = 0; m < StepTable<N>::kMains; ++m) {
+            Cell& kid = kids.cells[next[m].kid];  // only its node matters in a sparse level
+            const Cell& parent = parents.cells[next[m].parent];
+            const int c = next[m].child;
+            kid.block = nullptr;
+            if (!parent.block || !(parent.block->nodes[parent.node].interiorMask() >> c & 1u)) continue;
+            PathNode child;
+            if (!interiorChild(parent.block, parent.node, c, d, child)) return false;
+            kid.block = child.block;
+            kid.node = child.node;
+            anyNode = true;
+        }
+        kids.anyNode = anyNode;
+        return true;
+    }
+
+    // Builds every cell of level d + 1: a node's kids are its children, other
+    // kids virtual cells.
+    template <int N>
+    bool fullStep(const StepTable<N>& table, int bits, const Level<N>& parents, Level<N>& kids,
+                  int d) {
+        const typename StepTable<N>::Kid* source = table.kid[bits];
+        const AxisChild* ax = table.axis.child[bits & 1];
+        const AxisChild* ay = table.axis.child[bits >> 1 & 1];
+        const AxisChild* az = table.axis.child[bits >> 2 & 1];
+        bool anyNode = false, anyColour = false;
+        for (int k = 0; k < StepTable<N>::kCells; ++k) {
+            Cell& kid = kids.cells[k];
+            const typename StepTable<N>::Kid& from = source[k];
+            const Cell& parent = parents.cells[from.parent];
+            if (!parent.block) {
+                if (parents.anyColour)
+                    refine(parents, ax[from.x], ay[from.y], az[from.z], kid);
+                else
                     setEmpty(kid);
-                    kid.block = child.block;
-                    kid.node = child.node;
+            } else {
+                const NodeHeader& h = parent.block->nodes[parent.node];
+                const int c = from.child;
+                if (!(h.childMask >> c & 1u)) {
+                    setEmpty(kid);
+                } else if (h.leafMask >> c & 1u) {
+                    setLeaf(kid, parent.block->leaf(parent.node, c));
+                } else {
+                    PathNode child;
+                    if (!interiorChild(parent.block, parent.node, c, d, child)) return false;
+                    setNode(kid, child.block, child.node);
                     anyNode = true;
                 }
             }
+            anyColour |= kid.w != 0.0f;
         }
         kids.anyNode = anyNode;
-        return Status::ok();
-    }
-
-    // Builds every cell of level d + 1, one main parent at a time: a node's
-    // kids are its children, other kids virtual cells.
-    template <int N>
-    Status fullStep(const Level<N>& parents, Level<N>& kids, int d) {
-        const AxisTable<N>& table = axisTable<N>();
-        const int bits = childBits(d);
-        const int shift = depth - d - 1;
-        for (int a = 0; a < 3; ++a) kids.centre[size_t(a)] = q[size_t(a)] >> shift;
-        const int bx = bits & 1, by = bits >> 1 & 1, bz = bits >> 2 & 1;
-        const AxisChild* ax = table.child[bx];
-        const AxisChild* ay = table.child[by];
-        const AxisChild* az = table.child[bz];
-        bool anyNode = false;
-        constexpr int G = N / 2 + 1;  // main parents per axis
-        for (int gz = 0; gz < G; ++gz) {
-            const AxisGroup& z = table.group[bz][gz];
-            for (int gy = 0; gy < G; ++gy) {
-                const AxisGroup& y = table.group[by][gy];
-                for (int gx = 0; gx < G; ++gx) {
-                    const AxisGroup& x = table.group[bx][gx];
-                    const Cell& parent = parents.cells[x.main + N * (y.main + N * z.main)];
-                    if (!parent.block) {
-                        for (int iz = z.first; iz < z.first + z.count; ++iz)
-                            for (int iy = y.first; iy < y.first + y.count; ++iy)
-                                for (int ix = x.first; ix < x.first + x.count; ++ix) {
-                                    Cell& kid = kids.cells[ix + N * (iy + N * iz)];
-                                    if (parents.anyColour)
-                                        refine(parents, ax[ix], ay[iy], az[iz], kid);
-                                    else
-                                        setEmpty(kid);
-                                }
-                        continue;
-                    }
-                    const NodeBlock& block = *parent.block;
-                    const NodeHeader h = block.nodes[parent.node];
-                    for (int iz = z.first; iz < z.first + z.count; ++iz) {
-                        for (int iy = y.first; iy < y.first + y.count; ++iy) {
-                            for (int ix = x.first; ix < x.first + x.count; ++ix) {
-                                Cell& kid = kids.cells[ix + N * (iy + N * iz)];
-                                const int c = ax[ix].parity | ay[iy].parity << 1 | az[iz].parity << 2;
-                                if (!(h.childMask >> c & 1u)) {
-                                    setEmpty(kid);
-                                } else if (h.leafMask >> c & 1u) {
-                                    setLeaf(kid, block.leaf(parent.node, c));
-                                } else {
-                                    PathNode child;
-                                    if (!interiorChild(parent.block, parent.node, c, d, child))
-                                        return failure;
-                                    setNode(kid, child.block, child.node);
-                                    anyNode = true;
-                                }
-                            }
-                        }
-                    }
-                }
-            }
-        }
-        kids.anyNode = anyNode;
-        kids.sparse = false;
-        bool anyColour = false;
-        for (const Cell& c : kids.cells) anyColour |= c.w != 0.0f;
         kids.anyColour = anyColour;
-        return Status::ok();
+        kids.sparse = false;
+        return true;
     }
 
     // A virtual cell: the refinement of the parents around it.
@@ -453,7 +465,7 @@ struct Sampler::Impl {
         }
         st.top = -1;  // until the descent below completes
         for (; d < depth && st.levels[size_t(d)].anyNode; ++d) {
-            OCTEX_RETURN_IF_ERROR(step(st.levels[size_t(d)], st.levels[size_t(d) + 1], d));
+            if (!step(st.levels[size_t(d)], st.levels[size_t(d) + 1], d)) return failure;
             ++stats.levelsComputed;
         }
         st.top = d;
@@ -480,8 +492,7 @@ struct Sampler::Impl {
         for (int iz = 0; iz < N; ++iz) {
             for (int iy = 0; iy < N; ++iy) {
                 const float wyz = w[1][iy] * w[2][iz];
-                for (int ix = 0; ix < N; ++ix, ++c) {
-                    if (c->w == 0.0f) continue;
+                for (int ix = 0; ix < N; ++ix, ++c) {  // an empty cell adds zeros
                     const float k = wyz * w[0][ix];
                     v0 += k * c->v[0];
                     v1 += k * c->v[1];

@@ -1,8 +1,11 @@
 // What look-ups read and how many are run at once: OctreeAccess, sampleBatch, toStoredSpace.
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "octex/lookup.h"
 #include "octex/octree.h"
@@ -40,16 +43,49 @@ std::unique_ptr<NodeSession> OctreeAccess::newSession() const {
     return std::make_unique<OctreeSession>(m_block);
 }
 
+namespace {
+// Points in the order to visit them: by the Morton code of their cell at the
+// texture's depth (points outside the cube last, in their given order).
+std::vector<uint32_t> coherentOrder(const TextureInfo& info, const double* xyz, size_t count) {
+    struct Key {
+        uint64_t morton;
+        uint32_t index;
+        bool operator<(const Key& o) const { return morton != o.morton ? morton < o.morton : index < o.index; }
+    };
+    std::vector<Key> keys(count);
+    const double cells = std::ldexp(1.0, info.maxDepth);
+    tbb::parallel_for(size_t(0), count, [&](size_t n) {
+        uint32_t ijk[3];
+        bool inside = true;
+        for (int a = 0; a < 3; ++a) {
+            const double u = info.root.cellUnits(xyz[3 * n + size_t(a)], a, info.maxDepth);
+            inside = inside && u >= 0.0 && u <= cells;
+            ijk[a] = inside ? uint32_t(std::min(u, cells - 1.0)) : 0u;
+        }
+        keys[n] = {inside ? mortonEncode(ijk[0], ijk[1], ijk[2]) : ~uint64_t(0), uint32_t(n)};
+    });
+    tbb::parallel_sort(keys.begin(), keys.end());
+    std::vector<uint32_t> order(count);
+    for (size_t n = 0; n < count; ++n) order[n] = keys[n].index;
+    return order;
+}
+}  // namespace
+
 Status sampleBatch(const TextureAccess& texture, const double* xyz, size_t count, Filter filter,
                    float* out, const BatchOptions& options) {
+    if (count > std::numeric_limits<uint32_t>::max())
+        return invalidArgument("more than 2^32 points in one batch");
     const size_t perTask = std::max<size_t>(options.pointsPerTask, 1);
     const size_t tasks = (count + perTask - 1) / perTask;
     const size_t channels = texture.info().layout.channels;
+    const std::vector<uint32_t> order =
+            options.reorder ? coherentOrder(texture.info(), xyz, count) : std::vector<uint32_t>();
     std::vector<Status> failures(tasks);
     tbb::parallel_for(size_t(0), tasks, [&](size_t task) {
         Sampler sampler(texture);
         const size_t end = std::min(count, (task + 1) * perTask);
-        for (size_t n = task * perTask; n < end; ++n) {
+        for (size_t visit = task * perTask; visit < end; ++visit) {
+            const size_t n = order.empty() ? visit : order[visit];
             Status s = sampler.sample({xyz[3 * n], xyz[3 * n + 1], xyz[3 * n + 2]}, filter,
                                       out + n * channels);
             if (!s) {
@@ -58,7 +94,7 @@ Status sampleBatch(const TextureAccess& texture, const double* xyz, size_t count
             }
         }
     });
-    // The first failure in point order, whatever order the tasks ran in.
+    // The first failure in visiting order, whatever order the tasks ran in.
     for (Status& s : failures)
         if (!s) return s;
     return Status::ok();

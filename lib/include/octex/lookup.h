@@ -177,11 +177,18 @@ struct BatchOptions {
     /// Points per task: consecutive points share one Sampler, so they keep
     /// the benefit of coherent order.
     size_t pointsPerTask = 4096;
+    /// Visit the points along a Morton curve of the texture's cells (a
+    /// parallel sort) instead of in the order given: random points then
+    /// share most of their descents, as a renderer's coherent rays do. The
+    /// values are the same either way; leave it on unless the points already
+    /// come in a coherent order.
+    bool reorder = true;
 };
 
 /// Looks up `count` points (x y z each, consecutive) into out (channels
-/// floats each), in parallel on the oneTBB arena of the caller. The values do
-/// not depend on the number of threads.
+/// floats each, in the order of the points), in parallel on the oneTBB arena
+/// of the caller. The values do not depend on the number of threads or on
+/// `options`: each look-up is the same as Sampler::sample()'s.
 Status sampleBatch(const TextureAccess& texture, const double* xyz, size_t count, Filter filter,
                    float* out, const BatchOptions& options = {});
 
