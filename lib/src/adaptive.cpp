@@ -72,6 +72,8 @@ private:
     const uint8_t* average(const CellCoord& cell) const {
         return &m_averages[size_t(m_input.locate(cell).node) * m_bytes];
     }
+    // The same for node n of the tree being merged (m_inputNode maps it).
+    const uint8_t* averageOfNode(Octree::NodeIndex n) const { return &m_averages[size_t(m_inputNode[n]) * m_bytes]; }
     Value valueOf(const uint8_t* v) const {
         Value out{};
         std::copy(v, v + m_bytes, out.begin());
@@ -80,9 +82,10 @@ private:
 
     Status sampleProbes(const Octree& tree, const std::vector<size_t>& which, std::vector<float>& out) const;
     bool valuesReproduced(const Octree& tree, const Candidate& cand) const;
-    std::vector<LeafSample> mergedLeaves(const std::vector<Candidate>& merged, int depth) const;
+    std::vector<LeafSample> mergedLeaves(const std::vector<Candidate>& merged) const;
     std::vector<CellCoord> heldBeside(const Octree& tree, const std::vector<Candidate>& merged,
-                                      const std::vector<uint64_t>& mergedKeys) const;
+                                      const std::vector<uint64_t>& mergedKeys,
+                                      const std::vector<std::pair<uint64_t, Octree::NodeIndex>>& levelNodes) const;
     Result<Octree> build(const std::vector<LeafSample>& leaves, const std::vector<CellCoord>& extraHeld) const;
     std::vector<size_t> probesNear(const std::vector<CellCoord>& changed, int depth) const;
     Status mergeLevel(int depth, Octree& tree, AdaptiveLevel& level, uint64_t& checks);
@@ -99,6 +102,7 @@ private:
     std::vector<float> m_reference;  // the input's look-ups at m_probes, stored encoding
     std::vector<LeafSample> m_leaves;              // the current tree's leaves, depth-first
     std::unordered_map<uint64_t, Value> m_held;    // cellKey -> held value of the current tree's nodes
+    std::vector<Octree::NodeIndex> m_inputNode;    // per node of the current tree: the input's node of its cell
 };
 
 Status Merger::sampleProbes(const Octree& tree, const std::vector<size_t>& which, std::vector<float>& out) const {
@@ -124,12 +128,12 @@ bool Merger::valuesReproduced(const Octree& tree, const Candidate& cand) const {
                 const int slot = (dx + 1) + 3 * (dy + 1) + 9 * (dz + 1);
                 const uint8_t* v = nullptr;
                 if (dx == 0 && dy == 0 && dz == 0) {
-                    v = average(cand.cell);
+                    v = averageOfNode(cand.node);
                 } else if (const auto nb = offsetCell(cand.cell, dx, dy, dz)) {
                     const Octree::Location loc = tree.locate(*nb);
                     if (loc.kind == Octree::Location::Kind::Node) {
                         const uint8_t* held = tree.heldValue(loc.node);
-                        v = held ? held : average(loc.cell);
+                        v = held ? held : averageOfNode(loc.node);
                     } else if (loc.kind == Octree::Location::Kind::Leaf) {
                         // A leaf above this level stands in for the virtual cell it makes here.
                         v = tree.leafValue(loc.node, loc.child);
@@ -163,47 +167,54 @@ bool Merger::valuesReproduced(const Octree& tree, const Candidate& cand) const {
 
 // The current leaves with every merged node's children replaced by the node
 // (children of a candidate are consecutive in depth-first order).
-std::vector<LeafSample> Merger::mergedLeaves(const std::vector<Candidate>& merged, int depth) const {
-    std::unordered_map<uint64_t, const Candidate*> byKey;
-    for (const Candidate& c : merged) byKey.emplace(cellKey(c.cell), &c);
+std::vector<LeafSample> Merger::mergedLeaves(const std::vector<Candidate>& merged) const {
+    // Both lists are in depth-first order: walk them together.
     std::vector<LeafSample> out;
     out.reserve(m_leaves.size());
-    uint64_t last = 0;  // the merged node last emitted (keys are never 0)
+    size_t k = 0;
+    bool emitted = false;  // merged[k] is in `out`
     for (const LeafSample& leaf : m_leaves) {
-        if (leaf.cell.depth == depth + 1) {
-            const uint64_t key = cellKey(leaf.cell.parent());
-            const auto it = byKey.find(key);
-            if (it != byKey.end()) {
-                if (key != last) {
-                    LeafSample s;
-                    s.cell = it->second->cell;
-                    s.value = valueOf(average(s.cell));
-                    s.normalFlags = it->second->flags;
-                    out.push_back(s);
-                    last = key;
-                }
-                continue;
+        while (k < merged.size() && depthFirstLess(merged[k].cell, leaf.cell) && !contains(merged[k].cell, leaf.cell)) {
+            ++k;
+            emitted = false;
+        }
+        if (k < merged.size() && contains(merged[k].cell, leaf.cell)) {
+            if (!emitted) {
+                LeafSample s;
+                s.cell = merged[k].cell;
+                s.value = valueOf(averageOfNode(merged[k].node));
+                s.normalFlags = merged[k].flags;
+                out.push_back(s);
+                emitted = true;
             }
+            continue;
         }
         out.push_back(leaf);
     }
     return out;
 }
 
-// Nodes at the merged level, beside a merged node, staying nodes, without a held value.
+// Nodes at the merged level (levelNodes: their keys and numbers, sorted),
+// beside a merged node, staying nodes, without a held value.
 std::vector<CellCoord> Merger::heldBeside(const Octree& tree, const std::vector<Candidate>& merged,
-                                          const std::vector<uint64_t>& mergedKeys) const {
-    std::vector<CellCoord> out;
-    for (const Candidate& m : merged)
+                                          const std::vector<uint64_t>& mergedKeys,
+                                          const std::vector<std::pair<uint64_t, Octree::NodeIndex>>& levelNodes) const {
+    std::vector<std::vector<CellCoord>> found(merged.size());
+    tbb::parallel_for(size_t(0), merged.size(), [&](size_t n) {
         for (int dz = -1; dz <= 1; ++dz)
             for (int dy = -1; dy <= 1; ++dy)
                 for (int dx = -1; dx <= 1; ++dx) {
-                    const auto nb = offsetCell(m.cell, dx, dy, dz);
+                    const auto nb = offsetCell(merged[n].cell, dx, dy, dz);
                     if (!nb || (dx == 0 && dy == 0 && dz == 0)) continue;
                     const uint64_t key = cellKey(*nb);
-                    if (std::binary_search(mergedKeys.begin(), mergedKeys.end(), key) || m_held.count(key)) continue;
-                    if (tree.locate(*nb).kind == Octree::Location::Kind::Node) out.push_back(*nb);
+                    const auto it = std::lower_bound(levelNodes.begin(), levelNodes.end(),
+                                                     std::make_pair(key, Octree::NodeIndex(0)));
+                    if (it == levelNodes.end() || it->first != key || tree.hasHeldValue(it->second)) continue;
+                    if (!std::binary_search(mergedKeys.begin(), mergedKeys.end(), key)) found[n].push_back(*nb);
                 }
+    });
+    std::vector<CellCoord> out;
+    for (const auto& f : found) out.insert(out.end(), f.begin(), f.end());
     std::sort(out.begin(), out.end(), [](const CellCoord& a, const CellCoord& b) { return cellKey(a) < cellKey(b); });
     out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;
@@ -230,30 +241,47 @@ std::vector<size_t> Merger::probesNear(const std::vector<CellCoord>& changed, in
                     if (const auto nb = offsetCell(c.parent(), dx, dy, dz)) near.push_back(cellKey(*nb));
     std::sort(near.begin(), near.end());
     near.erase(std::unique(near.begin(), near.end()), near.end());
-    std::vector<size_t> out;
     const RootCube& root = m_input.root();
-    for (size_t n = 0; n < m_probes.size(); ++n)
-        if (std::binary_search(near.begin(), near.end(), cellKey(*root.cellAt(m_probes[n], depth - 1))))
-            out.push_back(n);
+    constexpr size_t kChunk = 16384;
+    std::vector<std::vector<size_t>> chunks((m_probes.size() + kChunk - 1) / kChunk);
+    tbb::parallel_for(size_t(0), chunks.size(), [&](size_t c) {
+        for (size_t n = c * kChunk; n < std::min(m_probes.size(), (c + 1) * kChunk); ++n)
+            if (std::binary_search(near.begin(), near.end(), cellKey(*root.cellAt(m_probes[n], depth - 1))))
+                chunks[c].push_back(n);
+    });
+    std::vector<size_t> out;
+    for (const auto& c : chunks) out.insert(out.end(), c.begin(), c.end());
     return out;
 }
 
 Status Merger::mergeLevel(int depth, Octree& tree, AdaptiveLevel& level, uint64_t& checks) {
     std::vector<Candidate> cands;
+    std::vector<std::pair<uint64_t, Octree::NodeIndex>> levelNodes;
     struct Finder {
         const Octree& t;
         int depth;
         std::vector<Candidate>& out;
+        std::vector<std::pair<uint64_t, Octree::NodeIndex>>& nodes;
         void node(Octree::NodeIndex n, const CellCoord& cell) {
-            if (cell.depth == depth && t.childMask(n) != 0 && t.interiorMask(n) == 0)
-                out.push_back({cell, n, t.normalFlags(n)});
+            if (cell.depth != depth) return;
+            nodes.emplace_back(cellKey(cell), n);
+            if (t.childMask(n) != 0 && t.interiorMask(n) == 0) out.push_back({cell, n, t.normalFlags(n)});
         }
         void leaf(Octree::NodeIndex, int, const CellCoord&, const uint8_t*) {}
     };
-    tree.visitDepthFirst(Finder{tree, depth, cands});
+    tree.visitDepthFirst(Finder{tree, depth, cands, levelNodes});
+    std::sort(levelNodes.begin(), levelNodes.end());
     level.depth = depth;
     level.candidates = cands.size();
     if (cands.empty()) return Status::ok();
+    struct InputNodes {
+        const Octree& input;
+        std::vector<Octree::NodeIndex>& out;
+        void node(Octree::NodeIndex n, const CellCoord& cell) { out[n] = input.locate(cell).node; }
+        void leaf(Octree::NodeIndex, int, const CellCoord&, const uint8_t*) {}
+    };
+    m_inputNode.assign(tree.nodeCount(), 0);
+    tree.visitDepthFirst(InputNodes{m_input, m_inputNode});
 
     std::vector<uint8_t> pass(cands.size());
     tbb::parallel_for(size_t(0), cands.size(), [&](size_t n) { pass[n] = valuesReproduced(tree, cands[n]); });
@@ -276,17 +304,22 @@ Status Merger::mergeLevel(int depth, Octree& tree, AdaptiveLevel& level, uint64_
         keys.clear();
         for (const Candidate& c : merged) keys.push_back(cellKey(c.cell));
         std::sort(keys.begin(), keys.end());
-        held = heldBeside(tree, merged, keys);
-        leaves = mergedLeaves(merged, depth);
+        held = heldBeside(tree, merged, keys, levelNodes);
+        leaves = mergedLeaves(merged);
         OCTEX_ASSIGN_OR_RETURN(next, build(leaves, held));
 
         const std::vector<size_t> which = probesNear(changed, depth);
         OCTEX_RETURN_IF_ERROR(sampleProbes(*next, which, values));
         checks += which.size();
+        ++level.passes;
+        std::vector<uint8_t> fails(which.size());
+        tbb::parallel_for(size_t(0), which.size(), [&](size_t n) {
+            const float* ref = &m_reference[which[n] * size_t(m_channels)];
+            fails[n] = difference(m_channels, &values[n * size_t(m_channels)], ref) > m_limit;
+        });
         std::vector<uint64_t> revert;
         for (size_t n = 0; n < which.size(); ++n) {
-            const float* ref = &m_reference[which[n] * size_t(m_channels)];
-            if (difference(m_channels, &values[n * size_t(m_channels)], ref) <= m_limit) continue;
+            if (!fails[n]) continue;
             const CellCoord at = *root.cellAt(m_probes[which[n]], depth);
             // Its own cell, else the merged cells one away, else two away.
             for (int r = 0; r <= 2; ++r) {
@@ -395,7 +428,7 @@ Result<Octree> Merger::run(const std::vector<Vec3>& probes, AdaptiveReport& repo
     report.probeChecks = checks;
     report.leavesBefore = m_input.leafCount();
     report.leavesAfter = tree.leafCount();
-    report.heldValuesAdded = tree.stats().heldValues - m_input.stats().heldValues;
+    for (const auto& held : m_held) report.heldValuesAdded += !m_input.heldValue(m_input.locate(cellFromKey(held.first)).node);
     return tree;
 }
 

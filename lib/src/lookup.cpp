@@ -193,6 +193,7 @@ template <int N>
 struct Stack {
     std::vector<Level<N>> levels;
     int top = -1;  // deepest level built by the last descent; -1: none
+    std::array<int64_t, 3> q{};  // the cell of that descent's point at the texture's depth
 };
 
 struct PathNode {
@@ -215,11 +216,11 @@ struct Sampler::Impl {
     int depth;                       // the texture's max depth: q is in cells of this depth
     std::array<int64_t, 3> q{};      // the point's cell at `depth`
     std::array<double, 3> units{};   // the point in cells of `depth`
-    std::array<int64_t, 3> lastQ{};  // the previous point's, for the cache
     Stack<3> smooth;
     Stack<5> quartic;
     std::vector<PathNode> path;  // nearest: the nodes of its last descent
     int pathTop = -1;
+    std::array<int64_t, 3> pathQ{};  // the cell of its point at the texture's depth
     SamplerStats stats;
     Status failure;                                  // why interiorChild() failed
     std::array<double, kMaxDepth + 1> unitScale{};  // 2^-k
@@ -240,10 +241,11 @@ struct Sampler::Impl {
         stencilStale = true;
     }
 
-    // Levels 0..shared hold the same cells for this point as for the last one.
-    int sharedDepth() const {
-        const uint64_t diff = uint64_t(q[0] ^ lastQ[0]) | uint64_t(q[1] ^ lastQ[1]) |
-                              uint64_t(q[2] ^ lastQ[2]);
+    // Levels 0..shared hold the same cells for this point as for the one whose
+    // cell at the texture's depth was `last`.
+    int sharedDepth(const std::array<int64_t, 3>& last) const {
+        const uint64_t diff = uint64_t(q[0] ^ last[0]) | uint64_t(q[1] ^ last[1]) |
+                              uint64_t(q[2] ^ last[2]);
         const int bits = diff ? 64 - __builtin_clzll(diff) : 0;
         return depth - bits;
     }
@@ -456,7 +458,7 @@ struct Sampler::Impl {
             d = 0;
             ++stats.levelsComputed;
         } else {
-            const int shared = sharedDepth();
+            const int shared = sharedDepth(st.q);
             d = std::min(shared, st.top);
             // A sparse level kept only the main parents toward the last point's
             // next cell; where the next cell differs, rebuild it.
@@ -464,6 +466,7 @@ struct Sampler::Impl {
             stats.levelsReused += uint64_t(d) + 1;
         }
         st.top = -1;  // until the descent below completes
+        st.q = q;
         for (; d < depth && st.levels[size_t(d)].anyNode; ++d) {
             if (!step(st.levels[size_t(d)], st.levels[size_t(d) + 1], d)) return failure;
             ++stats.levelsComputed;
@@ -521,9 +524,10 @@ struct Sampler::Impl {
             path[0] = {&session->top(), 0};
             d = 0;
         } else {
-            d = std::min(sharedDepth(), pathTop);
+            d = std::min(sharedDepth(pathQ), pathTop);
         }
         pathTop = -1;
+        pathQ = q;
         for (;; ++d) {
             if (d >= depth) return invalidData("a node at the maximum depth " + std::to_string(depth));
             const PathNode& at = path[size_t(d)];
@@ -570,7 +574,6 @@ struct Sampler::Impl {
             forget();
             return s;
         }
-        lastQ = q;
         return s;
     }
 

@@ -88,8 +88,8 @@ Status sampleBatch(const TextureAccess& texture, const double* xyz, size_t count
             const size_t n = order.empty() ? visit : order[visit];
             Status s = sampler.sample({xyz[3 * n], xyz[3 * n + 1], xyz[3 * n + 2]}, filter,
                                       out + n * channels);
-            if (!s) {
-                failures[task] = s.withContext("point " + std::to_string(n));
+            if (!s) {  // a block that cannot be loaded: the message names it
+                failures[task] = s;
                 return;
             }
         }

@@ -66,11 +66,12 @@ struct AdaptiveLevel {
     uint64_t valueRejected = 0;   ///< failed the stored-value test (1)
     uint64_t lookupReverted = 0;  ///< passed (1), reverted by the look-up test (2)
     uint64_t merged = 0;          ///< became leaves
+    int passes = 0;               ///< trees built and probed for test (2)
 };
 
 struct AdaptiveReport {
     uint64_t leavesBefore = 0, leavesAfter = 0;
-    uint64_t heldValuesAdded = 0;
+    uint64_t heldValuesAdded = 0;  ///< held values of the result the input did not have
     std::vector<AdaptiveLevel> levels;  ///< deepest first, only depths with candidates
     uint64_t probes = 0;                ///< probe points inside the root cube
     uint64_t probeChecks = 0;           ///< look-ups run to test merges
