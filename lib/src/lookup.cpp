@@ -201,12 +201,35 @@ struct PathNode {
     uint32_t node;
 };
 
+// The descent of a texture whose leaves are all at one depth D and whose nodes
+// hold no values: no level above D has colour, so the look-up needs only the
+// nodes at depth D - 1 that hold the N×N×N cells around the point, and the
+// nodes above them: at most 3 per axis per level (the ancestors of those
+// nodes), not a neighbourhood per level. Same cells, same B-spline, same bits
+// as the general descent.
+struct AncestorBox {
+    std::array<int64_t, 3> lo;  // the box's first cell per axis at its level
+    std::array<int, 3> size;    // cells per axis, 1..3
+    PathNode cells[27];         // x fastest, stride 3: the node, or no block where empty
+};
+
+template <int N>
+struct UniformStack {
+    std::vector<AncestorBox> boxes;  // levels 0..D-1
+    int top = -1;                    // deepest box built for the last point; -1: none
+    std::array<int64_t, 3> lo{}, hi{};  // that point's nodes at depth D - 1, per axis
+    bool haveLeafLevel = false;
+    std::array<int64_t, 3> leafCentre{};  // the point's cell at depth D for `leaves`
+    Level<N> leaves;                      // the N×N×N cells at depth D
+};
+
 }  // namespace
 
 struct Sampler::Impl {
     explicit Impl(const TextureAccess& texture)
         : info(texture.info()), session(texture.newSession()), decoder(info.layout),
-          depth(info.maxDepth) {
+          depth(info.maxDepth),
+          uniform(info.leafDepth >= 1 && info.leafDepth <= info.maxDepth && !info.hasHeldValues) {
         for (int k = 0; k <= kMaxDepth; ++k) unitScale[size_t(k)] = std::ldexp(1.0, -k);
     }
 
@@ -214,10 +237,13 @@ struct Sampler::Impl {
     std::unique_ptr<NodeSession> session;
     ValueDecoder decoder;
     int depth;                       // the texture's max depth: q is in cells of this depth
+    bool uniform;                    // leaves at one depth, no held values: uniformLookup()
     std::array<int64_t, 3> q{};      // the point's cell at `depth`
     std::array<double, 3> units{};   // the point in cells of `depth`
     Stack<3> smooth;
     Stack<5> quartic;
+    UniformStack<3> uniformSmooth;
+    UniformStack<5> uniformQuartic;
     std::vector<PathNode> path;  // nearest: the nodes of its last descent
     int pathTop = -1;
     std::array<int64_t, 3> pathQ{};  // the cell of its point at the texture's depth
@@ -236,6 +262,8 @@ struct Sampler::Impl {
 
     void forget() {
         smooth.top = quartic.top = pathTop = -1;
+        uniformSmooth.top = uniformQuartic.top = -1;
+        uniformSmooth.haveLeafLevel = uniformQuartic.haveLeafLevel = false;
         stencilCells = nullptr;
         stencilSize = 0;
         stencilStale = true;
@@ -483,6 +511,13 @@ struct Sampler::Impl {
             stencilStale = true;
             return Status::ok();
         }
+        evaluate(level, d, out);
+        return Status::ok();
+    }
+
+    // The B-spline over the N×N×N cells of a level at depth d, and the stencil.
+    template <int N>
+    void evaluate(const Level<N>& level, int d, float* out) {
         std::array<double, 3> local;
         float w[3][N];
         for (int a = 0; a < 3; ++a) {
@@ -514,7 +549,147 @@ struct Sampler::Impl {
         stencilCentre = level.centre;
         stencilLocal = local;
         stencilStale = true;
+    }
+
+    // The look-up of a texture whose leaves are all at depth D = info.leafDepth
+    // and whose nodes hold no values (see AncestorBox).
+    template <int N>
+    Status uniformLookup(UniformStack<N>& st, float* out) {
+        constexpr int R = N / 2;
+        const int leafDepth = info.leafDepth;
+        const int top = leafDepth - 1;  // the level of the nodes holding the cells
+        if (st.boxes.empty()) st.boxes.resize(size_t(leafDepth));
+        std::array<int64_t, 3> centre, lo, hi;
+        for (int a = 0; a < 3; ++a) {
+            centre[size_t(a)] = q[size_t(a)] >> (depth - leafDepth);
+            lo[size_t(a)] = (centre[size_t(a)] - R) >> 1;  // arithmetic: -1 stays outside
+            hi[size_t(a)] = (centre[size_t(a)] + R) >> 1;
+        }
+        int d;
+        if (st.top < 0) {
+            d = -1;
+        } else {
+            const uint64_t diff = uint64_t(lo[0] ^ st.lo[0]) | uint64_t(lo[1] ^ st.lo[1]) |
+                                  uint64_t(lo[2] ^ st.lo[2]) | uint64_t(hi[0] ^ st.hi[0]) |
+                                  uint64_t(hi[1] ^ st.hi[1]) | uint64_t(hi[2] ^ st.hi[2]);
+            const int bits = diff ? 64 - __builtin_clzll(diff) : 0;
+            d = std::max(std::min(top - bits, st.top), -1);  // boxes 0..d are the same
+        }
+        stats.levelsReused += uint64_t(d + 1);
+        st.top = -1;
+        st.lo = lo;
+        st.hi = hi;
+        for (; d < top; ++d) {
+            AncestorBox& box = st.boxes[size_t(d + 1)];
+            const int shift = top - (d + 1);
+            for (int a = 0; a < 3; ++a) {
+                box.lo[size_t(a)] = lo[size_t(a)] >> shift;
+                box.size[size_t(a)] = int((hi[size_t(a)] >> shift) - box.lo[size_t(a)]) + 1;
+            }
+            if (d < 0) {
+                for (PathNode& c : box.cells) c.block = nullptr;
+                const int64_t* l = box.lo.data();
+                if (l[0] <= 0 && l[1] <= 0 && l[2] <= 0 && l[0] + box.size[0] > 0 &&
+                    l[1] + box.size[1] > 0 && l[2] + box.size[2] > 0)
+                    box.cells[-l[0] + 3 * (-l[1] + 3 * -l[2])] = {&session->top(), 0};
+            } else if (!boxStep(st.boxes[size_t(d)], box, d)) {
+                return failure;
+            }
+            ++stats.levelsComputed;
+        }
+        st.top = top;
+
+        if (!st.haveLeafLevel || centre != st.leafCentre) {
+            if (!leafLevel<N>(st.boxes[size_t(top)], centre, st.leaves, top)) return failure;
+            st.leafCentre = centre;
+            st.haveLeafLevel = true;
+        }
+        evaluate(st.leaves, leafDepth, out);
         return Status::ok();
+    }
+
+    // Cell `cell` of the box below `parents`: child c of the parent in `slot`.
+    __attribute__((always_inline)) bool boxChild(const AncestorBox& parents, int slot, int c, int d,
+                                                 PathNode& cell) {
+        const PathNode& parent = parents.cells[slot];
+        cell.block = nullptr;
+        if (!parent.block) return true;
+        const NodeHeader& h = parent.block->nodes[parent.node];
+        if (!(h.childMask >> c & 1u)) return true;
+        if (h.leafMask >> c & 1u) {
+            failure = invalidData("a leaf at depth " + std::to_string(d + 1) + " above the texture's leaf depth " +
+                                  std::to_string(info.leafDepth));
+            return false;
+        }
+        return interiorChild(parent.block, parent.node, c, d, cell);
+    }
+
+    // The box one level down: each cell the child of its parent in `parents`.
+    // Per axis, cell x is child (b + x) & 1 of parent (b + x) >> 1 of the
+    // parents' box, b being the parity of the box's first cell.
+    bool boxStep(const AncestorBox& parents, AncestorBox& box, int d) {
+        const int bx = int(box.lo[0] & 1), by = int(box.lo[1] & 1), bz = int(box.lo[2] & 1);
+        if ((box.size[0] | box.size[1] | box.size[2]) == 1)  // one cell: one path (most levels)
+            return boxChild(parents, 0, bx | by << 1 | bz << 2, d, box.cells[0]);
+        for (int z = 0; z < box.size[2]; ++z) {
+            for (int y = 0; y < box.size[1]; ++y) {
+                const int row = 3 * ((by + y) >> 1) + 9 * ((bz + z) >> 1);
+                const int rowBits = ((by + y) & 1) << 1 | ((bz + z) & 1) << 2;
+                for (int x = 0; x < box.size[0]; ++x) {
+                    if (!boxChild(parents, row + ((bx + x) >> 1), ((bx + x) & 1) | rowBits, d,
+                                  box.cells[x + 3 * y + 9 * z]))
+                        return false;
+                }
+            }
+        }
+        return true;
+    }
+
+    // The N×N×N cells at the leaf depth around `centre`, from the nodes above them.
+    template <int N>
+    bool leafLevel(const AncestorBox& parents, const std::array<int64_t, 3>& centre, Level<N>& level,
+                   int d) {
+        constexpr int R = N / 2;
+        level.centre = centre;
+        level.sparse = false;
+        level.anyNode = false;
+        // Per axis, kid x is child (b + x) & 1 of parent (b + x) >> 1 in the box,
+        // b being the parity of the first kid.
+        int slot[3][N], bit[3][N];
+        for (int a = 0; a < 3; ++a) {
+            const int b = int((centre[size_t(a)] - R) & 1);
+            for (int x = 0; x < N; ++x) {
+                slot[a][x] = (b + x) >> 1;
+                bit[a][x] = (b + x) & 1;
+            }
+        }
+        Cell* kid = level.cells;
+        for (int z = 0; z < N; ++z) {
+            for (int y = 0; y < N; ++y) {
+                const int row = 3 * (slot[1][y] + 3 * slot[2][z]);
+                const int rowBits = bit[1][y] << 1 | bit[2][z] << 2;
+                for (int x = 0; x < N; ++x, ++kid) {
+                    const PathNode& parent = parents.cells[row + slot[0][x]];
+                    const int c = bit[0][x] | rowBits;
+                    if (!parent.block) {
+                        setEmpty(*kid);
+                        continue;
+                    }
+                    const NodeHeader& h = parent.block->nodes[parent.node];
+                    if (!(h.childMask >> c & 1u)) {
+                        setEmpty(*kid);
+                        continue;
+                    }
+                    if (!(h.leafMask >> c & 1u)) {
+                        failure = invalidData("a node at depth " + std::to_string(d + 1) +
+                                              ", the texture's leaf depth");
+                        return false;
+                    }
+                    setLeaf(*kid, parent.block->leaf(parent.node, c));
+                }
+            }
+        }
+        return true;
     }
 
     Status nearestLookup(float* out) {
@@ -566,8 +741,12 @@ struct Sampler::Impl {
         Status s;
         switch (filter) {
             case Filter::Nearest: s = nearestLookup(out); break;
-            case Filter::Smooth: s = smoothLookup(smooth, out); break;
-            case Filter::Quartic: s = smoothLookup(quartic, out); break;
+            case Filter::Smooth:
+                s = uniform ? uniformLookup(uniformSmooth, out) : smoothLookup(smooth, out);
+                break;
+            case Filter::Quartic:
+                s = uniform ? uniformLookup(uniformQuartic, out) : smoothLookup(quartic, out);
+                break;
             default: s = invalidArgument("unknown filter " + std::to_string(int(filter)));
         }
         if (!s) {

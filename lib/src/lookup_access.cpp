@@ -35,8 +35,18 @@ private:
 };
 }  // namespace
 
+namespace {
+// The depth of every leaf when they are all at one depth, else -1.
+int uniformLeafDepth(const Octree& tree) {
+    const OctreeStats stats = tree.stats();
+    if (stats.leaves == 0) return -1;
+    return stats.leavesPerDepth[size_t(stats.deepestLeaf)] == stats.leaves ? stats.deepestLeaf : -1;
+}
+}  // namespace
+
 OctreeAccess::OctreeAccess(const Octree& tree)
-    : m_info{tree.layout(), tree.root(), tree.maxDepth(), tree.nodeBlock().heldValues != nullptr},
+    : m_info{tree.layout(), tree.root(), tree.maxDepth(), tree.nodeBlock().heldValues != nullptr,
+             uniformLeafDepth(tree)},
       m_block(tree.nodeBlock()) {}
 
 std::unique_ptr<NodeSession> OctreeAccess::newSession() const {

@@ -80,6 +80,12 @@ struct TextureInfo {
     /// Whether any node may have a held value; false lets a look-up skip
     /// looking for them (a texture straight from uv2oct has none).
     bool hasHeldValues = true;
+    /// The depth of every leaf when all leaves are at one depth, else -1 (or
+    /// unknown). With no held values either, a look-up descends only through
+    /// the nodes holding the cells around the point (the same answer, bit for
+    /// bit, at a fraction of the work); a leaf or node found at a depth that
+    /// contradicts it is an InvalidData error.
+    int leafDepth = -1;
 };
 
 /// One reader's view of a texture's node blocks. Every block it returns stays
