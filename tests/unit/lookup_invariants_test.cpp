@@ -733,5 +733,50 @@ TEST(LookupInvariants, PointsOutsideTheRootCubeHaveNoColour) {
     }
 }
 
+// The same texture seen without its "every leaf at one depth" promise takes
+// the general descent: the shortcut must give the same bits, on a coherent
+// walk (its own cache) and point by point.
+class WithoutLeafDepth final : public TextureAccess {
+public:
+    explicit WithoutLeafDepth(const TextureAccess& inner) : m_inner(inner), m_info(inner.info()) {
+        m_info.leafDepth = -1;
+    }
+    const TextureInfo& info() const override { return m_info; }
+    std::unique_ptr<NodeSession> newSession() const override { return m_inner.newSession(); }
+
+private:
+    const TextureAccess& m_inner;
+    TextureInfo m_info;
+};
+
+TEST(LookupInvariants, UniformDepthShortcutEqualsTheGeneralDescentBitForBit) {
+    std::mt19937 rng(73);
+    Model m(srgb8(), RootCube{{-0.5, -0.5, -0.5}, 1.0}, 6);
+    fillDepth(m, 6,
+              [](const Point& u) {
+                  const double r = std::hypot(u[0] - 0.5, u[1] - 0.5, u[2] - 0.5);
+                  return r > 0.3 && r < 0.33;
+              },
+              [&](const CellCoord&, const Point&) { return randomColor(rng); });
+    const Octree tree = buildTree(m);
+    const OctreeAccess shortcut(tree);
+    ASSERT_EQ(shortcut.info().leafDepth, 6);
+    ASSERT_FALSE(shortcut.info().hasHeldValues);
+    const WithoutLeafDepth general(shortcut);
+    const std::vector<Point> walk = coherentWalk(rng, m, 4000);
+    size_t coloured = 0;
+    for (Filter f : {Filter::Smooth, Filter::Quartic}) {
+        Sampler a(shortcut), b(general);
+        for (const Point& p : walk) {
+            const std::vector<float> x = look(a, p, f), y = look(b, p, f);
+            ASSERT_EQ(std::memcmp(x.data(), y.data(), x.size() * sizeof(float)), 0)
+                    << toString(f) << " at " << p[0] << " " << p[1] << " " << p[2];
+            coloured += !std::isnan(x[0]);
+        }
+        EXPECT_GT(a.stats().levelsReused, a.stats().levelsComputed);
+    }
+    EXPECT_GT(coloured, walk.size());  // most of the walk is near the surface
+}
+
 }  // namespace
 }  // namespace octex
