@@ -1,9 +1,13 @@
 // oct-info: a texture file's header, metadata, cells per depth and sizes, as
 // stable `key: value` text or JSON; --check verifies it and exits 1 on any fault;
 // --compare-2d sizes it against the 2D maps of a glTF model (exit 4 over --max-ratio).
+// A render file (.octr, told by its magic) also reports its tiles and bytes per level.
 #include <algorithm>
 #include <cinttypes>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <memory>
 #include <map>
 #include <optional>
 #include <string>
@@ -12,6 +16,7 @@
 #include "octex/gltf_read.h"
 #include "octex/image_probe.h"
 #include "octex/oct_file.h"
+#include "octex/octr_file.h"
 #include "octex_cli/command.h"
 #include "octex_cli/json_report.h"
 
@@ -58,6 +63,138 @@ Report describe(const std::string& name, const octex::OctFile& f) {
     r["nodes_per_leaf"] = ratio(s.nodes, s.leaves);
     r["checksum"] = "xxh3-64:" + hex64(f.checksum);
     r["metadata"] = Report::parse(f.metadata, nullptr, false);
+    return r;
+}
+
+/// Replays the bytes read to tell the format, then reads on from the stream.
+class PrefixedInputStream final : public octex::InputStream {
+public:
+    PrefixedInputStream(std::vector<uint8_t> prefix, octex::InputStream& rest)
+        : m_prefix(std::move(prefix)), m_rest(rest) {}
+    octex::Result<size_t> read(void* data, size_t n) override {
+        if (m_pos < m_prefix.size()) {
+            const size_t take = std::min(n, m_prefix.size() - m_pos);
+            std::memcpy(data, m_prefix.data() + m_pos, take);
+            m_pos += take;
+            return take;
+        }
+        OCTEX_ASSIGN_OR_RETURN(const size_t got, m_rest.read(data, n));
+        m_pos += got;
+        return got;
+    }
+    uint64_t bytesRead() const override { return m_pos; }
+    const std::string& name() const override { return m_rest.name(); }
+
+private:
+    std::vector<uint8_t> m_prefix;
+    octex::InputStream& m_rest;
+    uint64_t m_pos = 0;
+};
+
+/// Up to n bytes from the start of `in`.
+octex::Result<std::vector<uint8_t>> readUpTo(octex::InputStream& in, size_t n) {
+    std::vector<uint8_t> bytes(n);
+    size_t got = 0;
+    while (got < n) {
+        OCTEX_ASSIGN_OR_RETURN(const size_t r, in.read(bytes.data() + got, n - got));
+        if (r == 0) break;
+        got += r;
+    }
+    bytes.resize(got);
+    return bytes;
+}
+
+/// The rest of `in`, appended to `bytes`.
+octex::Status readRest(octex::InputStream& in, std::vector<uint8_t>& bytes) {
+    for (;;) {
+        const size_t at = bytes.size();
+        bytes.resize(at + (size_t(1) << 20));
+        OCTEX_ASSIGN_OR_RETURN(const size_t n, in.read(bytes.data() + at, bytes.size() - at));
+        bytes.resize(at + n);
+        if (n == 0) return octex::Status::ok();
+    }
+}
+
+bool isRenderMagic(const std::vector<uint8_t>& b) {
+    static const uint8_t kMagic[8] = {0x89, 'O', 'C', 'T', 'R', '\r', '\n', 0x1A};
+    return b.size() >= 8 && std::memcmp(b.data(), kMagic, 8) == 0;
+}
+
+Report layoutReport(const octex::ChannelLayout& l) {
+    return {{"channels", l.channels},
+            {"sample_type", octex::toString(l.type)},
+            {"colour_space", octex::toString(l.space)},
+            {"role", octex::toString(l.role)},
+            {"alpha", l.hasAlpha}};
+}
+
+/// The report of a render file; reads every tile (so any corrupt tile is an error).
+octex::Result<Report> describeOctr(const octex::OctrFile& f) {
+    const octex::OctrHeader& h = f.header();
+    const uint64_t bpv = h.layout.bytesPerValue();
+    struct Level {
+        uint64_t nodes = 0, leaves = 0, held = 0;
+    };
+    std::vector<Level> levels(size_t(h.maxDepth) + 1);
+    uint64_t minStored = UINT64_MAX, maxStored = 0, storedTotal = 0, decodedTotal = 0, zstdTiles = 0;
+    for (uint32_t t = 0; t < h.tileCount; ++t) {
+        OCTEX_ASSIGN_OR_RETURN(const octex::OctrTileInfo info, f.tileInfo(t));
+        for (size_t l = 0; l < info.nodesPerLevel.size(); ++l) {
+            const size_t d = size_t(info.rootDepth) + l;
+            levels[d].nodes += info.nodesPerLevel[l];
+            levels[d].held += info.heldPerLevel[l];
+            levels[d + 1].leaves += info.leavesPerLevel[l];
+        }
+        const octex::OctrTileEntry& e = f.tiles()[t];
+        minStored = std::min<uint64_t>(minStored, e.storedBytes);
+        maxStored = std::max<uint64_t>(maxStored, e.storedBytes);
+        storedTotal += e.storedBytes;
+        decodedTotal += e.decodedBytes;
+        zstdTiles += e.encoding == octex::OctrTileEncoding::Zstd ? 1 : 0;
+    }
+    int deepest = -1;
+    for (int d = 0; d <= h.maxDepth; ++d)
+        if (levels[size_t(d)].leaves > 0) deepest = d;
+    Report r;
+    r["file"] = f.name();
+    r["format"] = "octr";
+    r["version"] = std::to_string(h.versionMajor) + "." + std::to_string(h.versionMinor);
+    r["header_bytes"] = h.headerSize;
+    r["layout"] = layoutReport(h.layout);
+    r["max_depth"] = h.maxDepth;
+    r["tile_depth"] = h.tileDepth;
+    r["leaf_depth"] = h.leafDepth;
+    r["encoding"] = zstdTiles == 0 ? "raw" : zstdTiles == h.tileCount ? "zstd" : "mixed";
+    r["root"] = {{"origin", h.root.origin}, {"edge", h.root.edge}};
+    r["nodes"] = h.nodeCount;
+    r["leaves"] = h.leafCount;
+    r["held_values"] = h.heldCount;
+    r["mip_values"] = h.mipCount;
+    r["deepest_leaf"] = deepest;
+    r["tiles"] = {{"count", h.tileCount},
+                  {"zstd", zstdTiles},
+                  {"stored_bytes", {{"min", minStored}, {"mean", ratio(storedTotal, h.tileCount)}, {"max", maxStored}}},
+                  {"decoded_bytes", decodedTotal}};
+    // Per depth: the nodes (masks and flags, mip value, held values) and the leaf values there.
+    Report levelReport = Report::array();
+    for (int d = 0; d <= std::max(deepest, 0); ++d) {
+        const Level& l = levels[size_t(d)];
+        levelReport.push_back({{"nodes", l.nodes},
+                               {"leaves", l.leaves},
+                               {"bytes", l.nodes * (3 + bpv) + (l.held + l.leaves) * bpv}});
+    }
+    r["levels"] = levelReport;
+    const uint64_t directory = h.tilesOffset;
+    r["bytes"] = {{"on_disk", f.fileBytes()},
+                  {"directory", directory},
+                  {"index", h.tilesOffset - h.indexOffset},
+                  {"tiles", storedTotal},
+                  {"metadata", h.metadataBytes}};
+    r["bytes_per_leaf"] = {{"on_disk", ratio(f.fileBytes(), h.leafCount)},
+                           {"decoded", ratio(decodedTotal, h.leafCount)}};
+    r["nodes_per_leaf"] = ratio(h.nodeCount, h.leafCount);
+    r["checksum"] = "xxh3-64:" + hex64(f.checksum());
+    r["metadata"] = Report::parse(f.metadata(), nullptr, false);
     return r;
 }
 
@@ -146,14 +283,16 @@ octex::Result<Report> compare2d(const octex::OctFile& f, const std::string& mode
 int main(int argc, char** argv) {
     octex::cli::Command cmd("oct-info", "Print a texture file's header, metadata, cells per depth and sizes");
     cmd.setFormatVersions("oct " + std::to_string(octex::kOctVersionMajor) + "." +
-                          std::to_string(octex::kOctVersionMinor));
+                          std::to_string(octex::kOctVersionMinor) + " octr " +
+                          std::to_string(octex::kOctrVersionMajor) + "." +
+                          std::to_string(octex::kOctrVersionMinor));
     cmd.addJson();
     std::string input;
     bool check = false;
     uint64_t maxMemoryMb = 16384;
     CLI::App& app = cmd.app();
-    app.add_option("INPUT", input, "texture file (.oct), '-' for stdin")->required();
-    app.add_flag("--check", check, "verify structure and checksum; exit 1 on any fault");
+    app.add_option("INPUT", input, "texture file (.oct or .octr), '-' for stdin")->required();
+    app.add_flag("--check", check, "verify structure and checksums (every tile of a .octr); exit 1 on any fault");
     app.add_option("--max-memory-mb", maxMemoryMb, "refuse a tree larger than this in memory")
         ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
         ->capture_default_str();
@@ -173,9 +312,25 @@ int main(int argc, char** argv) {
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(input));
+        OCTEX_ASSIGN_OR_RETURN(std::vector<uint8_t> head, readUpTo(*in, 8));
+        if (isRenderMagic(head)) {
+            if (!model.empty()) return octex::invalidArgument("--compare-2d reads .oct files; unpack the .octr first");
+            // oct-info reads every tile anyway: the whole file, from the stream already open.
+            OCTEX_RETURN_IF_ERROR(readRest(*in, head));
+            OCTEX_ASSIGN_OR_RETURN(const std::unique_ptr<octex::OctrFile> octr,
+                                   octex::OctrFile::fromBytes(std::move(head), in->name()));
+            OCTEX_ASSIGN_OR_RETURN(Report report, describeOctr(*octr));
+            if (check) {
+                OCTEX_RETURN_IF_ERROR(octr->verifyAllTiles());
+                report["check"] = "ok";
+            }
+            octex::cli::printReport(ctx, report, {"metadata"});
+            return octex::Status::ok();
+        }
+        PrefixedInputStream stream(std::move(head), *in);
         octex::OctReadOptions options;
         options.limits.maxMemoryBytes = size_t(maxMemoryMb) << 20;
-        auto file = octex::readOct(*in, options);
+        auto file = octex::readOct(stream, options);
         if (!file) return file.status().withContext(in->name());
         Report report = describe(in->name(), *file);
         if (check) report["check"] = "ok";

@@ -1,0 +1,123 @@
+// oct-pack: the editing file (.oct) to the tiled render file (.octr), computing
+// the mip values the input lacks, and back with --unpack. Lossless both ways;
+// the metadata is carried unchanged.
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "octex/mip.h"
+#include "octex/oct_file.h"
+#include "octex/octr_file.h"
+#include "octex_cli/command.h"
+#include "octex_cli/json_report.h"
+
+namespace {
+
+std::string versionOf(uint16_t major, uint16_t minor) { return std::to_string(major) + "." + std::to_string(minor); }
+
+/// All of `in`, for a render file arriving on stdin.
+octex::Result<std::vector<uint8_t>> readAll(octex::InputStream& in) {
+    std::vector<uint8_t> bytes;
+    for (;;) {
+        const size_t at = bytes.size();
+        bytes.resize(at + (size_t(1) << 20));
+        OCTEX_ASSIGN_OR_RETURN(const size_t n, in.read(bytes.data() + at, bytes.size() - at));
+        bytes.resize(at + n);
+        if (n == 0) return bytes;
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    octex::cli::Command cmd("oct-pack", "Convert an editing texture (.oct) to a tiled render texture (.octr), or back");
+    cmd.setFormatVersions("oct " + versionOf(octex::kOctVersionMajor, octex::kOctVersionMinor) + " octr " +
+                          versionOf(octex::kOctrVersionMajor, octex::kOctrVersionMinor));
+    cmd.addThreads();
+    cmd.addJson();
+    std::string input, output;
+    int tileDepth = 0;
+    bool compress = false, unpack = false;
+    uint64_t maxMemoryMb = 16384;
+    CLI::App& app = cmd.app();
+    app.add_option("INPUT", input, "texture to read: .oct, or .octr with --unpack ('-' = stdin)")->required();
+    app.add_option("-o,--output", output, "texture to write: .octr, or .oct with --unpack ('-' = stdout)")
+        ->required();
+    CLI::Option* unpackOpt = app.add_flag("--unpack", unpack, "read a .octr and write the .oct it holds");
+    app.add_option("--tile-depth", tileDepth,
+                   "depth whose nodes root the tiles, 1..the texture's maximum depth (default: automatic, "
+                   "about 16384 leaves per tile)")
+        ->check(CLI::Range(1, octex::kMaxDepth))
+        ->excludes(unpackOpt);
+    app.add_flag("--compress", compress, "store each tile (or, with --unpack, the .oct body) as a zstd frame");
+    app.add_option("--max-memory-mb", maxMemoryMb, "refuse a tree larger than this in memory")
+        ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
+        ->capture_default_str();
+
+    return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
+        const auto start = std::chrono::steady_clock::now();
+        octex::OctreeLimits limits;
+        limits.maxMemoryBytes = size_t(maxMemoryMb) << 20;
+        octex::cli::Report report;
+
+        if (unpack) {
+            std::unique_ptr<octex::OctrFile> file;
+            if (input == "-") {
+                OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(input));
+                OCTEX_ASSIGN_OR_RETURN(std::vector<uint8_t> bytes, readAll(*in));
+                OCTEX_ASSIGN_OR_RETURN(file, octex::OctrFile::fromBytes(std::move(bytes), in->name()));
+            } else {
+                OCTEX_ASSIGN_OR_RETURN(file, octex::OctrFile::open(input));
+            }
+            OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, true));
+            OCTEX_ASSIGN_OR_RETURN(const octex::Octree tree, file->toOctree(limits));
+            octex::OctWriteOptions options;
+            if (compress) options.encoding = octex::OctBodyEncoding::Zstd;
+            OCTEX_RETURN_IF_ERROR(octex::writeOct(*out, tree, file->metadata(), options).withContext(out->name()));
+            const uint64_t bytes = out->bytesWritten();
+            OCTEX_RETURN_IF_ERROR(out->commit());
+            report = {{"input", file->name()},
+                      {"output", out->name()},
+                      {"format", "oct"},
+                      {"nodes", tree.nodeCount()},
+                      {"leaves", tree.leafCount()},
+                      {"tiles", file->header().tileCount},
+                      {"bytes", bytes}};
+        } else {
+            OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(input));
+            OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, true));
+            octex::OctReadOptions readOptions;
+            readOptions.limits = limits;
+            auto file = octex::readOct(*in, readOptions);
+            if (!file) return file.status().withContext(in->name());
+            octex::Octree& tree = file->tree;
+            if (tileDepth > tree.maxDepth())
+                return octex::invalidArgument("--tile-depth " + std::to_string(tileDepth) + " is over " +
+                                              in->name() + "'s maximum depth " + std::to_string(tree.maxDepth()));
+            const size_t computed = octex::computeMipValues(tree);
+            octex::OctrWriteOptions options;
+            options.tileDepth = tileDepth > 0 ? tileDepth : octex::chooseOctrTileDepth(tree);
+            options.compress = compress;
+            OCTEX_RETURN_IF_ERROR(octex::writeOctr(*out, tree, file->metadata, options).withContext(out->name()));
+            const uint64_t bytes = out->bytesWritten();
+            OCTEX_RETURN_IF_ERROR(out->commit());
+            const octex::OctreeStats s = tree.stats();
+            report = {{"input", in->name()},
+                      {"output", out->name()},
+                      {"format", "octr"},
+                      {"tile_depth", options.tileDepth},
+                      {"tile_depth_from", tileDepth > 0 ? "--tile-depth" : "auto"},
+                      {"tiles", 1 + s.nodesPerDepth[size_t(options.tileDepth)]},
+                      {"mip_values_computed", computed},
+                      {"nodes", s.nodes},
+                      {"leaves", s.leaves},
+                      {"bytes", bytes},
+                      {"bytes_per_leaf", s.leaves ? double(bytes) / double(s.leaves) : 0.0}};
+        }
+        report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        ctx.info("wrote " + report["output"].get<std::string>() + ": " + std::to_string(report["bytes"].get<uint64_t>()) +
+                 " bytes");
+        if (ctx.json()) octex::cli::printJsonReport(ctx, report);
+        return octex::Status::ok();
+    });
+}

@@ -1,0 +1,148 @@
+// The directory of a .octr file: header, metadata, tile index and trailer, verified at open.
+#include <xxhash.h>
+
+#include <algorithm>
+#include <cstring>
+
+#include "../io/little_endian.h"
+#include "../oct/oct_metadata.h"
+#include "octr_file_impl.h"
+#include "octr_wire.h"
+
+namespace octex {
+
+using namespace octrwire;
+
+namespace {
+
+std::string str(uint64_t v) { return std::to_string(v); }
+std::string versionString(uint64_t major, uint64_t minor) { return str(major) + "." + str(minor); }
+
+// SPEC.md §3, rules R1-R13.
+Status parseHeader(const uint8_t* d, size_t size, const OctrReadOptions& options, OctrHeader& hd) {
+    if (size < 8) return invalidData("truncated in the magic number");
+    if (std::memcmp(d, kMagic, 8) != 0) {
+        if (std::memcmp(d, kEditMagic, 8) == 0)
+            return invalidData("this is an .oct editing file, not an .octr render file");
+        return invalidData("not an .octr file (bad magic number)");
+    }
+    if (size < 16) return invalidData("truncated in the header");
+    hd.versionMajor = le::get<uint16_t>(d + kOffVersionMajor);
+    hd.versionMinor = le::get<uint16_t>(d + kOffVersionMinor);
+    hd.headerSize = le::get<uint32_t>(d + kOffHeaderSize);
+    if (hd.versionMajor == 0) return invalidData("format version 0 does not exist");
+    if (hd.versionMajor > kOctrVersionMajor)
+        return unsupported("format version " + versionString(hd.versionMajor, hd.versionMinor) +
+                           " is not readable by this octex (reads 1.x up to " +
+                           versionString(kOctrVersionMajor, kOctrVersionMinor) + ")");
+    if (hd.headerSize < kHeaderSize || hd.headerSize > kMaxHeaderSize)
+        return invalidData("header size " + str(hd.headerSize) + " is not " + str(kHeaderSize) + ".." +
+                           str(kMaxHeaderSize));
+    if (size < hd.headerSize) return invalidData("truncated in the header");
+
+    hd.layout.channels = d[kOffChannels];
+    hd.layout.type = SampleType(d[kOffSampleType]);
+    hd.layout.space = ColorSpace(d[kOffColorSpace]);
+    hd.layout.role = Role(d[kOffRole]);
+    if (d[kOffChannelFlags] & ~kChannelFlagAlpha) return invalidData("channel flags use undefined bits");
+    hd.layout.hasAlpha = (d[kOffChannelFlags] & kChannelFlagAlpha) != 0;
+    const Status layoutOk = hd.layout.validate();
+    if (!layoutOk) return invalidData("header: " + layoutOk.message());
+    hd.maxDepth = d[kOffMaxDepth];
+    if (hd.maxDepth < 1 || hd.maxDepth > kMaxDepth)
+        return invalidData("header: maximum depth " + str(uint64_t(hd.maxDepth)) + " is not 1.." + str(kMaxDepth));
+    hd.tileDepth = d[kOffTileDepth];
+    if (hd.tileDepth < 1 || hd.tileDepth > hd.maxDepth)
+        return invalidData("header: tile depth " + str(uint64_t(hd.tileDepth)) + " is not 1.." +
+                           str(uint64_t(hd.maxDepth)));
+    hd.leafDepth = d[kOffLeafDepth];
+    if (hd.leafDepth > hd.maxDepth)
+        return invalidData("header: leaf depth " + str(uint64_t(hd.leafDepth)) + " is over the maximum depth");
+    if (le::get<uint64_t>(d + kOffReserved1) != 0) return invalidData("header: reserved fields are not zero");
+    for (int a = 0; a < 3; ++a) hd.root.origin[a] = le::get<double>(d + kOffRootOrigin + 8 * a);
+    hd.root.edge = le::get<double>(d + kOffRootEdge);
+    if (!isValidRootCube(hd.root)) return invalidData("header: root cube is not finite with a positive edge");
+    hd.nodeCount = le::get<uint64_t>(d + kOffNodeCount);
+    hd.leafCount = le::get<uint64_t>(d + kOffLeafCount);
+    hd.heldCount = le::get<uint64_t>(d + kOffHeldCount);
+    hd.mipCount = le::get<uint64_t>(d + kOffMipCount);
+    hd.tileCount = le::get<uint32_t>(d + kOffTileCount);
+    hd.metadataBytes = le::get<uint32_t>(d + kOffMetadataBytes);
+    hd.indexOffset = le::get<uint64_t>(d + kOffIndexOffset);
+    hd.tilesOffset = le::get<uint64_t>(d + kOffTilesOffset);
+    hd.tilesBytes = le::get<uint64_t>(d + kOffTilesBytes);
+    if (hd.metadataBytes > options.maxMetadataBytes)
+        return limitExceeded("metadata of " + str(hd.metadataBytes) + " bytes exceeds the limit of " +
+                             str(options.maxMetadataBytes));
+    if (hd.tileCount == 0) return invalidData("header: the tile count is 0");
+    if (hd.indexOffset != uint64_t(hd.headerSize) + hd.metadataBytes)
+        return invalidData("header: the index offset is not the end of the metadata");
+    if (hd.tilesOffset != hd.indexOffset + kIndexEntrySize * uint64_t(hd.tileCount))
+        return invalidData("header: the tiles offset is not the end of the index");
+    if (hd.mipCount != hd.nodeCount) return invalidData("header: not every node has a mip value");
+    if (hd.heldCount > hd.nodeCount) return invalidData("header: more held values than nodes");
+    // The file must end exactly after the tiles and the trailer.
+    if (hd.tilesBytes > UINT64_MAX - hd.tilesOffset - kTrailerSize)
+        return invalidData("header: the tiles' size is impossible");
+    const uint64_t expected = hd.tilesOffset + hd.tilesBytes + kTrailerSize;
+    if (size < expected)
+        return invalidData("truncated: " + str(size) + " bytes, the header says " + str(expected));
+    if (size > expected) return invalidData("unexpected bytes after the trailer");
+    return Status::ok();
+}
+
+// SPEC.md §6: the index entries, contiguous tiles in order.
+Status parseIndex(const uint8_t* d, const OctrHeader& hd, const OctrReadOptions& options,
+                  std::vector<OctrTileEntry>& tiles) {
+    tiles.resize(hd.tileCount);  // bounded: the index lies inside the file (parseHeader)
+    uint64_t offset = hd.tilesOffset;
+    for (uint32_t t = 0; t < hd.tileCount; ++t) {
+        const uint8_t* p = d + hd.indexOffset + kIndexEntrySize * t;
+        OctrTileEntry& e = tiles[t];
+        const std::string what = "index entry of tile " + str(t) + ": ";
+        e.offset = le::get<uint64_t>(p + kIdxOffset);
+        e.storedBytes = le::get<uint32_t>(p + kIdxStoredBytes);
+        e.decodedBytes = le::get<uint32_t>(p + kIdxDecodedBytes);
+        e.checksum = le::get<uint64_t>(p + kIdxChecksum);
+        if (p[kIdxEncoding] > uint8_t(OctrTileEncoding::Zstd)) return invalidData(what + "unknown encoding");
+        e.encoding = OctrTileEncoding(p[kIdxEncoding]);
+        if (std::any_of(p + kIdxReserved, p + kIdxChecksum, [](uint8_t b) { return b != 0; }))
+            return invalidData(what + "reserved bytes are not zero");
+        if (e.offset != offset) return invalidData(what + "the tile does not follow the previous one");
+        if (e.storedBytes > hd.tilesOffset + hd.tilesBytes - offset)
+            return invalidData(what + "the tile ends past the tiles");
+        if (e.encoding == OctrTileEncoding::Raw && e.decodedBytes != e.storedBytes)
+            return invalidData(what + "a raw tile whose decoded size differs from its stored size");
+        if (e.decodedBytes > options.maxTileBytes)
+            return limitExceeded(what + "decodes to " + str(e.decodedBytes) + " bytes, over the limit of " +
+                                 str(options.maxTileBytes));
+        offset += e.storedBytes;
+    }
+    if (offset != hd.tilesOffset + hd.tilesBytes) return invalidData("the tiles do not fill the tiles' size");
+    return Status::ok();
+}
+
+}  // namespace
+
+Status openOctrDirectory(OctrFile::Impl& f) {
+    OCTEX_RETURN_IF_ERROR(parseHeader(f.data, f.size, f.options, f.header));
+    const OctrHeader& hd = f.header;
+    // SPEC.md §8: the trailer after the tiles; its checksum covers the directory.
+    const uint8_t* trailer = f.data + hd.tilesOffset + hd.tilesBytes;
+    if (std::memcmp(trailer, kEndMark, 8) != 0) return invalidData("no end mark after the last tile");
+    f.checksum = le::get<uint64_t>(trailer + 8);
+    if (XXH3_64bits(f.data, hd.tilesOffset) != f.checksum)
+        return invalidData("checksum mismatch: the file's directory is corrupt");
+    f.metadata.assign(reinterpret_cast<const char*>(f.data) + hd.headerSize, hd.metadataBytes);
+    OCTEX_RETURN_IF_ERROR(checkOctMetadata(f.metadata, hd.layout));
+    OCTEX_RETURN_IF_ERROR(parseIndex(f.data, hd, f.options, f.tiles));
+    f.info.layout = hd.layout;
+    f.info.root = hd.root;
+    f.info.maxDepth = hd.maxDepth;
+    f.info.hasHeldValues = hd.heldCount > 0;
+    f.info.leafDepth = hd.leafDepth > 0 ? hd.leafDepth : -1;
+    OCTEX_ASSIGN_OR_RETURN(f.top, f.decode(0));
+    return Status::ok();
+}
+
+}  // namespace octex
