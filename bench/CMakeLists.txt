@@ -1,7 +1,8 @@
 # Benchmarks (make bench). Speeds are reported as ratios to a baseline measured in the same run.
+# lookup_bench.cpp compares look-ups with OpenImageIO's TextureSystem, so it links OpenImageIO.
 file(GLOB OCTEX_BENCH_SOURCES CONFIGURE_DEPENDS *.cpp)
 if(OCTEX_BENCH_SOURCES)
   add_executable(octex_bench ${OCTEX_BENCH_SOURCES})
-  target_link_libraries(octex_bench PRIVATE octex benchmark::benchmark TBB::tbb octex_warnings)
+  target_link_libraries(octex_bench PRIVATE octex benchmark::benchmark TBB::tbb OpenImageIO::OpenImageIO octex_warnings)
   target_compile_definitions(octex_bench PRIVATE OCTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -1,0 +1,422 @@
+// Point look-ups on WaterBottle's surface (issue 4's benchmarks), one thread, the
+// same ~1M points in every row, in random order (shuffled) and in coherent order
+// (as a scanline renderer visits them: bench/surface_points.h):
+//  - octex look-ups from the .octr render file of WaterBottle's uv2oct
+//    --match-texels texture: smooth (the default filter), nearest, quartic; smooth
+//    also from the in-memory tree;
+//  - OpenImageIO TextureSystem bilinear look-ups (no MIP mapping) at the same
+//    points' UVs on the same baseColor map, made tiled with maketx (make_texture);
+//  - a dense 3D RGB8 array trilinear at the texture's depth (the floor: memory
+//    traffic and 8 taps, no sRGB decode), over the leaves' bounding box rather
+//    than the whole root cube (WaterBottle at depth 10: 562 MB instead of 3.2 GB);
+//    skipped over 4 GB;
+//  - uv2oct against maketx on that map (one iteration each, one thread, process
+//    CPU seconds: decoding the PNG, converting, writing the .tx file / the .oct
+//    to memory).
+// Counters: ns_per_lookup (in the thread's CPU time, as the machine may be shared)
+// for every look-up row; vs_oiio = octex / OpenImageIO ns per look-up in the same
+// order (issue 4's goals: coherent <= 1.0, random <= 1.5); no_colour = the fraction
+// of look-ups that found no colour; levels_reused = the Sampler's neighbourhood
+// levels taken from the previous look-up; diff_vs_octex (OpenImageIO rows) = mean
+// |OpenImageIO - octex smooth| in the stored encoding, beside diff_t_flipped with
+// t = 1 - v: the UV convention check.
+// Every row is skipped with a message when ../shared/assets/WaterBottle is absent.
+#include <benchmark/benchmark.h>
+#include <stdlib.h>
+#include <time.h>
+#include <tbb/global_control.h>
+
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/texture.h>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "octex/gltf_bake.h"
+#include "octex/lookup.h"
+#include "octex/mip.h"
+#include "octex/oct_file.h"
+#include "octex/octr_file.h"
+#include "surface_points.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr size_t kPoints = size_t(1) << 20;
+constexpr uint64_t kPointSeed = 20020721;  // SIGGRAPH 2002
+constexpr uint64_t kOrderSeed = 7;
+constexpr int kScanlineResolution = 1024;
+constexpr size_t kMaxDenseBytes = size_t(4) << 30;
+
+std::string modelPath() { return std::string(OCTEX_SOURCE_DIR) + "/../shared/assets/WaterBottle/WaterBottle.gltf"; }
+
+/// Everything the rows share, built once (with all cores) on first use.
+struct Setup {
+    std::string skip;  ///< why the rows cannot run; empty when they can
+    fs::path dir;      ///< a temporary folder for the .octr and .tx files
+    octex::GltfScene scene;
+    std::unique_ptr<octex::UvBakeJob> job;
+    std::optional<octex::Octree> tree;  ///< with mip values (for the .octr)
+    std::unique_ptr<octex::OctreeAccess> memory;
+    std::unique_ptr<octex::OctrFile> octr;
+    fs::path tx;  ///< the baseColor map, tiled by maketx
+    std::string mapPath;
+    octex::bench::SurfacePoints random, coherent;
+
+    ~Setup() {
+        octr.reset();
+        if (!dir.empty()) {
+            std::error_code ec;
+            fs::remove_all(dir, ec);
+        }
+    }
+};
+
+void build(Setup& s) {
+    if (!fs::exists(modelPath())) {
+        s.skip = "WaterBottle is absent (" + modelPath() + "): lookup benchmarks skipped";
+        return;
+    }
+    char pattern[] = "/tmp/octex-lookup-bench.XXXXXX";
+    if (!::mkdtemp(pattern)) {
+        s.skip = "cannot create a temporary folder";
+        return;
+    }
+    s.dir = pattern;
+    auto scene = octex::loadGltfScene(modelPath());
+    if (!scene) return void(s.skip = scene.status().message());
+    s.scene = std::move(scene).value();
+    auto job = octex::prepareUvBake(s.scene, octex::GltfMapRole::BaseColor, 0);
+    if (!job) return void(s.skip = job.status().message());
+    s.job = std::move(job).value();
+    auto tree = octex::bakeUvMaps(s.job->input);
+    if (!tree) return void(s.skip = tree.status().message());
+    s.tree.emplace(std::move(tree).value());
+    octex::computeMipValues(*s.tree);
+    s.memory = std::make_unique<octex::OctreeAccess>(*s.tree);
+
+    const fs::path octrPath = s.dir / "WaterBottle.octr";
+    {
+        std::FILE* f = std::fopen(octrPath.c_str(), "wb");
+        if (!f) return void(s.skip = "cannot write " + octrPath.string());
+        octex::FileOutputStream out(f, octrPath.string());
+        const octex::Status written = octex::writeOctr(out, *s.tree, "{}");
+        const octex::Status flushed = out.flush();
+        std::fclose(f);
+        if (!written) return void(s.skip = written.message());
+        if (!flushed) return void(s.skip = flushed.message());
+    }
+    auto octr = octex::OctrFile::open(octrPath.string());
+    if (!octr) return void(s.skip = octr.status().message());
+    s.octr = std::move(octr).value();
+
+    const octex::GltfTextureRef* ref = nullptr;
+    for (const octex::GltfMaterial& m : s.scene.materials)
+        if ((ref = m.map(octex::GltfMapRole::BaseColor))) break;
+    if (!ref || ref->imagePath.empty()) return void(s.skip = "WaterBottle has no baseColor image file");
+    s.mapPath = ref->imagePath;
+    s.tx = s.dir / "baseColor.tx";
+    if (!OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, s.mapPath, s.tx.string(),
+                                          OIIO::ImageSpec()))
+        return void(s.skip = "maketx failed: " + OIIO::geterror());
+
+    const octex::bench::SurfacePoints points = octex::bench::sampleSurface(s.scene, kPoints, kPointSeed);
+    if (points.size() != kPoints) return void(s.skip = "WaterBottle has no textured triangles");
+    // The points a renderer's primary rays see, seen from the front (looking
+    // down -z, the bottle upright, +y up): the nearest of each pixel, in
+    // scanline order; the random order shuffles the same points.
+    s.coherent = points.permuted(
+            octex::bench::scanlineOrder(points, {0, 0, -1}, {0, 1, 0}, kScanlineResolution, true));
+    s.random = s.coherent.permuted(octex::bench::shuffledOrder(s.coherent.size(), kOrderSeed));
+}
+
+const Setup& setup() {
+    static Setup s;
+    static const bool built = (build(s), true);
+    (void)built;
+    return s;
+}
+
+const octex::bench::SurfacePoints& pointsIn(const Setup& s, bool coherent) {
+    return coherent ? s.coherent : s.random;
+}
+
+/// ns per look-up of the rows run so far, by "ROW/ORDER" (the ratios read them).
+std::map<std::string, double>& measured() {
+    static std::map<std::string, double> m;
+    return m;
+}
+
+/// CPU seconds of the calling thread (or of the process): the machine may be
+/// shared, so time spent preempted does not count against a row.
+double cpuSeconds(clockid_t clock = CLOCK_THREAD_CPUTIME_ID) {
+    timespec t{};
+    ::clock_gettime(clock, &t);
+    return double(t.tv_sec) + double(t.tv_nsec) * 1e-9;
+}
+
+/// Runs `pass` (one look-up per point, returning how many found no colour, or -1
+/// when it cannot tell) once untimed to warm caches, then once per iteration;
+/// sets the counters (ns_per_lookup in the thread's CPU time).
+template <typename Pass>
+void timeLookups(benchmark::State& state, const std::string& key, size_t n, Pass&& pass) {
+    int64_t noColour = pass();
+    double seconds = 0.0;
+    for (auto _ : state) {
+        const double t0 = cpuSeconds();
+        noColour = pass();
+        seconds += cpuSeconds() - t0;
+    }
+    const double ns = seconds * 1e9 / (double(state.iterations()) * double(n));
+    measured()[key] = ns;
+    state.counters["ns_per_lookup"] = ns;
+    if (noColour >= 0) state.counters["no_colour"] = double(noColour) / double(n);
+    state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(n));
+}
+
+const char* orderName(bool coherent) { return coherent ? "coherent" : "random"; }
+
+void oiioBilinear(benchmark::State& state, bool coherent) {
+    const Setup& s = setup();
+    if (!s.skip.empty()) return state.SkipWithError(s.skip.c_str());
+    OIIO::TextureSystem* ts = OIIO::TextureSystem::create(false);
+    ts->attribute("max_memory_MB", 1024.0f);
+    OIIO::TextureSystem::Perthread* thread = ts->get_perthread_info();
+    OIIO::TextureSystem::TextureHandle* handle = ts->get_texture_handle(OIIO::ustring(s.tx.string()), thread);
+    OIIO::TextureOpt opt;
+    opt.interpmode = OIIO::TextureOpt::InterpBilinear;
+    opt.mipmode = OIIO::TextureOpt::MipModeNoMIP;
+    opt.swrap = opt.twrap = OIIO::TextureOpt::WrapPeriodic;  // glTF's default sampler
+    const auto& pts = pointsIn(s, coherent);
+    bool failed = false;
+    // OpenImageIO's (s, t) = (0, 0) is the image's top-left corner, as glTF's (u, v).
+    timeLookups(state, std::string("oiio/") + orderName(coherent), pts.size(), [&] {
+        int64_t none = 0;
+        float rgb[3];
+        for (const auto& uv : pts.uv) {
+            failed |= !ts->texture(handle, thread, opt, uv[0], uv[1], 0, 0, 0, 0, 3, rgb);
+            none += std::isnan(rgb[0]);
+            benchmark::DoNotOptimize(rgb);
+        }
+        return none;
+    });
+    if (failed) state.SkipWithError(("OpenImageIO texture lookup failed: " + ts->geterror()).c_str());
+    // Both look up the same colours: OpenImageIO's bilinear value of the map beside
+    // octex's smooth value in the stored (sRGB) encoding, mean |difference| over the
+    // first points, and the same with t flipped (what a wrong UV convention gives).
+    octex::Sampler sampler(*s.memory);
+    double diff = 0.0, flipped = 0.0;
+    const size_t n = std::min<size_t>(pts.size(), 16384);
+    for (size_t i = 0; i < n; ++i) {
+        float a[3], b[3], c[4];
+        ts->texture(handle, thread, opt, pts.uv[i][0], pts.uv[i][1], 0, 0, 0, 0, 3, a);
+        ts->texture(handle, thread, opt, pts.uv[i][0], 1.0f - pts.uv[i][1], 0, 0, 0, 0, 3, b);
+        if (!sampler.sample(pts.xyz[i], octex::Filter::Smooth, c)) break;
+        octex::toStoredSpace(s.tree->layout(), c);
+        for (int ch = 0; ch < 3; ++ch) {
+            diff += std::abs(a[ch] - c[ch]) / (3.0 * double(n));
+            flipped += std::abs(b[ch] - c[ch]) / (3.0 * double(n));
+        }
+    }
+    state.counters["diff_vs_octex"] = diff;
+    state.counters["diff_t_flipped"] = flipped;
+    OIIO::TextureSystem::destroy(ts);
+}
+
+void octexLookups(benchmark::State& state, octex::Filter filter, bool coherent, bool fromOctr) {
+    const Setup& s = setup();
+    if (!s.skip.empty()) return state.SkipWithError(s.skip.c_str());
+    const octex::TextureAccess& access =
+        fromOctr ? static_cast<const octex::TextureAccess&>(*s.octr) : *s.memory;
+    const auto& pts = pointsIn(s, coherent);
+    octex::Status status;
+    octex::SamplerStats stats;
+    timeLookups(state, std::string(octex::toString(filter)) + (fromOctr ? "" : "-memory") + "/" + orderName(coherent),
+                pts.size(), [&] {
+                    octex::Sampler sampler(access);
+                    int64_t none = 0;
+                    float rgb[4];
+                    for (const auto& p : pts.xyz) {
+                        const octex::Status st = sampler.sample(p, filter, rgb);
+                        if (!st) status = st;
+                        none += std::isnan(rgb[0]);
+                        benchmark::DoNotOptimize(rgb);
+                    }
+                    stats = sampler.stats();
+                    return none;
+                });
+    if (!status) return state.SkipWithError(status.message().c_str());
+    const auto oiio = measured().find(std::string("oiio/") + orderName(coherent));
+    if (oiio != measured().end()) state.counters["vs_oiio"] = state.counters["ns_per_lookup"] / oiio->second;
+    if (stats.levelsComputed + stats.levelsReused > 0)
+        state.counters["levels_reused"] =
+            double(stats.levelsReused) / double(stats.levelsComputed + stats.levelsReused);
+}
+
+/// The texture's leaves as a dense RGB8 array over their bounding box at the leaf depth.
+struct DenseGrid {
+    octex::RootCube root;
+    int depth = 0;
+    std::array<int64_t, 3> lo{}, dims{};
+    std::vector<uint8_t> rgb;
+
+    size_t index(int64_t i, int64_t j, int64_t k) const {
+        return size_t(((k - lo[2]) * dims[1] + (j - lo[1])) * dims[0] + (i - lo[0])) * 3;
+    }
+
+    /// Trilinear over the 8 cell centres around p (stored values scaled to [0,1]).
+    void sample(const std::array<double, 3>& p, float* out) const {
+        int64_t c[3];
+        float f[3];
+        for (int a = 0; a < 3; ++a) {
+            const double u = root.cellUnits(p[size_t(a)], a, depth) - 0.5 - double(lo[size_t(a)]);
+            const double fl = std::floor(u);
+            c[a] = std::clamp(int64_t(fl), int64_t(0), dims[size_t(a)] - 2);
+            f[a] = float(std::clamp(u - double(c[a]), 0.0, 1.0));
+        }
+        const size_t sx = 3, sy = size_t(dims[0]) * 3, sz = size_t(dims[0] * dims[1]) * 3;
+        const uint8_t* b = rgb.data() + size_t((c[2] * dims[1] + c[1]) * dims[0] + c[0]) * 3;
+        for (int ch = 0; ch < 3; ++ch) {
+            const auto lerp = [](float a, float b2, float t) { return a + (b2 - a) * t; };
+            const auto at = [&](size_t off) { return float(b[off + size_t(ch)]); };
+            const float x00 = lerp(at(0), at(sx), f[0]), x10 = lerp(at(sy), at(sy + sx), f[0]);
+            const float x01 = lerp(at(sz), at(sz + sx), f[0]), x11 = lerp(at(sz + sy), at(sz + sy + sx), f[0]);
+            out[ch] = lerp(lerp(x00, x10, f[1]), lerp(x01, x11, f[1]), f[2]) * (1.0f / 255.0f);
+        }
+    }
+};
+
+/// Builds the grid, or says why not (over kMaxDenseBytes, not RGB8).
+std::string buildDense(const octex::Octree& tree, DenseGrid& g) {
+    if (tree.layout().channels != 3 || tree.layout().type != octex::SampleType::U8)
+        return "the dense floor needs an RGB8 texture";
+    g.root = tree.root();
+    g.depth = tree.stats().deepestLeaf;
+    std::array<int64_t, 3> hi{};
+    g.lo = {INT64_MAX, INT64_MAX, INT64_MAX};
+    hi = {-1, -1, -1};
+    struct Bounds {
+        DenseGrid& g;
+        std::array<int64_t, 3>& hi;
+        void node(octex::Octree::NodeIndex, const octex::CellCoord&) {}
+        void leaf(octex::Octree::NodeIndex, int, const octex::CellCoord& c, const uint8_t*) {
+            const int s = g.depth - c.depth;
+            const int64_t l[3] = {int64_t(c.i) << s, int64_t(c.j) << s, int64_t(c.k) << s};
+            for (int a = 0; a < 3; ++a) {
+                g.lo[size_t(a)] = std::min(g.lo[size_t(a)], l[a]);
+                hi[size_t(a)] = std::max(hi[size_t(a)], l[a] + (int64_t(1) << s) - 1);
+            }
+        }
+    };
+    tree.visitDepthFirst(Bounds{g, hi});
+    for (int a = 0; a < 3; ++a) g.dims[size_t(a)] = std::max<int64_t>(hi[size_t(a)] - g.lo[size_t(a)] + 1, 2);
+    const double bytes = double(g.dims[0]) * double(g.dims[1]) * double(g.dims[2]) * 3.0;
+    if (bytes > double(kMaxDenseBytes))
+        return "the dense floor would need " + std::to_string(uint64_t(bytes / 1e6)) + " MB (over 4 GB): skipped";
+    g.rgb.assign(size_t(bytes), 0);
+    struct Fill {
+        DenseGrid& g;
+        void node(octex::Octree::NodeIndex, const octex::CellCoord&) {}
+        void leaf(octex::Octree::NodeIndex, int, const octex::CellCoord& c, const uint8_t* v) {
+            const int s = g.depth - c.depth;
+            const int64_t n = int64_t(1) << s;
+            for (int64_t k = 0; k < n; ++k)
+                for (int64_t j = 0; j < n; ++j)
+                    for (int64_t i = 0; i < n; ++i)
+                        std::copy(v, v + 3, g.rgb.data() + g.index((int64_t(c.i) << s) + i,
+                                                                  (int64_t(c.j) << s) + j, (int64_t(c.k) << s) + k));
+        }
+    };
+    tree.visitDepthFirst(Fill{g});
+    return {};
+}
+
+void denseTrilinear(benchmark::State& state, bool coherent) {
+    const Setup& s = setup();
+    if (!s.skip.empty()) return state.SkipWithError(s.skip.c_str());
+    static DenseGrid grid;
+    static const std::string why = buildDense(*s.tree, grid);
+    if (!why.empty()) return state.SkipWithError(why.c_str());
+    const auto& pts = pointsIn(s, coherent);
+    timeLookups(state, std::string("dense/") + orderName(coherent), pts.size(), [&] {
+        float rgb[3];
+        for (const auto& p : pts.xyz) {
+            grid.sample(p, rgb);
+            benchmark::DoNotOptimize(rgb);
+        }
+        return int64_t(-1);
+    });
+    state.counters["grid_MB"] = double(grid.rgb.size()) / 1e6;
+}
+
+void convertMaketx(benchmark::State& state) {
+    const Setup& s = setup();
+    if (!s.skip.empty()) return state.SkipWithError(s.skip.c_str());
+    OIIO::attribute("threads", 1);
+    double seconds = 0.0;
+    for (auto _ : state) {
+        const double t0 = cpuSeconds(CLOCK_PROCESS_CPUTIME_ID);
+        if (!OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, s.mapPath,
+                                              (s.dir / "convert.tx").string(), OIIO::ImageSpec()))
+            state.SkipWithError(("maketx failed: " + OIIO::geterror()).c_str());
+        seconds += cpuSeconds(CLOCK_PROCESS_CPUTIME_ID) - t0;
+    }
+    OIIO::attribute("threads", 0);
+    measured()["maketx"] = seconds / double(state.iterations());
+    state.counters["seconds"] = measured()["maketx"];
+}
+
+void convertUv2oct(benchmark::State& state) {
+    const Setup& s = setup();
+    if (!s.skip.empty()) return state.SkipWithError(s.skip.c_str());
+    tbb::global_control oneThread(tbb::global_control::max_allowed_parallelism, 1);
+    double seconds = 0.0;
+    for (auto _ : state) {
+        const double t0 = cpuSeconds(CLOCK_PROCESS_CPUTIME_ID);
+        auto job = octex::prepareUvBake(s.scene, octex::GltfMapRole::BaseColor, 0);
+        if (!job) return state.SkipWithError(job.status().message().c_str());
+        auto tree = octex::bakeUvMaps((*job)->input);
+        if (!tree) return state.SkipWithError(tree.status().message().c_str());
+        octex::MemoryOutputStream out;
+        const octex::Status written = octex::writeOct(out, *tree, "{}");
+        if (!written) return state.SkipWithError(written.message().c_str());
+        seconds += cpuSeconds(CLOCK_PROCESS_CPUTIME_ID) - t0;
+        state.counters["depth"] = tree->maxDepth();
+        state.counters["leaves"] = double(tree->leafCount());
+    }
+    state.counters["seconds"] = seconds / double(state.iterations());
+    const auto maketx = measured().find("maketx");
+    if (maketx != measured().end()) state.counters["vs_maketx"] = state.counters["seconds"] / maketx->second;
+}
+
+const bool registered = [] {
+    const auto reg = [](const std::string& name, auto fn) {
+        return benchmark::RegisterBenchmark(("lookup/" + name).c_str(), fn)->Unit(benchmark::kMillisecond);
+    };
+    reg("convert/maketx", convertMaketx)->Iterations(1);
+    reg("convert/uv2oct", convertUv2oct)->Iterations(1);
+    for (const bool coherent : {false, true}) {
+        const std::string order = orderName(coherent);
+        reg("oiio_bilinear/" + order, [coherent](benchmark::State& st) { oiioBilinear(st, coherent); });
+        reg("octex_smooth_octr/" + order,
+            [coherent](benchmark::State& st) { octexLookups(st, octex::Filter::Smooth, coherent, true); });
+        reg("octex_smooth_memory/" + order,
+            [coherent](benchmark::State& st) { octexLookups(st, octex::Filter::Smooth, coherent, false); });
+        reg("octex_nearest_octr/" + order,
+            [coherent](benchmark::State& st) { octexLookups(st, octex::Filter::Nearest, coherent, true); });
+        reg("octex_quartic_octr/" + order,
+            [coherent](benchmark::State& st) { octexLookups(st, octex::Filter::Quartic, coherent, true); });
+        reg("dense_trilinear/" + order, [coherent](benchmark::State& st) { denseTrilinear(st, coherent); });
+    }
+    return true;
+}();
+
+}  // namespace

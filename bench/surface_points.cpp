@@ -1,0 +1,143 @@
+// Surface points by area, shuffled and scanline orders.
+#include "surface_points.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <tuple>
+
+namespace octex::bench {
+
+namespace {
+
+using Vec3 = std::array<double, 3>;
+
+Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec3 cross(const Vec3& a, const Vec3& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Vec3 normalized(const Vec3& a) {
+    const double l = std::sqrt(dot(a, a));
+    return {a[0] / l, a[1] / l, a[2] / l};
+}
+Vec3 toDouble(const std::array<float, 3>& p) { return {p[0], p[1], p[2]}; }
+
+// A uniform double in [0, 1) from 53 random bits (the same on every standard library).
+double unit(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
+
+struct Triangle {
+    const GltfPrimitive* prim;
+    const std::vector<std::array<float, 2>>* uvs;
+    const GltfTextureTransform* transform;
+    uint32_t index;
+};
+
+}  // namespace
+
+SurfacePoints SurfacePoints::permuted(const std::vector<uint32_t>& order) const {
+    SurfacePoints out;
+    out.xyz.reserve(order.size());
+    out.uv.reserve(order.size());
+    for (const uint32_t i : order) {
+        out.xyz.push_back(xyz[i]);
+        out.uv.push_back(uv[i]);
+    }
+    return out;
+}
+
+SurfacePoints sampleSurface(const GltfScene& scene, size_t count, uint64_t seed) {
+    std::vector<Triangle> triangles;
+    std::vector<double> cumulativeArea;
+    double total = 0.0;
+    for (const GltfPrimitive& prim : scene.primitives) {
+        if (prim.material < 0 || size_t(prim.material) >= scene.materials.size()) continue;
+        const GltfTextureRef* ref = scene.materials[size_t(prim.material)].map(GltfMapRole::BaseColor);
+        if (!ref || size_t(ref->uvSet()) >= prim.uvSets.size()) continue;
+        const auto* transform = ref->transform ? &*ref->transform : nullptr;
+        for (uint32_t t = 0; t < prim.mesh.triangles.size(); ++t) {
+            const auto& tri = prim.mesh.triangles[t];
+            const Vec3 a = toDouble(prim.mesh.positions[tri[0]]);
+            const Vec3 n = cross(sub(toDouble(prim.mesh.positions[tri[1]]), a),
+                                 sub(toDouble(prim.mesh.positions[tri[2]]), a));
+            const double area = 0.5 * std::sqrt(dot(n, n));
+            if (!(area > 0.0)) continue;
+            total += area;
+            cumulativeArea.push_back(total);
+            triangles.push_back({&prim, &prim.uvSets[size_t(ref->uvSet())], transform, t});
+        }
+    }
+    SurfacePoints out;
+    if (triangles.empty()) return out;
+    std::mt19937_64 rng(seed);
+    out.xyz.reserve(count);
+    out.uv.reserve(count);
+    for (size_t n = 0; n < count; ++n) {
+        const double pick = unit(rng) * total;
+        const size_t t = std::min(size_t(std::upper_bound(cumulativeArea.begin(), cumulativeArea.end(), pick) -
+                                         cumulativeArea.begin()),
+                                  triangles.size() - 1);
+        const Triangle& tri = triangles[t];
+        // Uniform barycentrics: fold the unit square onto the triangle.
+        double r1 = unit(rng), r2 = unit(rng);
+        if (r1 + r2 > 1.0) std::tie(r1, r2) = std::make_tuple(1.0 - r1, 1.0 - r2);
+        const double w[3] = {1.0 - r1 - r2, r1, r2};
+        const auto& idx = tri.prim->mesh.triangles[tri.index];
+        Vec3 p{0, 0, 0};
+        std::array<double, 2> uv{0, 0};
+        for (int v = 0; v < 3; ++v) {
+            const auto& pos = tri.prim->mesh.positions[idx[size_t(v)]];
+            const auto& tc = (*tri.uvs)[idx[size_t(v)]];
+            for (int a = 0; a < 3; ++a) p[size_t(a)] += w[v] * pos[size_t(a)];
+            for (int a = 0; a < 2; ++a) uv[size_t(a)] += w[v] * tc[size_t(a)];
+        }
+        if (tri.transform) uv = tri.transform->apply(uv);
+        out.xyz.push_back(p);
+        out.uv.push_back({float(uv[0]), float(uv[1])});
+    }
+    return out;
+}
+
+std::vector<uint32_t> shuffledOrder(size_t n, uint64_t seed) {
+    std::vector<uint32_t> order(n);
+    std::iota(order.begin(), order.end(), 0u);
+    std::mt19937_64 rng(seed);
+    // Fisher–Yates with our own index draw (std::shuffle's use of the engine is unspecified).
+    for (size_t i = n; i > 1; --i) std::swap(order[i - 1], order[size_t(rng() % i)]);
+    return order;
+}
+
+std::vector<uint32_t> scanlineOrder(const SurfacePoints& points, const std::array<double, 3>& view,
+                                    const std::array<double, 3>& up, int resolution, bool nearestOnly) {
+    const Vec3 forward = normalized(view);
+    const Vec3 right = normalized(cross(forward, up));
+    const Vec3 down = cross(forward, right);  // image rows grow downwards
+    const size_t n = points.size();
+    std::vector<double> col(n), row(n), depth(n);
+    double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL};
+    for (size_t i = 0; i < n; ++i) {
+        col[i] = dot(points.xyz[i], right);
+        row[i] = dot(points.xyz[i], down);
+        depth[i] = dot(points.xyz[i], forward);
+        lo[0] = std::min(lo[0], col[i]), hi[0] = std::max(hi[0], col[i]);
+        lo[1] = std::min(lo[1], row[i]), hi[1] = std::max(hi[1], row[i]);
+    }
+    const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], 1e-300});
+    const auto pixel = [&](double v, double origin) {
+        return std::clamp(int64_t((v - origin) / extent * resolution), int64_t(0), int64_t(resolution - 1));
+    };
+    std::vector<int64_t> key(n);
+    for (size_t i = 0; i < n; ++i) key[i] = pixel(row[i], lo[1]) * resolution + pixel(col[i], lo[0]);
+    std::vector<uint32_t> order(n);
+    std::iota(order.begin(), order.end(), 0u);
+    std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+        return key[a] != key[b] ? key[a] < key[b] : depth[a] != depth[b] ? depth[a] < depth[b] : a < b;
+    });
+    if (nearestOnly)  // the first point of each pixel is its nearest
+        order.erase(std::unique(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return key[a] == key[b]; }),
+                    order.end());
+    return order;
+}
+
+}  // namespace octex::bench

@@ -1,0 +1,292 @@
+// oct-sample: point look-ups of an octree texture, for scripts and tests (DESIGN.md §12).
+//
+// Points (texture space) come as `x y z` text lines, or with --binary as float64
+// little-endian triples; each gives one value: a text line of %.6g channel values
+// ("nan" in every channel where there is no colour), or with --binary float32
+// little-endian channels. Values are in the texture's stored colour space
+// (toStoredSpace) unless --linear; u8/u16 textures give [0,1], f16/f32 are unclamped.
+//
+// Points stream through in chunks: a chunk is read and checked whole, looked up in
+// parallel (sampleBatch: the same values for any --threads), formatted in parallel
+// and written in point order. A bad point line stops the run before its chunk is
+// written; to stdout, the values of earlier chunks have already gone out (a pipe
+// cannot take them back), while with -o FILE nothing is left behind.
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "octex/lookup.h"
+#include "octex/texture_file.h"
+#include "octex_cli/command.h"
+
+namespace {
+
+constexpr size_t kChunkPoints = size_t(1) << 16;  // points looked up per batch
+constexpr size_t kFormatPoints = 4096;            // points formatted per task
+constexpr size_t kReadBytes = size_t(1) << 20;    // bytes asked of the input per read
+constexpr size_t kMaxLineBytes = 4096;            // a longer text line is an error
+constexpr size_t kBinaryPointBytes = 24;          // float64 x, y, z
+
+bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+
+/// A line as quoted in an error message: at most 40 bytes, non-printable bytes as '?'.
+std::string quoted(std::string_view line) {
+    std::string q;
+    for (const char c : line.substr(0, 40)) q += (c >= 0x20 && c < 0x7f) ? c : '?';
+    if (line.size() > 40) q += "...";
+    return "'" + q + "'";
+}
+
+/// Parses one text line into xyz. Returns how many numbers it holds: 0 for a blank
+/// or comment line, 3 for a point, -1 for anything else.
+int parseLine(std::string_view line, double* xyz) {
+    const size_t hash = line.find('#');
+    if (hash != std::string_view::npos) line = line.substr(0, hash);
+    const char* p = line.data();
+    const char* const end = p + line.size();
+    int n = 0;
+    for (;;) {
+        while (p < end && isSpace(*p)) ++p;
+        if (p == end) return n;
+        if (n == 3) return -1;
+        if (*p == '+' && p + 1 < end && p[1] != '-' && p[1] != '+') ++p;
+        const auto [next, ec] = std::from_chars(p, end, xyz[n], std::chars_format::general);
+        if (ec != std::errc() || (next < end && !isSpace(*next))) return -1;
+        p = next;
+        ++n;
+    }
+}
+
+double getF64(const unsigned char* b) {
+    uint64_t u = 0;
+    for (int i = 0; i < 8; ++i) u |= uint64_t(b[i]) << (8 * i);
+    double d;
+    std::memcpy(&d, &u, sizeof d);
+    return d;
+}
+
+void putF32(float v, char* out) {
+    uint32_t u;
+    std::memcpy(&u, &v, sizeof u);
+    for (int i = 0; i < 4; ++i) out[i] = char((u >> (8 * i)) & 0xffu);
+}
+
+/// The points of one input, a chunk at a time.
+class PointReader {
+public:
+    PointReader(octex::InputStream& in, bool binary) : m_in(in), m_binary(binary), m_buf(kReadBytes) {}
+
+    /// Replaces xyz by the next points, at most `max`; none at the end of the input.
+    /// InvalidData naming the input and the line for a malformed point.
+    octex::Status next(std::vector<double>& xyz, size_t max) {
+        xyz.clear();
+        return m_binary ? nextBinary(xyz, max) : nextText(xyz, max);
+    }
+
+private:
+    /// Moves the unread bytes to the front and reads more after them; false at the end.
+    octex::Result<bool> refill() {
+        if (m_eof) return false;
+        std::memmove(m_buf.data(), m_buf.data() + m_begin, m_end - m_begin);
+        m_end -= m_begin;
+        m_begin = 0;
+        if (m_buf.size() - m_end < kReadBytes) m_buf.resize(m_end + kReadBytes);
+        OCTEX_ASSIGN_OR_RETURN(const size_t got, m_in.read(m_buf.data() + m_end, kReadBytes));
+        m_end += got;
+        m_eof = got == 0;
+        return got > 0;
+    }
+
+    octex::Status nextText(std::vector<double>& xyz, size_t max) {
+        while (xyz.size() < 3 * max) {
+            const char* nl = static_cast<const char*>(std::memchr(m_buf.data() + m_begin, '\n', m_end - m_begin));
+            if (!nl) {
+                if (m_end - m_begin > kMaxLineBytes) return lineError(m_line + 1, "longer than 4096 bytes");
+                OCTEX_ASSIGN_OR_RETURN(const bool more, refill());
+                if (more) continue;
+                if (m_begin == m_end) break;
+                nl = m_buf.data() + m_end;  // a last line without a newline
+            }
+            const char* const begin = m_buf.data() + m_begin;
+            const std::string_view line(begin, size_t(nl - begin));
+            ++m_line;
+            if (line.size() > kMaxLineBytes) return lineError(m_line, "longer than 4096 bytes");
+            m_begin = std::min(m_end, size_t(nl - m_buf.data()) + 1);
+            double p[3];
+            const int n = parseLine(line, p);
+            if (n == 0) continue;
+            if (n != 3) return lineError(m_line, "expected three numbers 'x y z', got " + quoted(line));
+            xyz.insert(xyz.end(), p, p + 3);
+        }
+        return octex::Status::ok();
+    }
+
+    octex::Status nextBinary(std::vector<double>& xyz, size_t max) {
+        // Reads a point past the chunk, so a partial point at the end of the input
+        // is found before the last whole points go out.
+        while (m_end - m_begin < kBinaryPointBytes * (max + 1)) {
+            OCTEX_ASSIGN_OR_RETURN(const bool more, refill());
+            if (!more) break;
+        }
+        const size_t avail = m_end - m_begin, points = std::min(max, avail / kBinaryPointBytes);
+        if (m_eof && avail < kBinaryPointBytes * (max + 1) && avail % kBinaryPointBytes != 0)
+            return octex::invalidData(m_in.name() + ": truncated: " + std::to_string(avail % kBinaryPointBytes) +
+                                      " bytes after the last point (a binary point is 24 bytes: float64 x y z)");
+        const auto* b = reinterpret_cast<const unsigned char*>(m_buf.data() + m_begin);
+        xyz.resize(3 * points);
+        for (size_t i = 0; i < 3 * points; ++i) xyz[i] = getF64(b + 8 * i);
+        m_begin += kBinaryPointBytes * points;
+        return octex::Status::ok();
+    }
+
+    octex::Status lineError(uint64_t line, const std::string& what) const {
+        return octex::invalidData(m_in.name() + ": line " + std::to_string(line) + ": " + what);
+    }
+
+    octex::InputStream& m_in;
+    const bool m_binary;
+    std::vector<char> m_buf;
+    size_t m_begin = 0, m_end = 0;
+    bool m_eof = false;
+    uint64_t m_line = 0;  // text lines consumed
+};
+
+/// Makes sampled linear values what oct-sample prints: the stored colour space
+/// unless `linear`, integer sample types clamped to [0,1] (NaN stays NaN).
+void finishValues(const octex::ChannelLayout& layout, bool linear, float* v) {
+    if (!linear) octex::toStoredSpace(layout, v);
+    if (layout.type == octex::SampleType::U8 || layout.type == octex::SampleType::U16)
+        for (int c = 0; c < layout.channels; ++c) {
+            if (v[c] < 0.0f) v[c] = 0.0f;
+            if (v[c] > 1.0f) v[c] = 1.0f;
+        }
+}
+
+/// Appends `count` values of `channels` each as text lines ("%.6g", "nan").
+void formatText(const float* values, size_t count, int channels, std::string& out) {
+    const size_t start = out.size();
+    out.resize(start + count * size_t(channels) * 16);
+    char* p = out.data() + start;
+    char* const end = out.data() + out.size();
+    for (size_t i = 0; i < count; ++i) {
+        for (int c = 0; c < channels; ++c) {
+            const float v = values[i * size_t(channels) + size_t(c)];
+            if (std::isnan(v)) {
+                std::memcpy(p, "nan", 3);
+                p += 3;
+            } else {
+                p = std::to_chars(p, end, v, std::chars_format::general, 6).ptr;
+            }
+            *p++ = c + 1 < channels ? ' ' : '\n';
+        }
+    }
+    out.resize(size_t(p - out.data()));
+}
+
+/// Opens the texture (.oct or .octr); "-" reads it whole from stdin, which must not
+/// be a terminal.
+octex::Result<std::unique_ptr<octex::TextureAccess>> openTexture(octex::cli::Context& ctx, const std::string& path,
+                                                                 uint64_t cacheMb) {
+    if (path == "-") OCTEX_RETURN_IF_ERROR(ctx.openInput(path).status());  // the terminal check; stdin taken
+    octex::TextureOpenOptions options;
+    options.octr.cacheBytes = size_t(cacheMb) << 20;
+    return octex::openTextureFile(path, options);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    octex::cli::Command cmd("oct-sample", "Look up an octree texture at points read as 'x y z' lines");
+    cmd.setFormatVersions("oct " + std::to_string(octex::kOctVersionMajor) + "." +
+                          std::to_string(octex::kOctVersionMinor) + " octr " +
+                          std::to_string(octex::kOctrVersionMajor) + "." + std::to_string(octex::kOctrVersionMinor));
+    cmd.addThreads();
+    std::string texture, points = "-", output = "-", filterName = "smooth";
+    bool linear = false, binary = false;
+    uint64_t cacheMb = 256;
+    CLI::App& app = cmd.app();
+    app.add_option("TEXTURE", texture, "texture file (.oct or .octr), '-' for stdin (then --points names a file)")
+        ->required();
+    app.add_option("--points", points, "points in texture space, 'x y z' per line ('-' = stdin)")
+        ->capture_default_str();
+    app.add_option("-o,--output", output, "where the values go ('-' = stdout)")->capture_default_str();
+    app.add_option("--filter", filterName,
+                   "nearest (the leaf), smooth (3x3x3, tri-quadratic B-spline), quartic (5x5x5)")
+        ->check(CLI::IsMember({"nearest", "smooth", "quartic"}))
+        ->capture_default_str();
+    app.add_option("--cache-mb", cacheMb, "memory for the tiles of a .octr file, in MiB")
+        ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
+        ->capture_default_str();
+    app.add_flag("--linear", linear, "print linear values, not the texture's stored colour space");
+    app.add_flag("--binary", binary, "points as float64 little-endian x y z, values as float32 little-endian");
+    app.footer(
+        "Text points: blank lines and '#' comments are skipped; a malformed line stops the run (exit 1).\n"
+        "Values: one line per point, channels (alpha too) as %.6g separated by single spaces,\n"
+        "'nan' in every channel where the texture has no colour. A bad line stops the run\n"
+        "before the values of its chunk of 65536 points are written (with -o FILE, before\n"
+        "anything is: the file appears only when every point was looked up).\n\n" +
+        app.get_footer());
+
+    return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
+        if (texture == "-" && points == "-")
+            return octex::invalidArgument(
+                "the texture and the points cannot both come from stdin: give the points with --points FILE");
+        const octex::Filter filter = filterName == "nearest"   ? octex::Filter::Nearest
+                                     : filterName == "quartic" ? octex::Filter::Quartic
+                                                               : octex::Filter::Smooth;
+        OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, binary));
+        OCTEX_ASSIGN_OR_RETURN(const auto tex, openTexture(ctx, texture, cacheMb));
+        OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(points, binary));
+        const octex::TextureAccess& access = *tex;
+        const octex::ChannelLayout layout = access.info().layout;
+        const size_t channels = layout.channels;
+
+        const auto start = std::chrono::steady_clock::now();
+        PointReader reader(*in, binary);
+        std::vector<double> xyz;
+        std::vector<float> values;
+        std::vector<std::string> text((kChunkPoints + kFormatPoints - 1) / kFormatPoints);
+        std::string bytes;
+        uint64_t total = 0;
+        for (;;) {
+            OCTEX_RETURN_IF_ERROR(reader.next(xyz, kChunkPoints));
+            const size_t count = xyz.size() / 3;
+            if (count == 0) break;
+            values.resize(count * channels);
+            OCTEX_RETURN_IF_ERROR(octex::sampleBatch(access, xyz.data(), count, filter, values.data()));
+            const size_t pieces = (count + kFormatPoints - 1) / kFormatPoints;
+            tbb::parallel_for(size_t(0), pieces, [&](size_t piece) {
+                const size_t first = piece * kFormatPoints, n = std::min(kFormatPoints, count - first);
+                float* v = values.data() + first * channels;
+                for (size_t i = 0; i < n; ++i) finishValues(layout, linear, v + i * channels);
+                if (!binary) {
+                    text[piece].clear();
+                    formatText(v, n, int(channels), text[piece]);
+                }
+            });
+            if (binary) {
+                bytes.resize(values.size() * 4);
+                for (size_t i = 0; i < values.size(); ++i) putF32(values[i], bytes.data() + 4 * i);
+                OCTEX_RETURN_IF_ERROR(out->write(bytes.data(), bytes.size()));
+            } else {
+                for (size_t piece = 0; piece < pieces; ++piece)
+                    OCTEX_RETURN_IF_ERROR(out->write(text[piece].data(), text[piece].size()));
+            }
+            total += count;
+        }
+        OCTEX_RETURN_IF_ERROR(out->commit());
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        ctx.info(std::to_string(total) + " points (" + octex::toString(filter) + ") in " +
+                 std::to_string(seconds) + " s: " + std::to_string(seconds > 0 ? uint64_t(total / seconds) : 0) +
+                 " points/s");
+        return octex::Status::ok();
+    });
+}
