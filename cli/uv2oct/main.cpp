@@ -1,9 +1,12 @@
 // uv2oct: converts a UV-textured glTF model's 2D map into an octree texture (paper §5).
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <string>
 
+#include "octex/adaptive.h"
 #include "octex/gltf_bake.h"
 #include "octex/oct_file.h"
 #include "octex/version.h"
@@ -18,7 +21,8 @@ int main(int argc, char** argv) {
     cmd.addJson();
     std::string model, output, mapName = "baseColor";
     int depth = 0;
-    bool matchTexels = false, compress = false;
+    bool matchTexels = false, compress = false, adaptive = false;
+    double tolerance = octex::kAdaptiveDefaultTolerance;
     const std::map<std::string, octex::GltfMapRole> roles = {
         {"baseColor", octex::GltfMapRole::BaseColor},
         {"emissive", octex::GltfMapRole::Emissive},
@@ -36,6 +40,21 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"baseColor", "emissive", "metallicRoughness", "occlusion"}))
         ->capture_default_str();
     app.add_flag("--compress", compress, "store the node records as a zstd frame");
+    auto* adaptiveFlag = app.add_flag(
+        "--adaptive", adaptive,
+        "merge children that their parent reconstructs within --tolerance: coarse leaves where the map is flat");
+    app.add_option("--tolerance", tolerance,
+                   "largest change --adaptive may make to a stored value or a look-up on the surface, per "
+                   "channel, in the stored encoding scaled to [0,1] (default 1/255: one 8-bit code value)")
+        ->needs(adaptiveFlag)
+        ->check(CLI::Validator(
+            [](std::string& v) {
+                char* end = nullptr;
+                const double t = std::strtod(v.c_str(), &end);
+                const bool ok = !v.empty() && *end == '\0' && std::isfinite(t) && t >= 0.0;
+                return ok ? std::string() : "must be a finite number >= 0, not '" + v + "'";
+            },
+            "T >= 0"));
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         const auto start = std::chrono::steady_clock::now();
@@ -45,22 +64,28 @@ int main(int argc, char** argv) {
         OCTEX_ASSIGN_OR_RETURN(const auto job, octex::prepareUvBake(scene, role, depth));
         octex::RasterReport raster;
         octex::cli::Progress progress = ctx.progress("rasterizing", scene.triangleCount());
-        OCTEX_ASSIGN_OR_RETURN(const octex::Octree tree,
+        OCTEX_ASSIGN_OR_RETURN(octex::Octree tree,
                                octex::bakeUvMaps(job->input, &raster,
                                                  [&](uint64_t done, uint64_t) { progress.update(done); }));
         progress.finish();
         if (raster.skippedDegenerate + raster.skippedNonFinite > 0)
             ctx.warn(model + ": skipped " + std::to_string(raster.skippedDegenerate) + " degenerate and " +
                      std::to_string(raster.skippedNonFinite) + " non-finite triangles");
+        octex::AdaptiveReport merged;
+        if (adaptive) {
+            OCTEX_ASSIGN_OR_RETURN(const auto probes, octex::surfaceCentroids(job->input));
+            octex::AdaptiveOptions adaptiveOptions;
+            adaptiveOptions.tolerance = tolerance;
+            OCTEX_ASSIGN_OR_RETURN(tree, octex::mergeAdaptive(tree, probes, adaptiveOptions, &merged));
+        }
 
         const std::string asset = std::filesystem::path(model).filename().string();
+        octex::cli::Report settings = {{"map", mapName}, {"depth", tree.maxDepth()},
+                                       {"depth_from", depth ? "--depth" : "texels"}, {"maps", job->mapNames}};
+        if (adaptive) settings["adaptive"] = {{"tolerance", tolerance}, {"probes", "surface centroids"}};
         const octex::cli::Report metadata = {
             {"source", {{"asset", asset}, {"mesh_fingerprint", scene.meshFingerprint}}},
-            {"history",
-             {{{"tool", "uv2oct"},
-               {"version", OCTEX_VERSION_STRING},
-               {"settings", {{"map", mapName}, {"depth", tree.maxDepth()}, {"depth_from", depth ? "--depth" : "texels"},
-                             {"maps", job->mapNames}}}}}}};
+            {"history", {{{"tool", "uv2oct"}, {"version", OCTEX_VERSION_STRING}, {"settings", settings}}}}};
         octex::OctWriteOptions options;
         if (compress) options.encoding = octex::OctBodyEncoding::Zstd;
         OCTEX_RETURN_IF_ERROR(octex::writeOct(*out, tree, metadata.dump(), options).withContext(out->name()));
@@ -70,12 +95,15 @@ int main(int argc, char** argv) {
         const octex::OctreeStats s = tree.stats();
         ctx.info("wrote " + out->name() + ": depth " + std::to_string(tree.maxDepth()) + ", " +
                  std::to_string(s.leaves) + " leaves, " + std::to_string(bytes) + " bytes");
+        if (adaptive)
+            ctx.info("adaptive: " + std::to_string(merged.leavesBefore) + " leaves before, " +
+                     std::to_string(merged.leavesAfter) + " after; largest look-up change at the " +
+                     std::to_string(merged.probes) + " probes " + std::to_string(merged.maxLookupChange));
         if (ctx.json()) {
             octex::cli::Report levels = octex::cli::Report::array();
             for (int d = 0; d <= std::max(s.deepestLeaf, 0); ++d)
                 levels.push_back({{"nodes", s.nodesPerDepth[size_t(d)]}, {"leaves", s.leavesPerDepth[size_t(d)]}});
-            octex::cli::printJsonReport(
-                ctx, {{"model", model},
+            octex::cli::Report report = {{"model", model},
                       {"output", out->name()},
                       {"map", mapName},
                       {"depth", tree.maxDepth()},
@@ -89,7 +117,26 @@ int main(int argc, char** argv) {
                       {"nodes", s.nodes},
                       {"leaves", s.leaves},
                       {"bytes", bytes},
-                      {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}});
+                      {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
+            if (adaptive) {
+                octex::cli::Report merges = octex::cli::Report::array();
+                for (const octex::AdaptiveLevel& l : merged.levels)
+                    merges.push_back({{"depth", l.depth},
+                                      {"candidates", l.candidates},
+                                      {"value_rejected", l.valueRejected},
+                                      {"lookup_reverted", l.lookupReverted},
+                                      {"merged", l.merged},
+                                      {"passes", l.passes}});
+                report["adaptive"] = {{"tolerance", tolerance},
+                                      {"leaves_before", merged.leavesBefore},
+                                      {"leaves_after", merged.leavesAfter},
+                                      {"held_values_added", merged.heldValuesAdded},
+                                      {"probes", merged.probes},
+                                      {"max_lookup_change", merged.maxLookupChange},
+                                      {"mean_lookup_change", merged.meanLookupChange},
+                                      {"levels", merges}};
+            }
+            octex::cli::printJsonReport(ctx, report);
         }
         return octex::Status::ok();
     });

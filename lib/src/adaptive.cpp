@@ -73,7 +73,9 @@ private:
         return &m_averages[size_t(m_input.locate(cell).node) * m_bytes];
     }
     // The same for node n of the tree being merged (m_inputNode maps it).
-    const uint8_t* averageOfNode(Octree::NodeIndex n) const { return &m_averages[size_t(m_inputNode[n]) * m_bytes]; }
+    const uint8_t* averageOfNode(Octree::NodeIndex n) const {
+        return &m_averages[size_t(m_inputNode[n]) * m_bytes];
+    }
     Value valueOf(const uint8_t* v) const {
         Value out{};
         std::copy(v, v + m_bytes, out.begin());
@@ -83,9 +85,9 @@ private:
     Status sampleProbes(const Octree& tree, const std::vector<size_t>& which, std::vector<float>& out) const;
     bool valuesReproduced(const Octree& tree, const Candidate& cand) const;
     std::vector<LeafSample> mergedLeaves(const std::vector<Candidate>& merged) const;
+    using LevelNodes = std::vector<std::pair<uint64_t, Octree::NodeIndex>>;  // (cellKey, node), sorted
     std::vector<CellCoord> heldBeside(const Octree& tree, const std::vector<Candidate>& merged,
-                                      const std::vector<uint64_t>& mergedKeys,
-                                      const std::vector<std::pair<uint64_t, Octree::NodeIndex>>& levelNodes) const;
+                                      const std::vector<uint64_t>& mergedKeys, const LevelNodes& levelNodes) const;
     Result<Octree> build(const std::vector<LeafSample>& leaves, const std::vector<CellCoord>& extraHeld) const;
     std::vector<size_t> probesNear(const std::vector<CellCoord>& changed, int depth) const;
     Status mergeLevel(int depth, Octree& tree, AdaptiveLevel& level, uint64_t& checks);
@@ -99,13 +101,15 @@ private:
     const std::vector<uint8_t> m_averages;  // nodeAverages(m_input)
 
     std::vector<Vec3> m_probes;      // inside the cube, sorted
+    std::vector<uint64_t> m_probeMorton;  // their cells' Morton codes at the finest depth
     std::vector<float> m_reference;  // the input's look-ups at m_probes, stored encoding
     std::vector<LeafSample> m_leaves;              // the current tree's leaves, depth-first
     std::unordered_map<uint64_t, Value> m_held;    // cellKey -> held value of the current tree's nodes
     std::vector<Octree::NodeIndex> m_inputNode;    // per node of the current tree: the input's node of its cell
 };
 
-Status Merger::sampleProbes(const Octree& tree, const std::vector<size_t>& which, std::vector<float>& out) const {
+Status Merger::sampleProbes(const Octree& tree, const std::vector<size_t>& which,
+                            std::vector<float>& out) const {
     std::vector<double> xyz(which.size() * 3);
     for (size_t n = 0; n < which.size(); ++n)
         std::copy(m_probes[which[n]].begin(), m_probes[which[n]].end(), xyz.begin() + ptrdiff_t(3 * n));
@@ -174,7 +178,8 @@ std::vector<LeafSample> Merger::mergedLeaves(const std::vector<Candidate>& merge
     size_t k = 0;
     bool emitted = false;  // merged[k] is in `out`
     for (const LeafSample& leaf : m_leaves) {
-        while (k < merged.size() && depthFirstLess(merged[k].cell, leaf.cell) && !contains(merged[k].cell, leaf.cell)) {
+        while (k < merged.size() && depthFirstLess(merged[k].cell, leaf.cell) &&
+               !contains(merged[k].cell, leaf.cell)) {
             ++k;
             emitted = false;
         }
@@ -198,7 +203,7 @@ std::vector<LeafSample> Merger::mergedLeaves(const std::vector<Candidate>& merge
 // beside a merged node, staying nodes, without a held value.
 std::vector<CellCoord> Merger::heldBeside(const Octree& tree, const std::vector<Candidate>& merged,
                                           const std::vector<uint64_t>& mergedKeys,
-                                          const std::vector<std::pair<uint64_t, Octree::NodeIndex>>& levelNodes) const {
+                                          const LevelNodes& levelNodes) const {
     std::vector<std::vector<CellCoord>> found(merged.size());
     tbb::parallel_for(size_t(0), merged.size(), [&](size_t n) {
         for (int dz = -1; dz <= 1; ++dz)
@@ -215,12 +220,14 @@ std::vector<CellCoord> Merger::heldBeside(const Octree& tree, const std::vector<
     });
     std::vector<CellCoord> out;
     for (const auto& f : found) out.insert(out.end(), f.begin(), f.end());
-    std::sort(out.begin(), out.end(), [](const CellCoord& a, const CellCoord& b) { return cellKey(a) < cellKey(b); });
+    std::sort(out.begin(), out.end(),
+              [](const CellCoord& a, const CellCoord& b) { return cellKey(a) < cellKey(b); });
     out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;
 }
 
-Result<Octree> Merger::build(const std::vector<LeafSample>& leaves, const std::vector<CellCoord>& extraHeld) const {
+Result<Octree> Merger::build(const std::vector<LeafSample>& leaves,
+                             const std::vector<CellCoord>& extraHeld) const {
     OCTEX_ASSIGN_OR_RETURN(Octree tree, buildOctree(m_layout, m_input.root(), m_input.maxDepth(),
                                                     leaves, m_limits));
     for (const auto& [key, value] : m_held) tree.setHeldValue(tree.locate(cellFromKey(key)).node, value.data());
@@ -232,21 +239,27 @@ Result<Octree> Merger::build(const std::vector<LeafSample>& leaves, const std::v
 // alter: within two cells of one at that depth, so within one cell of its
 // parent one level up.
 std::vector<size_t> Merger::probesNear(const std::vector<CellCoord>& changed, int depth) const {
+    std::vector<uint64_t> parents;
+    for (const CellCoord& c : changed) parents.push_back(cellKey(c.parent()));
+    std::sort(parents.begin(), parents.end());
+    parents.erase(std::unique(parents.begin(), parents.end()), parents.end());
     std::vector<uint64_t> near;
-    near.reserve(changed.size() * 27);
-    for (const CellCoord& c : changed)
+    near.reserve(parents.size() * 27);
+    for (const uint64_t key : parents)
         for (int dz = -1; dz <= 1; ++dz)
             for (int dy = -1; dy <= 1; ++dy)
                 for (int dx = -1; dx <= 1; ++dx)
-                    if (const auto nb = offsetCell(c.parent(), dx, dy, dz)) near.push_back(cellKey(*nb));
+                    if (const auto nb = offsetCell(cellFromKey(key), dx, dy, dz)) near.push_back(cellKey(*nb));
     std::sort(near.begin(), near.end());
     near.erase(std::unique(near.begin(), near.end()), near.end());
-    const RootCube& root = m_input.root();
+    // A probe's cell key at depth - 1 from its Morton code at the finest depth.
+    const int shift = 3 * (m_input.maxDepth() - depth + 1);
+    const uint64_t depthBit = uint64_t(1) << (3 * (depth - 1));
     constexpr size_t kChunk = 16384;
     std::vector<std::vector<size_t>> chunks((m_probes.size() + kChunk - 1) / kChunk);
     tbb::parallel_for(size_t(0), chunks.size(), [&](size_t c) {
         for (size_t n = c * kChunk; n < std::min(m_probes.size(), (c + 1) * kChunk); ++n)
-            if (std::binary_search(near.begin(), near.end(), cellKey(*root.cellAt(m_probes[n], depth - 1))))
+            if (std::binary_search(near.begin(), near.end(), depthBit | (m_probeMorton[n] >> shift)))
                 chunks[c].push_back(n);
     });
     std::vector<size_t> out;
@@ -256,12 +269,12 @@ std::vector<size_t> Merger::probesNear(const std::vector<CellCoord>& changed, in
 
 Status Merger::mergeLevel(int depth, Octree& tree, AdaptiveLevel& level, uint64_t& checks) {
     std::vector<Candidate> cands;
-    std::vector<std::pair<uint64_t, Octree::NodeIndex>> levelNodes;
+    LevelNodes levelNodes;
     struct Finder {
         const Octree& t;
         int depth;
         std::vector<Candidate>& out;
-        std::vector<std::pair<uint64_t, Octree::NodeIndex>>& nodes;
+        LevelNodes& nodes;
         void node(Octree::NodeIndex n, const CellCoord& cell) {
             if (cell.depth != depth) return;
             nodes.emplace_back(cellKey(cell), n);
@@ -321,7 +334,9 @@ Status Merger::mergeLevel(int depth, Octree& tree, AdaptiveLevel& level, uint64_
         for (size_t n = 0; n < which.size(); ++n) {
             if (!fails[n]) continue;
             const CellCoord at = *root.cellAt(m_probes[which[n]], depth);
-            // Its own cell, else the merged cells one away, else two away.
+            // Its own cell, else the merged cells one away, else two away: a
+            // merge changes look-ups within one cell of it, the held values it
+            // brings within one cell of their nodes, so one of these is the cause.
             for (int r = 0; r <= 2; ++r) {
                 size_t found = 0;
                 for (int dz = -r; dz <= r; ++dz)
@@ -367,9 +382,13 @@ Result<Octree> Merger::run(const std::vector<Vec3>& probes, AdaptiveReport& repo
     // on the order they were given in.
     std::vector<std::pair<uint64_t, Vec3>> sorted;
     for (const Vec3& p : probes)
-        if (const auto cell = root.cellAt(p, maxDepth)) sorted.emplace_back(mortonEncode(cell->i, cell->j, cell->k), p);
+        if (const auto cell = root.cellAt(p, maxDepth))
+            sorted.emplace_back(mortonEncode(cell->i, cell->j, cell->k), p);
     std::sort(sorted.begin(), sorted.end());
-    for (const auto& s : sorted) m_probes.push_back(s.second);
+    for (const auto& s : sorted) {
+        m_probeMorton.push_back(s.first);
+        m_probes.push_back(s.second);
+    }
     std::vector<size_t> all(m_probes.size());
     for (size_t n = 0; n < all.size(); ++n) all[n] = n;
     OCTEX_RETURN_IF_ERROR(sampleProbes(m_input, all, m_reference));
@@ -419,7 +438,8 @@ Result<Octree> Merger::run(const std::vector<Vec3>& probes, AdaptiveReport& repo
     OCTEX_RETURN_IF_ERROR(sampleProbes(tree, all, after));
     double sum = 0.0;
     for (size_t n = 0; n < all.size(); ++n) {
-        const double d = difference(m_channels, &after[n * size_t(m_channels)], &m_reference[n * size_t(m_channels)]);
+        const size_t at = n * size_t(m_channels);
+        const double d = difference(m_channels, &after[at], &m_reference[at]);
         report.maxLookupChange = std::max(report.maxLookupChange, d);
         sum += d;
     }
@@ -428,7 +448,8 @@ Result<Octree> Merger::run(const std::vector<Vec3>& probes, AdaptiveReport& repo
     report.probeChecks = checks;
     report.leavesBefore = m_input.leafCount();
     report.leavesAfter = tree.leafCount();
-    for (const auto& held : m_held) report.heldValuesAdded += !m_input.heldValue(m_input.locate(cellFromKey(held.first)).node);
+    for (const auto& held : m_held)
+        report.heldValuesAdded += !m_input.hasHeldValue(m_input.locate(cellFromKey(held.first)).node);
     return tree;
 }
 
@@ -443,8 +464,9 @@ public:
 
 }  // namespace
 
-Result<Octree> mergeAdaptive(const Octree& tree, const std::vector<Vec3>& probes, const AdaptiveOptions& options,
-                             AdaptiveReport* report, const OctreeLimits& limits) {
+Result<Octree> mergeAdaptive(const Octree& tree, const std::vector<Vec3>& probes,
+                             const AdaptiveOptions& options, AdaptiveReport* report,
+                             const OctreeLimits& limits) {
     if (!std::isfinite(options.tolerance) || options.tolerance < 0.0)
         return invalidArgument("adaptive tolerance " + std::to_string(options.tolerance) +
                                ": must be finite and >= 0");

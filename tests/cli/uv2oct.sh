@@ -2,7 +2,7 @@
 # uv2oct: the generated sample asset converts and checks, the output is the same
 # bytes for any --threads (also to stdout), the --json report, bad input (one
 # line on stderr naming the file, exit 1, no output left), exit codes 2 and 3,
-# and every model of ../shared/assets (when present) at --depth 8 and --match-texels.
+# --adaptive, and every model of ../shared/assets (when present) at --depth 8 and --match-texels.
 set -euo pipefail
 bin=$1
 tmp=$(mktemp -d)
@@ -137,6 +137,38 @@ code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 21
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 0
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 5 --match-texels
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --map normal
+
+# --adaptive: fewer leaves than the uniform bake, checks, the same bytes for any
+# --threads, the tolerance in the metadata and the report; --tolerance needs
+# --adaptive and a finite value >= 0 (exit 2, no output).
+uv "$tmp/s.gltf" -o "$tmp/ad1.oct" --depth 7 --adaptive --threads 1 --json >"$tmp/ad.json" 2>"$tmp/err" ||
+    fail "--adaptive: $(cat "$tmp/err")"
+uv "$tmp/s.gltf" -o "$tmp/ad2.oct" --depth 7 --adaptive --threads 2 2>/dev/null || fail "--adaptive --threads 2"
+cmp -s "$tmp/ad1.oct" "$tmp/ad2.oct" || fail "--adaptive: --threads 1 and 2 differ"
+"$bin/oct-info" "$tmp/ad1.oct" --check --json >"$tmp/adinfo.json" 2>"$tmp/err" || fail "--adaptive --check: $(cat "$tmp/err")"
+uv "$tmp/s.gltf" -o "$tmp/ad3.oct" --depth 7 --adaptive --tolerance 0.02 --json >"$tmp/ad3.json" 2>/dev/null ||
+    fail "--adaptive --tolerance 0.02"
+uv "$tmp/s.gltf" -o "$tmp/u7.oct" --depth 7 --json >"$tmp/u7.json" 2>/dev/null || fail "--depth 7"
+python3 - "$tmp/ad.json" "$tmp/ad3.json" "$tmp/u7.json" "$tmp/adinfo.json" <<'PY' || fail "--adaptive report: $(cat "$tmp/ad.json")"
+import json, sys
+ad, ad3, u, info = (json.load(open(f)) for f in sys.argv[1:5])
+a = ad["adaptive"]
+assert a["leaves_before"] == u["leaves"] and a["leaves_after"] == ad["leaves"], (a, u["leaves"])
+assert ad["leaves"] < u["leaves"] and ad3["leaves"] < ad["leaves"], (ad["leaves"], ad3["leaves"], u["leaves"])
+assert abs(a["tolerance"] - 1 / 255) < 1e-12 and ad3["adaptive"]["tolerance"] == 0.02, a
+assert a["max_lookup_change"] <= a["tolerance"] + 1e-6, a
+assert sum(l["merged"] for l in a["levels"]) > 0, a
+meta = info["metadata"] if isinstance(info["metadata"], dict) else json.loads(info["metadata"])
+settings = meta["history"][-1]["settings"]
+assert abs(settings["adaptive"]["tolerance"] - 1 / 255) < 1e-12, settings
+print(f"adaptive --depth 7: leaves {u['leaves']} -> {ad['leaves']} (1/255), {ad3['leaves']} (0.02); "
+      f"bytes {u['bytes']} -> {ad['bytes']}")
+PY
+"$bin/oct-info" "$tmp/u7.oct" | grep -q adaptive && fail "a uniform bake records adaptive settings"
+code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --tolerance 0.01
+code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --adaptive --tolerance -0.001
+code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --adaptive --tolerance nan
+code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --adaptive --tolerance inf
 
 # Every model of ../shared/assets: --depth 8 and --match-texels. Models that
 # take too long for the suite (Release, 2 cores: SheenCloth ~100 s at depth 8

@@ -34,6 +34,14 @@
 // nodes that remain; normal flags stay as they were (a merged leaf's are
 // those of the node it was, ORed upward).
 //
+// Between probes nothing is checked: on the real models the Smooth look-up
+// at random surface points moved by up to 1.5–2× the tolerance at 1/255 and
+// 1.2× at 4/255, with the same mean as at the probes (tests/unit/adaptive_test.cpp).
+// WaterBottle at its texel-matched depth 10, tolerance 1/255: 2,358,378 →
+// 844,039 leaves (9.4 → 3.8 MB), mean change at the probes 0.00045; the
+// merge costs about 2.5× the bake (most of it the probes' look-ups: the
+// input's, those of every pass, and the final report's).
+//
 // Determinism: the result depends only on the input tree, the probes (as a
 // set: their order does not matter) and the options, not on the thread count.
 #pragma once
