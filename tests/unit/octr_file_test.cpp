@@ -510,10 +510,26 @@ TEST(OctrFile, ALookUpLoadsOnlyTheTilesItTouches) {
         float out[3];
         ASSERT_TRUE(nearest.sample(p, Filter::Nearest, out));
         EXPECT_EQ((*file)->cacheStats().tilesLoaded, tiled ? 1u : 0u);
-        // Smooth and quartic read the 3×3×3 and 5×5×5 cells around it at the tile depth at most.
-        Sampler smooth(**file);
+        // Smooth reads the nodes holding the 3×3×3 leaves around the point (every
+        // leaf is at one depth): at most 8 tiles, and only the point's own tile
+        // when those 27 cells lie inside it.
+        auto fresh = open(bytes);
+        ASSERT_TRUE(fresh);
+        Sampler smooth(**fresh);
         ASSERT_TRUE(smooth.sample(p, Filter::Smooth, out));
-        EXPECT_LE((*file)->cacheStats().tilesLoaded, 27u);
+        const CellCoord centre = *tree.root().cellAt(p, 7);
+        bool oneTile = true;
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const CellCoord n{7, centre.i + uint32_t(dx), centre.j + uint32_t(dy), centre.k + uint32_t(dz)};
+                    oneTile = oneTile && n.ancestor(3) == centre.ancestor(3);
+                }
+        EXPECT_LE((*fresh)->cacheStats().tilesLoaded, 8u);
+        if (oneTile) {
+            EXPECT_EQ((*fresh)->cacheStats().tilesLoaded, tiled ? 1u : 0u);
+        }
+        // Quartic reads the 5×5×5 cells around it at the tile depth at most.
         Sampler quartic(**file);
         ASSERT_TRUE(quartic.sample(p, Filter::Quartic, out));
         EXPECT_LE((*file)->cacheStats().tilesLoaded, 125u);
