@@ -12,11 +12,17 @@ namespace octex {
 namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+// A stored value of zeros, the largest layout's size: what an empty cell reads.
+constexpr uint8_t kZeroValue[16] = {};
+
+// Four floats in one vector register (GCC and Clang vector extensions): the
+// channels of a cell are weighted and summed together.
+typedef float Float4 __attribute__((vector_size(16)));
 
 // One cell of a neighbourhood: premultiplied linear channels and coverage, and
 // the node it is when it is one (block != nullptr).
 struct Cell {
-    float v[4];
+    Float4 v;
     float w;
     uint32_t node;
     const NodeBlock* block;
@@ -219,8 +225,8 @@ struct UniformStack {
     int top = -1;                    // deepest box built for the last point; -1: none
     std::array<int64_t, 3> lo{}, hi{};  // that point's nodes at depth D - 1, per axis
     bool haveLeafLevel = false;
-    std::array<int64_t, 3> leafCentre{};  // the point's cell at depth D for `leaves`
-    Level<N> leaves;                      // the N×N×N cells at depth D
+    int current = 0;      // which of `leaves` is the last point's
+    Level<N> leaves[2];   // the N×N×N cells at depth D (.centre: the point's cell there)
 };
 
 }  // namespace
@@ -284,13 +290,14 @@ struct Sampler::Impl {
     }
 
     void setLeaf(Cell& c, const uint8_t* value) const {
-        c.v[1] = c.v[2] = c.v[3] = 0.0f;  // the channels a layout lacks stay 0
-        decoder.decode(value, c.v);
+        float decoded[4] = {0.0f, 0.0f, 0.0f, 0.0f};  // the channels a layout lacks stay 0
+        decoder.decode(value, decoded);
+        c.v = Float4{decoded[0], decoded[1], decoded[2], decoded[3]};
         c.w = 1.0f;
         c.block = nullptr;
     }
     static void setEmpty(Cell& c) {
-        c.v[0] = c.v[1] = c.v[2] = c.v[3] = 0.0f;
+        c.v = Float4{0.0f, 0.0f, 0.0f, 0.0f};
         c.w = 0.0f;
         c.block = nullptr;
     }
@@ -452,7 +459,8 @@ struct Sampler::Impl {
     template <int N>
     static void refine(const Level<N>& parents, const AxisChild& ax, const AxisChild& ay,
                        const AxisChild& az, Cell& out) {
-        float v0 = 0.0f, v1 = 0.0f, v2 = 0.0f, v3 = 0.0f, w = 0.0f;
+        Float4 v = {0.0f, 0.0f, 0.0f, 0.0f};
+        float w = 0.0f;
         for (int tz = 0; tz < az.taps; ++tz) {
             for (int ty = 0; ty < ay.taps; ++ty) {
                 const float wyz = ay.tap[ty].weight * az.tap[tz].weight;
@@ -461,18 +469,12 @@ struct Sampler::Impl {
                     const Cell& s = row[ax.tap[tx].index];
                     if (s.w == 0.0f) continue;  // empty: contributes nothing (its colour is 0 too)
                     const float k = wyz * ax.tap[tx].weight;
-                    v0 += k * s.v[0];
-                    v1 += k * s.v[1];
-                    v2 += k * s.v[2];
-                    v3 += k * s.v[3];
+                    v += k * s.v;
                     w += k * s.w;
                 }
             }
         }
-        out.v[0] = v0;
-        out.v[1] = v1;
-        out.v[2] = v2;
-        out.v[3] = v3;
+        out.v = v;
         out.w = w;
         out.block = nullptr;
     }
@@ -525,22 +527,21 @@ struct Sampler::Impl {
             local[size_t(a)] = units[size_t(a)] * unitScale[size_t(depth - d)] - double(level.centre[size_t(a)]);
             basis(N, local[size_t(a)], w[a]);
         }
-        float v0 = 0.0f, v1 = 0.0f, v2 = 0.0f, v3 = 0.0f, cov = 0.0f;
+        // Four channels side by side (one vector operation), then the coverage;
+        // an empty cell adds zeros.
+        Float4 v = {0.0f, 0.0f, 0.0f, 0.0f};
+        float cov = 0.0f;
         const Cell* c = level.cells;
         for (int iz = 0; iz < N; ++iz) {
             for (int iy = 0; iy < N; ++iy) {
                 const float wyz = w[1][iy] * w[2][iz];
-                for (int ix = 0; ix < N; ++ix, ++c) {  // an empty cell adds zeros
+                for (int ix = 0; ix < N; ++ix, ++c) {
                     const float k = wyz * w[0][ix];
-                    v0 += k * c->v[0];
-                    v1 += k * c->v[1];
-                    v2 += k * c->v[2];
-                    v3 += k * c->v[3];
+                    v += k * c->v;
                     cov += k * c->w;
                 }
             }
         }
-        const float v[4] = {v0, v1, v2, v3};
         for (int ch = 0; ch < decoder.channels(); ++ch) out[ch] = cov > 0.0f ? v[ch] / cov : kNaN;
 
         stencilCells = level.cells;
@@ -599,12 +600,15 @@ struct Sampler::Impl {
         }
         st.top = top;
 
-        if (!st.haveLeafLevel || centre != st.leafCentre) {
-            if (!leafLevel<N>(st.boxes[size_t(top)], centre, st.leaves, top)) return failure;
-            st.leafCentre = centre;
+        if (!st.haveLeafLevel || centre != st.leaves[st.current].centre) {
+            // Cells the last point's neighbourhood also holds are copied from it.
+            const Level<N>* last = st.haveLeafLevel ? &st.leaves[st.current] : nullptr;
+            if (!leafLevel<N>(st.boxes[size_t(top)], centre, last, st.leaves[1 - st.current], top))
+                return failure;
+            st.current = 1 - st.current;
             st.haveLeafLevel = true;
         }
-        evaluate(st.leaves, leafDepth, out);
+        evaluate(st.leaves[st.current], leafDepth, out);
         return Status::ok();
     }
 
@@ -647,45 +651,71 @@ struct Sampler::Impl {
 
     // The N×N×N cells at the leaf depth around `centre`, from the nodes above them.
     template <int N>
-    bool leafLevel(const AncestorBox& parents, const std::array<int64_t, 3>& centre, Level<N>& level,
-                   int d) {
+    bool leafLevel(const AncestorBox& parents, const std::array<int64_t, 3>& centre, const Level<N>* last,
+                   Level<N>& level, int d) {
         constexpr int R = N / 2;
         level.centre = centre;
         level.sparse = false;
         level.anyNode = false;
+        // The parents' masks and first leaves, read once each.
+        struct Parent {
+            uint8_t childMask, leafMask;
+            const uint8_t* leaves;  // its first leaf value
+        } parent[27];
+        for (int z = 0; z < parents.size[2]; ++z)
+            for (int y = 0; y < parents.size[1]; ++y)
+                for (int x = 0; x < parents.size[0]; ++x) {
+                    const int slot = x + 3 * y + 9 * z;
+                    const PathNode& p = parents.cells[slot];
+                    if (!p.block) {
+                        parent[slot] = {0, 0, nullptr};
+                        continue;
+                    }
+                    const NodeHeader& h = p.block->nodes[p.node];
+                    if (h.interiorMask()) {
+                        failure = invalidData("a node at depth " + std::to_string(d + 1) +
+                                              ", the texture's leaf depth");
+                        return false;
+                    }
+                    parent[slot] = {h.childMask, h.leafMask,
+                                    p.block->leafValues + size_t(p.block->firstLeaf[p.node]) * p.block->bytesPerValue};
+                }
+        const size_t bytesPerValue = info.layout.bytesPerValue();
         // Per axis, kid x is child (b + x) & 1 of parent (b + x) >> 1 in the box,
         // b being the parity of the first kid.
-        int slot[3][N], bit[3][N];
+        // `from`: where kid x sits in the last point's neighbourhood, or -1.
+        int slot[3][N], bit[3][N], from[3][N];
         for (int a = 0; a < 3; ++a) {
             const int b = int((centre[size_t(a)] - R) & 1);
+            const int64_t shift = last ? centre[size_t(a)] - last->centre[size_t(a)] : int64_t(N);
             for (int x = 0; x < N; ++x) {
                 slot[a][x] = (b + x) >> 1;
                 bit[a][x] = (b + x) & 1;
+                from[a][x] = x + shift >= 0 && x + shift < N ? int(x + shift) : -1;
             }
         }
         Cell* kid = level.cells;
         for (int z = 0; z < N; ++z) {
             for (int y = 0; y < N; ++y) {
-                const int row = 3 * (slot[1][y] + 3 * slot[2][z]);
+                const int row = 3 * slot[1][y] + 9 * slot[2][z];
                 const int rowBits = bit[1][y] << 1 | bit[2][z] << 2;
+                const int lastRow = from[1][y] < 0 || from[2][z] < 0 ? -1 : N * (from[1][y] + N * from[2][z]);
                 for (int x = 0; x < N; ++x, ++kid) {
-                    const PathNode& parent = parents.cells[row + slot[0][x]];
+                    if (lastRow >= 0 && from[0][x] >= 0) {
+                        *kid = last->cells[lastRow + from[0][x]];
+                        continue;
+                    }
+                    // Without branches: an absent child reads a zero value and
+                    // gets zero coverage (whether a cell is empty is data, not
+                    // a pattern the processor can predict).
+                    const Parent& p = parent[row + slot[0][x]];
                     const int c = bit[0][x] | rowBits;
-                    if (!parent.block) {
-                        setEmpty(*kid);
-                        continue;
-                    }
-                    const NodeHeader& h = parent.block->nodes[parent.node];
-                    if (!(h.childMask >> c & 1u)) {
-                        setEmpty(*kid);
-                        continue;
-                    }
-                    if (!(h.leafMask >> c & 1u)) {
-                        failure = invalidData("a node at depth " + std::to_string(d + 1) +
-                                              ", the texture's leaf depth");
-                        return false;
-                    }
-                    setLeaf(*kid, parent.block->leaf(parent.node, c));
+                    const bool present = (p.leafMask >> c & 1u) != 0;
+                    const uint8_t* value =
+                            present ? p.leaves + rankBelow(p.leafMask, c) * bytesPerValue : kZeroValue;
+                    setLeaf(*kid, value);
+                    kid->w = present ? 1.0f : 0.0f;
+                    kid->v *= kid->w;
                 }
             }
         }

@@ -14,7 +14,7 @@ class ValueDecoder {
 public:
     explicit ValueDecoder(const ChannelLayout& layout) : m_layout(layout) {
         if (layout.type != SampleType::U8) return;
-        for (int c = 0; c < layout.channels; ++c) m_table[size_t(c)] = layout.isSrgbChannel(c) ? 1 : 0;
+        for (int c = 0; c < layout.channels; ++c) m_table[size_t(c)] = m_u8[layout.isSrgbChannel(c) ? 1 : 0].data();
         ChannelLayout one = layout;
         one.channels = 1;
         one.hasAlpha = false;
@@ -27,11 +27,14 @@ public:
         }
     }
 
+    ValueDecoder(const ValueDecoder&) = delete;  // m_table points into this object
+    ValueDecoder& operator=(const ValueDecoder&) = delete;
+
     int channels() const { return m_layout.channels; }
 
     void decode(const uint8_t* stored, float* out) const {
         if (m_layout.type == SampleType::U8) {
-            for (int c = 0; c < m_layout.channels; ++c) out[c] = m_u8[m_table[size_t(c)]][stored[c]];
+            for (int c = 0; c < m_layout.channels; ++c) out[c] = m_table[size_t(c)][stored[c]];
             return;
         }
         decodeValue(m_layout, stored, out);
@@ -39,8 +42,8 @@ public:
 
 private:
     ChannelLayout m_layout;
-    std::array<uint8_t, 4> m_table{};  // per channel: 1 for the sRGB table
-    std::array<std::array<float, 256>, 2> m_u8{};
+    std::array<std::array<float, 256>, 2> m_u8{};  // linear, sRGB
+    std::array<const float*, 4> m_table{};         // per channel: its row of m_u8
 };
 
 }  // namespace octex

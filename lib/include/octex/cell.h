@@ -61,6 +61,16 @@ bool depthFirstLess(const CellCoord& a, const CellCoord& b);
 /// Whether `outer` is `inner` or one of its ancestors.
 bool contains(const CellCoord& outer, const CellCoord& inner);
 
+/// 2^d for d = 0..kMaxDepth, exactly.
+struct PowersOfTwo {
+    double of[kMaxDepth + 1];
+    constexpr PowersOfTwo() : of() {
+        double p = 1.0;
+        for (int d = 0; d <= kMaxDepth; ++d, p *= 2.0) of[d] = p;
+    }
+};
+inline constexpr PowersOfTwo kPowersOfTwo{};
+
 /// The axis-aligned cube the octree subdivides.
 struct RootCube {
     std::array<double, 3> origin{0.0, 0.0, 0.0};  ///< minimum corner
@@ -82,8 +92,9 @@ struct RootCube {
     /// Coordinate x on `axis` in units of cells at `depth`: the cell holding x
     /// is its floor. Every computation of which cell holds a point uses this
     /// one expression, so they agree bit for bit on cell boundaries.
+    /// (Scaling by a power of two is exact: the same as std::ldexp, faster.)
     double cellUnits(double x, int axis, int depth) const {
-        return std::ldexp((x - origin[size_t(axis)]) / edge, depth);
+        return (x - origin[size_t(axis)]) / edge * kPowersOfTwo.of[depth];
     }
     /// The cell at `depth` holding point p (closed at the cube's far faces),
     /// or nothing when p is outside the cube or not finite.
