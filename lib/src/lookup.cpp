@@ -12,8 +12,6 @@ namespace octex {
 namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-// A stored value of zeros, the largest layout's size: what an empty cell reads.
-constexpr uint8_t kZeroValue[16] = {};
 
 // Four floats in one vector register (GCC and Clang vector extensions): the
 // channels of a cell are weighted and summed together.
@@ -705,17 +703,13 @@ struct Sampler::Impl {
                         *kid = last->cells[lastRow + from[0][x]];
                         continue;
                     }
-                    // Without branches: an absent child reads a zero value and
-                    // gets zero coverage (whether a cell is empty is data, not
-                    // a pattern the processor can predict).
                     const Parent& p = parent[row + slot[0][x]];
                     const int c = bit[0][x] | rowBits;
-                    const bool present = (p.leafMask >> c & 1u) != 0;
-                    const uint8_t* value =
-                            present ? p.leaves + rankBelow(p.leafMask, c) * bytesPerValue : kZeroValue;
-                    setLeaf(*kid, value);
-                    kid->w = present ? 1.0f : 0.0f;
-                    kid->v *= kid->w;
+                    if (!(p.leafMask >> c & 1u)) {
+                        setEmpty(*kid);
+                        continue;
+                    }
+                    setLeaf(*kid, p.leaves + rankBelow(p.leafMask, c) * bytesPerValue);
                 }
             }
         }
