@@ -24,7 +24,14 @@
 // mix of depths, and refining a leaf into the values the rule gives it (its
 // value kept as the node's held value) changes no look-up. Finishing
 // trilinearly over the 2×2×2 nearest cells, as the paper writes, depends on
-// the stopping depth and jumps where it changes.
+// the stopping depth and jumps where it changes. Measured on generated
+// textures, in 8-bit code values, across a change of depth at 1e-4 of a
+// cell: the B-spline jumps by at most 0.003 (the slope times the step), a
+// trilinear finish of the same stencils by up to 33 (mean 4.5) with random
+// colours and 5 with smooth ones; linear functions come back to 5e-7 at a
+// random mix of depths. Refining beside empty cells (where the refined
+// children keep full coverage) changes look-ups by up to 4.8 code values with
+// random colours, 0.5 with smooth ones.
 //
 // Empty cells. Every cell carries premultiplied colour and coverage: a leaf
 // or a held value is (c, 1), an empty cell (0, 0), a virtual cell whatever the
