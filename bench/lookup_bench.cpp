@@ -3,7 +3,8 @@
 // (as a scanline renderer visits them: bench/surface_points.h):
 //  - octex look-ups from the .octr render file of WaterBottle's uv2oct
 //    --match-texels texture: smooth (the default filter), nearest, quartic; smooth
-//    also from the in-memory tree;
+//    also from the in-memory tree, and through sampleBatch (one thread: it visits
+//    the points along a Morton curve, the sort included in the time);
 //  - OpenImageIO TextureSystem bilinear look-ups (no MIP mapping) at the same
 //    points' UVs on the same baseColor map, made tiled with maketx (make_texture);
 //  - a dense 3D RGB8 array trilinear at the texture's depth (the floor: memory
@@ -261,6 +262,27 @@ void octexLookups(benchmark::State& state, octex::Filter filter, bool coherent, 
             double(stats.levelsReused) / double(stats.levelsComputed + stats.levelsReused);
 }
 
+/// The same look-ups through sampleBatch on one thread: the points visited along
+/// a Morton curve (the sort counts in the time), the values in the given order.
+void octexBatch(benchmark::State& state, bool coherent) {
+    const Setup& s = setup();
+    if (!s.skip.empty()) return state.SkipWithError(s.skip.c_str());
+    const auto& pts = pointsIn(s, coherent);
+    std::vector<double> xyz;
+    for (const auto& p : pts.xyz) xyz.insert(xyz.end(), p.begin(), p.end());
+    std::vector<float> out(pts.size() * s.octr->info().layout.channels);
+    tbb::global_control oneThread(tbb::global_control::max_allowed_parallelism, 1);
+    octex::Status status;
+    timeLookups(state, std::string("smooth-batch/") + orderName(coherent), pts.size(), [&] {
+        status = octex::sampleBatch(*s.octr, xyz.data(), pts.size(), octex::Filter::Smooth, out.data());
+        benchmark::DoNotOptimize(out.data());
+        return int64_t(-1);
+    });
+    if (!status) return state.SkipWithError(status.message().c_str());
+    const auto oiio = measured().find(std::string("oiio/") + orderName(coherent));
+    if (oiio != measured().end()) state.counters["vs_oiio"] = state.counters["ns_per_lookup"] / oiio->second;
+}
+
 /// The texture's leaves as a dense RGB8 array over their bounding box at the leaf depth.
 struct DenseGrid {
     octex::RootCube root;
@@ -408,6 +430,7 @@ const bool registered = [] {
         reg("oiio_bilinear/" + order, [coherent](benchmark::State& st) { oiioBilinear(st, coherent); });
         reg("octex_smooth_octr/" + order,
             [coherent](benchmark::State& st) { octexLookups(st, octex::Filter::Smooth, coherent, true); });
+        reg("octex_smooth_octr_batch/" + order, [coherent](benchmark::State& st) { octexBatch(st, coherent); });
         reg("octex_smooth_memory/" + order,
             [coherent](benchmark::State& st) { octexLookups(st, octex::Filter::Smooth, coherent, false); });
         reg("octex_nearest_octr/" + order,
