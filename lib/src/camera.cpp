@@ -1,0 +1,174 @@
+#include "octex/camera.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace octex {
+
+namespace {
+
+using Vec3 = std::array<double, 3>;
+
+constexpr double kPi = 3.14159265358979323846;
+// The smallest sine of the angle between up and the view that validate() accepts.
+constexpr double kMinUpSine = 1e-6;
+
+Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec3 add(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+Vec3 scale(const Vec3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Vec3 cross(const Vec3& a, const Vec3& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double length(const Vec3& a) { return std::sqrt(dot(a, a)); }
+Vec3 normalize(const Vec3& a) { return scale(a, 1.0 / length(a)); }
+// a / |a| for any finite non-zero a: scaled by its largest component first, so that
+// neither tiny nor huge components underflow or overflow.
+Vec3 unit(const Vec3& a) {
+    return normalize(scale(a, 1.0 / std::max({std::abs(a[0]), std::abs(a[1]), std::abs(a[2])})));
+}
+
+bool finite(const Vec3& a) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
+
+// Half the image's extent on the plane at unit distance (perspective) or in world units
+// (orthographic): vertical, then horizontal.
+std::array<double, 2> halfExtent(const Camera& c) {
+    const double halfHeight = c.orthoHeight ? *c.orthoHeight / 2 : std::tan(c.yfovDeg * kPi / 360.0);
+    return {halfHeight, halfHeight * c.width / c.height};
+}
+
+// p rotated by `angle` radians about the unit axis `k` through `centre` (Rodrigues).
+Vec3 rotateAbout(const Vec3& p, const Vec3& centre, const Vec3& k, double angle) {
+    const Vec3 v = sub(p, centre);
+    const double c = std::cos(angle), s = std::sin(angle);
+    const Vec3 r = add(add(scale(v, c), scale(cross(k, v), s)), scale(k, dot(k, v) * (1 - c)));
+    return add(centre, r);
+}
+
+}  // namespace
+
+Status Camera::validate() const {
+    if (!finite(position)) return invalidArgument("position is not finite");
+    if (!finite(target)) return invalidArgument("target is not finite");
+    if (!finite(up)) return invalidArgument("up is not finite");
+    const Vec3 view = sub(target, position);
+    if (!finite(view)) return invalidArgument("target - position overflows");
+    if (view == Vec3{0, 0, 0}) return invalidArgument("target equals position");
+    if (up == Vec3{0, 0, 0}) return invalidArgument("up is the zero vector");
+    if (!(length(cross(unit(view), unit(up))) >= kMinUpSine))
+        return invalidArgument("up is parallel to the view direction (target - position)");
+    if (!(yfovDeg > 0 && yfovDeg < 180))
+        return invalidArgument("yfov_deg " + std::to_string(yfovDeg) + " is outside (0, 180)");
+    if (width < 1 || width > kMaxCameraPixels)
+        return invalidArgument("width " + std::to_string(width) + " is outside [1, " +
+                               std::to_string(kMaxCameraPixels) + "]");
+    if (height < 1 || height > kMaxCameraPixels)
+        return invalidArgument("height " + std::to_string(height) + " is outside [1, " +
+                               std::to_string(kMaxCameraPixels) + "]");
+    if (orthoHeight && !(std::isfinite(*orthoHeight) && *orthoHeight > 0))
+        return invalidArgument("ortho_height is not a finite number > 0");
+    return Status::ok();
+}
+
+CameraBasis cameraBasis(const Camera& camera) {
+    CameraBasis b;
+    b.forward = unit(sub(camera.target, camera.position));
+    b.right = normalize(cross(b.forward, unit(camera.up)));
+    b.upward = cross(b.right, b.forward);
+    return b;
+}
+
+Ray primaryRay(const Camera& camera, double x, double y) {
+    const CameraBasis b = cameraBasis(camera);
+    const auto half = halfExtent(camera);
+    const double sx = (2 * x / camera.width - 1) * half[1];
+    const double sy = (1 - 2 * y / camera.height) * half[0];
+    const Vec3 offset = add(scale(b.right, sx), scale(b.upward, sy));
+    if (camera.orthoHeight) return {add(camera.position, offset), b.forward};
+    return {camera.position, normalize(add(b.forward, offset))};
+}
+
+std::optional<ImagePoint> projectPoint(const Camera& camera, const std::array<double, 3>& p) {
+    const CameraBasis b = cameraBasis(camera);
+    const auto half = halfExtent(camera);
+    const Vec3 v = sub(p, camera.position);
+    const double depth = dot(v, b.forward);
+    double sx = dot(v, b.right), sy = dot(v, b.upward);
+    if (!camera.orthoHeight) {
+        if (!(depth > 0)) return std::nullopt;
+        sx /= depth;
+        sy /= depth;
+    }
+    return ImagePoint{(sx / half[1] + 1) * camera.width / 2, (1 - sy / half[0]) * camera.height / 2, depth};
+}
+
+Result<View> parseView(const std::string& name) {
+    for (View v : {View::Front, View::Back, View::Left, View::Right, View::Top, View::Bottom, View::Iso})
+        if (name == toString(v)) return v;
+    return invalidArgument("unknown view '" + name + "' (front, back, left, right, top, bottom or iso)");
+}
+
+const char* toString(View v) {
+    switch (v) {
+        case View::Front: return "front";
+        case View::Back: return "back";
+        case View::Left: return "left";
+        case View::Right: return "right";
+        case View::Top: return "top";
+        case View::Bottom: return "bottom";
+        case View::Iso: return "iso";
+    }
+    return "?";
+}
+
+Camera frameView(const Aabb& box, View view, int width, int height, double yfovDeg) {
+    Vec3 centre{0, 0, 0};
+    double radius = 1.0;
+    if (!box.empty()) {
+        const Vec3 e = box.extent();
+        centre = scale(add(box.min, box.max), 0.5);
+        const double largest = std::max({std::abs(centre[0]), std::abs(centre[1]), std::abs(centre[2])});
+        radius = std::max(length(e) / 2, 1e-6 * (1 + largest));
+    }
+    Vec3 dir{0, 0, 1}, up{0, 1, 0};
+    switch (view) {
+        case View::Front: break;
+        case View::Back: dir = {0, 0, -1}; break;
+        case View::Right: dir = {1, 0, 0}; break;
+        case View::Left: dir = {-1, 0, 0}; break;
+        case View::Top: dir = {0, 1, 0}, up = {0, 0, -1}; break;
+        case View::Bottom: dir = {0, -1, 0}, up = {0, 0, 1}; break;
+        case View::Iso: dir = normalize({1, 1, 1}); break;
+    }
+    Camera c;
+    c.width = width;
+    c.height = height;
+    c.yfovDeg = yfovDeg;
+    const double tanHalfY = std::tan(yfovDeg * kPi / 360.0);
+    const double tanHalf = width >= height ? tanHalfY : tanHalfY * width / height;
+    const double sinHalf = tanHalf / std::sqrt(1 + tanHalf * tanHalf);
+    const double distance = kFrameMargin * radius / sinHalf;
+    c.target = centre;
+    c.position = add(centre, scale(dir, distance));
+    c.up = up;
+    return c;
+}
+
+std::vector<Camera> turntable(const Camera& start, const Aabb& box, int frames) {
+    std::vector<Camera> out;
+    if (frames < 1) return out;
+    out.reserve(static_cast<size_t>(frames));
+    const Vec3 centre = scale(add(box.min, box.max), 0.5);
+    const Vec3 axis = normalize(start.up);
+    out.push_back(start);
+    for (int k = 1; k < frames; ++k) {
+        const double angle = 2 * kPi * k / frames;
+        Camera c = start;
+        c.position = rotateAbout(start.position, centre, axis, angle);
+        c.target = rotateAbout(start.target, centre, axis, angle);
+        out.push_back(c);
+    }
+    return out;
+}
+
+}  // namespace octex
