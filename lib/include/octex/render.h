@@ -1,0 +1,117 @@
+// A small ray tracer for looking at textured models (DESIGN.md §12, oct-render).
+//
+// The scene is triangle meshes twice over: the posed positions rays hit and
+// the rest positions (texture space) a hit is looked up at, vertex for vertex,
+// so a texture stays on a deforming model (paper §3.3). Rays are traced with
+// Embree 3. Each pixel takes `samplesPerPixel` stratified samples (a jittered
+// grid of ceil(sqrt(n))² strata, the first n of them in scanline order; the
+// jitter is a hash of the pixel and the sample, so the image does not depend
+// on the number of threads). Pixels are shaded in 16×16 tiles, one shading
+// context per tile, so consecutive look-ups are neighbours on the surface and
+// an octree Sampler's neighbourhood cache works.
+//
+// The image is premultiplied linear RGBA, rows top to bottom: alpha is the
+// share of samples that hit the model (coverage), colour the average of the
+// hits' shaded colours times that share.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "octex/camera.h"
+#include "octex/lookup.h"
+#include "octex/mesh.h"
+#include "octex/status.h"
+
+namespace octex {
+
+/// One triangle mesh of the scene.
+struct RenderMesh {
+    std::vector<std::array<float, 3>> posed;  ///< what rays hit, one per vertex
+    std::vector<std::array<float, 3>> rest;   ///< texture space, one per vertex (same order)
+    std::vector<std::array<uint32_t, 3>> triangles;
+};
+
+/// What a ray hit.
+struct SurfaceHit {
+    uint32_t mesh = 0, triangle = 0;
+    float u = 0, v = 0;  ///< barycentrics: p = (1 - u - v) p0 + u p1 + v p2
+    std::array<double, 3> rest{};      ///< the hit's rest (texture-space) position
+    std::array<float, 3> normal{};     ///< unit geometric normal of the posed triangle, facing the ray
+    std::array<float, 3> direction{};  ///< the ray's unit direction
+};
+
+/// The colour of hits for one thread: a shader makes one per tile of pixels.
+class ShadingContext {
+public:
+    virtual ~ShadingContext() = default;
+    /// The linear RGB colour at the hit. Returns false when the surface there
+    /// has no colour (then the renderer shows kNoColour and counts it); an
+    /// error Status ends the render.
+    virtual Result<bool> shade(const SurfaceHit& hit, float* rgb) = 0;
+};
+
+/// Makes shading contexts; shared by all threads.
+class SurfaceShader {
+public:
+    virtual ~SurfaceShader() = default;
+    virtual std::unique_ptr<ShadingContext> newContext() const = 0;
+};
+
+/// How hits are lit.
+enum class Shading : uint8_t {
+    Unlit = 0,    ///< the surface colour as it is
+    Lambert = 1,  ///< times |n · d|: a light at the camera, so nothing is in shadow
+};
+
+/// The colour shown where the surface has no colour: magenta, linear.
+inline constexpr std::array<float, 3> kNoColour{{1.0f, 0.0f, 1.0f}};
+
+struct RenderOptions {
+    int samplesPerPixel = 16;  ///< 1..1024
+    Shading shading = Shading::Unlit;
+};
+
+struct RenderStats {
+    uint64_t samples = 0;   ///< primary rays traced
+    uint64_t hits = 0;      ///< rays that hit the model
+    uint64_t noColour = 0;  ///< hits the shader had no colour for
+    double seconds = 0.0;   ///< tracing and shading
+};
+
+/// The meshes in an Embree scene, ready to be rendered from any camera.
+/// Thread-safe for render() calls once built.
+class RenderScene {
+public:
+    /// InvalidArgument when a mesh's rest and posed vertex counts differ, an
+    /// index is out of range, a position is not finite, or there are no
+    /// triangles at all; Internal when Embree fails.
+    static Result<RenderScene> build(std::vector<RenderMesh> meshes);
+    RenderScene(RenderScene&&) noexcept;
+    RenderScene& operator=(RenderScene&&) noexcept;
+    ~RenderScene();
+
+    /// The posed positions' bounding box.
+    const Aabb& bounds() const;
+    uint64_t triangleCount() const;
+
+    /// Renders the image (camera.width × camera.height, 4 floats per pixel).
+    /// The same scene, camera, shader and options give the same image, whatever
+    /// the number of threads. InvalidArgument for a bad camera or options.
+    Result<std::vector<float>> render(const Camera& camera, const SurfaceShader& shader,
+                                      const RenderOptions& options, RenderStats* stats = nullptr) const;
+
+private:
+    struct Impl;
+    explicit RenderScene(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> m_impl;
+};
+
+/// Shades hits with an octree texture's Smooth look-up at their rest position
+/// (one Sampler per context). Colour channels: RGB as stored (decoded to
+/// linear), a one- or two-channel texture as grey; alpha is not applied.
+std::unique_ptr<SurfaceShader> makeOctreeShader(const TextureAccess& texture);
+
+}  // namespace octex

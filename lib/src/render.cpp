@@ -1,0 +1,247 @@
+// RenderScene: Embree 3 triangles, stratified primary rays in tiles of pixels, shading.
+#include "octex/render.h"
+
+#include <embree3/rtcore.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace octex {
+
+namespace {
+
+constexpr int kTile = 16;
+
+// A well-mixed 64-bit hash (splitmix64's finaliser): the jitter of a sample.
+uint64_t mix(uint64_t x) {
+    x += 0x9e3779b97f4a7c15ull;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
+}
+double unitFloat(uint64_t bits) { return double(bits >> 11) * (1.0 / 9007199254740992.0); }
+
+std::array<double, 3> sub(const std::array<float, 3>& a, const std::array<float, 3>& b) {
+    return {double(a[0]) - b[0], double(a[1]) - b[1], double(a[2]) - b[2]};
+}
+
+}  // namespace
+
+struct RenderScene::Impl {
+    RTCDevice device = nullptr;
+    RTCScene scene = nullptr;
+    std::vector<RenderMesh> meshes;
+    Aabb bounds;
+    uint64_t triangles = 0;
+
+    ~Impl() {
+        if (scene) rtcReleaseScene(scene);
+        if (device) rtcReleaseDevice(device);
+    }
+};
+
+RenderScene::RenderScene(std::unique_ptr<Impl> impl) : m_impl(std::move(impl)) {}
+RenderScene::RenderScene(RenderScene&&) noexcept = default;
+RenderScene& RenderScene::operator=(RenderScene&&) noexcept = default;
+RenderScene::~RenderScene() = default;
+
+const Aabb& RenderScene::bounds() const { return m_impl->bounds; }
+uint64_t RenderScene::triangleCount() const { return m_impl->triangles; }
+
+Result<RenderScene> RenderScene::build(std::vector<RenderMesh> meshes) {
+    auto impl = std::make_unique<Impl>();
+    for (size_t m = 0; m < meshes.size(); ++m) {
+        const RenderMesh& mesh = meshes[m];
+        const std::string name = "mesh " + std::to_string(m);
+        if (mesh.rest.size() != mesh.posed.size())
+            return invalidArgument(name + ": " + std::to_string(mesh.rest.size()) + " rest positions for " +
+                                   std::to_string(mesh.posed.size()) + " posed ones");
+        for (const auto& p : mesh.posed) {
+            if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+                return invalidArgument(name + ": a posed position is not finite");
+            impl->bounds.extend({p[0], p[1], p[2]});
+        }
+        for (const auto& t : mesh.triangles)
+            for (uint32_t i : t)
+                if (i >= mesh.posed.size())
+                    return invalidArgument(name + ": vertex index " + std::to_string(i) + " out of range");
+        impl->triangles += mesh.triangles.size();
+    }
+    if (impl->triangles == 0) return invalidArgument("the model has no triangles");
+
+    impl->device = rtcNewDevice(nullptr);
+    if (!impl->device) return internalError("Embree: cannot create a device");
+    impl->scene = rtcNewScene(impl->device);
+    rtcSetSceneFlags(impl->scene, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(impl->scene, RTC_BUILD_QUALITY_HIGH);
+    for (const RenderMesh& mesh : meshes) {
+        RTCGeometry g = rtcNewGeometry(impl->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+        auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+                g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), std::max<size_t>(mesh.posed.size(), 1)));
+        auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
+                g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), mesh.triangles.size()));
+        if (!vertices || (!indices && !mesh.triangles.empty())) {
+            rtcReleaseGeometry(g);
+            return internalError("Embree: cannot allocate a geometry buffer");
+        }
+        for (size_t v = 0; v < mesh.posed.size(); ++v)
+            for (int a = 0; a < 3; ++a) vertices[3 * v + size_t(a)] = mesh.posed[v][size_t(a)];
+        for (size_t t = 0; t < mesh.triangles.size(); ++t)
+            for (int a = 0; a < 3; ++a) indices[3 * t + size_t(a)] = mesh.triangles[t][size_t(a)];
+        rtcCommitGeometry(g);
+        rtcAttachGeometry(impl->scene, g);  // ids are 0, 1, ... in order
+        rtcReleaseGeometry(g);
+    }
+    rtcCommitScene(impl->scene);
+    if (rtcGetDeviceError(impl->device) != RTC_ERROR_NONE) return internalError("Embree: the scene failed to build");
+    impl->meshes = std::move(meshes);
+    return RenderScene(std::move(impl));
+}
+
+Result<std::vector<float>> RenderScene::render(const Camera& camera, const SurfaceShader& shader,
+                                               const RenderOptions& options, RenderStats* stats) const {
+    OCTEX_RETURN_IF_ERROR(camera.validate());
+    if (options.samplesPerPixel < 1 || options.samplesPerPixel > 1024)
+        return invalidArgument("samples per pixel " + std::to_string(options.samplesPerPixel) + " is not 1..1024");
+    const auto start = std::chrono::steady_clock::now();
+    const int width = camera.width, height = camera.height, spp = options.samplesPerPixel;
+    const int strata = int(std::ceil(std::sqrt(double(spp))));
+    const int tilesX = (width + kTile - 1) / kTile, tilesY = (height + kTile - 1) / kTile;
+    std::vector<float> image(size_t(width) * size_t(height) * 4, 0.0f);
+    struct TileResult {
+        Status status;
+        uint64_t hits = 0, noColour = 0;
+    };
+    std::vector<TileResult> tiles(size_t(tilesX) * size_t(tilesY));
+    const Impl& s = *m_impl;
+
+    tbb::parallel_for(size_t(0), tiles.size(), [&](size_t tile) {
+        TileResult& result = tiles[tile];
+        std::unique_ptr<ShadingContext> context = shader.newContext();
+        RTCIntersectContext rtc;
+        rtcInitIntersectContext(&rtc);
+        const int x0 = int(tile % size_t(tilesX)) * kTile, y0 = int(tile / size_t(tilesX)) * kTile;
+        for (int y = y0; y < std::min(y0 + kTile, height); ++y) {
+            for (int x = x0; x < std::min(x0 + kTile, width); ++x) {
+                double sum[3] = {0.0, 0.0, 0.0};
+                int hits = 0;
+                for (int n = 0; n < spp; ++n) {
+                    const uint64_t h = mix((uint64_t(y) * uint64_t(width) + uint64_t(x)) * 1024u + uint64_t(n));
+                    const double sx = x + (double(n % strata) + unitFloat(h)) / strata;
+                    const double sy = y + (double(n / strata) + unitFloat(mix(h))) / strata;
+                    const Ray ray = primaryRay(camera, sx, sy);
+                    RTCRayHit rh{};
+                    rh.ray.org_x = float(ray.origin[0]);
+                    rh.ray.org_y = float(ray.origin[1]);
+                    rh.ray.org_z = float(ray.origin[2]);
+                    rh.ray.dir_x = float(ray.direction[0]);
+                    rh.ray.dir_y = float(ray.direction[1]);
+                    rh.ray.dir_z = float(ray.direction[2]);
+                    rh.ray.tnear = 0.0f;
+                    rh.ray.tfar = std::numeric_limits<float>::infinity();
+                    rh.ray.mask = ~0u;
+                    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                    rtcIntersect1(s.scene, &rtc, &rh);
+                    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
+
+                    const RenderMesh& mesh = s.meshes[rh.hit.geomID];
+                    const std::array<uint32_t, 3>& tri = mesh.triangles[rh.hit.primID];
+                    SurfaceHit hit;
+                    hit.mesh = rh.hit.geomID;
+                    hit.triangle = rh.hit.primID;
+                    hit.u = rh.hit.u;
+                    hit.v = rh.hit.v;
+                    const double w0 = 1.0 - double(hit.u) - double(hit.v);
+                    for (int a = 0; a < 3; ++a)
+                        hit.rest[size_t(a)] = w0 * mesh.rest[tri[0]][size_t(a)] + double(hit.u) * mesh.rest[tri[1]][size_t(a)] +
+                                              double(hit.v) * mesh.rest[tri[2]][size_t(a)];
+                    const std::array<double, 3> e1 = sub(mesh.posed[tri[1]], mesh.posed[tri[0]]);
+                    const std::array<double, 3> e2 = sub(mesh.posed[tri[2]], mesh.posed[tri[0]]);
+                    const std::array<double, 3> ng{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                                                   e1[0] * e2[1] - e1[1] * e2[0]};
+                    const double len = std::sqrt(ng[0] * ng[0] + ng[1] * ng[1] + ng[2] * ng[2]);
+                    const double facing = ng[0] * ray.direction[0] + ng[1] * ray.direction[1] + ng[2] * ray.direction[2];
+                    const double sign = (facing > 0.0 ? -1.0 : 1.0) / (len > 0.0 ? len : 1.0);
+                    for (int a = 0; a < 3; ++a) {
+                        hit.normal[size_t(a)] = float(ng[size_t(a)] * sign);
+                        hit.direction[size_t(a)] = float(ray.direction[size_t(a)]);
+                    }
+
+                    float rgb[3];
+                    Result<bool> coloured = context->shade(hit, rgb);
+                    if (!coloured) {
+                        result.status = coloured.status();
+                        return;
+                    }
+                    if (!*coloured) {
+                        for (int c = 0; c < 3; ++c) rgb[c] = kNoColour[size_t(c)];
+                        ++result.noColour;
+                    }
+                    double light = 1.0;
+                    if (options.shading == Shading::Lambert)
+                        light = std::abs(double(hit.normal[0]) * ray.direction[0] + double(hit.normal[1]) * ray.direction[1] +
+                                         double(hit.normal[2]) * ray.direction[2]);
+                    for (int c = 0; c < 3; ++c) sum[c] += double(rgb[c]) * light;
+                    ++hits;
+                }
+                float* px = &image[(size_t(y) * size_t(width) + size_t(x)) * 4];
+                for (int c = 0; c < 3; ++c) px[c] = float(sum[c] / spp);  // premultiplied by coverage
+                px[3] = float(double(hits) / spp);
+                result.hits += uint64_t(hits);
+            }
+        }
+    });
+
+    RenderStats total;
+    for (const TileResult& t : tiles) {
+        if (!t.status) return t.status;
+        total.hits += t.hits;
+        total.noColour += t.noColour;
+    }
+    total.samples = uint64_t(width) * uint64_t(height) * uint64_t(spp);
+    total.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (stats) *stats = total;
+    return image;
+}
+
+namespace {
+class OctreeShadingContext final : public ShadingContext {
+public:
+    explicit OctreeShadingContext(const TextureAccess& texture) : m_sampler(texture), m_channels(texture.info().layout.channels) {}
+    Result<bool> shade(const SurfaceHit& hit, float* rgb) override {
+        float v[4];
+        OCTEX_RETURN_IF_ERROR(m_sampler.sample(hit.rest, Filter::Smooth, v));
+        if (std::isnan(v[0])) return false;
+        if (m_channels >= 3) {
+            for (int c = 0; c < 3; ++c) rgb[c] = v[c];
+        } else {
+            rgb[0] = rgb[1] = rgb[2] = v[0];
+        }
+        return true;
+    }
+
+private:
+    Sampler m_sampler;
+    int m_channels;
+};
+
+class OctreeShader final : public SurfaceShader {
+public:
+    explicit OctreeShader(const TextureAccess& texture) : m_texture(texture) {}
+    std::unique_ptr<ShadingContext> newContext() const override {
+        return std::make_unique<OctreeShadingContext>(m_texture);
+    }
+
+private:
+    const TextureAccess& m_texture;
+};
+}  // namespace
+
+std::unique_ptr<SurfaceShader> makeOctreeShader(const TextureAccess& texture) {
+    return std::make_unique<OctreeShader>(texture);
+}
+
+}  // namespace octex
