@@ -1,7 +1,9 @@
 // The tinygltf reader adapter (DESIGN.md §10: tinygltf types stay in formats/gltf).
 #include "octex/gltf_read.h"
 
-#include "../io/little_endian.h"
+#include "gltf_accessor.h"
+#include "gltf_pose.h"
+#include "gltf_transform.h"
 
 #include <tiny_gltf.h>
 #include <xxhash.h>
@@ -45,89 +47,7 @@ uint64_t GltfScene::triangleCount() const {
 namespace {
 
 namespace fs = std::filesystem;
-using Mat4 = std::array<double, 16>;  // column-major, like glTF
-using Vec3 = std::array<double, 3>;
-
-constexpr Mat4 kIdentity{{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}};
-
-Mat4 mul(const Mat4& a, const Mat4& b) {
-    Mat4 r{};
-    for (int c = 0; c < 4; ++c)
-        for (int row = 0; row < 4; ++row) {
-            double s = 0;
-            for (int k = 0; k < 4; ++k) s += a[k * 4 + row] * b[c * 4 + k];
-            r[c * 4 + row] = s;
-        }
-    return r;
-}
-
-Vec3 transformPoint(const Mat4& m, const Vec3& p) {
-    return {{m[0] * p[0] + m[4] * p[1] + m[8] * p[2] + m[12], m[1] * p[0] + m[5] * p[1] + m[9] * p[2] + m[13],
-             m[2] * p[0] + m[6] * p[1] + m[10] * p[2] + m[14]}};
-}
-
-double det3(const Mat4& m) {
-    return m[0] * (m[5] * m[10] - m[9] * m[6]) - m[4] * (m[1] * m[10] - m[9] * m[2]) +
-           m[8] * (m[1] * m[6] - m[5] * m[2]);
-}
-
-/// The normal matrix (inverse transpose of the upper 3x3) up to a positive
-/// factor: the cofactor matrix, negated when the determinant is negative.
-std::array<double, 9> normalMatrix(const Mat4& m) {
-    auto e = [&](int row, int col) { return m[col * 4 + row]; };
-    std::array<double, 9> c{};  // row-major
-    for (int r = 0; r < 3; ++r)
-        for (int k = 0; k < 3; ++k) {
-            const int r1 = (r + 1) % 3, r2 = (r + 2) % 3, k1 = (k + 1) % 3, k2 = (k + 2) % 3;
-            c[r * 3 + k] = e(r1, k1) * e(r2, k2) - e(r1, k2) * e(r2, k1);
-        }
-    if (det3(m) < 0)
-        for (double& v : c) v = -v;
-    return c;
-}
-
-Vec3 transformNormal(const std::array<double, 9>& c, const Vec3& n) {
-    Vec3 r{{c[0] * n[0] + c[1] * n[1] + c[2] * n[2], c[3] * n[0] + c[4] * n[1] + c[5] * n[2],
-            c[6] * n[0] + c[7] * n[1] + c[8] * n[2]}};
-    const double len = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
-    if (len > 0 && std::isfinite(len))
-        for (double& v : r) v /= len;
-    return r;
-}
-
-Mat4 localMatrix(const tinygltf::Node& node) {
-    if (node.matrix.size() == 16) {
-        Mat4 m{};
-        std::copy(node.matrix.begin(), node.matrix.end(), m.begin());
-        return m;
-    }
-    Mat4 t = kIdentity, r = kIdentity, s = kIdentity;
-    if (node.translation.size() == 3) {
-        t[12] = node.translation[0];
-        t[13] = node.translation[1];
-        t[14] = node.translation[2];
-    }
-    if (node.rotation.size() == 4) {
-        double x = node.rotation[0], y = node.rotation[1], z = node.rotation[2], w = node.rotation[3];
-        const double len = std::sqrt(x * x + y * y + z * z + w * w);
-        if (len > 0) x /= len, y /= len, z /= len, w /= len;
-        r[0] = 1 - 2 * (y * y + z * z);
-        r[1] = 2 * (x * y + z * w);
-        r[2] = 2 * (x * z - y * w);
-        r[4] = 2 * (x * y - z * w);
-        r[5] = 1 - 2 * (x * x + z * z);
-        r[6] = 2 * (y * z + x * w);
-        r[8] = 2 * (x * z + y * w);
-        r[9] = 2 * (y * z - x * w);
-        r[10] = 1 - 2 * (x * x + y * y);
-    }
-    if (node.scale.size() == 3) {
-        s[0] = node.scale[0];
-        s[5] = node.scale[1];
-        s[10] = node.scale[2];
-    }
-    return mul(t, mul(r, s));
-}
+using namespace gltf_detail;
 
 /// tinygltf's messages are multi-line: one line, separated by "; ".
 std::string oneLine(const std::string& text) {
@@ -167,137 +87,6 @@ bool keepEncodedImage(tinygltf::Image* image, const int, std::string*, std::stri
     return true;
 }
 
-int componentSize(int type) {
-    switch (type) {
-        case TINYGLTF_COMPONENT_TYPE_BYTE:
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
-        case TINYGLTF_COMPONENT_TYPE_SHORT:
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
-        case TINYGLTF_COMPONENT_TYPE_INT:
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-        case TINYGLTF_COMPONENT_TYPE_DOUBLE: return 8;
-        default: return 0;
-    }
-}
-
-int componentCount(int type) {
-    switch (type) {
-        case TINYGLTF_TYPE_SCALAR: return 1;
-        case TINYGLTF_TYPE_VEC2: return 2;
-        case TINYGLTF_TYPE_VEC3: return 3;
-        case TINYGLTF_TYPE_VEC4: return 4;
-        case TINYGLTF_TYPE_MAT2: return 4;
-        case TINYGLTF_TYPE_MAT3: return 9;
-        case TINYGLTF_TYPE_MAT4: return 16;
-        default: return 0;
-    }
-}
-
-double readComponent(const unsigned char* p, int type, bool normalized) {
-    switch (type) {
-        case TINYGLTF_COMPONENT_TYPE_BYTE: {
-            const double v = le::get<int8_t>(p);
-            return normalized ? std::max(v / 127.0, -1.0) : v;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? p[0] / 255.0 : p[0];
-        case TINYGLTF_COMPONENT_TYPE_SHORT: {
-            const double v = le::get<int16_t>(p);
-            return normalized ? std::max(v / 32767.0, -1.0) : v;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-            const double v = le::get<uint16_t>(p);
-            return normalized ? v / 65535.0 : v;
-        }
-        case TINYGLTF_COMPONENT_TYPE_INT: return le::get<int32_t>(p);
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
-            const double v = le::get<uint32_t>(p);
-            return normalized ? v / 4294967295.0 : v;
-        }
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: return le::get<float>(p);
-        case TINYGLTF_COMPONENT_TYPE_DOUBLE: return le::get<double>(p);
-        default: return 0;
-    }
-}
-
-/// An accessor's values, `components` per element, flattened.
-struct Values {
-    std::vector<double> data;
-    size_t count = 0;
-    int components = 0;
-    double at(size_t i, int c) const { return data[i * static_cast<size_t>(components) + static_cast<size_t>(c)]; }
-};
-
-/// Reads `count` elements of a view after checking every byte is inside it.
-Status readView(const tinygltf::Model& model, int viewIndex, size_t byteOffset, size_t count, int compType,
-                int comps, bool normalized, const std::string& what, double* out) {
-    if (viewIndex < 0 || static_cast<size_t>(viewIndex) >= model.bufferViews.size())
-        return invalidData(what + ": buffer view " + std::to_string(viewIndex) + " does not exist");
-    const tinygltf::BufferView& view = model.bufferViews[static_cast<size_t>(viewIndex)];
-    if (view.buffer < 0 || static_cast<size_t>(view.buffer) >= model.buffers.size())
-        return invalidData(what + ": buffer view " + std::to_string(viewIndex) + " names buffer " +
-                           std::to_string(view.buffer) + ", which does not exist");
-    const tinygltf::Buffer& buffer = model.buffers[static_cast<size_t>(view.buffer)];
-    if (view.byteOffset > buffer.data.size() || view.byteLength > buffer.data.size() - view.byteOffset)
-        return invalidData(what + ": buffer view " + std::to_string(viewIndex) + " lies outside buffer " +
-                           std::to_string(view.buffer) + " (" + std::to_string(buffer.data.size()) + " bytes)");
-    const size_t elem = static_cast<size_t>(componentSize(compType)) * static_cast<size_t>(comps);
-    const size_t stride = view.byteStride ? view.byteStride : elem;
-    if (stride < elem) return invalidData(what + ": byte stride " + std::to_string(stride) + " is below the element size");
-    if (count > 0) {
-        const size_t limit = view.byteLength;
-        // byteOffset + stride * (count - 1) + elem <= limit, without overflow
-        if (byteOffset > limit || elem > limit - byteOffset ||
-            (count - 1) > (limit - byteOffset - elem) / stride)
-            return invalidData(what + " points outside buffer " + std::to_string(view.buffer) + " (buffer view " +
-                               std::to_string(viewIndex) + ")");
-    }
-    const unsigned char* base = buffer.data.data() + view.byteOffset + byteOffset;
-    const size_t cs = static_cast<size_t>(componentSize(compType));
-    for (size_t i = 0; i < count; ++i)
-        for (int c = 0; c < comps; ++c)
-            out[i * static_cast<size_t>(comps) + static_cast<size_t>(c)] =
-                readComponent(base + i * stride + static_cast<size_t>(c) * cs, compType, normalized);
-    return Status::ok();
-}
-
-Result<Values> readAccessor(const tinygltf::Model& model, int index, const std::string& context) {
-    const std::string what = context + "accessor " + std::to_string(index);
-    if (index < 0 || static_cast<size_t>(index) >= model.accessors.size())
-        return invalidData(what + " does not exist");
-    const tinygltf::Accessor& acc = model.accessors[static_cast<size_t>(index)];
-    const int comps = componentCount(acc.type);
-    if (comps == 0 || componentSize(acc.componentType) == 0)
-        return invalidData(what + ": unknown type or component type");
-    if (acc.count > (size_t{1} << 32)) return invalidData(what + ": count " + std::to_string(acc.count) + " is too large");
-    Values v;
-    v.count = acc.count;
-    v.components = comps;
-    v.data.assign(acc.count * static_cast<size_t>(comps), 0.0);
-    if (acc.bufferView >= 0)
-        OCTEX_RETURN_IF_ERROR(readView(model, acc.bufferView, acc.byteOffset, acc.count, acc.componentType, comps,
-                                       acc.normalized, what, v.data.data()));
-    if (acc.sparse.isSparse) {
-        const size_t n = static_cast<size_t>(std::max(acc.sparse.count, 0));
-        std::vector<double> idx(n), vals(n * static_cast<size_t>(comps));
-        OCTEX_RETURN_IF_ERROR(readView(model, acc.sparse.indices.bufferView,
-                                       static_cast<size_t>(std::max(acc.sparse.indices.byteOffset, 0)), n,
-                                       acc.sparse.indices.componentType, 1, false, what + " sparse indices", idx.data()));
-        OCTEX_RETURN_IF_ERROR(readView(model, acc.sparse.values.bufferView,
-                                       static_cast<size_t>(std::max(acc.sparse.values.byteOffset, 0)), n,
-                                       acc.componentType, comps, acc.normalized, what + " sparse values", vals.data()));
-        for (size_t i = 0; i < n; ++i) {
-            const double target = idx[i];
-            if (!(target >= 0 && target < static_cast<double>(acc.count)))
-                return invalidData(what + ": sparse index " + std::to_string(target) + " out of range");
-            const size_t t = static_cast<size_t>(target);
-            for (int c = 0; c < comps; ++c)
-                v.data[t * static_cast<size_t>(comps) + static_cast<size_t>(c)] =
-                    vals[i * static_cast<size_t>(comps) + static_cast<size_t>(c)];
-        }
-    }
-    return v;
-}
 
 double numberAt(const tinygltf::Value& v, int i, double fallback) {
     if (!v.IsArray() || i >= static_cast<int>(v.ArrayLen())) return fallback;
@@ -384,8 +173,9 @@ Result<GltfMaterial> material(const tinygltf::Model& model, const std::string& b
 
 class Loader {
 public:
-    Loader(const tinygltf::Model& model, std::vector<Mat4> world, GltfScene& scene)
-        : m_model(model), m_world(std::move(world)), m_scene(scene) {}
+    /// `posedWorld`: empty, or the posed world matrix of every node.
+    Loader(const tinygltf::Model& model, std::vector<Mat4> world, std::vector<Mat4> posedWorld, GltfScene& scene)
+        : m_model(model), m_world(std::move(world)), m_posedWorld(std::move(posedWorld)), m_scene(scene) {}
 
     Status primitive(int nodeIndex, int meshIndex, int primIndex) {
         const tinygltf::Mesh& mesh = m_model.meshes[static_cast<size_t>(meshIndex)];
@@ -497,26 +287,17 @@ public:
         const tinygltf::Node& node = m_model.nodes[static_cast<size_t>(nodeIndex)];
         const Mat4& nodeWorld = m_world[static_cast<size_t>(nodeIndex)];
         std::vector<Mat4> skinMats;  // empty: every vertex uses nodeWorld
-        if (node.skin >= 0) OCTEX_RETURN_IF_ERROR(skinMatrices(node, prim, n, ctx, nodeWorld, skinMats));
-        const std::array<double, 9> nodeNormal = normalMatrix(nodeWorld);
+        if (node.skin >= 0) OCTEX_RETURN_IF_ERROR(skinMatrices(m_world, node, prim, n, ctx, nodeWorld, skinMats));
         const bool nodeMirrored = det3(nodeWorld) < 0;
-
-        out.mesh.positions.resize(n);
-        if (normals) out.mesh.normals.resize(n);
-        for (size_t i = 0; i < n; ++i) {
-            const Mat4& m = skinMats.empty() ? nodeWorld : skinMats[i];
-            const Vec3 p = transformPoint(m, {{pos.at(i, 0), pos.at(i, 1), pos.at(i, 2)}});
-            for (int c = 0; c < 3; ++c) {
-                const float f = static_cast<float>(p[static_cast<size_t>(c)]);
-                if (!std::isfinite(f))
-                    return invalidData(ctx + ": position " + std::to_string(i) + " is not finite");
-                out.mesh.positions[i][static_cast<size_t>(c)] = f;
-            }
-            if (normals) {
-                const Vec3 nn = transformNormal(skinMats.empty() ? nodeNormal : normalMatrix(m),
-                                                {{normals->at(i, 0), normals->at(i, 1), normals->at(i, 2)}});
-                out.mesh.normals[i] = {{static_cast<float>(nn[0]), static_cast<float>(nn[1]), static_cast<float>(nn[2])}};
-            }
+        OCTEX_RETURN_IF_ERROR(transformVertices(nodeWorld, skinMats, pos, normals, ctx + ": position ",
+                                                out.mesh.positions, out.mesh.normals));
+        if (!m_posedWorld.empty()) {
+            const Mat4& posedNode = m_posedWorld[static_cast<size_t>(nodeIndex)];
+            std::vector<Mat4> posedSkin;
+            if (node.skin >= 0)
+                OCTEX_RETURN_IF_ERROR(skinMatrices(m_posedWorld, node, prim, n, ctx, posedNode, posedSkin));
+            OCTEX_RETURN_IF_ERROR(transformVertices(posedNode, posedSkin, pos, normals, ctx + ": posed position ",
+                                                    out.posedPositions, out.posedNormals));
         }
         for (auto& t : tris) {
             bool mirrored = nodeMirrored;
@@ -530,7 +311,37 @@ public:
     }
 
 private:
-    Status skinMatrices(const tinygltf::Node& node, const tinygltf::Primitive& prim, size_t n, const std::string& ctx,
+    /// Each vertex through its skin matrix (or nodeWorld when there are none),
+    /// normals through the matching normal matrix; `what` + index names a
+    /// position that is not finite as float.
+    static Status transformVertices(const Mat4& nodeWorld, const std::vector<Mat4>& skinMats, const Values& pos,
+                                    const std::optional<Values>& normals, const std::string& what,
+                                    std::vector<std::array<float, 3>>& outPos,
+                                    std::vector<std::array<float, 3>>& outNormals) {
+        const size_t n = pos.count;
+        const std::array<double, 9> nodeNormal = normalMatrix(nodeWorld);
+        outPos.resize(n);
+        if (normals) outNormals.resize(n);
+        for (size_t i = 0; i < n; ++i) {
+            const Mat4& m = skinMats.empty() ? nodeWorld : skinMats[i];
+            const Vec3 p = transformPoint(m, {{pos.at(i, 0), pos.at(i, 1), pos.at(i, 2)}});
+            for (int c = 0; c < 3; ++c) {
+                const float f = static_cast<float>(p[static_cast<size_t>(c)]);
+                if (!std::isfinite(f)) return invalidData(what + std::to_string(i) + " is not finite");
+                outPos[i][static_cast<size_t>(c)] = f;
+            }
+            if (normals) {
+                const Vec3 nn = transformNormal(skinMats.empty() ? nodeNormal : normalMatrix(m),
+                                                {{normals->at(i, 0), normals->at(i, 1), normals->at(i, 2)}});
+                outNormals[i] = {{static_cast<float>(nn[0]), static_cast<float>(nn[1]), static_cast<float>(nn[2])}};
+            }
+        }
+        return Status::ok();
+    }
+
+    /// Per-vertex skin matrices with the joints at `world`; `out` stays empty
+    /// when the primitive has no JOINTS_0 / WEIGHTS_0.
+    Status skinMatrices(const std::vector<Mat4>& world, const tinygltf::Node& node, const tinygltf::Primitive& prim, size_t n, const std::string& ctx,
                         const Mat4& nodeWorld, std::vector<Mat4>& out) {
         if (static_cast<size_t>(node.skin) >= m_model.skins.size())
             return invalidData(ctx + ": skin " + std::to_string(node.skin) + " does not exist");
@@ -549,12 +360,12 @@ private:
         }
         for (size_t j = 0; j < skin.joints.size(); ++j) {
             const int jn = skin.joints[j];
-            if (jn < 0 || static_cast<size_t>(jn) >= m_world.size())
+            if (jn < 0 || static_cast<size_t>(jn) >= world.size())
                 return invalidData(sctx + ": joint node " + std::to_string(jn) + " does not exist");
             Mat4 inv = kIdentity;
             if (ibm)
                 for (int k = 0; k < 16; ++k) inv[static_cast<size_t>(k)] = ibm->at(j, k);
-            jointMats[j] = mul(m_world[static_cast<size_t>(jn)], inv);
+            jointMats[j] = mul(world[static_cast<size_t>(jn)], inv);
         }
         OCTEX_ASSIGN_OR_RETURN(Values joints, readAccessor(m_model, jIt->second, ctx + ": JOINTS_0: "));
         OCTEX_ASSIGN_OR_RETURN(Values weights, readAccessor(m_model, wIt->second, ctx + ": WEIGHTS_0: "));
@@ -588,6 +399,7 @@ private:
 
     const tinygltf::Model& m_model;
     std::vector<Mat4> m_world;
+    std::vector<Mat4> m_posedWorld;
     GltfScene& m_scene;
 };
 
@@ -626,7 +438,66 @@ std::string fingerprint(const GltfScene& scene) {
     return out;
 }
 
-Result<GltfScene> load(const std::string& path) {
+/// World matrices from local ones down the hierarchy; InvalidData on a cycle.
+Result<std::vector<Mat4>> worldMatrices(const std::vector<int>& parent, const std::vector<Mat4>& local) {
+    const size_t nodeCount = parent.size();
+    std::vector<Mat4> world(nodeCount);
+    std::vector<char> done(nodeCount, 0);
+    for (size_t i = 0; i < nodeCount; ++i) {
+        std::vector<size_t> chain;
+        size_t k = i;
+        while (!done[k]) {
+            chain.push_back(k);
+            if (chain.size() > nodeCount) return invalidData("node " + std::to_string(i) + ": the hierarchy has a cycle");
+            if (parent[k] < 0) break;
+            k = static_cast<size_t>(parent[k]);
+        }
+        for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+            world[*it] = parent[*it] < 0 ? local[*it] : mul(world[static_cast<size_t>(parent[*it])], local[*it]);
+            done[*it] = 1;
+        }
+    }
+    return world;
+}
+
+Vec3 unit(const Vec3& v) {
+    const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    return len > 0 && std::isfinite(len) ? Vec3{{v[0] / len, v[1] / len, v[2] / len}} : v;
+}
+
+/// The camera node `ni` references, placed by its world matrix.
+Result<GltfCamera> camera(const tinygltf::Model& model, int ni, const std::vector<Mat4>& world) {
+    const tinygltf::Node& node = model.nodes[static_cast<size_t>(ni)];
+    if (static_cast<size_t>(node.camera) >= model.cameras.size())
+        return invalidData("node " + std::to_string(ni) + ": camera " + std::to_string(node.camera) + " does not exist");
+    const tinygltf::Camera& c = model.cameras[static_cast<size_t>(node.camera)];
+    GltfCamera out;
+    out.name = c.name.empty() ? node.name : c.name;
+    out.index = node.camera;
+    out.node = ni;
+    out.perspective = c.type != "orthographic";
+    if (out.perspective) {
+        out.yfov = c.perspective.yfov;
+        out.aspectRatio = c.perspective.aspectRatio;
+        out.znear = c.perspective.znear;
+        out.zfar = c.perspective.zfar;
+    } else {
+        out.xmag = c.orthographic.xmag;
+        out.ymag = c.orthographic.ymag;
+        out.znear = c.orthographic.znear;
+        out.zfar = c.orthographic.zfar;
+    }
+    const Mat4& m = world[static_cast<size_t>(ni)];
+    out.position = transformPoint(m, {{0.0, 0.0, 0.0}});
+    out.forward = unit(transformDirection(m, {{0.0, 0.0, -1.0}}));
+    Vec3 up = transformDirection(m, {{0.0, 1.0, 0.0}});
+    const double d = up[0] * out.forward[0] + up[1] * out.forward[1] + up[2] * out.forward[2];
+    for (size_t k = 0; k < 3; ++k) up[k] -= d * out.forward[k];
+    out.up = unit(up);
+    return out;
+}
+
+Result<GltfScene> load(const std::string& path, const GltfLoadOptions& options) {
     std::ifstream in(path, std::ios::binary);
     std::error_code ec;
     if (!in || fs::is_directory(path, ec)) return ioError("cannot open the file");
@@ -671,22 +542,15 @@ Result<GltfScene> load(const std::string& path) {
                 return invalidData("node " + std::to_string(c) + " has two parents");
             parent[static_cast<size_t>(c)] = static_cast<int>(i);
         }
-    std::vector<Mat4> world(nodeCount);
-    std::vector<char> done(nodeCount, 0);
-    for (size_t i = 0; i < nodeCount; ++i) {
-        std::vector<size_t> chain;
-        size_t k = i;
-        while (!done[k]) {
-            chain.push_back(k);
-            if (chain.size() > nodeCount) return invalidData("node " + std::to_string(i) + ": the hierarchy has a cycle");
-            if (parent[k] < 0) break;
-            k = static_cast<size_t>(parent[k]);
-        }
-        for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
-            const Mat4 local = localMatrix(model.nodes[*it]);
-            world[*it] = parent[*it] < 0 ? local : mul(world[static_cast<size_t>(parent[*it])], local);
-            done[*it] = 1;
-        }
+    std::vector<Mat4> local(nodeCount);
+    for (size_t i = 0; i < nodeCount; ++i) local[i] = restLocalMatrix(model.nodes[i]);
+    OCTEX_ASSIGN_OR_RETURN(std::vector<Mat4> world, worldMatrices(parent, local));
+    std::vector<Mat4> posedWorld;
+    if (options.poseSeconds) {
+        OCTEX_ASSIGN_OR_RETURN(AnimatedLocals posed, animatedLocalMatrices(model, *options.poseSeconds));
+        OCTEX_ASSIGN_OR_RETURN(posedWorld, worldMatrices(parent, posed.local));
+        scene.animationSeconds = posed.animationSeconds;
+        scene.poseClamped = posed.clamped;
     }
 
     std::vector<int> roots;
@@ -700,7 +564,8 @@ Result<GltfScene> load(const std::string& path) {
             if (parent[i] < 0) roots.push_back(static_cast<int>(i));
     }
 
-    Loader l(model, std::move(world), scene);
+    Loader l(model, world, posedWorld, scene);
+    std::vector<int> cameraNodes;
     std::vector<int> stack(roots.rbegin(), roots.rend());
     std::vector<char> visited(nodeCount, 0);
     while (!stack.empty()) {
@@ -710,6 +575,7 @@ Result<GltfScene> load(const std::string& path) {
         if (visited[static_cast<size_t>(ni)]) continue;
         visited[static_cast<size_t>(ni)] = 1;
         const tinygltf::Node& node = model.nodes[static_cast<size_t>(ni)];
+        if (node.camera >= 0) cameraNodes.push_back(ni);
         if (node.mesh >= 0) {
             if (static_cast<size_t>(node.mesh) >= model.meshes.size())
                 return invalidData("node " + std::to_string(ni) + ": mesh " + std::to_string(node.mesh) + " does not exist");
@@ -722,13 +588,25 @@ Result<GltfScene> load(const std::string& path) {
     for (const GltfPrimitive& p : scene.primitives)
         for (const auto& pos : p.mesh.positions) scene.bounds.extend({{pos[0], pos[1], pos[2]}});
     scene.meshFingerprint = fingerprint(scene);
+    if (options.poseSeconds) {
+        for (const GltfPrimitive& p : scene.primitives)
+            for (const auto& pos : p.posedPositions) scene.posedBounds.extend({{pos[0], pos[1], pos[2]}});
+    } else {
+        scene.posedBounds = scene.bounds;
+    }
+    for (int ni : cameraNodes) {
+        OCTEX_ASSIGN_OR_RETURN(GltfCamera cam, camera(model, ni, posedWorld.empty() ? world : posedWorld));
+        scene.cameras.push_back(std::move(cam));
+    }
     return scene;
 }
 
 }  // namespace
 
-Result<GltfScene> loadGltfScene(const std::string& path) {
-    Result<GltfScene> r = load(path);
+Result<GltfScene> loadGltfScene(const std::string& path) { return loadGltfScene(path, GltfLoadOptions{}); }
+
+Result<GltfScene> loadGltfScene(const std::string& path, const GltfLoadOptions& options) {
+    Result<GltfScene> r = load(path, options);
     if (!r.isOk()) return r.status().withContext(path);
     return r;
 }

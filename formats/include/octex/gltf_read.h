@@ -1,4 +1,5 @@
-// Reading a glTF 2.0 model into texture space (DESIGN.md §1), for uv2oct.
+// Reading a glTF 2.0 model into texture space (DESIGN.md §1), for uv2oct,
+// optionally posed at a time of its animations (for oct-render), with its cameras.
 //
 // The adapter between tinygltf and octex's plain mesh types: no tinygltf type
 // appears here. Images are not decoded: a texture reference names the image
@@ -92,6 +93,33 @@ struct GltfPrimitive {
     int meshIndex = -1;       ///< the glTF mesh
     int primitiveIndex = -1;  ///< the primitive within that mesh
     int node = -1;            ///< the node instancing it
+    /// Only when loaded with GltfLoadOptions::poseSeconds: the scene posed at
+    /// that time, one per vertex in mesh.positions' order (mesh.triangles index
+    /// them too); posedNormals unit length, empty when the file has no normals.
+    /// Empty otherwise.
+    std::vector<std::array<float, 3>> posedPositions;
+    std::vector<std::array<float, 3>> posedNormals;
+};
+
+/// A camera of the file, placed by the node that references it (glTF 2.0
+/// §3.10: it looks down its node's local -Z with +Y up).
+struct GltfCamera {
+    std::string name;  ///< the camera's name, else its node's name (may be empty)
+    int index = -1;    ///< the glTF camera index
+    int node = -1;     ///< the node that references it
+    bool perspective = true;  ///< false: orthographic
+    double yfov = 0.0;         ///< perspective: vertical field of view, radians
+    double aspectRatio = 0.0;  ///< perspective: width / height, 0 when the file has none
+    double znear = 0.0;
+    double zfar = 0.0;  ///< 0 for an infinite perspective projection (absent in the file)
+    double xmag = 0.0;  ///< orthographic: half the view's width and height, world units
+    double ymag = 0.0;
+    /// In the scene as loaded (posed when GltfLoadOptions::poseSeconds is
+    /// set): the node's world origin, its -Z and +Y axes (unit length; up made
+    /// orthogonal to forward).
+    std::array<double, 3> position{{0.0, 0.0, 0.0}};
+    std::array<double, 3> forward{{0.0, 0.0, -1.0}};
+    std::array<double, 3> up{{0.0, 1.0, 0.0}};
 };
 
 /// A glTF model in texture space.
@@ -112,7 +140,29 @@ struct GltfScene {
     /// little-endian). The same rest mesh gives the same fingerprint.
     std::string meshFingerprint;
 
+    /// The cameras of the nodes reached from the scene, in the primitives'
+    /// node order (a camera referenced by two nodes appears twice).
+    std::vector<GltfCamera> cameras;
+    /// Only when posed (GltfLoadOptions::poseSeconds): the latest keyframe
+    /// time of all animations (0 when none), and whether the requested time
+    /// lay outside [0, animationSeconds] and was clamped into it.
+    double animationSeconds = 0.0;
+    bool poseClamped = false;
+    /// Of all posedPositions when posed; equal to bounds otherwise.
+    Aabb posedBounds;
+
     uint64_t triangleCount() const;
+};
+
+/// How loadGltfScene loads.
+struct GltfLoadOptions {
+    /// Also pose the default scene at this time, in seconds: every animation
+    /// evaluated there (times outside [0, GltfScene::animationSeconds] are
+    /// clamped and poseClamped set; morph target weights are not applied),
+    /// then the world matrices, then skinning with the posed joints by the
+    /// rest pose's formula (or the posed node world matrix for an unskinned
+    /// mesh). Texture-space positions (mesh.positions) are unchanged.
+    std::optional<double> poseSeconds;
 };
 
 /// Loads `path` (.gltf, or .glb: recognised by its magic bytes) into texture
@@ -139,5 +189,15 @@ struct GltfScene {
 ///    primitive missing the TEXCOORD_n its material's maps need, or no triangles
 ///    at all ("no triangles").
 Result<GltfScene> loadGltfScene(const std::string& path);
+
+/// loadGltfScene(path), and with options.poseSeconds the posed scene too
+/// (GltfLoadOptions). Further errors, one line:
+///  - InvalidArgument: poseSeconds is not finite.
+///  - InvalidData (only when posing): malformed animation data, naming
+///    "animation N 'name' channel C": a sampler or target node that does not
+///    exist, a target node with a matrix, an unknown interpolation, key times
+///    not finite or not strictly increasing, output count or type not matching
+///    the keys, a NaN or infinite value; a posed position that is not finite.
+Result<GltfScene> loadGltfScene(const std::string& path, const GltfLoadOptions& options);
 
 }  // namespace octex
