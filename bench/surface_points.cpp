@@ -1,11 +1,12 @@
 // Surface points by area, shuffled and scanline orders.
 #include "surface_points.h"
 
+#include "octex/surface_sampling.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <random>
-#include <tuple>
 
 namespace octex::bench {
 
@@ -13,7 +14,6 @@ namespace {
 
 using Vec3 = std::array<double, 3>;
 
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 Vec3 cross(const Vec3& a, const Vec3& b) {
     return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
@@ -22,17 +22,6 @@ Vec3 normalized(const Vec3& a) {
     const double l = std::sqrt(dot(a, a));
     return {a[0] / l, a[1] / l, a[2] / l};
 }
-Vec3 toDouble(const std::array<float, 3>& p) { return {p[0], p[1], p[2]}; }
-
-// A uniform double in [0, 1) from 53 random bits (the same on every standard library).
-double unit(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53; }
-
-struct Triangle {
-    const GltfPrimitive* prim;
-    const std::vector<std::array<float, 2>>* uvs;
-    const GltfTextureTransform* transform;
-    uint32_t index;
-};
 
 }  // namespace
 
@@ -48,52 +37,31 @@ SurfacePoints SurfacePoints::permuted(const std::vector<uint32_t>& order) const 
 }
 
 SurfacePoints sampleSurface(const GltfScene& scene, size_t count, uint64_t seed) {
-    std::vector<Triangle> triangles;
-    std::vector<double> cumulativeArea;
-    double total = 0.0;
+    // The primitives whose baseColor map has its UV set, with that set and transform.
+    std::vector<const TriangleMesh*> meshes;
+    std::vector<const std::vector<std::array<float, 2>>*> uvs;
+    std::vector<const GltfTextureTransform*> transforms;
     for (const GltfPrimitive& prim : scene.primitives) {
         if (prim.material < 0 || size_t(prim.material) >= scene.materials.size()) continue;
         const GltfTextureRef* ref = scene.materials[size_t(prim.material)].map(GltfMapRole::BaseColor);
         if (!ref || size_t(ref->uvSet()) >= prim.uvSets.size()) continue;
-        const auto* transform = ref->transform ? &*ref->transform : nullptr;
-        for (uint32_t t = 0; t < prim.mesh.triangles.size(); ++t) {
-            const auto& tri = prim.mesh.triangles[t];
-            const Vec3 a = toDouble(prim.mesh.positions[tri[0]]);
-            const Vec3 n = cross(sub(toDouble(prim.mesh.positions[tri[1]]), a),
-                                 sub(toDouble(prim.mesh.positions[tri[2]]), a));
-            const double area = 0.5 * std::sqrt(dot(n, n));
-            if (!(area > 0.0)) continue;
-            total += area;
-            cumulativeArea.push_back(total);
-            triangles.push_back({&prim, &prim.uvSets[size_t(ref->uvSet())], transform, t});
-        }
+        meshes.push_back(&prim.mesh);
+        uvs.push_back(&prim.uvSets[size_t(ref->uvSet())]);
+        transforms.push_back(ref->transform ? &*ref->transform : nullptr);
     }
     SurfacePoints out;
-    if (triangles.empty()) return out;
-    std::mt19937_64 rng(seed);
-    out.xyz.reserve(count);
-    out.uv.reserve(count);
-    for (size_t n = 0; n < count; ++n) {
-        const double pick = unit(rng) * total;
-        const size_t t = std::min(size_t(std::upper_bound(cumulativeArea.begin(), cumulativeArea.end(), pick) -
-                                         cumulativeArea.begin()),
-                                  triangles.size() - 1);
-        const Triangle& tri = triangles[t];
-        // Uniform barycentrics: fold the unit square onto the triangle.
-        double r1 = unit(rng), r2 = unit(rng);
-        if (r1 + r2 > 1.0) std::tie(r1, r2) = std::make_tuple(1.0 - r1, 1.0 - r2);
-        const double w[3] = {1.0 - r1 - r2, r1, r2};
-        const auto& idx = tri.prim->mesh.triangles[tri.index];
-        Vec3 p{0, 0, 0};
+    const std::vector<SurfaceSample> samples = sampleSurfaces(meshes, count, seed);
+    out.xyz.reserve(samples.size());
+    out.uv.reserve(samples.size());
+    for (const SurfaceSample& s : samples) {
+        const auto& tri = meshes[s.mesh]->triangles[s.triangle];
         std::array<double, 2> uv{0, 0};
-        for (int v = 0; v < 3; ++v) {
-            const auto& pos = tri.prim->mesh.positions[idx[size_t(v)]];
-            const auto& tc = (*tri.uvs)[idx[size_t(v)]];
-            for (int a = 0; a < 3; ++a) p[size_t(a)] += w[v] * pos[size_t(a)];
-            for (int a = 0; a < 2; ++a) uv[size_t(a)] += w[v] * tc[size_t(a)];
+        for (size_t v = 0; v < 3; ++v) {
+            const auto& tc = (*uvs[s.mesh])[tri[v]];
+            for (size_t a = 0; a < 2; ++a) uv[a] += s.weights[v] * tc[a];
         }
-        if (tri.transform) uv = tri.transform->apply(uv);
-        out.xyz.push_back(p);
+        if (transforms[s.mesh]) uv = transforms[s.mesh]->apply(uv);
+        out.xyz.push_back(s.position);
         out.uv.push_back({float(uv[0]), float(uv[1])});
     }
     return out;

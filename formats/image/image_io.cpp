@@ -9,7 +9,10 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <limits>
@@ -28,13 +31,12 @@ std::string orUnknown(std::string message) {
     return message.empty() ? "unknown error" : message;
 }
 
-
-}  // namespace
-
-Status writeImage(const Image& image, const std::string& path) {
-    OCTEX_RETURN_IF_ERROR(validateImage(image).withContext(path));
+// Writes one image of `spec` from `pixels` (of `pixelType`) to `path`
+// through a temporary file in the same directory, renamed over `path` when
+// complete. The plugin is picked from the final name.
+Status writeThroughTemporary(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc pixelType,
+                             const void* pixels) {
     takeGlobalError();
-    // The plugin is picked from the final name; the bytes go to a temporary.
     std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(path);
     if (!out) {
         takeGlobalError();
@@ -60,9 +62,6 @@ Status writeImage(const Image& image, const std::string& path) {
         return ioError(path + ": cannot create a temporary file: " + std::strerror(chmodErr));
     }
 
-    OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::UINT8);
-    spec.attribute("oiio:ColorSpace", "sRGB");
-    spec.attribute("oiio:UnassociatedAlpha", 1);  // straight alpha: write the bytes as they are
     auto fail = [&](const std::string& what) {
         std::string message = orUnknown(out->geterror());
         takeGlobalError();
@@ -70,8 +69,10 @@ Status writeImage(const Image& image, const std::string& path) {
         ::unlink(tempPath.c_str());
         return ioError(path + ": " + what + ": " + message);
     };
+    // The temporary's name does not end in the format's extension: open it
+    // with the plugin chosen for `path`.
     if (!out->open(tempPath, spec)) return fail("cannot create");
-    if (!out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data())) return fail("cannot write");
+    if (!out->write_image(pixelType, pixels)) return fail("cannot write");
     if (!out->close()) return fail("cannot write");
     out.reset();
     if (std::rename(tempPath.c_str(), path.c_str()) != 0) {
@@ -80,6 +81,59 @@ Status writeImage(const Image& image, const std::string& path) {
         return ioError(path + ": cannot rename the temporary file: " + std::strerror(err));
     }
     return Status::ok();
+}
+
+// The lower-case extension of the file name in `path` (after its last '.'), or "".
+std::string lowerExtension(const std::string& path) {
+    const size_t slash = path.rfind('/');
+    const size_t dot = path.rfind('.');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+    std::string ext = path.substr(dot + 1);
+    for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+    return ext;
+}
+
+// A finite value clamped to [0, 1]; NaN becomes 0.
+float unitClamp(float v) { return v > 0.0f ? std::min(v, 1.0f) : 0.0f; }
+
+uint8_t toByte(float v) { return uint8_t(std::lround(unitClamp(v) * 255.0f)); }
+
+}  // namespace
+
+Status writeImage(const Image& image, const std::string& path) {
+    OCTEX_RETURN_IF_ERROR(validateImage(image).withContext(path));
+    OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::UINT8);
+    spec.attribute("oiio:ColorSpace", "sRGB");
+    spec.attribute("oiio:UnassociatedAlpha", 1);  // straight alpha: write the bytes as they are
+    return writeThroughTemporary(path, spec, OIIO::TypeDesc::UINT8, image.pixels.data());
+}
+
+Status writeRenderImage(const std::string& path, int width, int height, const std::vector<float>& rgba) {
+    if (width <= 0 || height <= 0 || rgba.size() != size_t(width) * size_t(height) * 4)
+        return invalidArgument(path + ": render image of " + std::to_string(width) + "x" + std::to_string(height) +
+                               " has " + std::to_string(rgba.size()) + " values, not width*height*4");
+    const std::string ext = lowerExtension(path);
+    if (ext == "png") {
+        std::vector<uint8_t> bytes(rgba.size());
+        for (size_t p = 0; p < rgba.size(); p += 4) {
+            const float alpha = unitClamp(rgba[p + 3]);
+            for (size_t c = 0; c < 3; ++c) {
+                const float straight = alpha > 0.0f ? rgba[p + c] / alpha : 0.0f;
+                bytes[p + c] = toByte(linearToSrgb(unitClamp(straight)));
+            }
+            bytes[p + 3] = toByte(alpha);
+        }
+        OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
+        spec.attribute("oiio:ColorSpace", "sRGB");
+        spec.attribute("oiio:UnassociatedAlpha", 1);  // the bytes are straight already
+        return writeThroughTemporary(path, spec, OIIO::TypeDesc::UINT8, bytes.data());
+    }
+    if (ext == "exr") {
+        OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::HALF);
+        spec.attribute("oiio:ColorSpace", "lin_rec709");
+        return writeThroughTemporary(path, spec, OIIO::TypeDesc::FLOAT, rgba.data());
+    }
+    return invalidArgument(path + ": cannot write a render image with this file name (.png or .exr)");
 }
 
 namespace {
@@ -173,6 +227,35 @@ Result<Image> readImage(const std::string& path) {
     }
     in->close();
     return image;
+}
+
+Result<DiffImage> readImageForDiff(const std::string& path) {
+    OCTEX_ASSIGN_OR_RETURN(std::unique_ptr<OIIO::ImageInput> in, openImageInput(path, nullptr));
+    const OIIO::ImageSpec& spec = in->spec();
+    const int n = spec.nchannels;
+    // OIIO converts integer samples to float as code / (2^bits - 1) and keeps
+    // float samples as stored: the encoded values scaled to [0,1].
+    std::vector<float> file(size_t(spec.width) * size_t(spec.height) * size_t(n));
+    if (!in->read_image(0, 0, 0, n, OIIO::TypeDesc::FLOAT, file.data())) {
+        std::string message = orUnknown(in->geterror());
+        takeGlobalError();
+        return invalidData(path + ": cannot decode the image: " + message);
+    }
+    in->close();
+    DiffImage out;
+    out.channels = n;
+    out.image.width = spec.width;
+    out.image.height = spec.height;
+    out.image.rgba.resize(size_t(spec.width) * size_t(spec.height) * 4);
+    const bool hasAlpha = n == 2 || n == 4;
+    const int colour = hasAlpha ? n - 1 : n;
+    for (size_t t = 0; t < size_t(spec.width) * size_t(spec.height); ++t) {
+        const float* src = &file[t * size_t(n)];
+        float* dst = &out.image.rgba[t * 4];
+        for (int c = 0; c < 3; ++c) dst[c] = src[colour == 1 ? 0 : std::min(c, colour - 1)];
+        dst[3] = hasAlpha ? src[n - 1] : 1.0f;
+    }
+    return out;
 }
 
 }  // namespace octex

@@ -1,14 +1,16 @@
 // Reading and writing 2D images (PNG and whatever else OpenImageIO knows).
 //
 // The adapter between octex::Image and OpenImageIO: no OpenImageIO type
-// appears here. Pixel values are passed through untouched: no colour-space
-// conversion, no alpha premultiplication (PNG and glTF alpha is straight).
+// appears here. writeImage, readImage and readImageForDiff pass pixel values
+// through untouched: no colour-space conversion, no alpha premultiplication
+// (PNG and glTF alpha is straight). readTextureMap decodes sRGB to linear;
+// writeRenderImage encodes a linear premultiplied render for its format.
 #pragma once
 
 #include <string>
-
 #include <vector>
 
+#include "octex/image_diff.h"
 #include "octex/mesh.h"
 #include "octex/status.h"
 #include "octex/texture_map.h"
@@ -21,6 +23,32 @@ namespace octex {
 ///  - InvalidArgument: an invalid image, or no image format for that name.
 ///  - Io: the file cannot be created or written.
 Status writeImage(const Image& image, const std::string& path);
+
+/// Writes a rendered image: `rgba` holds width * height pixels of
+/// premultiplied linear RGBA floats, row 0 at the top, alpha the pixel's
+/// coverage. By the extension of `path` (any case):
+///  - ".png": 8-bit sRGB RGBA: colour un-premultiplied (0 where alpha is 0),
+///    clamped to [0,1], sRGB-encoded and rounded; alpha linear, rounded.
+///  - ".exr": half-float linear RGBA, premultiplied (the EXR convention).
+/// Written through a temporary file renamed over `path` when complete.
+///  - InvalidArgument: another extension, or `rgba` not width * height * 4
+///    values (width, height > 0); the message names `path`.
+///  - Io: the file cannot be created or written.
+Status writeRenderImage(const std::string& path, int width, int height, const std::vector<float>& rgba);
+
+/// An image read for comparison, and how many channels its file had.
+struct DiffImage {
+    RgbaImage image;
+    int channels = 0;  ///< in the file (1..4)
+};
+
+/// Reads the first image of the file at `path` as RGBA floats in the image's
+/// ENCODED values scaled to [0,1] (no colour decoding): an 8- or 16-bit
+/// integer sample is its code over 255 or 65535, a float sample as stored.
+/// A grey image fills R, G and B; alpha is 1 when the image has none. Colour
+/// and alpha are as stored (straight in a PNG, premultiplied in an EXR).
+/// Errors as readImage, except that any sample type is accepted.
+Result<DiffImage> readImageForDiff(const std::string& path);
 
 /// Reads the first image of the file at `path`; rows top to bottom.
 ///  - Io: the file cannot be opened.
