@@ -4,7 +4,8 @@
 #  2. convert its map into an octree texture with uv2oct (through a pipe, checked end to end),
 #     and size it against the 2D map;
 #  3. pack it into the tiled render file (.octr) and look it up at a few surface points;
-#  4. write a procedural octree texture (a coloured sphere shell) and print its oct-info report.
+#  4. render it with the octree texture and with its own 2D map (--uv), and compare the two;
+#  5. write a procedural octree texture (a coloured sphere shell) and print its oct-info report.
 # Usage: pipeline_examples/demo.sh BIN_DIR [OUT_DIR]   (OUT_DIR defaults to build/demo)
 set -euo pipefail
 bin=${1:?usage: demo.sh BIN_DIR [OUT_DIR]}
@@ -29,6 +30,15 @@ echo "packed: $out/sample.octr"
 printf '%s\n' '# x y z: the box is 2 x 1.4 x 1.6' '1 0 0' '-1 0 0' '0 0.7 0' '0 -0.7 0' '0 0 0.8' '0 0 -0.8' >"$out/points.txt"
 echo "oct-sample (smooth) at the centre of each face, sRGB:"
 "$bin/oct-sample" "$out/sample.octr" --points "$out/points.txt"
+echo
+
+# Seen: the octree texture beside the 2D map it came from, from the same camera.
+size=${DEMO_RENDER_SIZE:-512}
+"$bin/oct-render" "$out/sample.gltf" --texture "$out/sample.octr" -o "$out/render_octree.png" \
+  --view iso --size "${size}x${size}" --spp 16
+"$bin/oct-render" "$out/sample.gltf" --uv -o "$out/render_uv.png" --view iso --size "${size}x${size}" --spp 16
+echo "renders: $out/render_octree.png (octree texture) and $out/render_uv.png (2D map, --uv)"
+"$bin/oct-diff" "$out/render_octree.png" "$out/render_uv.png" | grep -E '^(rmse|psnr):'
 echo
 
 # Any tool reads '-' as stdin and writes '-o -' to stdout; the file is checked end to end.

@@ -1,0 +1,182 @@
+// oct-render: a glTF model rendered with its octree texture (or, with --uv, its
+// own 2D maps) from a camera, to PNG (8-bit sRGB) or EXR (half, linear); alpha
+// is coverage. Rest pose unless --frame poses it through its animations.
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "octex/camera_file.h"
+#include "octex/gltf_read.h"
+#include "octex/image_io.h"
+#include "octex/render.h"
+#include "octex/texture_file.h"
+#include "octex/uv_shader.h"
+#include "octex_cli/command.h"
+#include "octex_cli/json_report.h"
+
+namespace {
+
+/// "1024x768" -> width, height.
+octex::Status parseSize(const std::string& text, int& width, int& height) {
+    unsigned w = 0, h = 0;
+    char rest = 0;
+    if (std::sscanf(text.c_str(), "%ux%u%c", &w, &h, &rest) != 2 || w < 1 || h < 1 || w > 32768 || h > 32768)
+        return octex::invalidArgument("--size " + text + ": expected WxH, each 1..32768");
+    width = int(w);
+    height = int(h);
+    return octex::Status::ok();
+}
+
+/// OUT.png -> OUT.0003.png for frame 3 of a turntable.
+std::string framePath(const std::string& path, int frame) {
+    const size_t dot = path.find_last_of('.');
+    char number[16];
+    std::snprintf(number, sizeof number, ".%04d", frame);
+    return dot == std::string::npos ? path + number : path.substr(0, dot) + number + path.substr(dot);
+}
+
+/// The scene's primitives as render meshes: rest positions for the look-ups,
+/// posed ones (when the scene was posed) for the rays.
+std::vector<octex::RenderMesh> renderMeshes(const octex::GltfScene& scene) {
+    std::vector<octex::RenderMesh> meshes;
+    for (const octex::GltfPrimitive& p : scene.primitives) {
+        octex::RenderMesh m;
+        m.rest = p.mesh.positions;
+        m.posed = p.posedPositions.empty() ? p.mesh.positions : p.posedPositions;
+        m.triangles = p.mesh.triangles;
+        meshes.push_back(std::move(m));
+    }
+    return meshes;
+}
+
+/// The share of the model's vertices whose rest position lies outside the texture's root cube.
+double shareOutside(const octex::GltfScene& scene, const octex::TextureInfo& info) {
+    uint64_t outside = 0, total = 0;
+    for (const octex::GltfPrimitive& p : scene.primitives)
+        for (const auto& v : p.mesh.positions) {
+            ++total;
+            outside += !info.root.cellAt({v[0], v[1], v[2]}, 0).has_value();
+        }
+    return total ? double(outside) / double(total) : 0.0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    octex::cli::Command cmd("oct-render", "Render a glTF model with its octree texture, or with --uv its own 2D maps");
+    cmd.setFormatVersions("oct " + std::to_string(octex::kOctVersionMajor) + "." +
+                          std::to_string(octex::kOctVersionMinor) + " octr " +
+                          std::to_string(octex::kOctrVersionMajor) + "." + std::to_string(octex::kOctrVersionMinor));
+    cmd.addThreads();
+    cmd.addJson();
+    std::string model, texture, output, cameraPath, cameraOut, viewName = "iso", size, shadingName = "unlit";
+    bool uv = false;
+    int spp = 16, turntable = 0;
+    double frame = 0.0;
+    uint64_t cacheMb = 1024;
+    CLI::App& app = cmd.app();
+    app.add_option("MODEL", model, "glTF model (.gltf or .glb)")->required();
+    CLI::Option* texOpt = app.add_option("--texture", texture, "octree texture (.oct or .octr) looked up at the rest pose");
+    CLI::Option* uvOpt = app.add_flag("--uv", uv, "shade with the model's own baseColor maps through its UVs instead");
+    texOpt->excludes(uvOpt);
+    app.add_option("-o,--output", output, "image to write: .png (8-bit sRGB) or .exr (half, linear)")->required();
+    CLI::Option* camOpt = app.add_option("--camera", cameraPath, "camera JSON (formats/camera/SPEC.md)");
+    app.add_option("--view", viewName, "automatic framing: front, back, left, right, top, bottom, iso")
+        ->excludes(camOpt)
+        ->capture_default_str();
+    app.add_option("--turntable", turntable, "write N frames around the model (OUT.0000.png ...)")
+        ->check(CLI::Range(1, 10000));
+    app.add_option("--size", size, "image size WxH (overrides the camera's; default 1024x1024)");
+    app.add_option("--spp", spp, "stratified samples per pixel")->check(CLI::Range(1, 1024))->capture_default_str();
+    app.add_option("--shading", shadingName, "unlit, or lambert (a light at the camera)")
+        ->check(CLI::IsMember({"unlit", "lambert"}))
+        ->capture_default_str();
+    CLI::Option* frameOpt = app.add_option("--frame", frame, "pose the model at this time of its animations, in seconds");
+    app.add_option("--camera-out", cameraOut, "save the camera used as JSON (the first frame's with --turntable)");
+    app.add_option("--cache-mb", cacheMb, "memory for the tiles of a .octr texture, in MiB")
+        ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
+        ->capture_default_str();
+
+    return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
+        if (texture.empty() && !uv) return octex::invalidArgument("give --texture TEX or --uv");
+        if (!std::isfinite(frame)) return octex::invalidArgument("--frame must be a finite number of seconds");
+        OCTEX_ASSIGN_OR_RETURN(const octex::View view, octex::parseView(viewName));
+        int width = 1024, height = 1024;
+        if (!size.empty()) OCTEX_RETURN_IF_ERROR(parseSize(size, width, height));
+
+        octex::GltfLoadOptions loadOptions;
+        if (frameOpt->count()) loadOptions.poseSeconds = frame;
+        OCTEX_ASSIGN_OR_RETURN(const octex::GltfScene scene, octex::loadGltfScene(model, loadOptions));
+        if (frameOpt->count() && scene.poseClamped)
+            ctx.warn(model + ": --frame " + std::to_string(frame) + " s is outside the animation (0.." +
+                     std::to_string(scene.animationSeconds) + " s): clamped");
+        OCTEX_ASSIGN_OR_RETURN(const octex::RenderScene renderScene, octex::RenderScene::build(renderMeshes(scene)));
+
+        std::unique_ptr<octex::TextureAccess> access;
+        std::unique_ptr<octex::SurfaceShader> shader;
+        if (uv) {
+            OCTEX_ASSIGN_OR_RETURN(shader, octex::makeUvShader(scene));
+        } else {
+            octex::TextureOpenOptions open;
+            open.octr.cacheBytes = size_t(cacheMb) << 20;
+            OCTEX_ASSIGN_OR_RETURN(access, octex::openTextureFile(texture, open));
+            const double outside = shareOutside(scene, access->info());
+            if (outside > 0.0)
+                ctx.warn(texture + ": " + std::to_string(outside * 100.0) +
+                         "% of the model's vertices lie outside the texture's root cube (a texture of another model?)");
+            shader = octex::makeOctreeShader(*access);
+        }
+
+        octex::Camera camera;
+        if (!cameraPath.empty()) {
+            OCTEX_ASSIGN_OR_RETURN(camera, octex::readCamera(cameraPath));
+            if (!size.empty()) camera.width = width, camera.height = height;
+        } else {
+            camera = octex::frameView(renderScene.bounds(), view, width, height);
+        }
+        const std::vector<octex::Camera> cameras =
+                turntable > 0 ? octex::turntable(camera, renderScene.bounds(), turntable) : std::vector<octex::Camera>{camera};
+
+        octex::RenderOptions options;
+        options.samplesPerPixel = spp;
+        options.shading = shadingName == "lambert" ? octex::Shading::Lambert : octex::Shading::Unlit;
+        octex::cli::Report frames = octex::cli::Report::array();
+        octex::RenderStats total;
+        for (size_t f = 0; f < cameras.size(); ++f) {
+            const std::string path = turntable > 0 ? framePath(output, int(f)) : output;
+            octex::RenderStats stats;
+            OCTEX_ASSIGN_OR_RETURN(const std::vector<float> image, renderScene.render(cameras[f], *shader, options, &stats));
+            if (stats.hits == 0)
+                ctx.warn(path + ": the camera sees none of the model (inside it, or looking away): the image is empty");
+            if (stats.noColour > 0)
+                ctx.warn(path + ": " + std::to_string(100.0 * double(stats.noColour) / double(stats.hits)) +
+                         "% of the visible surface has no colour in the texture (shown magenta)");
+            OCTEX_RETURN_IF_ERROR(octex::writeRenderImage(path, cameras[f].width, cameras[f].height, image));
+            frames.push_back({{"image", path},
+                              {"rays", stats.samples},
+                              {"hits", stats.hits},
+                              {"no_colour", stats.noColour},
+                              {"seconds", stats.seconds},
+                              {"rays_per_second", stats.seconds > 0 ? double(stats.samples) / stats.seconds : 0.0}});
+            total.samples += stats.samples;
+            total.seconds += stats.seconds;
+        }
+        if (!cameraOut.empty()) OCTEX_RETURN_IF_ERROR(octex::writeCamera(cameras.front(), cameraOut));
+
+        octex::cli::Report report;
+        report["model"] = model;
+        report["shading_source"] = uv ? "uv" : "texture";
+        if (!uv) report["texture"] = texture;
+        report["width"] = cameras.front().width;
+        report["height"] = cameras.front().height;
+        report["spp"] = spp;
+        report["triangles"] = renderScene.triangleCount();
+        if (frameOpt->count()) report["frame_seconds"] = frame;
+        report["frames"] = frames;
+        report["rays_per_second"] = total.seconds > 0 ? double(total.samples) / total.seconds : 0.0;
+        if (ctx.json() || ctx.verbosity() == octex::cli::Verbosity::Verbose) octex::cli::printReport(ctx, report);
+        return octex::Status::ok();
+    });
+}

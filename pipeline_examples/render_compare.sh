@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# For each glTF model given: convert its baseColor map with uv2oct --match-texels, pack it,
+# render the model with the octree texture and with its own map (--uv) from the same camera,
+# and print the PSNR between the two renders (oct-diff): how faithful the conversion is.
+# Usage: pipeline_examples/render_compare.sh BIN_DIR OUT_DIR MODEL.gltf...
+# Environment: SIZE (default 1024), SPP (default 16), VIEW (default iso), FRAME (pose, seconds).
+set -euo pipefail
+bin=${1:?usage: render_compare.sh BIN_DIR OUT_DIR MODEL.gltf...}
+out=${2:?usage: render_compare.sh BIN_DIR OUT_DIR MODEL.gltf...}
+shift 2
+size=${SIZE:-1024}
+spp=${SPP:-16}
+view=${VIEW:-iso}
+pose=()
+[ -n "${FRAME:-}" ] && pose=(--frame "$FRAME")
+mkdir -p "$out"
+printf '%-24s %6s %10s %8s\n' model depth leaves psnr_dB
+for model in "$@"; do
+  name=$(basename "$model" .gltf)
+  "$bin/uv2oct" "$model" --match-texels -o - | "$bin/oct-pack" - -o "$out/$name.octr"
+  "$bin/oct-render" "$model" --texture "$out/$name.octr" -o "$out/$name.octree.png" \
+    --view "$view" --size "${size}x${size}" --spp "$spp" --shading unlit "${pose[@]}"
+  "$bin/oct-render" "$model" --uv -o "$out/$name.uv.png" \
+    --view "$view" --size "${size}x${size}" --spp "$spp" --shading unlit "${pose[@]}"
+  psnr=$("$bin/oct-diff" "$out/$name.octree.png" "$out/$name.uv.png" | sed -n 's/^psnr: //p')
+  depth=$("$bin/oct-info" "$out/$name.octr" | sed -n 's/^max_depth: //p')
+  leaves=$("$bin/oct-info" "$out/$name.octr" | sed -n 's/^leaves: //p')
+  printf '%-24s %6s %10s %8s\n' "$name" "$depth" "$leaves" "$psnr"
+done

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# oct-render: the sample asset rendered with its uv2oct texture matches the same
+# view rendered with --uv (oct-diff PSNR), from .oct and .octr alike; PNG and EXR;
+# the same bytes for any --threads; --camera-out / --camera round trip; turntables;
+# and the bad inputs of issue 5: an unknown view (exit 2), a missing model (exit 3),
+# a camera looking away (an empty image and a warning), a texture of another model
+# (a warning), neither --texture nor --uv (exit 2).
+set -euo pipefail
+bin=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+render() { "$bin/oct-render" "$@"; }
+
+"$bin/octex-sample-asset" -o "$tmp/s.gltf" --size 256
+"$bin/uv2oct" "$tmp/s.gltf" -o "$tmp/s.oct"
+"$bin/oct-pack" "$tmp/s.oct" -o "$tmp/s.octr"
+
+render "$tmp/s.gltf" --texture "$tmp/s.oct" -o "$tmp/oct.png" --size 256x256 --spp 4 || fail "render .oct"
+render "$tmp/s.gltf" --texture "$tmp/s.octr" -o "$tmp/octr.png" --size 256x256 --spp 4 || fail "render .octr"
+cmp -s "$tmp/oct.png" "$tmp/octr.png" || fail ".oct and .octr renders differ"
+render "$tmp/s.gltf" --uv -o "$tmp/uv.png" --size 256x256 --spp 4 || fail "render --uv"
+# The octree texture reproduces the map: gate at 30 dB (RMSE 0.0316).
+"$bin/oct-diff" "$tmp/oct.png" "$tmp/uv.png" --max-rmse 0.0316 >"$tmp/diff.txt" || { cat "$tmp/diff.txt" >&2; fail "octree render vs --uv render under 30 dB"; }
+grep -q '^psnr: ' "$tmp/diff.txt" || fail "oct-diff printed no psnr"
+
+# Determinism, EXR output, lambert shading, turntable and camera files.
+render "$tmp/s.gltf" --texture "$tmp/s.octr" -o "$tmp/t1.png" --size 96x64 --spp 3 --threads 1 --shading lambert
+render "$tmp/s.gltf" --texture "$tmp/s.octr" -o "$tmp/t2.png" --size 96x64 --spp 3 --threads 2 --shading lambert
+cmp -s "$tmp/t1.png" "$tmp/t2.png" || fail "renders differ with --threads"
+render "$tmp/s.gltf" --uv -o "$tmp/u.exr" --size 32x32 --spp 1 || fail "EXR output"
+[ -s "$tmp/u.exr" ] || fail "no EXR written"
+render "$tmp/s.gltf" --uv -o "$tmp/v.png" --view front --size 64x48 --spp 1 --camera-out "$tmp/cam.json" || fail "camera-out"
+render "$tmp/s.gltf" --uv -o "$tmp/w.png" --camera "$tmp/cam.json" --spp 1 || fail "--camera"
+cmp -s "$tmp/v.png" "$tmp/w.png" || fail "rendering from the saved camera differs"
+render "$tmp/s.gltf" --uv -o "$tmp/turn.png" --turntable 3 --size 32x32 --spp 1 || fail "turntable"
+for f in 0000 0001 0002; do [ -s "$tmp/turn.$f.png" ] || fail "turntable frame $f missing"; done
+cmp -s "$tmp/turn.0000.png" "$tmp/turn.0001.png" && fail "turntable frames are identical"
+
+# Bad input.
+set +e
+render "$tmp/s.gltf" --uv -o "$tmp/x.png" --view sideways 2>"$tmp/err"; [ $? -eq 2 ] || fail "unknown view: not exit 2"
+grep -q "sideways" "$tmp/err" || fail "unknown view: the message does not name it"
+render "$tmp/missing.gltf" --uv -o "$tmp/x.png" 2>"$tmp/err"; [ $? -eq 3 ] || fail "missing model: not exit 3"
+render "$tmp/s.gltf" -o "$tmp/x.png" 2>"$tmp/err"; [ $? -eq 2 ] || fail "no --texture nor --uv: not exit 2"
+[ -e "$tmp/x.png" ] && fail "a failed run left an image"
+printf '{"position":[0,0,5],"target":[0,0,9],"up":[0,1,0],"yfov_deg":30,"width":16,"height":16}' >"$tmp/away.json"
+render "$tmp/s.gltf" --uv -o "$tmp/away.png" --camera "$tmp/away.json" --spp 1 2>"$tmp/err"; [ $? -eq 0 ] || fail "camera looking away: not exit 0"
+grep -q "sees none of the model" "$tmp/err" || fail "camera looking away: no warning"
+"$bin/oct-procedural" --depth 4 -o "$tmp/sphere.oct"
+render "$tmp/s.gltf" --texture "$tmp/sphere.oct" -o "$tmp/y.png" --size 16x16 --spp 1 2>"$tmp/err"; [ $? -eq 0 ] || fail "foreign texture: not exit 0"
+grep -q "outside the texture's root cube\|has no colour" "$tmp/err" || fail "foreign texture: no warning"
+set -e
+echo "oct_render: ok"
