@@ -17,7 +17,12 @@ mkdir -p "$out"
 printf '%-24s %6s %10s %8s\n' model depth leaves psnr_dB
 for model in "$@"; do
   name=$(basename "$model" .gltf)
-  "$bin/uv2oct" "$model" --match-texels -o - | "$bin/oct-pack" - -o "$out/$name.octr"
+  # A model uv2oct cannot convert (no baseColor map, ...) gets its reason as its row.
+  if ! "$bin/uv2oct" "$model" --match-texels -q -o "$out/$name.oct" 2>"$out/$name.err"; then
+    printf '%-24s %s\n' "$name" "skipped: $(head -1 "$out/$name.err")"
+    continue
+  fi
+  "$bin/oct-pack" "$out/$name.oct" -o "$out/$name.octr"
   "$bin/oct-render" "$model" --texture "$out/$name.octr" -o "$out/$name.octree.png" \
     --view "$view" --size "${size}x${size}" --spp "$spp" --shading unlit "${pose[@]}"
   "$bin/oct-render" "$model" --uv -o "$out/$name.uv.png" \
