@@ -51,4 +51,19 @@ grep -q "sees none of the model" "$tmp/err" || fail "camera looking away: no war
 render "$tmp/s.gltf" --texture "$tmp/sphere.oct" -o "$tmp/y.png" --size 16x16 --spp 1 2>"$tmp/err"; [ $? -eq 0 ] || fail "foreign texture: not exit 0"
 grep -q "outside the texture's root cube\|has no colour" "$tmp/err" || fail "foreign texture: no warning"
 set -e
+
+# A posed, skinned model keeps its texture: CesiumMan at --frame 1.0 (skipped without the assets).
+cesium=../shared/assets/CesiumMan/CesiumMan.gltf
+if [ -f "$cesium" ]; then
+  "$bin/uv2oct" "$cesium" --match-texels -q -o "$tmp/cm.oct"
+  render "$cesium" --texture "$tmp/cm.oct" --frame 1.0 -o "$tmp/cm_oct.png" --size 256x256 --spp 4 --view iso
+  render "$cesium" --uv --frame 1.0 -o "$tmp/cm_uv.png" --size 256x256 --spp 4 --view iso
+  render "$cesium" --uv -o "$tmp/cm_rest.png" --size 256x256 --spp 4 --view iso
+  cmp -s "$tmp/cm_uv.png" "$tmp/cm_rest.png" && fail "--frame 1.0 renders the rest pose"
+  # 35 dB: RMSE 0.0178.
+  "$bin/oct-diff" "$tmp/cm_oct.png" "$tmp/cm_uv.png" --max-rmse 0.0178 >"$tmp/cm.txt" ||
+    { cat "$tmp/cm.txt" >&2; fail "posed CesiumMan: octree render vs --uv under 35 dB"; }
+  render "$cesium" --uv --frame 99 -o "$tmp/cm_late.png" --size 16x16 --spp 1 2>"$tmp/err" || fail "--frame 99"
+  grep -q "clamped" "$tmp/err" || fail "a frame past the animation's end: no warning"
+fi
 echo "oct_render: ok"
