@@ -1,6 +1,7 @@
 // oct-render: a glTF model rendered with its octree texture (or, with --uv, its
 // own 2D maps) from a camera, to PNG (8-bit sRGB) or EXR (half, linear); alpha
 // is coverage. Rest pose unless --frame poses it through its animations.
+#include <algorithm>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -62,6 +63,36 @@ double shareOutside(const octex::GltfScene& scene, const octex::TextureInfo& inf
     return total ? double(outside) / double(total) : 0.0;
 }
 
+/// The glTF camera named `which` (its name, or its index as a number).
+octex::Result<octex::Camera> gltfCamera(const octex::GltfScene& scene, const std::string& which, int width,
+                                        int height, bool sizeGiven) {
+    const octex::GltfCamera* found = nullptr;
+    for (const octex::GltfCamera& c : scene.cameras)
+        if (c.name == which || std::to_string(c.index) == which) found = &c;
+    if (!found) {
+        std::string names;
+        for (const octex::GltfCamera& c : scene.cameras)
+            names += (names.empty() ? "" : ", ") + std::to_string(c.index) + (c.name.empty() ? "" : " '" + c.name + "'");
+        return octex::invalidData(scene.path + ": no camera '" + which + "' (the model has " +
+                                  (names.empty() ? "none" : names) + ")");
+    }
+    octex::Camera camera;
+    camera.position = found->position;
+    for (int a = 0; a < 3; ++a) camera.target[size_t(a)] = found->position[size_t(a)] + found->forward[size_t(a)];
+    camera.up = found->up;
+    camera.width = width;
+    camera.height = height;
+    if (found->perspective) {
+        camera.yfovDeg = found->yfov * (180.0 / 3.14159265358979323846);
+        // The camera's own aspect ratio sets the height unless --size gave both.
+        if (!sizeGiven && found->aspectRatio > 0.0)
+            camera.height = std::max(1, int(std::lround(double(width) / found->aspectRatio)));
+    } else {
+        camera.orthoHeight = 2.0 * found->ymag;
+    }
+    return camera;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -82,9 +113,14 @@ int main(int argc, char** argv) {
     CLI::Option* uvOpt = app.add_flag("--uv", uv, "shade with the model's own baseColor maps through its UVs instead");
     texOpt->excludes(uvOpt);
     app.add_option("-o,--output", output, "image to write: .png (8-bit sRGB) or .exr (half, linear)")->required();
+    std::string gltfCameraName;
     CLI::Option* camOpt = app.add_option("--camera", cameraPath, "camera JSON (formats/camera/SPEC.md)");
+    CLI::Option* gltfCamOpt =
+            app.add_option("--gltf-camera", gltfCameraName, "one of the model's own cameras, by name or index")
+                    ->excludes(camOpt);
     app.add_option("--view", viewName, "automatic framing: front, back, left, right, top, bottom, iso")
         ->excludes(camOpt)
+        ->excludes(gltfCamOpt)
         ->capture_default_str();
     app.add_option("--turntable", turntable, "write N frames around the model (OUT.0000.png ...)")
         ->check(CLI::Range(1, 10000));
@@ -112,6 +148,7 @@ int main(int argc, char** argv) {
         if (frameOpt->count() && scene.poseClamped)
             ctx.warn(model + ": --frame " + std::to_string(frame) + " s is outside the animation (0.." +
                      std::to_string(scene.animationSeconds) + " s): clamped");
+        if (scene.triangleCount() == 0) return octex::invalidData(model + ": the model has no triangles");
         OCTEX_ASSIGN_OR_RETURN(const octex::RenderScene renderScene, octex::RenderScene::build(renderMeshes(scene)));
 
         std::unique_ptr<octex::TextureAccess> access;
@@ -133,9 +170,18 @@ int main(int argc, char** argv) {
         if (!cameraPath.empty()) {
             OCTEX_ASSIGN_OR_RETURN(camera, octex::readCamera(cameraPath));
             if (!size.empty()) camera.width = width, camera.height = height;
+        } else if (!gltfCameraName.empty()) {
+            OCTEX_ASSIGN_OR_RETURN(camera, gltfCamera(scene, gltfCameraName, width, height, !size.empty()));
         } else {
             camera = octex::frameView(renderScene.bounds(), view, width, height);
         }
+        if (const octex::Status valid = camera.validate(); !valid)  // from a file or the model: its data
+            return octex::invalidData("camera: " + valid.message());
+        const octex::Aabb& box = renderScene.bounds();
+        bool inside = true;
+        for (int a = 0; a < 3; ++a)
+            inside = inside && camera.position[size_t(a)] > box.min[size_t(a)] && camera.position[size_t(a)] < box.max[size_t(a)];
+        if (inside) ctx.warn("the camera is inside the model's bounding box: the view may show only its inside");
         const std::vector<octex::Camera> cameras =
                 turntable > 0 ? octex::turntable(camera, renderScene.bounds(), turntable) : std::vector<octex::Camera>{camera};
 

@@ -47,6 +47,10 @@ render "$tmp/s.gltf" -o "$tmp/x.png" 2>"$tmp/err"; [ $? -eq 2 ] || fail "no --te
 printf '{"position":[0,0,5],"target":[0,0,9],"up":[0,1,0],"yfov_deg":30,"width":16,"height":16}' >"$tmp/away.json"
 render "$tmp/s.gltf" --uv -o "$tmp/away.png" --camera "$tmp/away.json" --spp 1 2>"$tmp/err"; [ $? -eq 0 ] || fail "camera looking away: not exit 0"
 grep -q "sees none of the model" "$tmp/err" || fail "camera looking away: no warning"
+printf '{"position":[0,0,0],"target":[0,0,-1],"up":[0,1,0],"yfov_deg":60,"width":16,"height":16}' >"$tmp/inside.json"
+render "$tmp/s.gltf" --uv -o "$tmp/inside.png" --camera "$tmp/inside.json" --spp 1 2>"$tmp/err"; [ $? -eq 0 ] || fail "camera inside: not exit 0"
+grep -q "inside the model" "$tmp/err" || fail "camera inside the model: no warning"
+render "$tmp/s.gltf" --uv -o "$tmp/x.png" --gltf-camera 0 2>"$tmp/err"; [ $? -eq 1 ] || fail "a glTF camera the model lacks: not exit 1"
 "$bin/oct-procedural" --depth 4 -o "$tmp/sphere.oct"
 render "$tmp/s.gltf" --texture "$tmp/sphere.oct" -o "$tmp/y.png" --size 16x16 --spp 1 2>"$tmp/err"; [ $? -eq 0 ] || fail "foreign texture: not exit 0"
 grep -q "outside the texture's root cube\|has no colour" "$tmp/err" || fail "foreign texture: no warning"
@@ -65,5 +69,11 @@ if [ -f "$cesium" ]; then
     { cat "$tmp/cm.txt" >&2; fail "posed CesiumMan: octree render vs --uv under 35 dB"; }
   render "$cesium" --uv --frame 99 -o "$tmp/cm_late.png" --size 16x16 --spp 1 2>"$tmp/err" || fail "--frame 99"
   grep -q "clamped" "$tmp/err" || fail "a frame past the animation's end: no warning"
+fi
+multi=../shared/assets/MultiUVTest/MultiUVTest.gltf
+if [ -f "$multi" ]; then  # the model's own camera, by index and by name
+  render "$multi" --uv --gltf-camera 0 -o "$tmp/g0.png" --size 32x32 --spp 1 || fail "--gltf-camera 0"
+  render "$multi" --uv --gltf-camera Camera -o "$tmp/g1.png" --size 32x32 --spp 1 || fail "--gltf-camera Camera"
+  cmp -s "$tmp/g0.png" "$tmp/g1.png" || fail "the glTF camera by index and by name differ"
 fi
 echo "oct_render: ok"
