@@ -30,7 +30,9 @@ GENERATOR      ?= $(if $(shell command -v ninja 2>/dev/null),Ninja,Unix Makefile
 # here (a deliberate leak is reported), so leaks are detected; pass
 # DETECT_LEAKS=0 on a machine where it does not work.
 DETECT_LEAKS   ?= 1
-SANITIZE_ENV    = ASAN_OPTIONS=detect_leaks=$(DETECT_LEAKS) \
+# new_delete_type_mismatch=0: OpenImageIO 2.4's TextureSystem::destroy deletes its
+# implementation through the base class (inside libOpenImageIO, not our code).
+SANITIZE_ENV    = ASAN_OPTIONS=detect_leaks=$(DETECT_LEAKS):new_delete_type_mismatch=0 \
                   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
 .DEFAULT_GOAL := build

@@ -50,10 +50,10 @@ SurfacePoints sampleSurface(const GltfScene& scene, size_t count, uint64_t seed)
         transforms.push_back(ref->transform ? &*ref->transform : nullptr);
     }
     SurfacePoints out;
-    const std::vector<SurfaceSample> samples = sampleSurfaces(meshes, count, seed);
+    const std::vector<SurfacePoint> samples = sampleSurfaces(meshes, count, seed);
     out.xyz.reserve(samples.size());
     out.uv.reserve(samples.size());
-    for (const SurfaceSample& s : samples) {
+    for (const SurfacePoint& s : samples) {
         const auto& tri = meshes[s.mesh]->triangles[s.triangle];
         std::array<double, 2> uv{0, 0};
         for (size_t v = 0; v < 3; ++v) {

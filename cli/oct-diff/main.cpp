@@ -117,7 +117,7 @@ octex::Result<Report> diffTextureFiles(octex::cli::Context& ctx, const std::stri
 
     octex::DiffAccumulator acc(threshold);
     uint64_t noColourA = 0, noColourB = 0;
-    std::vector<octex::SurfaceSample> samples;
+    std::vector<octex::SurfacePoint> samples;
     std::vector<double> xyz;
     const size_t channels = size_t(la.channels);
     std::vector<float> va, vb;

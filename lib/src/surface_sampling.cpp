@@ -42,7 +42,7 @@ SurfaceSampler::SurfaceSampler(std::vector<const TriangleMesh*> meshes, uint64_t
     }
 }
 
-void SurfaceSampler::next(size_t count, std::vector<SurfaceSample>& out) {
+void SurfaceSampler::next(size_t count, std::vector<SurfacePoint>& out) {
     out.clear();
     if (empty()) return;
     out.reserve(count);
@@ -57,7 +57,7 @@ void SurfaceSampler::next(size_t count, std::vector<SurfaceSample>& out) {
             r1 = 1.0 - r1;
             r2 = 1.0 - r2;
         }
-        SurfaceSample s;
+        SurfacePoint s;
         s.mesh = m_triangles[k].first;
         s.triangle = m_triangles[k].second;
         s.weights = {1.0 - r1 - r2, r1, r2};
@@ -71,19 +71,19 @@ void SurfaceSampler::next(size_t count, std::vector<SurfaceSample>& out) {
     }
 }
 
-std::vector<SurfaceSample> sampleSurfaces(const std::vector<const TriangleMesh*>& meshes, size_t count,
+std::vector<SurfacePoint> sampleSurfaces(const std::vector<const TriangleMesh*>& meshes, size_t count,
                                           uint64_t seed) {
     SurfaceSampler sampler(meshes, seed);
-    std::vector<SurfaceSample> out;
+    std::vector<SurfacePoint> out;
     sampler.next(count, out);
     return out;
 }
 
 std::vector<std::array<double, 3>> sampleSurface(const TriangleMesh& mesh, size_t count, uint64_t seed) {
-    const std::vector<SurfaceSample> samples = sampleSurfaces({&mesh}, count, seed);
+    const std::vector<SurfacePoint> samples = sampleSurfaces({&mesh}, count, seed);
     std::vector<std::array<double, 3>> positions;
     positions.reserve(samples.size());
-    for (const SurfaceSample& s : samples) positions.push_back(s.position);
+    for (const SurfacePoint& s : samples) positions.push_back(s.position);
     return positions;
 }
 

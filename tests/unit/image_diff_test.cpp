@@ -279,7 +279,7 @@ TEST(SurfaceSampling, PointsLieOnTheirTrianglesAtTheirWeights) {
     const TriangleMesh m = twoTriangles();
     const auto samples = sampleSurfaces({&m}, 5000, 9);
     ASSERT_EQ(samples.size(), 5000u);
-    for (const SurfaceSample& s : samples) {
+    for (const SurfacePoint& s : samples) {
         ASSERT_NE(s.triangle, 1u);  // zero area: never picked
         EXPECT_EQ(s.mesh, 0u);
         double sum = 0.0;
@@ -299,7 +299,7 @@ TEST(SurfaceSampling, DensityIsUniformByArea) {
     const size_t n = 200000;
     const auto samples = sampleSurfaces({&m}, n, 4);
     size_t inSecond = 0, nearVertex0 = 0, firstCount = 0;
-    for (const SurfaceSample& s : samples) {
+    for (const SurfacePoint& s : samples) {
         if (s.triangle == 2) ++inSecond;
         if (s.triangle == 0) {
             ++firstCount;
@@ -321,12 +321,12 @@ TEST(SurfaceSampling, IsDeterministicAndChunkable) {
     EXPECT_EQ(whole.size(), 1000u);
     SurfaceSampler sampler({&a, &b}, 77);
     EXPECT_DOUBLE_EQ(sampler.area(), 4.0);
-    std::vector<SurfaceSample> chunk;
+    std::vector<SurfacePoint> chunk;
     size_t at = 0, fromB = 0;
     for (const size_t size : {size_t(1), size_t(0), size_t(333), size_t(666)}) {
         sampler.next(size, chunk);
         ASSERT_EQ(chunk.size(), size);
-        for (const SurfaceSample& s : chunk) {
+        for (const SurfacePoint& s : chunk) {
             EXPECT_EQ(s.position, whole[at].position);
             EXPECT_EQ(s.mesh, whole[at].mesh);
             fromB += s.mesh == 1;

@@ -15,7 +15,7 @@
 namespace octex {
 
 /// One point on a surface: which triangle of which mesh, where in it, and its position.
-struct SurfaceSample {
+struct SurfacePoint {
     uint32_t mesh = 0;      ///< index into the meshes passed to sampleSurfaces()
     uint32_t triangle = 0;  ///< index into that mesh's triangles
     /// Barycentric weights of the triangle's three vertices (>= 0, summing to 1):
@@ -44,7 +44,7 @@ public:
     double area() const { return m_cumulative.empty() ? 0.0 : m_cumulative.back(); }
 
     /// Replaces `out` by the next `count` points of the sequence (none when empty()).
-    void next(size_t count, std::vector<SurfaceSample>& out);
+    void next(size_t count, std::vector<SurfacePoint>& out);
 
 private:
     std::vector<const TriangleMesh*> m_meshes;
@@ -54,7 +54,7 @@ private:
 };
 
 /// The first `count` points of SurfaceSampler(meshes, seed).
-std::vector<SurfaceSample> sampleSurfaces(const std::vector<const TriangleMesh*>& meshes, size_t count,
+std::vector<SurfacePoint> sampleSurfaces(const std::vector<const TriangleMesh*>& meshes, size_t count,
                                           uint64_t seed);
 
 /// The positions of sampleSurfaces({&mesh}, count, seed).
