@@ -12,7 +12,8 @@
 #include <vector>
 
 #include "octex/camera_file.h"
-#include "octex/file_mode.h"
+
+#include "../io/temporary_file.h"
 
 namespace octex {
 
@@ -173,26 +174,13 @@ Status writeCamera(const Camera& camera, const std::string& path) {
     if (!valid) return valid.withContext(path);
     const std::string text = cameraJson(camera);
 
-    struct stat st;
-    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) return ioError(path + ": is a directory");
-    const size_t slash = path.rfind('/');
-    const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
-    const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
-    std::string pattern = dir + "." + base + ".tmp." + std::to_string(static_cast<long>(::getpid())) + ".XXXXXX";
-    std::vector<char> temp(pattern.begin(), pattern.end());
-    temp.push_back('\0');
-    const int fd = ::mkstemp(temp.data());
-    if (fd < 0) return ioError(path + ": cannot create a temporary file: " + std::strerror(errno));
-    const std::string tempPath = temp.data();
+    OCTEX_ASSIGN_OR_RETURN(const TemporaryFile temporary, createTemporaryBeside(path));
+    const int fd = temporary.fd;
+    const std::string& tempPath = temporary.path;
     auto fail = [&](const char* what, int err) {
         ::unlink(tempPath.c_str());
         return ioError(path + ": " + what + ": " + std::strerror(err));
     };
-    if (::fchmod(fd, newFileMode()) != 0) {
-        const int err = errno;
-        ::close(fd);
-        return fail("cannot create a temporary file", err);
-    }
     size_t done = 0;
     while (done < text.size()) {
         const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
@@ -205,8 +193,7 @@ Status writeCamera(const Camera& camera, const std::string& path) {
         done += static_cast<size_t>(w);
     }
     if (::close(fd) != 0) return fail("cannot write", errno);
-    if (std::rename(tempPath.c_str(), path.c_str()) != 0) return fail("cannot rename the temporary file", errno);
-    return Status::ok();
+    return renameOver(tempPath, path);
 }
 
 }  // namespace octex

@@ -1,7 +1,7 @@
 // The OpenImageIO adapter (DESIGN.md §10: OIIO types stay in this file).
 #include "octex/image_io.h"
 #include "octex/channels.h"
-#include "octex/file_mode.h"
+#include "../io/temporary_file.h"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -43,24 +43,10 @@ Status writeThroughTemporary(const std::string& path, const OIIO::ImageSpec& spe
         return invalidArgument(path + ": no image format for this file name");
     }
 
-    struct stat st;
-    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) return ioError(path + ": is a directory");
-    const size_t slash = path.rfind('/');
-    const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
-    const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
-    std::string pattern = dir + "." + base + ".tmp." + std::to_string(static_cast<long>(::getpid())) + ".XXXXXX";
-    std::vector<char> temp(pattern.begin(), pattern.end());
-    temp.push_back('\0');
-    const int fd = ::mkstemp(temp.data());
-    if (fd < 0) return ioError(path + ": cannot create a temporary file: " + std::strerror(errno));
-    const std::string tempPath = temp.data();
-    const bool chmodOk = ::fchmod(fd, newFileMode()) == 0;
-    const int chmodErr = errno;
-    ::close(fd);
-    if (!chmodOk) {
-        ::unlink(tempPath.c_str());
-        return ioError(path + ": cannot create a temporary file: " + std::strerror(chmodErr));
-    }
+    Result<TemporaryFile> temporary = createTemporaryBeside(path);
+    if (!temporary) return temporary.status();
+    ::close(temporary->fd);  // OpenImageIO opens it by name
+    const std::string tempPath = temporary->path;
 
     auto fail = [&](const std::string& what) {
         std::string message = orUnknown(out->geterror());
@@ -75,12 +61,7 @@ Status writeThroughTemporary(const std::string& path, const OIIO::ImageSpec& spe
     if (!out->write_image(pixelType, pixels)) return fail("cannot write");
     if (!out->close()) return fail("cannot write");
     out.reset();
-    if (std::rename(tempPath.c_str(), path.c_str()) != 0) {
-        const int err = errno;
-        ::unlink(tempPath.c_str());
-        return ioError(path + ": cannot rename the temporary file: " + std::strerror(err));
-    }
-    return Status::ok();
+    return renameOver(tempPath, path);
 }
 
 // The lower-case extension of the file name in `path` (after its last '.'), or "".
