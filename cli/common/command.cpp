@@ -1,6 +1,7 @@
 // Command::run(): parse, run the body, map every outcome to one exit code.
 #include "octex_cli/command.h"
 
+#include <csignal>
 #include <cerrno>
 #include <clocale>
 #include <cstdio>
@@ -12,6 +13,8 @@
 
 #include <tbb/global_control.h>
 
+#include "octex/file_mode.h"
+#include "octex/output_file.h"
 #include "octex/version.h"
 
 namespace octex::cli {
@@ -27,6 +30,33 @@ std::string oneLine(std::string text) {
         if (c == '\n') c = ' ';
     while (!text.empty() && text.back() == ' ') text.pop_back();
     return text;
+}
+
+// The signals whose default action ends the process and that a program can
+// catch: a tool they stop removes its temporary outputs first, then dies by the
+// same signal, so its parent sees what happened.
+constexpr int kFatalSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE, SIGALRM,
+                                 SIGUSR1, SIGUSR2, SIGXCPU, SIGXFSZ, SIGVTALRM, SIGPROF};
+
+extern "C" void removeTemporariesAndDie(int sig) {
+    removeTemporaryOutputs();
+    // SA_RESETHAND restored the default action and SA_NODEFER left the signal
+    // unblocked: raising it again ends the process by it.
+    ::raise(sig);
+}
+
+/// Installs removeTemporariesAndDie for every fatal signal not ignored (a
+/// signal ignored by the parent, as nohup does SIGHUP, stays ignored).
+void removeTemporariesOnFatalSignals() {
+    for (int sig : kFatalSignals) {
+        struct sigaction old {};
+        if (::sigaction(sig, nullptr, &old) != 0 || old.sa_handler == SIG_IGN) continue;
+        struct sigaction action {};
+        action.sa_handler = removeTemporariesAndDie;
+        sigemptyset(&action.sa_mask);
+        action.sa_flags = SA_RESETHAND | SA_NODEFER;
+        ::sigaction(sig, &action, nullptr);
+    }
 }
 
 }  // namespace
@@ -56,6 +86,8 @@ void Command::setFormatVersions(std::string versions) { m_formats = std::move(ve
 int Command::run(int argc, char** argv, std::function<Status(Context&)> body) {
     std::locale::global(std::locale::classic());
     std::setlocale(LC_ALL, "C");
+    removeTemporariesOnFatalSignals();
+    newFileMode();  // reads the umask (by setting it) before any thread can create a file
     if (std::optional<int> code = parse(argc, argv)) return finishStdout(*code);
     Context ctx(m_name, verbosity(), m_threads, m_json);
     return finishStdout(runBody(ctx, body));
@@ -70,7 +102,7 @@ std::optional<int> Command::parse(int argc, char** argv) {
     } catch (const CLI::CallForVersion& e) {
         std::printf("%s\n", e.what());
     } catch (const CLI::ParseError& e) {
-        std::fprintf(stderr, "%s: error: %s\nSee '%s --help'.\n", m_name.c_str(),
+        std::fprintf(stderr, "%s: error: %s (see '%s --help')\n", m_name.c_str(),
                      oneLine(e.what()).c_str(), m_name.c_str());
         return kExitUsage;
     }

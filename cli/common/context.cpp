@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "input_file.h"
+#include "input_files.h"
 #include "stderr_line.h"
 
 namespace octex::cli {
@@ -15,7 +16,8 @@ Context::Context(std::string toolName, Verbosity verbosity, unsigned threads, bo
       m_verbosity(verbosity),
       m_threads(threads),
       m_json(json),
-      m_stderr(std::make_unique<detail::StderrLine>()) {}
+      m_stderr(std::make_unique<detail::StderrLine>()),
+      m_inputs(std::make_unique<detail::InputFiles>()) {}
 
 Context::~Context() = default;
 
@@ -39,16 +41,24 @@ void Context::failGate(const std::string& message) {
 }
 
 Result<std::unique_ptr<InputStream>> Context::openInput(const std::string& path, bool binary) {
-    if (path != "-") return detail::openInputFile(path);
+    if (path != "-") {
+        noteInput(path);
+        return detail::openInputFile(path);
+    }
     if (m_stdinOpened) return invalidArgument("stdin ('-') given as more than one input");
     if (binary && ::isatty(STDIN_FILENO) == 1)
         return invalidArgument("refusing to read binary data from a terminal");
     m_stdinOpened = true;
+    m_inputs->note("<stdin>", regularFileIdentity(STDIN_FILENO));
     return std::unique_ptr<InputStream>(new FileInputStream(stdin, "<stdin>"));
 }
 
+void Context::noteInput(const std::string& path) {
+    if (path != "-") m_inputs->note(path, regularFileIdentity(path));
+}
+
 Result<std::unique_ptr<AtomicOutput>> Context::openOutput(const std::string& path, bool binary) {
-    if (path != "-") return AtomicOutput::create(path);
+    if (path != "-") return AtomicOutput::create(path, *m_inputs);
     if (m_stdoutOpened) return invalidArgument("stdout ('-') given as more than one output");
     if (binary && ::isatty(STDOUT_FILENO) == 1)
         return invalidArgument("refusing to write binary data to a terminal; use -o FILE");

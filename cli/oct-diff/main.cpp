@@ -23,6 +23,7 @@
 #include "octex/texture_file.h"
 #include "octex_cli/command.h"
 #include "octex_cli/json_report.h"
+#include "octex_cli/number_check.h"
 
 namespace {
 
@@ -191,10 +192,10 @@ int main(int argc, char** argv) {
     app.add_option("--seed", seed, "seed of the surface points")->capture_default_str();
     app.add_option("--threshold", threshold,
                    "a pixel (point) is over the threshold when a channel's error exceeds it [0,1]")
-        ->check(CLI::Range(0.0, 1.0))
+        ->check(octex::cli::finiteNumber(0.0, 1.0))
         ->capture_default_str();
     app.add_option("--max-rmse", maxRmse, "exit 4 when the RMSE exceeds E (same units)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(octex::cli::finiteNumber(0.0));
     app.footer(
         "Images: over the pixels either image covers (alpha > 0), R G B, in the images'\n"
         "encoded values scaled to [0,1] (an 8-bit code over 255). PSNR = 20 log10(1/RMSE),\n"

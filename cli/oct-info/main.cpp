@@ -19,6 +19,7 @@
 #include "octex/octr_file.h"
 #include "octex_cli/command.h"
 #include "octex_cli/json_report.h"
+#include "octex_cli/number_check.h"
 
 namespace {
 
@@ -306,8 +307,8 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember(roleNames))
         ->needs(compareOpt);
     CLI::Option* maxRatioOpt =
-        app.add_option("--max-ratio", maxRatio, "exit 4 when the octree is over R times the 2D maps on disk")
-            ->check(CLI::PositiveNumber)
+        app.add_option("--max-ratio", maxRatio, "exit 4 when the octree is over R (>= 0) times the 2D maps on disk")
+            ->check(octex::cli::finiteNumber(0.0))
             ->needs(compareOpt);
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {

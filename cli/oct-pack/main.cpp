@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
                 OCTEX_ASSIGN_OR_RETURN(std::vector<uint8_t> bytes, readAll(*in));
                 OCTEX_ASSIGN_OR_RETURN(file, octex::OctrFile::fromBytes(std::move(bytes), in->name()));
             } else {
+                ctx.noteInput(input);
                 OCTEX_ASSIGN_OR_RETURN(file, octex::OctrFile::open(input));
             }
             OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, true));

@@ -242,9 +242,10 @@ int main(int argc, char** argv) {
         const octex::Filter filter = filterName == "nearest"   ? octex::Filter::Nearest
                                      : filterName == "quartic" ? octex::Filter::Quartic
                                                                : octex::Filter::Smooth;
-        OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, binary));
+        ctx.noteInput(texture);
         OCTEX_ASSIGN_OR_RETURN(const auto tex, openTexture(ctx, texture, cacheMb));
         OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(points, binary));
+        OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, binary));
         const octex::TextureAccess& access = *tex;
         const octex::ChannelLayout layout = access.info().layout;
         const size_t channels = layout.channels;

@@ -12,6 +12,7 @@
 #include "octex/version.h"
 #include "octex_cli/command.h"
 #include "octex_cli/json_report.h"
+#include "octex_cli/number_check.h"
 
 int main(int argc, char** argv) {
     octex::cli::Command cmd("uv2oct", "Convert a UV-textured glTF model's 2D map into an octree texture");
@@ -47,21 +48,17 @@ int main(int argc, char** argv) {
                    "largest change --adaptive may make to a stored value or a look-up on the surface, per "
                    "channel, in the stored encoding scaled to [0,1] (default 1/255: one 8-bit code value)")
         ->needs(adaptiveFlag)
-        ->check(CLI::Validator(
-            [](std::string& v) {
-                char* end = nullptr;
-                const double t = std::strtod(v.c_str(), &end);
-                const bool ok = !v.empty() && *end == '\0' && std::isfinite(t) && t >= 0.0;
-                return ok ? std::string() : "must be a finite number >= 0, not '" + v + "'";
-            },
-            "T >= 0"));
+        ->check(octex::cli::finiteNumber(0.0));
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         const auto start = std::chrono::steady_clock::now();
-        OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, true));
         OCTEX_ASSIGN_OR_RETURN(const octex::GltfScene scene, octex::loadGltfScene(model));
+        for (const std::string& file : scene.files) ctx.noteInput(file);  // the model, its buffers and maps
         const octex::GltfMapRole role = roles.at(mapName);
         OCTEX_ASSIGN_OR_RETURN(const auto job, octex::prepareUvBake(scene, role, depth));
+        // Opened once the model's files are known, before the work: an output
+        // that would replace one of them is refused at once.
+        OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, true));
         octex::RasterReport raster;
         octex::cli::Progress progress = ctx.progress("rasterizing", scene.triangleCount());
         OCTEX_ASSIGN_OR_RETURN(octex::Octree tree,

@@ -38,10 +38,9 @@ expect_files() {
 # Usage errors: exit 2, the error and a pointer to --help on stderr, nothing on stdout.
 run --no-such-flag
 expect_rc 2 "unknown flag"
-[[ $(sed -n 1p "$ERR") == "$NAME: error: "*"--no-such-flag"* ]] ||
+[[ $(sed -n 1p "$ERR") == "$NAME: error: "*"--no-such-flag"*" (see '$NAME --help')" ]] ||
     fail "unknown flag: $(cat "$ERR")"
-[[ $(sed -n 2p "$ERR") == "See '$NAME --help'." && $(wc -l <"$ERR") == 2 ]] ||
-    fail "unknown flag: no 'See --help' line: $(cat "$ERR")"
+[[ $(wc -l <"$ERR") == 1 ]] || fail "unknown flag: wanted one line on stderr: $(cat "$ERR")"
 [[ ! -s $OUT ]] || fail "unknown flag: wrote to stdout"
 for args in "--threads -1" "--threads many" "-q -v" "--bytes"; do
     # shellcheck disable=SC2086  # the words are the arguments

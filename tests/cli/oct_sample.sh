@@ -174,8 +174,7 @@ expect() {  # expect WANT PATTERN ARGS...: runs oct-sample ARGS
   shift 2
   sample "$@" >"$tmp/out" 2>"$tmp/err" || rc=$?
   [ "$rc" = "$want" ] || fail "oct-sample $*: exit $rc, wanted $want: $(cat "$tmp/err")"
-  # A flag the parser refuses adds CLI11's "See 'oct-sample --help'." line.
-  [ "$(grep -vc "^See 'oct-sample --help'.\$" "$tmp/err")" = 1 ] ||
+  [ "$(wc -l <"$tmp/err")" = 1 ] ||
     fail "oct-sample $*: wanted one line on stderr: $(cat "$tmp/err")"
   grep -q '^oct-sample: error: ' "$tmp/err" || fail "oct-sample $*: no tool name: $(cat "$tmp/err")"
   grep -Eq "$pattern" "$tmp/err" || fail "oct-sample $*: message lacks /$pattern/: $(cat "$tmp/err")"

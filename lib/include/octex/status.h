@@ -38,9 +38,11 @@ public:
     /// One line, no trailing newline, no tool or file prefix (the caller adds those).
     const std::string& message() const { return m_message; }
 
-    /// The same error with `context + ": "` put in front of the message.
+    /// The same error with `context + ": "` put in front of the message, unless
+    /// the message starts with it already (an error from a stream that names
+    /// its file, passed up through a caller that names the same file).
     Status withContext(const std::string& context) const {
-        if (isOk()) return *this;
+        if (isOk() || m_message.compare(0, context.size() + 2, context + ": ") == 0) return *this;
         return {m_code, context + ": " + m_message};
     }
 

@@ -1,26 +1,36 @@
-// An output file that appears complete or not at all (DESIGN.md §11): bytes go
-// to a temporary file next to the final path, renamed over it by commit().
+// A tool's output (DESIGN.md §11): a file that appears complete or not at all
+// (octex::OutputFile), or stdout; and the commit of a run's outputs as a set.
 #pragma once
 
 #include <cstdint>
-#include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
+#include "octex/output_file.h"
 #include "octex/status.h"
 #include "octex/stream.h"
 
 namespace octex::cli {
 
+namespace detail {
+class InputFiles;
+}
+class AtomicOutput;
+
+/// Commits a run's outputs as a set: finishes every one (every byte written
+/// and closed), checks none is one of the run's inputs, and only then renames
+/// each into place. On a failure none is renamed (their temporaries are
+/// removed when the outputs are destroyed); the first error is returned.
+Status commitAll(const std::vector<AtomicOutput*>& outputs);
+
 /// An OutputStream to a path or to stdout, from Context::openOutput().
 ///
-/// To a path: the bytes go to `.NAME.tmp.PID.XXXXXX` in the same directory
-/// (so the rename cannot cross file systems), created with the permissions a
-/// new file would get (0666 less the umask). commit() renames it over the
-/// final path; until then an existing file at that path is untouched, and an
-/// AtomicOutput destroyed uncommitted (an error, an exception) removes its
-/// temporary file. A killed process may leave the hidden temporary behind,
-/// never a partial file under the final name.
+/// To a path: an OutputFile (symbolic links followed, devices and FIFOs written
+/// directly, anything else through a temporary renamed into place by commit()).
+/// An AtomicOutput destroyed uncommitted (an error, an exception) removes its
+/// temporary file; a signal that kills the tool removes it too (Command::run).
 ///
 /// To stdout: written through; commit() flushes. Bytes already written to a
 /// pipe cannot be taken back.
@@ -28,48 +38,48 @@ namespace octex::cli {
 /// Not thread-safe: one writer at a time.
 class AtomicOutput final : public OutputStream {
 public:
-    /// Creates the temporary file for `path`. Io naming `path` when `path` is a
-    /// directory or the temporary cannot be created (a missing or read-only
-    /// directory). Reads the process umask the first time it is called:
-    /// call it before starting threads that create files.
-    static Result<std::unique_ptr<AtomicOutput>> create(const std::string& path);
+    /// Io or InvalidArgument naming `path` as OutputFile::create; InvalidArgument
+    /// when the path names one of `inputs` (it would replace a file the run reads).
+    static Result<std::unique_ptr<AtomicOutput>> create(const std::string& path, const detail::InputFiles& inputs);
 
     /// Writes to stdout, named "<stdout>" in messages.
     static std::unique_ptr<AtomicOutput> toStdout();
 
     AtomicOutput(const AtomicOutput&) = delete;
     AtomicOutput& operator=(const AtomicOutput&) = delete;
-    /// Removes the temporary file unless committed.
     ~AtomicOutput() override;
 
-    /// Io on a failed write (a full disk); Internal after commit() was called.
+    /// Io on a failed write (a full disk).
     Status write(const void* data, size_t n) override;
-    /// Io on failure; Internal after commit() was called.
     Status flush() override;
-    uint64_t bytesWritten() const override { return m_stream.bytesWritten(); }
+    uint64_t bytesWritten() const override;
 
-    /// Flushes, closes and renames the temporary file to the final path (to
-    /// stdout: flushes). Io naming the final path on any failure, after which
-    /// the temporary file is gone and the final path untouched. A second call
-    /// after a successful one returns ok and does nothing; after a failed one,
-    /// Internal. Not synced to disk: the rename protects
-    /// against failed runs, not against power loss.
+    /// Writes out and closes the file without renaming it into place
+    /// (OutputFile::finish); stdout: flushes. commitAll() finishes every output
+    /// before it renames any. A file is closed by it, so a run writing many
+    /// files (a turntable's frames) finishes each when written.
+    Status finish();
+
+    /// commitAll({this}): finishes, checks again that the output is not one of
+    /// the run's inputs (some are known only after the output was opened), and
+    /// renames the file into place. Io (InvalidArgument for an input) naming the
+    /// final path, after which the final path is untouched. A second call after
+    /// a successful one returns ok.
     Status commit();
 
-    /// The final path, or "<stdout>".
+    /// The path as given, or "<stdout>".
     const std::string& name() const { return m_name; }
 
 private:
-    AtomicOutput(std::FILE* file, std::string name, std::string tempPath);
-    enum class State { Open, Committed, Discarded };
-    Status notOpen() const;
-    void discard();
+    friend Status commitAll(const std::vector<AtomicOutput*>& outputs);
+    AtomicOutput(std::unique_ptr<OutputFile> file, const detail::InputFiles* inputs);
+    Status checkNotInput() const;
+    AtomicOutput();
 
-    std::FILE* m_file;        // null once closed
+    std::unique_ptr<OutputFile> m_file;  // null: stdout
+    const detail::InputFiles* m_inputs = nullptr;
     const std::string m_name;
-    const std::string m_tempPath;  // empty for stdout
-    FileOutputStream m_stream;
-    State m_state = State::Open;
+    FileOutputStream m_stdout;
 };
 
 }  // namespace octex::cli

@@ -52,10 +52,13 @@ public:
 
     /// Runs the tool and returns its exit code, for main() to return:
     ///  1. Sets the C locale (numbers print and parse with '.' whatever the
-    ///     environment says).
+    ///     environment says), and has every catchable signal that would end
+    ///     the process (SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGXFSZ, ...; not one
+    ///     the parent ignores) remove the run's temporary outputs
+    ///     (removeTemporaryOutputs) before the process dies by it.
     ///  2. Parses. --help: the help on stdout, kExitOk. --version:
     ///     `TOOL VERSION (liboctex VERSION) formats: ...` on stdout, kExitOk.
-    ///     Any parse error: `TOOL: error: MESSAGE` and `See 'TOOL --help'.`
+    ///     Any parse error: one line, `TOOL: error: MESSAGE (see 'TOOL --help')`
     ///     on stderr, kExitUsage. CLI11's own codes never escape.
     ///  3. Calls `body`. An error Status: `TOOL: error: MESSAGE` on stderr and
     ///     exitCodeFor(status). std::bad_alloc: "out of memory", kExitSystem.

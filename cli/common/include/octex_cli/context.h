@@ -15,6 +15,7 @@
 namespace octex::cli {
 
 namespace detail {
+class InputFiles;
 class StderrLine;
 }
 
@@ -60,7 +61,7 @@ public:
     bool gateFailed() const { return m_gateFailed; }
 
     /// Opens an input: "-" is stdin, named "<stdin>"; anything else a path,
-    /// named by that path in messages.
+    /// named by that path in messages. Either is recorded as an input (noteInput).
     ///  - InvalidArgument when `path` is "-" and `binary` and stdin is a
     ///    terminal ("refusing to read binary data from a terminal"), or when
     ///    stdin was already opened (at most one input may be "-").
@@ -70,12 +71,20 @@ public:
     /// type at a terminal.
     Result<std::unique_ptr<InputStream>> openInput(const std::string& path, bool binary = true);
 
+    /// Records a file the run reads by a path it did not open through
+    /// openInput(): a model's buffers and maps, a texture or a camera file
+    /// opened by the library. No output may replace it (openOutput, commit).
+    /// A path that does not exist is ignored.
+    void noteInput(const std::string& path);
+
     /// Opens an output: "-" is stdout, anything else a path written atomically
-    /// (AtomicOutput). Call commit() on it before returning success: an
-    /// output dropped uncommitted is discarded.
-    ///  - InvalidArgument when `path` is "-" and `binary` and stdout is a
-    ///    terminal ("refusing to write binary data to a terminal; use -o FILE"),
-    ///    or when stdout was already opened.
+    /// (AtomicOutput). Call commit() (or commitAll()) on it before returning
+    /// success: an output dropped uncommitted is discarded. Open outputs after
+    /// the inputs are known, so a clash is found before the work.
+    ///  - InvalidArgument when `path` is empty; when it is "-" and `binary`
+    ///    and stdout is a terminal ("refusing to write binary data to a
+    ///    terminal; use -o FILE"), or stdout was already opened; when it names
+    ///    a file the run reads (openInput, noteInput), by any path or link.
     ///  - Io naming the path when its temporary file cannot be created.
     /// Opening "-" makes stdoutCarriesData() true.
     Result<std::unique_ptr<AtomicOutput>> openOutput(const std::string& path, bool binary);
@@ -96,6 +105,7 @@ private:
     const unsigned m_threads;
     const bool m_json;
     std::unique_ptr<detail::StderrLine> m_stderr;
+    std::unique_ptr<detail::InputFiles> m_inputs;
     bool m_gateFailed = false;
     bool m_stdinOpened = false;
     bool m_stdoutOpened = false;
