@@ -5,9 +5,7 @@ install(TARGETS octex_core octex EXPORT octexTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# oct-selftest-cli is a test fixture (tests/cli/common_conventions.sh), not a tool.
 set(OCTEX_INSTALLED_TOOLS ${OCTEX_TOOLS})
-list(REMOVE_ITEM OCTEX_INSTALLED_TOOLS oct-selftest-cli)
 install(TARGETS ${OCTEX_INSTALLED_TOOLS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # version.h is generated (below); its template stays out.
 install(DIRECTORY lib/include/ formats/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}

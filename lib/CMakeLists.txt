@@ -8,4 +8,4 @@ target_include_directories(octex_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(octex_core PUBLIC Imath::Imath PRIVATE TBB::tbb embree $<BUILD_INTERFACE:octex_warnings>)
+target_link_libraries(octex_core PRIVATE Imath::Imath TBB::tbb embree $<BUILD_INTERFACE:octex_warnings>)

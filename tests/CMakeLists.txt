@@ -8,6 +8,12 @@ target_compile_definitions(octex_unit_tests PRIVATE
 gtest_discover_tests(octex_unit_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
 
+# The fixture of the shared command-line conventions (tests/cli/common_conventions.sh,
+# signals.sh): a tool over cli/common that is not installed, beside the tools.
+add_executable(oct-selftest-cli fixtures/oct-selftest-cli.cpp)
+target_link_libraries(oct-selftest-cli PRIVATE octex_cli octex_warnings)
+set_target_properties(oct-selftest-cli PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
 # Each tests/cli/NAME.sh runs with the tools' folder as $1, from the project root.
 file(GLOB OCTEX_CLI_TESTS CONFIGURE_DEPENDS cli/*.sh)
 foreach(script ${OCTEX_CLI_TESTS})

@@ -6,19 +6,6 @@
 
 namespace octex {
 
-Status readExactly(InputStream& in, void* data, size_t n, const char* what) {
-    auto* out = static_cast<uint8_t*>(data);
-    size_t got = 0;
-    while (got < n) {
-        OCTEX_ASSIGN_OR_RETURN(const size_t r, in.read(out + got, n - got));
-        if (r == 0)
-            return invalidData(std::string("truncated: the stream ends inside the ") + what +
-                               " (byte " + std::to_string(in.bytesRead()) + ")");
-        got += r;
-    }
-    return Status::ok();
-}
-
 Status MemoryOutputStream::write(const void* data, size_t n) {
     const auto* p = static_cast<const uint8_t*>(data);
     m_bytes.insert(m_bytes.end(), p, p + n);

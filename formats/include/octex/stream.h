@@ -39,9 +39,6 @@ public:
     virtual const std::string& name() const = 0;
 };
 
-/// Reads exactly n bytes: InvalidData "truncated" when the stream ends first.
-Status readExactly(InputStream& in, void* data, size_t n, const char* what);
-
 /// Writes to a vector.
 class MemoryOutputStream final : public OutputStream {
 public:

@@ -11,7 +11,7 @@
 // Links. In a block whose nodes at depth `linkDepth` have their interior
 // children in other blocks (the top of a tiled file), `firstChild + rank` of
 // such a node is not a node of this block but the number of the block whose
-// root is that child (resolved through a NodeSource, lookup.h).
+// root is that child (resolved through NodeSession::linked, lookup.h).
 #pragma once
 
 #include <cstddef>
