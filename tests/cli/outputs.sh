@@ -91,6 +91,9 @@ if mknod "$tmp/full" c 1 7 2>/dev/null; then
     [ ! -e "$tmp/set.json" ] || fail "a failed image left its --camera-out"
     rm "$tmp/full" "$tmp/full.png"
 fi
+# 9. --camera-out into a missing folder: exit 3 before any image is written.
+expect 3 "no/such/cam.json" "$bin/oct-render" "$tmp/s.gltf" --uv --size 16x16 --spp 1 -o "$tmp/set.png" --camera-out "$tmp/no/such/cam.json"
+[ ! -e "$tmp/set.png" ] || fail "a --camera-out into a missing folder left the image"
 mkfifo "$tmp/fifo"
 cat "$tmp/fifo" >"$tmp/from-fifo.oct" &
 reader=$!
