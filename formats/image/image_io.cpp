@@ -1,6 +1,8 @@
 // The OpenImageIO adapter (DESIGN.md §10: OIIO types stay in this file).
 #include "octex/image_io.h"
 #include "octex/channels.h"
+#include "encoded_image.h"
+#include "regular_file.h"
 #include "../io/temporary_file.h"
 
 #include <sys/stat.h>
@@ -15,7 +17,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <limits>
+#include <memory>
 #include <vector>
 
 namespace octex {
@@ -119,52 +124,82 @@ Status writeRenderImage(const std::string& path, int width, int height, const st
 
 namespace {
 
-// Opens an image for reading, from `path` or (when `memory` is given) from
-// encoded bytes, telling "cannot open" (the system) apart from "cannot
-// decode" (the data), and checks it is a 2D image of 1 to 4 channels of a
-// sane size. Alpha is never premultiplied.
-Result<std::unique_ptr<OIIO::ImageInput>> openImageInput(const std::string& path,
-                                                         OIIO::Filesystem::IOMemReader* memory) {
-    if (!memory) {
-        std::FILE* f = std::fopen(path.c_str(), "rb");
-        if (!f) return ioError(path + ": cannot open: " + std::strerror(errno));
-        std::fclose(f);
-        struct stat st;
-        if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) return ioError(path + ": is a directory");
-    }
+// An image opened for reading from encoded bytes in memory, with what it reads.
+struct OpenedImage {
+    std::vector<uint8_t> fileBytes;  // a file's bytes; empty when the caller's bytes are read
+    std::unique_ptr<OIIO::Filesystem::IOMemReader> memory;
+    std::unique_ptr<OIIO::ImageInput> in;
+};
+
+// Opens `size` encoded bytes for reading: OpenImageIO picks its reader by the
+// extension of `oiioName`; messages name `name`. The bytes are checked first
+// (encoded_image.h: a truncated JPEG or PNG never reaches its decoder), then
+// that they are a 2D image of 1 to 4 channels of a sane size. Alpha is never
+// premultiplied. The bytes must outlive the result.
+Result<OpenedImage> openEncoded(const uint8_t* bytes, size_t size, const std::string& oiioName,
+                                const std::string& name) {
+    OCTEX_RETURN_IF_ERROR(detail::checkEncodedImage(bytes, size, name));
+    OpenedImage opened;
+    opened.memory = std::make_unique<OIIO::Filesystem::IOMemReader>(bytes, size);
+    OIIO::Filesystem::IOMemReader* memory = opened.memory.get();
     takeGlobalError();
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);  // no premultiplication on read
-    if (memory) config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &memory);
-    std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path, &config);
-    if (!in) return invalidData(path + ": cannot decode the image: " + orUnknown(takeGlobalError()));
-    const OIIO::ImageSpec& spec = in->spec();
+    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &memory);
+    opened.in = OIIO::ImageInput::open(oiioName, &config);
+    if (!opened.in) return invalidData(name + ": cannot decode the image: " + orUnknown(takeGlobalError()));
+    const OIIO::ImageSpec& spec = opened.in->spec();
     if (spec.nchannels < 1 || spec.nchannels > 4)
-        return Status(Errc::Unsupported, path + ": " + std::to_string(spec.nchannels) +
+        return Status(Errc::Unsupported, name + ": " + std::to_string(spec.nchannels) +
                                              " channels are not supported (1 to 4)");
     if (spec.width <= 0 || spec.height <= 0 || spec.depth > 1)
-        return invalidData(path + ": image size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+        return invalidData(name + ": image size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
                            " is not a 2D image");
     const uint64_t samples = static_cast<uint64_t>(spec.width) * static_cast<uint64_t>(spec.height) * 4;
     if (samples > (uint64_t{1} << 32))
-        return Status(Errc::LimitExceeded, path + ": image of " + std::to_string(spec.width) + "x" +
+        return Status(Errc::LimitExceeded, name + ": image of " + std::to_string(spec.width) + "x" +
                                                std::to_string(spec.height) + " is too large");
-    return in;
+    return opened;
 }
 
-Result<DecodedMap> decodeMap(const std::string& name, OIIO::Filesystem::IOMemReader* memory, bool srgb) {
-    OCTEX_ASSIGN_OR_RETURN(std::unique_ptr<OIIO::ImageInput> in, openImageInput(name, memory));
-    const OIIO::ImageSpec& spec = in->spec();
+// Opens the image file at `path`: read whole (after checking it is a regular
+// file, telling "cannot open", the system, apart from "cannot decode", the
+// data), then as openEncoded with the file's own name.
+Result<OpenedImage> openImageInput(const std::string& path) {
+    OCTEX_RETURN_IF_ERROR(detail::requireRegularFile(path).withContext(path));
+    std::ifstream file(path, std::ios::binary);
+    if (!file) return ioError(path + ": cannot open: " + std::strerror(errno));
+    std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    if (file.bad()) return ioError(path + ": cannot read: " + std::strerror(errno));
+    OCTEX_ASSIGN_OR_RETURN(OpenedImage opened, openEncoded(bytes.data(), bytes.size(), path, path));
+    opened.fileBytes = std::move(bytes);  // moving keeps the buffer the reader reads
+    return opened;
+}
+
+// Opens encoded bytes held in memory (an embedded map), named for OpenImageIO
+// by their signature (or `mimeType`).
+Result<OpenedImage> openImageInput(const std::vector<uint8_t>& encoded, const std::string& name,
+                                   const std::string& mimeType) {
+    if (encoded.empty()) return invalidData(name + ": empty image data");
+    return openEncoded(encoded.data(), encoded.size(),
+                       "embedded" + detail::encodedImageExtension(encoded.data(), encoded.size(), mimeType), name);
+}
+
+Status decodeFailure(OIIO::ImageInput& in, const std::string& name) {
+    std::string message = orUnknown(in.geterror());
+    takeGlobalError();
+    return invalidData(name + ": cannot decode the image: " + message);
+}
+
+Result<DecodedMap> decodeMap(OpenedImage opened, const std::string& name, bool srgb) {
+    OIIO::ImageInput& in = *opened.in;
+    const OIIO::ImageSpec& spec = in.spec();
     DecodedMap out;
     out.channels = spec.nchannels;
     out.bitsPerChannel = int(spec.format.size() * 8);
     out.isFloat = spec.format.is_floating_point();
     std::vector<float> file(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, file.data())) {
-        std::string message = orUnknown(in->geterror());
-        takeGlobalError();
-        return invalidData(name + ": cannot decode the image: " + message);
-    }
+    if (!in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, file.data())) return decodeFailure(in, name);
     TextureMap& map = out.map;
     map.width = spec.width;
     map.height = spec.height;
@@ -185,44 +220,65 @@ Result<DecodedMap> decodeMap(const std::string& name, OIIO::Filesystem::IOMemRea
     return out;
 }
 
+// Decodes every row of an opened image, a band at a time, keeping none.
+Status decodeAllRows(OpenedImage opened, const std::string& name) {
+    OIIO::ImageInput& in = *opened.in;
+    const OIIO::ImageSpec& spec = in.spec();
+    constexpr int kBand = 64;
+    std::vector<float> band(size_t(spec.width) * size_t(spec.nchannels) * kBand);
+    for (int y = spec.y; y < spec.y + spec.height; y += kBand) {
+        const int end = std::min(y + kBand, spec.y + spec.height);
+        if (!in.read_scanlines(0, 0, y, end, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, band.data()))
+            return decodeFailure(in, name);
+    }
+    return Status::ok();
+}
+
 }  // namespace
 
-Result<DecodedMap> readTextureMap(const std::string& path, bool srgb) { return decodeMap(path, nullptr, srgb); }
+Result<DecodedMap> readTextureMap(const std::string& path, bool srgb) {
+    OCTEX_ASSIGN_OR_RETURN(OpenedImage opened, openImageInput(path));
+    return decodeMap(std::move(opened), path, srgb);
+}
 
-Result<DecodedMap> readTextureMap(const std::vector<uint8_t>& encoded, const std::string& name, bool srgb) {
-    OIIO::Filesystem::IOMemReader memory(encoded.data(), encoded.size());
-    return decodeMap(name, &memory, srgb);
+Result<DecodedMap> readTextureMap(const std::vector<uint8_t>& encoded, const std::string& name, bool srgb,
+                                  const std::string& mimeType) {
+    OCTEX_ASSIGN_OR_RETURN(OpenedImage opened, openImageInput(encoded, name, mimeType));
+    return decodeMap(std::move(opened), name, srgb);
+}
+
+Status checkTextureMap(const std::string& path) {
+    OCTEX_ASSIGN_OR_RETURN(OpenedImage opened, openImageInput(path));
+    return decodeAllRows(std::move(opened), path);
+}
+
+Status checkTextureMap(const std::vector<uint8_t>& encoded, const std::string& name, const std::string& mimeType) {
+    OCTEX_ASSIGN_OR_RETURN(OpenedImage opened, openImageInput(encoded, name, mimeType));
+    return decodeAllRows(std::move(opened), name);
 }
 
 Result<Image> readImage(const std::string& path) {
-    OCTEX_ASSIGN_OR_RETURN(std::unique_ptr<OIIO::ImageInput> in, openImageInput(path, nullptr));
-    const OIIO::ImageSpec& spec = in->spec();
+    OCTEX_ASSIGN_OR_RETURN(OpenedImage opened, openImageInput(path));
+    OIIO::ImageInput& in = *opened.in;
+    const OIIO::ImageSpec& spec = in.spec();
     if (spec.format != OIIO::TypeDesc::UINT8)
         return Status(Errc::Unsupported,
                       path + ": " + std::string(spec.format.c_str()) + " samples are not supported (8-bit only)");
     Image image(spec.width, spec.height, spec.nchannels);
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, image.pixels.data())) {
-        std::string message = orUnknown(in->geterror());
-        takeGlobalError();
-        return invalidData(path + ": cannot decode the image: " + message);
-    }
-    in->close();
+    if (!in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, image.pixels.data()))
+        return decodeFailure(in, path);
     return image;
 }
 
 Result<DiffImage> readImageForDiff(const std::string& path) {
-    OCTEX_ASSIGN_OR_RETURN(std::unique_ptr<OIIO::ImageInput> in, openImageInput(path, nullptr));
-    const OIIO::ImageSpec& spec = in->spec();
+    OCTEX_ASSIGN_OR_RETURN(OpenedImage opened, openImageInput(path));
+    OIIO::ImageInput& in = *opened.in;
+    const OIIO::ImageSpec& spec = in.spec();
     const int n = spec.nchannels;
     // OIIO converts integer samples to float as code / (2^bits - 1) and keeps
     // float samples as stored: the encoded values scaled to [0,1].
     std::vector<float> file(size_t(spec.width) * size_t(spec.height) * size_t(n));
-    if (!in->read_image(0, 0, 0, n, OIIO::TypeDesc::FLOAT, file.data())) {
-        std::string message = orUnknown(in->geterror());
-        takeGlobalError();
-        return invalidData(path + ": cannot decode the image: " + message);
-    }
-    in->close();
+    if (!in.read_image(0, 0, 0, n, OIIO::TypeDesc::FLOAT, file.data())) return decodeFailure(in, path);
     DiffImage out;
     out.channels = n;
     out.image.width = spec.width;

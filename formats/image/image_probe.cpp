@@ -2,6 +2,9 @@
 // Like image_io.cpp, this file is an OpenImageIO adapter: no OIIO type leaves it.
 #include "octex/image_probe.h"
 
+#include "encoded_image.h"
+#include "regular_file.h"
+
 #include <sys/stat.h>
 
 #include <OpenImageIO/filesystem.h>
@@ -43,27 +46,10 @@ Result<ImageProbe> fromSpec(const OIIO::ImageInput& in, const std::string& name)
     return probe;
 }
 
-// A file name whose extension names the format, so OIIO picks the reader
-// without guessing: from the bytes' signature, else the MIME type.
-std::string formatHint(const std::vector<uint8_t>& b, const std::string& mimeType) {
-    auto starts = [&](const char* magic, size_t n) { return b.size() >= n && std::memcmp(b.data(), magic, n) == 0; };
-    if (starts("\x89PNG\r\n\x1a\n", 8)) return "embedded.png";
-    if (starts("\xff\xd8\xff", 3)) return "embedded.jpg";
-    if (starts("v/1\x01", 4)) return "embedded.exr";
-    if (starts("II*\0", 4) || starts("MM\0*", 4)) return "embedded.tif";
-    if (starts("RIFF", 4) && b.size() >= 12 && std::memcmp(b.data() + 8, "WEBP", 4) == 0) return "embedded.webp";
-    if (starts("BM", 2)) return "embedded.bmp";
-    if (starts("GIF8", 4)) return "embedded.gif";
-    if (starts("#?", 2)) return "embedded.hdr";
-    if (mimeType == "image/jpeg") return "embedded.jpg";
-    if (mimeType == "image/webp") return "embedded.webp";
-    if (mimeType == "image/ktx2") return "embedded.ktx2";
-    return "embedded.png";
-}
-
 }  // namespace
 
 Result<ImageProbe> probeImage(const std::string& path) {
+    OCTEX_RETURN_IF_ERROR(detail::requireRegularFile(path).withContext(path));
     uint64_t size = 0;
     {
         // Tell "cannot open" (the system) apart from "cannot decode" (the data).
@@ -74,7 +60,6 @@ Result<ImageProbe> probeImage(const std::string& path) {
         const int err = errno;
         std::fclose(f);
         if (!statOk) return ioError(path + ": cannot stat: " + std::strerror(err));
-        if (S_ISDIR(st.st_mode)) return ioError(path + ": is a directory");
         size = uint64_t(st.st_size);
     }
     takeGlobalError();
@@ -92,7 +77,8 @@ Result<ImageProbe> probeImage(const std::vector<uint8_t>& encoded, const std::st
     if (encoded.empty()) return invalidData(name + ": empty image data");
     takeGlobalError();
     OIIO::Filesystem::IOMemReader proxy(encoded.data(), encoded.size());
-    std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(formatHint(encoded, mimeType), nullptr, &proxy);
+    std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(
+        "embedded" + detail::encodedImageExtension(encoded.data(), encoded.size(), mimeType), nullptr, &proxy);
     if (!in) return invalidData(name + ": cannot decode the image: " + firstLine(takeGlobalError()));
     Result<ImageProbe> probe = fromSpec(*in, name);
     in->close();

@@ -50,10 +50,16 @@ struct DiffImage {
 /// Errors as readImage, except that any sample type is accepted.
 Result<DiffImage> readImageForDiff(const std::string& path);
 
-/// Reads the first image of the file at `path`; rows top to bottom.
-///  - Io: the file cannot be opened.
-///  - InvalidData: not an image file this build can decode, or corrupt.
+/// Reads the first image of the file at `path`; rows top to bottom. Every
+/// reader here checks the encoded bytes before decoding: a PNG must run
+/// through its IEND chunk with every chunk's CRC right and a JPEG to its
+/// end-of-image marker (a JPEG cut short otherwise decodes grey-filled without
+/// an error, and libpng would print its own line on stderr).
+///  - Io: the file cannot be opened, or is a directory.
+///  - InvalidData: not a regular file (a device, FIFO or socket), not an image
+///    file this build can decode, truncated or corrupt.
 ///  - Unsupported: not 8 bits per sample (for now), or more than 4 channels.
+/// Messages are one line starting with `path: `.
 Result<Image> readImage(const std::string& path);
 
 /// A map decoded for baking, and what its file stored.
@@ -70,8 +76,19 @@ struct DecodedMap {
 /// and linear. Errors as readImage, naming the file.
 Result<DecodedMap> readTextureMap(const std::string& path, bool srgb);
 
-/// The same from encoded bytes (an image embedded in a .glb or a data URI);
-/// `name` is used in messages.
-Result<DecodedMap> readTextureMap(const std::vector<uint8_t>& encoded, const std::string& name, bool srgb);
+/// The same from encoded bytes (an image embedded in a .glb or a data URI):
+/// the format is recognised by the bytes' signature, else by `mimeType`
+/// ("image/png", ...; may be empty). `name` is used in messages.
+Result<DecodedMap> readTextureMap(const std::vector<uint8_t>& encoded, const std::string& name, bool srgb,
+                                  const std::string& mimeType = "");
+
+/// Decodes every pixel of the map at `path` (or held in `encoded`) as
+/// readTextureMap does, a band of rows at a time, keeping none of them: Ok
+/// exactly when readTextureMap would succeed, with the same errors. For
+/// readers that decode through another path (oct-render --uv's TextureSystem),
+/// so a bad map is refused the same way everywhere.
+Status checkTextureMap(const std::string& path);
+Status checkTextureMap(const std::vector<uint8_t>& encoded, const std::string& name,
+                       const std::string& mimeType = "");
 
 }  // namespace octex

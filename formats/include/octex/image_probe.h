@@ -28,8 +28,9 @@ struct ImageProbe {
 
 /// Reads the header of the first image in the file at `path`.
 ///  - Io: the file cannot be opened, or is a directory.
-///  - InvalidData: not an image this build can decode (or a corrupt header),
-///    or not a 2D image of positive size.
+///  - InvalidData: not a regular file (a device, FIFO or socket: never
+///    opened), not an image this build can decode (or a corrupt header), or
+///    not a 2D image of positive size.
 /// Messages start with `path: `.
 Result<ImageProbe> probeImage(const std::string& path);
 

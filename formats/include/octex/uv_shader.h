@@ -16,9 +16,15 @@ namespace octex {
 /// linear after filtering (sRGB maps) and multiplied by the material's factor
 /// (baseColorFactor / emissiveFactor). Render mesh m must be scene.primitives[m]
 /// (same vertices). A primitive without the map shades with the factor alone.
-/// The scene must outlive the shader. Unsupported for a map embedded in the
-/// file (a data URI or .glb buffer): TextureSystem reads files; Io naming the
-/// image when a map file cannot be opened.
+/// The scene must outlive the shader: a map embedded in the file (a data URI
+/// or a .glb buffer view) is read from its GltfTextureRef::encodedBytes, and
+/// renders the same as that map as a file. Each map is checked to decode
+/// first (checkTextureMap, image_io.h), so a bad map is refused as uv2oct
+/// refuses it. Errors, one line naming the map file (or "MODEL: image N
+/// (embedded)"):
+///  - InvalidData: a missing map file, one that is not a regular file, or
+///    one that cannot be decoded (truncated, corrupt, not an image).
+///  - Io: a map file that cannot be opened or is a directory.
 Result<std::unique_ptr<SurfaceShader>> makeUvShader(const GltfScene& scene,
                                                     GltfMapRole role = GltfMapRole::BaseColor);
 
