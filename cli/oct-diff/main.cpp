@@ -99,7 +99,7 @@ bool storedRgb(const octex::ChannelLayout& layout, float* v, float* rgb) {
 
 octex::Result<Report> diffTextureFiles(octex::cli::Context& ctx, const std::string& a, const std::string& b,
                                        const std::string& meshPath, uint64_t points, uint64_t seed,
-                                       double threshold) {
+                                       double threshold, bool allowOutsidePaths) {
     OCTEX_ASSIGN_OR_RETURN(const auto ta, openTexture(ctx, a));
     OCTEX_ASSIGN_OR_RETURN(const auto tb, openTexture(ctx, b));
     const octex::ChannelLayout& la = ta->info().layout;
@@ -110,7 +110,9 @@ octex::Result<Report> diffTextureFiles(octex::cli::Context& ctx, const std::stri
                                   octex::toString(lb.role) + " differs from " + a + "'s " +
                                   std::to_string(la.channels) + "x" + octex::toString(la.type) + " " +
                                   octex::toString(la.space) + " " + octex::toString(la.role));
-    OCTEX_ASSIGN_OR_RETURN(const octex::GltfScene scene, octex::loadGltfScene(meshPath));
+    octex::GltfLoadOptions loadOptions;
+    loadOptions.allowOutsidePaths = allowOutsidePaths;
+    OCTEX_ASSIGN_OR_RETURN(const octex::GltfScene scene, octex::loadGltfScene(meshPath, loadOptions));
     std::vector<const octex::TriangleMesh*> meshes;
     for (const octex::GltfPrimitive& prim : scene.primitives) meshes.push_back(&prim.mesh);
     octex::SurfaceSampler sampler(meshes, seed);
@@ -185,7 +187,12 @@ int main(int argc, char** argv) {
     CLI::App& app = cmd.app();
     app.add_option("A", a, "first image, or texture (.oct/.octr, '-' = stdin) with --mesh")->required();
     app.add_option("B", b, "second image, or texture (.oct/.octr, '-' = stdin) with --mesh")->required();
-    app.add_option("--mesh", mesh, "compare two textures at points on this model's rest surface (glTF/glb)");
+    CLI::Option* meshOpt =
+        app.add_option("--mesh", mesh, "compare two textures at points on this model's rest surface (glTF/glb)");
+    bool allowOutsidePaths = false;
+    app.add_flag("--allow-outside-paths", allowOutsidePaths,
+                 "read buffers and maps the model names outside its folder (absolute or ../ URIs; refused by default)")
+        ->needs(meshOpt);
     app.add_option("--points", points, "surface points to compare textures at")
         ->check(CLI::Range(uint64_t(1), uint64_t(1) << 40))
         ->capture_default_str();
@@ -217,7 +224,7 @@ int main(int argc, char** argv) {
             }
             OCTEX_ASSIGN_OR_RETURN(report, diffImageFiles(ctx, a, b, threshold));
         } else {
-            OCTEX_ASSIGN_OR_RETURN(report, diffTextureFiles(ctx, a, b, mesh, points, seed, threshold));
+            OCTEX_ASSIGN_OR_RETURN(report, diffTextureFiles(ctx, a, b, mesh, points, seed, threshold, allowOutsidePaths));
         }
         const double rmse = report["rmse"].get<double>();
         const bool over = maxRmse >= 0.0 && !(rmse <= maxRmse);

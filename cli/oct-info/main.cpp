@@ -216,9 +216,11 @@ std::string baseName(const std::string& path) {
 /// model's primitives use for `roleName` (deduplicated by resolved path, or by
 /// image index for embedded images), and the ratios octree / 2D.
 octex::Result<Report> compare2d(const octex::OctFile& f, const std::string& modelPath,
-                                const std::string& roleName) {
+                                const std::string& roleName, bool allowOutsidePaths) {
     const octex::GltfMapRole role = kMapRoles.at(roleName);
-    OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadGltfScene(modelPath));
+    octex::GltfLoadOptions loadOptions;
+    loadOptions.allowOutsidePaths = allowOutsidePaths;
+    OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadGltfScene(modelPath, loadOptions));
 
     // The materials the scene's primitives use, in first-use order; a model
     // whose primitives use none falls back to every material of the file.
@@ -310,6 +312,10 @@ int main(int argc, char** argv) {
         app.add_option("--max-ratio", maxRatio, "exit 4 when the octree is over R (>= 0) times the 2D maps on disk")
             ->check(octex::cli::finiteNumber(0.0))
             ->needs(compareOpt);
+    bool allowOutsidePaths = false;
+    app.add_flag("--allow-outside-paths", allowOutsidePaths,
+                 "read buffers and maps the model names outside its folder (absolute or ../ URIs; refused by default)")
+        ->needs(compareOpt);
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(input));
@@ -343,7 +349,7 @@ int main(int argc, char** argv) {
                     return octex::invalidArgument(in->name() + ": the texture's role is '" + role +
                                                   "'; name the maps to compare with --map");
             }
-            OCTEX_ASSIGN_OR_RETURN(report["compare_2d"], compare2d(*file, model, role));
+            OCTEX_ASSIGN_OR_RETURN(report["compare_2d"], compare2d(*file, model, role, allowOutsidePaths));
         }
         octex::cli::printReport(ctx, report, {"metadata"});
         if (*maxRatioOpt) {

@@ -135,6 +135,10 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
         ->capture_default_str();
 
+    bool allowOutsidePaths = false;
+    app.add_flag("--allow-outside-paths", allowOutsidePaths,
+                 "read buffers and maps the model names outside its folder (absolute or ../ URIs; refused by default)");
+
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         if (texture.empty() && !uv) return octex::invalidArgument("give --texture TEX or --uv");
         if (!std::isfinite(frame)) return octex::invalidArgument("--frame must be a finite number of seconds");
@@ -144,6 +148,7 @@ int main(int argc, char** argv) {
 
         octex::GltfLoadOptions loadOptions;
         if (frameOpt->count()) loadOptions.poseSeconds = frame;
+        loadOptions.allowOutsidePaths = allowOutsidePaths;
         OCTEX_ASSIGN_OR_RETURN(const octex::GltfScene scene, octex::loadGltfScene(model, loadOptions));
         if (frameOpt->count() && scene.poseClamped)
             ctx.warn(model + ": --frame " + std::to_string(frame) + " s is outside the animation (0.." +

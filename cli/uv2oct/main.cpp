@@ -50,9 +50,15 @@ int main(int argc, char** argv) {
         ->needs(adaptiveFlag)
         ->check(octex::cli::finiteNumber(0.0));
 
+    bool allowOutsidePaths = false;
+    app.add_flag("--allow-outside-paths", allowOutsidePaths,
+                 "read buffers and maps the model names outside its folder (absolute or ../ URIs; refused by default)");
+
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         const auto start = std::chrono::steady_clock::now();
-        OCTEX_ASSIGN_OR_RETURN(const octex::GltfScene scene, octex::loadGltfScene(model));
+        octex::GltfLoadOptions loadOptions;
+        loadOptions.allowOutsidePaths = allowOutsidePaths;
+        OCTEX_ASSIGN_OR_RETURN(const octex::GltfScene scene, octex::loadGltfScene(model, loadOptions));
         for (const std::string& file : scene.files) ctx.noteInput(file);  // the model, its buffers and maps
         const octex::GltfMapRole role = roles.at(mapName);
         OCTEX_ASSIGN_OR_RETURN(const auto job, octex::prepareUvBake(scene, role, depth));
@@ -65,6 +71,9 @@ int main(int argc, char** argv) {
                                octex::bakeUvMaps(job->input, &raster,
                                                  [&](uint64_t done, uint64_t) { progress.update(done); }));
         progress.finish();
+        if (raster.skippedDegenerate + raster.skippedNonFinite == raster.triangles)
+            return octex::invalidData(model + ": no surface to texture: all " + std::to_string(raster.triangles) +
+                                      " triangles are degenerate or not finite");
         if (raster.skippedDegenerate + raster.skippedNonFinite > 0)
             ctx.warn(model + ": skipped " + std::to_string(raster.skippedDegenerate) + " degenerate and " +
                      std::to_string(raster.skippedNonFinite) + " non-finite triangles");

@@ -5,6 +5,7 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <optional>
 
 namespace octex::gltf_detail {
 
@@ -63,9 +64,16 @@ double readComponent(const unsigned char* p, int type, bool normalized) {
     }
 }
 
-/// Reads `count` elements of a view after checking every byte is inside it.
-Status readView(const tinygltf::Model& model, int viewIndex, size_t byteOffset, size_t count, int compType,
-                int comps, bool normalized, const std::string& what, double* out) {
+/// Where `count` elements of `elementSize` bytes lie in a buffer view.
+struct ViewSpan {
+    const unsigned char* first = nullptr;
+    size_t stride = 0;
+};
+
+/// The span of `count` elements at `byteOffset` into view `viewIndex`, every
+/// byte checked to lie inside the view and the view inside its buffer.
+Result<ViewSpan> locate(const tinygltf::Model& model, int viewIndex, size_t byteOffset, size_t count,
+                        size_t elementSize, const std::string& what) {
     if (viewIndex < 0 || static_cast<size_t>(viewIndex) >= model.bufferViews.size())
         return invalidData(what + ": buffer view " + std::to_string(viewIndex) + " does not exist");
     const tinygltf::BufferView& view = model.bufferViews[static_cast<size_t>(viewIndex)];
@@ -76,24 +84,47 @@ Status readView(const tinygltf::Model& model, int viewIndex, size_t byteOffset, 
     if (view.byteOffset > buffer.data.size() || view.byteLength > buffer.data.size() - view.byteOffset)
         return invalidData(what + ": buffer view " + std::to_string(viewIndex) + " lies outside buffer " +
                            std::to_string(view.buffer) + " (" + std::to_string(buffer.data.size()) + " bytes)");
-    const size_t elem = static_cast<size_t>(componentSize(compType)) * static_cast<size_t>(comps);
-    const size_t stride = view.byteStride ? view.byteStride : elem;
-    if (stride < elem) return invalidData(what + ": byte stride " + std::to_string(stride) + " is below the element size");
+    const size_t stride = view.byteStride ? view.byteStride : elementSize;
+    if (stride < elementSize)
+        return invalidData(what + ": byte stride " + std::to_string(stride) + " is below the element size");
     if (count > 0) {
         const size_t limit = view.byteLength;
-        // byteOffset + stride * (count - 1) + elem <= limit, without overflow
-        if (byteOffset > limit || elem > limit - byteOffset ||
-            (count - 1) > (limit - byteOffset - elem) / stride)
-            return invalidData(what + " points outside buffer " + std::to_string(view.buffer) + " (buffer view " +
-                               std::to_string(viewIndex) + ")");
+        // byteOffset + stride * (count - 1) + elementSize <= limit, without overflow
+        if (byteOffset > limit || elementSize > limit - byteOffset ||
+            (count - 1) > (limit - byteOffset - elementSize) / stride)
+            return invalidData(what + ": " + std::to_string(count) + " elements point outside buffer " +
+                               std::to_string(view.buffer) + " (buffer view " + std::to_string(viewIndex) + ")");
     }
-    const unsigned char* base = buffer.data.data() + view.byteOffset + byteOffset;
+    return ViewSpan{buffer.data.data() + view.byteOffset + byteOffset, stride};
+}
+
+/// Reads `count` elements of `comps` components from a located span.
+void readSpan(const ViewSpan& span, size_t count, int compType, int comps, bool normalized, double* out) {
     const size_t cs = static_cast<size_t>(componentSize(compType));
     for (size_t i = 0; i < count; ++i)
         for (int c = 0; c < comps; ++c)
             out[i * static_cast<size_t>(comps) + static_cast<size_t>(c)] =
-                readComponent(base + i * stride + static_cast<size_t>(c) * cs, compType, normalized);
-    return Status::ok();
+                readComponent(span.first + i * span.stride + static_cast<size_t>(c) * cs, compType, normalized);
+}
+
+uint64_t bufferBytes(const tinygltf::Model& model) {
+    uint64_t total = 0;
+    for (const tinygltf::Buffer& b : model.buffers) total += b.data.size();
+    return total;
+}
+
+const char* componentName(int type) {
+    switch (type) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE: return "BYTE";
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return "UNSIGNED_BYTE";
+        case TINYGLTF_COMPONENT_TYPE_SHORT: return "SHORT";
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return "UNSIGNED_SHORT";
+        case TINYGLTF_COMPONENT_TYPE_INT: return "INT";
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return "UNSIGNED_INT";
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: return "FLOAT";
+        case TINYGLTF_COMPONENT_TYPE_DOUBLE: return "DOUBLE";
+        default: return "an unknown component type";
+    }
 }
 
 }  // namespace
@@ -104,26 +135,45 @@ Result<Values> readAccessor(const tinygltf::Model& model, int index, const std::
         return invalidData(what + " does not exist");
     const tinygltf::Accessor& acc = model.accessors[static_cast<size_t>(index)];
     const int comps = componentCount(acc.type);
-    if (comps == 0 || componentSize(acc.componentType) == 0)
-        return invalidData(what + ": unknown type or component type");
+    const size_t elementSize = static_cast<size_t>(componentSize(acc.componentType)) * static_cast<size_t>(comps);
+    if (elementSize == 0) return invalidData(what + ": unknown type or component type");
     if (acc.count > (size_t{1} << 32)) return invalidData(what + ": count " + std::to_string(acc.count) + " is too large");
+    // Every count is checked against the bytes backing it before anything is allocated.
+    std::optional<ViewSpan> dense;
+    if (acc.bufferView >= 0) {
+        OCTEX_ASSIGN_OR_RETURN(dense, locate(model, acc.bufferView, acc.byteOffset, acc.count, elementSize, what));
+    } else if (acc.count > bufferBytes(model) / elementSize) {
+        return invalidData(what + ": " + std::to_string(acc.count) + " elements without a buffer view exceed the " +
+                           std::to_string(bufferBytes(model)) + " bytes of the file's buffers");
+    }
+    std::optional<ViewSpan> sparseIndices, sparseValues;
+    const size_t sparseCount = acc.sparse.isSparse ? static_cast<size_t>(std::max(acc.sparse.count, 0)) : 0;
+    if (acc.sparse.isSparse) {
+        if (sparseCount > acc.count)
+            return invalidData(what + ": " + std::to_string(sparseCount) + " sparse elements exceed its count " +
+                               std::to_string(acc.count));
+        const size_t indexSize = static_cast<size_t>(componentSize(acc.sparse.indices.componentType));
+        if (indexSize == 0) return invalidData(what + " sparse indices: unknown component type");
+        OCTEX_ASSIGN_OR_RETURN(sparseIndices,
+                               locate(model, acc.sparse.indices.bufferView,
+                                      static_cast<size_t>(std::max(acc.sparse.indices.byteOffset, 0)), sparseCount,
+                                      indexSize, what + " sparse indices"));
+        OCTEX_ASSIGN_OR_RETURN(sparseValues,
+                               locate(model, acc.sparse.values.bufferView,
+                                      static_cast<size_t>(std::max(acc.sparse.values.byteOffset, 0)), sparseCount,
+                                      elementSize, what + " sparse values"));
+    }
+
     Values v;
     v.count = acc.count;
     v.components = comps;
     v.data.assign(acc.count * static_cast<size_t>(comps), 0.0);
-    if (acc.bufferView >= 0)
-        OCTEX_RETURN_IF_ERROR(readView(model, acc.bufferView, acc.byteOffset, acc.count, acc.componentType, comps,
-                                       acc.normalized, what, v.data.data()));
+    if (dense) readSpan(*dense, acc.count, acc.componentType, comps, acc.normalized, v.data.data());
     if (acc.sparse.isSparse) {
-        const size_t n = static_cast<size_t>(std::max(acc.sparse.count, 0));
-        std::vector<double> idx(n), vals(n * static_cast<size_t>(comps));
-        OCTEX_RETURN_IF_ERROR(readView(model, acc.sparse.indices.bufferView,
-                                       static_cast<size_t>(std::max(acc.sparse.indices.byteOffset, 0)), n,
-                                       acc.sparse.indices.componentType, 1, false, what + " sparse indices", idx.data()));
-        OCTEX_RETURN_IF_ERROR(readView(model, acc.sparse.values.bufferView,
-                                       static_cast<size_t>(std::max(acc.sparse.values.byteOffset, 0)), n,
-                                       acc.componentType, comps, acc.normalized, what + " sparse values", vals.data()));
-        for (size_t i = 0; i < n; ++i) {
+        std::vector<double> idx(sparseCount), vals(sparseCount * static_cast<size_t>(comps));
+        readSpan(*sparseIndices, sparseCount, acc.sparse.indices.componentType, 1, false, idx.data());
+        readSpan(*sparseValues, sparseCount, acc.componentType, comps, acc.normalized, vals.data());
+        for (size_t i = 0; i < sparseCount; ++i) {
             const double target = idx[i];
             if (!(target >= 0 && target < static_cast<double>(acc.count)))
                 return invalidData(what + ": sparse index " + std::to_string(target) + " out of range");
@@ -134,6 +184,56 @@ Result<Values> readAccessor(const tinygltf::Model& model, int index, const std::
         }
     }
     return v;
+}
+
+Status checkAttributeFormat(const tinygltf::Model& model, int index, const std::string& semantic,
+                            bool meshQuantization, const std::string& context) {
+    if (index < 0 || static_cast<size_t>(index) >= model.accessors.size())
+        return invalidData(context + semantic + ": accessor " + std::to_string(index) + " does not exist");
+    const tinygltf::Accessor& acc = model.accessors[static_cast<size_t>(index)];
+    const int ct = acc.componentType;
+    const bool n = acc.normalized;
+    constexpr int kByte = TINYGLTF_COMPONENT_TYPE_BYTE, kUByte = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                  kShort = TINYGLTF_COMPONENT_TYPE_SHORT, kUShort = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+                  kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    const bool integer = ct == kByte || ct == kUByte || ct == kShort || ct == kUShort;
+    int type = 0;
+    bool ok = false;
+    const char* allowed = "";
+    if (semantic == "POSITION") {
+        type = TINYGLTF_TYPE_VEC3;
+        ok = ct == kFloat || (meshQuantization && integer);
+        allowed = meshQuantization ? "FLOAT, or (KHR_mesh_quantization) BYTE, UNSIGNED_BYTE, SHORT, UNSIGNED_SHORT"
+                                   : "FLOAT (integer types need KHR_mesh_quantization, which the file does not use)";
+    } else if (semantic == "NORMAL") {
+        type = TINYGLTF_TYPE_VEC3;
+        ok = ct == kFloat || (meshQuantization && n && (ct == kByte || ct == kShort));
+        allowed = meshQuantization ? "FLOAT, or (KHR_mesh_quantization) normalized BYTE or SHORT"
+                                   : "FLOAT (integer types need KHR_mesh_quantization, which the file does not use)";
+    } else if (semantic.rfind("TEXCOORD_", 0) == 0) {
+        type = TINYGLTF_TYPE_VEC2;
+        ok = ct == kFloat || (n && (ct == kUByte || ct == kUShort)) || (meshQuantization && integer);
+        allowed = meshQuantization ? "FLOAT, normalized UNSIGNED_BYTE or UNSIGNED_SHORT, or (KHR_mesh_quantization) "
+                                     "BYTE, UNSIGNED_BYTE, SHORT, UNSIGNED_SHORT"
+                                   : "FLOAT, normalized UNSIGNED_BYTE or normalized UNSIGNED_SHORT";
+    } else if (semantic == "JOINTS_0") {
+        type = TINYGLTF_TYPE_VEC4;
+        ok = !n && (ct == kUByte || ct == kUShort);
+        allowed = "UNSIGNED_BYTE or UNSIGNED_SHORT";
+    } else if (semantic == "WEIGHTS_0") {
+        type = TINYGLTF_TYPE_VEC4;
+        ok = ct == kFloat || (n && (ct == kUByte || ct == kUShort));
+        allowed = "FLOAT, normalized UNSIGNED_BYTE or normalized UNSIGNED_SHORT";
+    } else {
+        return Status::ok();
+    }
+    const char* typeName = type == TINYGLTF_TYPE_VEC2 ? "VEC2" : type == TINYGLTF_TYPE_VEC3 ? "VEC3" : "VEC4";
+    if (acc.type != type)
+        return invalidData(context + semantic + ": accessor " + std::to_string(index) + " is not " + typeName);
+    if (!ok)
+        return invalidData(context + semantic + ": accessor " + std::to_string(index) + " is " +
+                           (n ? "normalized " : "") + componentName(ct) + ", not " + allowed);
+    return Status::ok();
 }
 
 }  // namespace octex::gltf_detail

@@ -24,6 +24,27 @@ struct Values {
 /// Accessor `index` of `model`, sparse substitution applied, normalized
 /// integers mapped to [0, 1] / [-1, 1]. InvalidData naming
 /// `context + "accessor N"` when it does not exist or lies outside its buffers.
+/// Every count is checked against the bytes that back it before anything is
+/// allocated: a view's elements (and sparse indices and values) must lie
+/// inside their views; an accessor without a buffer view (all zeros, or only
+/// its sparse values) may not have more elements than the file's buffers have
+/// bytes in total (count * element size <= the bytes of all buffers), so a
+/// small file cannot make the reader allocate much more than its own size.
 Result<Values> readAccessor(const tinygltf::Model& model, int index, const std::string& context);
+
+/// Checks that accessor `index`, read as the vertex attribute `semantic`, has
+/// a format glTF 2.0 allows for it (octex reads POSITION, NORMAL, TEXCOORD_n,
+/// JOINTS_0, WEIGHTS_0; others pass):
+///  - POSITION VEC3 FLOAT; NORMAL VEC3 FLOAT;
+///  - TEXCOORD_n VEC2 FLOAT, normalized UNSIGNED_BYTE or UNSIGNED_SHORT;
+///  - JOINTS_0 VEC4 UNSIGNED_BYTE or UNSIGNED_SHORT;
+///  - WEIGHTS_0 VEC4 FLOAT, normalized UNSIGNED_BYTE or UNSIGNED_SHORT;
+///  - with `meshQuantization` (the file uses KHR_mesh_quantization), also
+///    what that extension allows: POSITION and TEXCOORD_n as BYTE,
+///    UNSIGNED_BYTE, SHORT or UNSIGNED_SHORT (normalized or not), NORMAL as
+///    normalized BYTE or SHORT.
+/// InvalidData naming `context + semantic` and the accessor otherwise.
+Status checkAttributeFormat(const tinygltf::Model& model, int index, const std::string& semantic,
+                            bool meshQuantization, const std::string& context);
 
 }  // namespace octex::gltf_detail

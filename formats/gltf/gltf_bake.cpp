@@ -87,7 +87,7 @@ Result<std::unique_ptr<UvBakeJob>> prepareUvBake(const GltfScene& scene, GltfMap
                 if (!ref->imagePath.empty() && !std::filesystem::exists(ref->imagePath))
                     return invalidData(model + ": " + what + " not found");
                 Result<DecodedMap> map = ref->imagePath.empty()
-                                             ? readTextureMap(ref->encodedBytes, name, isSrgb(role))
+                                             ? readTextureMap(ref->encodedBytes, name, isSrgb(role), ref->mimeType)
                                              : readTextureMap(ref->imagePath, isSrgb(role));
                 if (!map) return invalidData(model + ": material " + std::to_string(mi) + ": " + map.status().message());
                 job->maps.push_back(std::make_unique<DecodedMap>(std::move(map).value()));

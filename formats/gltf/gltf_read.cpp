@@ -2,8 +2,12 @@
 #include "octex/gltf_read.h"
 
 #include "gltf_accessor.h"
+#include "gltf_file_access.h"
 #include "gltf_pose.h"
 #include "gltf_transform.h"
+#include "gltf_uri.h"
+#include "gltf_validate.h"
+#include "../image/regular_file.h"
 
 #include <tiny_gltf.h>
 #include <xxhash.h>
@@ -63,20 +67,6 @@ std::string oneLine(const std::string& text) {
     return out.empty() ? "malformed glTF" : out;
 }
 
-std::string percentDecode(const std::string& s) {
-    std::string out;
-    for (size_t i = 0; i < s.size(); ++i) {
-        if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
-            std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
-            out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
-            i += 2;
-        } else {
-            out += s[i];
-        }
-    }
-    return out;
-}
-
 /// Keeps the encoded bytes of embedded images (no URI), decodes nothing.
 bool keepEncodedImage(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
                       const unsigned char* bytes, int size, void*) {
@@ -108,8 +98,7 @@ Result<GltfTextureRef> textureRef(const tinygltf::Model& model, const std::strin
     const tinygltf::Image& img = model.images[static_cast<size_t>(tex.source)];
     ref.mimeType = img.mimeType;
     if (!img.uri.empty()) {
-        fs::path p(percentDecode(img.uri));
-        ref.imagePath = (p.is_absolute() || baseDir.empty()) ? p.string() : (fs::path(baseDir) / p).string();
+        ref.imagePath = resolveReference(baseDir, percentDecode(img.uri));
     } else {
         ref.encodedBytes.assign(img.image.begin(), img.image.end());
         if (ref.encodedBytes.empty())
@@ -171,11 +160,22 @@ Result<GltfMaterial> material(const tinygltf::Model& model, const std::string& b
     return out;
 }
 
+/// Whether the file declares `name` in extensionsUsed or extensionsRequired.
+bool usesExtension(const tinygltf::Model& model, const std::string& name) {
+    return std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(), name) != model.extensionsUsed.end() ||
+           std::find(model.extensionsRequired.begin(), model.extensionsRequired.end(), name) !=
+                   model.extensionsRequired.end();
+}
+
 class Loader {
 public:
     /// `posedWorld`: empty, or the posed world matrix of every node.
     Loader(const tinygltf::Model& model, std::vector<Mat4> world, std::vector<Mat4> posedWorld, GltfScene& scene)
-        : m_model(model), m_world(std::move(world)), m_posedWorld(std::move(posedWorld)), m_scene(scene) {}
+        : m_model(model),
+          m_world(std::move(world)),
+          m_posedWorld(std::move(posedWorld)),
+          m_scene(scene),
+          m_meshQuantization(usesExtension(model, "KHR_mesh_quantization")) {}
 
     Status primitive(int nodeIndex, int meshIndex, int primIndex) {
         const tinygltf::Mesh& mesh = m_model.meshes[static_cast<size_t>(meshIndex)];
@@ -190,8 +190,8 @@ public:
         }
         auto posIt = prim.attributes.find("POSITION");
         if (posIt == prim.attributes.end()) return invalidData(ctx + ": no POSITION attribute");
+        OCTEX_RETURN_IF_ERROR(checkAttributeFormat(m_model, posIt->second, "POSITION", m_meshQuantization, actx));
         OCTEX_ASSIGN_OR_RETURN(Values pos, readAccessor(m_model, posIt->second, actx));
-        if (pos.components != 3) return invalidData(ctx + ": POSITION is not VEC3");
         const size_t n = pos.count;
 
         GltfPrimitive out;
@@ -247,6 +247,7 @@ public:
         std::optional<Values> normals;
         auto nIt = prim.attributes.find("NORMAL");
         if (nIt != prim.attributes.end()) {
+            OCTEX_RETURN_IF_ERROR(checkAttributeFormat(m_model, nIt->second, "NORMAL", m_meshQuantization, actx));
             OCTEX_ASSIGN_OR_RETURN(Values nv, readAccessor(m_model, nIt->second, actx + "NORMAL: "));
             if (nv.components != 3 || nv.count != n)
                 return invalidData(ctx + ": NORMAL is not VEC3 with one per vertex");
@@ -255,6 +256,7 @@ public:
         for (int set = 0;; ++set) {
             auto it = prim.attributes.find("TEXCOORD_" + std::to_string(set));
             if (it == prim.attributes.end()) break;
+            OCTEX_RETURN_IF_ERROR(checkAttributeFormat(m_model, it->second, it->first, m_meshQuantization, actx));
             OCTEX_ASSIGN_OR_RETURN(Values uv, readAccessor(m_model, it->second,
                                                            actx + "TEXCOORD_" + std::to_string(set) + ": "));
             if (uv.components != 2 || uv.count != n)
@@ -367,6 +369,8 @@ private:
                 for (int k = 0; k < 16; ++k) inv[static_cast<size_t>(k)] = ibm->at(j, k);
             jointMats[j] = mul(world[static_cast<size_t>(jn)], inv);
         }
+        OCTEX_RETURN_IF_ERROR(checkAttributeFormat(m_model, jIt->second, "JOINTS_0", m_meshQuantization, ctx + ": "));
+        OCTEX_RETURN_IF_ERROR(checkAttributeFormat(m_model, wIt->second, "WEIGHTS_0", m_meshQuantization, ctx + ": "));
         OCTEX_ASSIGN_OR_RETURN(Values joints, readAccessor(m_model, jIt->second, ctx + ": JOINTS_0: "));
         OCTEX_ASSIGN_OR_RETURN(Values weights, readAccessor(m_model, wIt->second, ctx + ": WEIGHTS_0: "));
         if (joints.components != 4 || weights.components != 4 || joints.count != n || weights.count != n)
@@ -377,6 +381,8 @@ private:
             double sum = 0;
             for (int k = 0; k < 4; ++k) {
                 const double w = weights.at(i, k);
+                if (!std::isfinite(w))
+                    return invalidData(ctx + ": WEIGHTS_0 of vertex " + std::to_string(i) + " is not finite");
                 if (w == 0) continue;
                 const double jd = joints.at(i, k);
                 if (!(jd >= 0 && jd < static_cast<double>(jointMats.size())))
@@ -401,6 +407,7 @@ private:
     std::vector<Mat4> m_world;
     std::vector<Mat4> m_posedWorld;
     GltfScene& m_scene;
+    const bool m_meshQuantization;  ///< the file uses KHR_mesh_quantization: integer attributes allowed
 };
 
 void putU64(XXH3_state_t* st, uint64_t v) {
@@ -497,35 +504,56 @@ Result<GltfCamera> camera(const tinygltf::Model& model, int ni, const std::vecto
     return out;
 }
 
+/// The files of `model` for GltfScene::files: the model, every file read,
+/// every image file named (read or not), each once.
+std::vector<std::string> filesOf(const std::string& path, const tinygltf::Model& model,
+                                 const ModelFileAccess& access) {
+    std::vector<std::string> files{path};
+    auto add = [&](const std::string& f) {
+        if (std::find(files.begin(), files.end(), f) == files.end()) files.push_back(f);
+    };
+    for (const std::string& f : access.read) add(f);
+    for (const tinygltf::Image& image : model.images)
+        if (!image.uri.empty()) add(resolveReference(access.baseDir, percentDecode(image.uri)));
+    return files;
+}
+
 Result<GltfScene> load(const std::string& path, const GltfLoadOptions& options) {
+    OCTEX_RETURN_IF_ERROR(detail::requireRegularFile(path));
     std::ifstream in(path, std::ios::binary);
-    std::error_code ec;
-    if (!in || fs::is_directory(path, ec)) return ioError("cannot open the file");
+    if (!in) return ioError("cannot open the file");
     std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (in.bad()) return ioError("cannot read the file");
     if (bytes.size() > std::numeric_limits<unsigned int>::max()) return invalidData("file is too large");
-    const std::string baseDir = fs::path(path).parent_path().string();
+    OCTEX_RETURN_IF_ERROR(validateGltf(bytes, options.allowOutsidePaths));
 
+    ModelFileAccess access;
+    access.baseDir = fs::path(path).parent_path().string();
+    const std::string& baseDir = access.baseDir;
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(keepEncodedImage, nullptr);
+    loader.SetFsCallbacks(confinedFileCallbacks(access));
     tinygltf::Model model;
     std::string err, warn;
     bool ok = false;
     const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
     try {
+        // No base directory: the callbacks resolve every name against the model's folder.
         if (glb)
             ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()),
-                                             baseDir);
+                                             "");
         else
             ok = loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
-                                            static_cast<unsigned int>(bytes.size()), baseDir);
+                                            static_cast<unsigned int>(bytes.size()), "");
     } catch (const std::exception& e) {
         return invalidData(std::string("malformed glTF: ") + e.what());
     }
+    if (!access.refused) return access.refused;
     if (!ok) return invalidData(oneLine(err.empty() ? warn : err));
 
     GltfScene scene;
     scene.path = path;
+    scene.files = filesOf(path, model, access);
     for (size_t i = 0; i < model.materials.size(); ++i) {
         OCTEX_ASSIGN_OR_RETURN(GltfMaterial m, material(model, baseDir, i));
         scene.materials.push_back(std::move(m));

@@ -129,6 +129,13 @@ struct GltfScene {
     std::vector<GltfPrimitive> primitives;
     std::vector<GltfMaterial> materials;  ///< every material of the file, by glTF index
     std::string path;                     ///< the file loaded
+    /// Every file the load read or references, each once: `path` first, then
+    /// the external buffers read, then every image file the model names
+    /// (whether a material uses it or not, read or not), as resolved paths
+    /// (the model's folder joined with the percent-decoded URI). Data URIs
+    /// and .glb buffers are no files. For refusing an output that would
+    /// overwrite an input.
+    std::vector<std::string> files;
     Aabb bounds;                          ///< of all primitives' positions (as stored, float)
     /// Primitives not loaded: modes POINTS / LINES / LINE_LOOP / LINE_STRIP, or
     /// a triangle primitive with fewer than three vertices.
@@ -163,6 +170,11 @@ struct GltfLoadOptions {
     /// rest pose's formula (or the posed node world matrix for an unskinned
     /// mesh). Texture-space positions (mesh.positions) are unchanged.
     std::optional<double> poseSeconds;
+    /// Read buffer and image files outside the model's folder too: URIs that
+    /// are absolute or climb out with ".." (also percent-encoded, "%2e%2e/").
+    /// Off by default, as a farm converting untrusted assets needs (the
+    /// tools' --allow-outside-paths turns it on).
+    bool allowOutsidePaths = false;
 };
 
 /// Loads `path` (.gltf, or .glb: recognised by its magic bytes) into texture
@@ -181,13 +193,31 @@ struct GltfLoadOptions {
 /// transform is ignored, as glTF says); weights are normalised to sum 1, and a
 /// vertex with zero weight sum takes the node's world matrix.
 ///
+/// Before tinygltf parses anything, the file is checked in one pass
+/// (formats/gltf/gltf_validate.h): JSON nesting at most 256 levels, asset
+/// version 2.x (minVersion at most 2.0), GLB container version 2, no required
+/// extension but KHR_texture_transform and KHR_mesh_quantization, every index,
+/// offset, count, stride and enum value of a type and range glTF 2.0 allows,
+/// numbers and number arrays (node matrix of 16, TRS of 3/4/3, factors) where
+/// they belong, and buffer and image URIs inside the model's folder (see
+/// GltfLoadOptions::allowOutsidePaths). Buffers and images are read only
+/// from the model's folder (never the current directory) and only when they
+/// are regular files. Vertex attributes must have the formats glTF allows
+/// (POSITION and NORMAL FLOAT VEC3, TEXCOORD_n FLOAT or normalized unsigned
+/// byte/short VEC2, JOINTS_0 / WEIGHTS_0 as glTF says, and what
+/// KHR_mesh_quantization adds when the file uses it); accessor counts are
+/// checked against their bytes before anything is allocated.
+///
 /// Errors, each one line, starting with `path: ` and naming the thing:
-///  - Io: the file cannot be opened or read.
-///  - InvalidData: not JSON, malformed glTF, a buffer that cannot be loaded
-///    (missing or truncated .bin), an accessor outside its buffer view or a view
-///    outside its buffer, an index out of range, a NaN or infinite position, a
-///    primitive missing the TEXCOORD_n its material's maps need, or no triangles
-///    at all ("no triangles").
+///  - Io: the file cannot be opened or read, or is a directory.
+///  - InvalidData: the file, a buffer or an image file is not a regular file
+///    (a device, FIFO or socket); not JSON, or any check above failing (the
+///    message names the field, "accessors[2].byteOffset: ..."); malformed
+///    glTF, a buffer that cannot be loaded (missing or truncated .bin), an
+///    accessor outside its buffer view or a view outside its buffer, an index
+///    out of range, an attribute of the wrong format, a NaN or infinite
+///    position or joint weight, a primitive missing the TEXCOORD_n its
+///    material's maps need, or no triangles at all ("no triangles").
 Result<GltfScene> loadGltfScene(const std::string& path);
 
 /// loadGltfScene(path), and with options.poseSeconds the posed scene too
