@@ -154,7 +154,9 @@ int main(int argc, char** argv) {
             ctx.warn(model + ": --frame " + std::to_string(frame) + " s is outside the animation (0.." +
                      std::to_string(scene.animationSeconds) + " s): clamped");
         if (scene.triangleCount() == 0) return octex::invalidData(model + ": the model has no triangles");
-        OCTEX_ASSIGN_OR_RETURN(const octex::RenderScene renderScene, octex::RenderScene::build(renderMeshes(scene)));
+        auto built = octex::RenderScene::build(renderMeshes(scene));
+        if (!built) return built.status().withContext(model);
+        const octex::RenderScene renderScene = std::move(built).value();
 
         std::unique_ptr<octex::TextureAccess> access;
         std::unique_ptr<octex::SurfaceShader> shader;
@@ -189,6 +191,9 @@ int main(int argc, char** argv) {
         if (inside) ctx.warn("the camera is inside the model's bounding box: the view may show only its inside");
         const std::vector<octex::Camera> cameras =
                 turntable > 0 ? octex::turntable(camera, renderScene.bounds(), turntable) : std::vector<octex::Camera>{camera};
+        for (const octex::Camera& c : cameras)  // float rays must reach the model from every frame
+            if (const octex::Status traceable = renderScene.checkCamera(c); !traceable)
+                return octex::invalidData((cameraPath.empty() ? "camera" : cameraPath) + ": " + traceable.message());
 
         octex::RenderOptions options;
         options.samplesPerPixel = spp;

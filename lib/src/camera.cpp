@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace octex {
 
@@ -29,6 +30,14 @@ Vec3 unit(const Vec3& a) {
 }
 
 bool finite(const Vec3& a) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
+double largestMagnitude(const Vec3& a) { return std::max({std::abs(a[0]), std::abs(a[1]), std::abs(a[2])}); }
+
+// A number in a message: %g, so 1e300 stays short.
+std::string shortNumber(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", v);
+    return text;
+}
 
 // Half the image's extent on the plane at unit distance (perspective) or in world units
 // (orthographic): vertical, then horizontal.
@@ -57,8 +66,9 @@ Status Camera::validate() const {
     if (up == Vec3{0, 0, 0}) return invalidArgument("up is the zero vector");
     if (!(length(cross(unit(view), unit(up))) >= kMinUpSine))
         return invalidArgument("up is parallel to the view direction (target - position)");
-    if (!(yfovDeg > 0 && yfovDeg < 180))
-        return invalidArgument("yfov_deg " + std::to_string(yfovDeg) + " is outside (0, 180)");
+    if (!(yfovDeg >= kMinCameraExtent && yfovDeg < 180))
+        return invalidArgument("yfov_deg " + shortNumber(yfovDeg) + " is outside [" + shortNumber(kMinCameraExtent) +
+                               ", 180)");
     if (width < 1 || width > kMaxCameraPixels)
         return invalidArgument("width " + std::to_string(width) + " is outside [1, " +
                                std::to_string(kMaxCameraPixels) + "]");
@@ -67,7 +77,29 @@ Status Camera::validate() const {
                                std::to_string(kMaxCameraPixels) + "]");
     if (orthoHeight && !(std::isfinite(*orthoHeight) && *orthoHeight > 0))
         return invalidArgument("ortho_height is not a finite number > 0");
+    if (orthoHeight && *orthoHeight < kMinCameraExtent)
+        return invalidArgument("ortho_height " + shortNumber(*orthoHeight) + " is below " +
+                               shortNumber(kMinCameraExtent));
+    const std::string beyond = " on an axis, beyond " + shortNumber(kMaxRenderCoordinate) +
+                               ": float rays cannot start there";
+    if (largestMagnitude(position) > kMaxRenderCoordinate)
+        return invalidArgument("position reaches " + shortNumber(largestMagnitude(position)) + beyond);
+    if (rayOriginExtent(*this) > kMaxRenderCoordinate)
+        return invalidArgument("ortho_height " + shortNumber(*orthoHeight) + " puts the image plane at " +
+                               shortNumber(rayOriginExtent(*this)) + beyond);
     return Status::ok();
+}
+
+double rayOriginExtent(const Camera& camera) {
+    if (!camera.orthoHeight) return largestMagnitude(camera.position);
+    const CameraBasis b = cameraBasis(camera);
+    const auto half = halfExtent(camera);
+    if (!std::isfinite(half[1])) return HUGE_VAL;  // a huge ortho_height times a wide aspect
+    double extent = 0;
+    for (const double sx : {-half[1], half[1]})
+        for (const double sy : {-half[0], half[0]})
+            extent = std::max(extent, largestMagnitude(add(camera.position, add(scale(b.right, sx), scale(b.upward, sy)))));
+    return extent;
 }
 
 CameraBasis cameraBasis(const Camera& camera) {

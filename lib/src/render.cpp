@@ -5,9 +5,12 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
 
 namespace octex {
 
@@ -23,6 +26,22 @@ uint64_t mix(uint64_t x) {
     return x ^ (x >> 31);
 }
 double unitFloat(uint64_t bits) { return double(bits >> 11) * (1.0 / 9007199254740992.0); }
+
+// A number in a message: %g, so 1e20 stays short.
+std::string shortNumber(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", v);
+    return text;
+}
+
+// What is wrong with a posed position, or nothing when rays can trace it.
+const char* positionFault(const std::array<float, 3>& p) {
+    for (const float c : p) {
+        if (!std::isfinite(c)) return "is not finite";
+        if (std::abs(double(c)) > kMaxRenderCoordinate) return "lies beyond the range float rays can trace";
+    }
+    return nullptr;
+}
 
 std::array<double, 3> sub(const std::array<float, 3>& a, const std::array<float, 3>& b) {
     return {double(a[0]) - b[0], double(a[1]) - b[1], double(a[2]) - b[2]};
@@ -59,9 +78,12 @@ Result<RenderScene> RenderScene::build(std::vector<RenderMesh> meshes) {
         if (mesh.rest.size() != mesh.posed.size())
             return invalidArgument(name + ": " + std::to_string(mesh.rest.size()) + " rest positions for " +
                                    std::to_string(mesh.posed.size()) + " posed ones");
-        for (const auto& p : mesh.posed) {
-            if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-                return invalidArgument(name + ": a posed position is not finite");
+        for (size_t v = 0; v < mesh.posed.size(); ++v) {
+            const auto& p = mesh.posed[v];
+            if (const char* fault = positionFault(p))
+                return invalidData(name + ": vertex " + std::to_string(v) + ": posed position (" +
+                                   shortNumber(p[0]) + ", " + shortNumber(p[1]) + ", " + shortNumber(p[2]) + ") " +
+                                   fault + " (at most " + shortNumber(kMaxRenderCoordinate) + " on each axis)");
             impl->bounds.extend({p[0], p[1], p[2]});
         }
         for (const auto& t : mesh.triangles)
@@ -101,9 +123,24 @@ Result<RenderScene> RenderScene::build(std::vector<RenderMesh> meshes) {
     return RenderScene(std::move(impl));
 }
 
+Status RenderScene::checkCamera(const Camera& camera) const {
+    OCTEX_RETURN_IF_ERROR(camera.validate());
+    const Aabb& box = m_impl->bounds;
+    const std::array<double, 3> e = box.extent();
+    const double size = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+    const double extent = rayOriginExtent(camera), spacing = extent * FLT_EPSILON;
+    if (!(spacing > size && size > 0)) return Status::ok();
+    const std::array<double, 3>& p = camera.position;
+    const bool plane = extent > std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])});  // ortho_height's doing
+    return invalidArgument(std::string(plane ? "ortho_height" : "position") + ": rays start up to " +
+                           shortNumber(extent) + " from the origin, where floats are up to " + shortNumber(spacing) +
+                           " apart: more than the model's size " + shortNumber(size) +
+                           " (bring the camera closer to the model, or the model nearer the origin)");
+}
+
 Result<std::vector<float>> RenderScene::render(const Camera& camera, const SurfaceShader& shader,
                                                const RenderOptions& options, RenderStats* stats) const {
-    OCTEX_RETURN_IF_ERROR(camera.validate());
+    OCTEX_RETURN_IF_ERROR(checkCamera(camera));
     if (options.samplesPerPixel < 1 || options.samplesPerPixel > 1024)
         return invalidArgument("samples per pixel " + std::to_string(options.samplesPerPixel) + " is not 1..1024");
     const auto start = std::chrono::steady_clock::now();

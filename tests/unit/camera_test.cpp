@@ -370,10 +370,10 @@ bool identical(const Camera& a, const Camera& b) {
     return sameBits(a.yfovDeg, b.yfovDeg) && a.width == b.width && a.height == b.height;
 }
 
-// A double with all 52 mantissa bits random, either sign, magnitude 2^-80 to 2^80.
-double wildDouble(std::mt19937_64& rng) {
+// A double with all 52 mantissa bits random, either sign, magnitude 2^-80 to 2^maxExponent.
+double wildDouble(std::mt19937_64& rng, int maxExponent = 80) {
     const double mantissa = 1 + double(rng() >> 12) / double(uint64_t(1) << 52);
-    const int exponent = int(rng() % 161) - 80;
+    const int exponent = int(rng() % uint64_t(maxExponent + 81)) - 80;
     return (rng() & 1 ? -1 : 1) * std::ldexp(mantissa, exponent);
 }
 
@@ -384,7 +384,8 @@ TEST(CameraJson, RoundTripsEveryDoubleExactlyAndCanonically) {
     for (int n = 0; n < 3000; ++n) {
         Camera c = randomCamera(rng, n % 2 == 0);
         if (n % 3 == 0) {
-            c.position = {wildDouble(rng64), wildDouble(rng64), wildDouble(rng64)};
+            // Positions stay within kMaxRenderCoordinate (2^39 < 1e12); target and up may be anything.
+            c.position = {wildDouble(rng64, 38), wildDouble(rng64, 38), wildDouble(rng64, 38)};
             c.target = {wildDouble(rng64), wildDouble(rng64), wildDouble(rng64)};
             c.up = {wildDouble(rng64), wildDouble(rng64), wildDouble(rng64)};
             if (!c.validate()) continue;  // up parallel to the view: not a camera
@@ -397,12 +398,12 @@ TEST(CameraJson, RoundTripsEveryDoubleExactlyAndCanonically) {
         ++checked;
     }
     EXPECT_GT(checked, 2800);  // a few wild ones have up nearly parallel to the view
-    // The extremes: subnormals, the largest double, negative zero.
+    // The extremes: subnormals, the range's ends, negative zero.
     Camera x;
-    x.position = {5e-324, -0.0, 1.7976931348623157e308 / 4};
+    x.position = {5e-324, -0.0, kMaxRenderCoordinate / 2};
     x.target = {-2.2250738585072014e-308, 0.0, -1.0};
     x.up = {1e-300, 1e-300, 0};
-    for (double h : {5e-324, 1.7976931348623157e308, 0.1, 1.0 / 3}) {
+    for (double h : {kMinCameraExtent, kMaxRenderCoordinate, 0.1, 1.0 / 3}) {
         x.orthoHeight = h;
         ASSERT_TRUE(x.validate()) << x.validate().message();
         const Result<Camera> back = parseCamera(cameraJson(x), "cam.json");

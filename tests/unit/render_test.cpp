@@ -135,7 +135,7 @@ TEST(Render, BadScenesAndOptionsAreRefused) {
     EXPECT_EQ(RenderScene::build({bad}).status().code(), Errc::InvalidArgument);
     RenderMesh nan = square(1.0, 0.0, 0.0, 0.0);
     nan.posed[1][2] = std::nanf("");
-    EXPECT_EQ(RenderScene::build({nan}).status().code(), Errc::InvalidArgument);
+    EXPECT_EQ(RenderScene::build({nan}).status().code(), Errc::InvalidData);
     RenderMesh index = square(1.0, 0.0, 0.0, 0.0);
     index.triangles[1][2] = 9;
     EXPECT_EQ(RenderScene::build({index}).status().code(), Errc::InvalidArgument);

@@ -34,6 +34,18 @@ namespace octex {
 /// Limits Camera::validate() enforces on the image size, in pixels.
 constexpr int kMaxCameraPixels = 32768;
 
+/// The largest magnitude, on each axis, of a ray origin (Camera::validate) and
+/// of a vertex (RenderScene::build). Rays are traced in float (Embree): its
+/// ray-triangle test multiplies three coordinate differences, which stays
+/// finite in float for coordinates up to about 1.1e12 (Embree itself refuses
+/// rays past 1.8e18 and drops triangles past it).
+constexpr double kMaxRenderCoordinate = 1e12;
+
+/// The smallest yfov_deg and ortho_height Camera::validate() accepts, so the
+/// image's half-extents (tan(yfov_deg/2) or ortho_height/2, times the aspect
+/// width/height) are normal doubles and projectPoint() never divides by zero.
+constexpr double kMinCameraExtent = 1e-300;
+
 struct Camera {
     std::array<double, 3> position{{0, 0, 1}}, target{{0, 0, 0}}, up{{0, 1, 0}};
     double yfovDeg = 30.0;              ///< vertical field of view in degrees (perspective)
@@ -43,8 +55,11 @@ struct Camera {
     /// InvalidArgument naming the field by its camera JSON key (position, target,
     /// up, yfov_deg, width, height, ortho_height) unless: every value is finite,
     /// position != target, up is not parallel to the view (the sine of the angle
-    /// between them at least 1e-6, so up is non-zero too), 0 < yfov_deg < 180,
-    /// 1 <= width, height <= kMaxCameraPixels, and ortho_height > 0 when set.
+    /// between them at least 1e-6, so up is non-zero too),
+    /// kMinCameraExtent <= yfov_deg < 180, 1 <= width, height <= kMaxCameraPixels,
+    /// ortho_height >= kMinCameraExtent when set, and every ray origin lies
+    /// within kMaxRenderCoordinate on each axis (rayOriginExtent()): the position,
+    /// and for an orthographic camera every point of its image rectangle.
     Status validate() const;
 
     bool orthographic() const { return orthoHeight.has_value(); }
@@ -61,6 +76,13 @@ CameraBasis cameraBasis(const Camera& camera);
 struct Ray {
     std::array<double, 3> origin, direction;  ///< direction of unit length
 };
+
+/// The largest magnitude, on any axis, of the origin of a ray through the image
+/// (0 <= x <= width, 0 <= y <= height): the position's for a perspective camera,
+/// the largest of the image rectangle's corners for an orthographic one. Its
+/// finite values and non-parallel up must hold (validate() checks this range
+/// after them); otherwise the result is meaningless.
+double rayOriginExtent(const Camera& camera);
 
 /// The ray through image point (x, y) in pixel units: (0, 0) the image's top-left corner, pixel
 /// centres at half-integers, y growing downwards, x to the right (DESIGN.md §12). Perspective rays

@@ -86,8 +86,10 @@ struct RenderStats {
 class RenderScene {
 public:
     /// InvalidArgument when a mesh's rest and posed vertex counts differ, an
-    /// index is out of range, a position is not finite, or there are no
-    /// triangles at all; Internal when Embree fails.
+    /// index is out of range, or there are no triangles at all; InvalidData
+    /// (naming the mesh and the vertex) when a posed position is not finite or
+    /// lies beyond kMaxRenderCoordinate on an axis (float rays cannot trace it);
+    /// Internal when Embree fails.
     static Result<RenderScene> build(std::vector<RenderMesh> meshes);
     RenderScene(RenderScene&&) noexcept;
     RenderScene& operator=(RenderScene&&) noexcept;
@@ -97,9 +99,18 @@ public:
     const Aabb& bounds() const;
     uint64_t triangleCount() const;
 
+    /// InvalidArgument unless the camera is valid (Camera::validate) and float
+    /// rays from it can resolve the scene: the spacing of floats at its ray
+    /// origins (rayOriginExtent() × FLT_EPSILON) must not exceed the size of
+    /// the scene (its bounds' diagonal), or the rays would start anywhere
+    /// within a model's size of where the camera says. A scene of size 0 takes
+    /// any valid camera.
+    Status checkCamera(const Camera& camera) const;
+
     /// Renders the image (camera.width × camera.height, 4 floats per pixel).
     /// The same scene, camera, shader and options give the same image, whatever
-    /// the number of threads. InvalidArgument for a bad camera or options.
+    /// the number of threads. InvalidArgument for a camera checkCamera()
+    /// refuses, or bad options.
     Result<std::vector<float>> render(const Camera& camera, const SurfaceShader& shader,
                                       const RenderOptions& options, RenderStats* stats = nullptr) const;
 
