@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <vector>
 
 #include "../io/little_endian.h"
 #include "../oct/oct_metadata.h"
@@ -18,15 +19,17 @@ namespace {
 std::string str(uint64_t v) { return std::to_string(v); }
 std::string versionString(uint64_t major, uint64_t minor) { return str(major) + "." + str(minor); }
 
-// SPEC.md §3, rules R1-R13.
-Status parseHeader(const uint8_t* d, size_t size, const OctrReadOptions& options, OctrHeader& hd) {
-    if (size < 8) return invalidData("truncated in the magic number");
+}  // namespace
+
+// SPEC.md §3, rules R1-R13 but the file's size (checkFileSize).
+Status parseOctrHeader(const uint8_t* d, uint64_t available, const OctrReadOptions& options, OctrHeader& hd) {
+    if (available < 8) return invalidData("truncated in the magic number");
     if (std::memcmp(d, kMagic, 8) != 0) {
         if (std::memcmp(d, kEditMagic, 8) == 0)
             return invalidData("this is an .oct editing file, not an .octr render file");
         return invalidData("not an .octr file (bad magic number)");
     }
-    if (size < 16) return invalidData("truncated in the header");
+    if (available < 16) return invalidData("truncated in the header");
     hd.versionMajor = le::get<uint16_t>(d + kOffVersionMajor);
     hd.versionMinor = le::get<uint16_t>(d + kOffVersionMinor);
     hd.headerSize = le::get<uint32_t>(d + kOffHeaderSize);
@@ -38,7 +41,7 @@ Status parseHeader(const uint8_t* d, size_t size, const OctrReadOptions& options
     if (hd.headerSize < kHeaderSize || hd.headerSize > kMaxHeaderSize)
         return invalidData("header size " + str(hd.headerSize) + " is not " + str(kHeaderSize) + ".." +
                            str(kMaxHeaderSize));
-    if (size < hd.headerSize) return invalidData("truncated in the header");
+    if (available < hd.headerSize) return invalidData("truncated in the header");
 
     hd.layout.channels = d[kOffChannels];
     hd.layout.type = SampleType(d[kOffSampleType]);
@@ -81,10 +84,18 @@ Status parseHeader(const uint8_t* d, size_t size, const OctrReadOptions& options
         return invalidData("header: the tiles offset is not the end of the index");
     if (hd.mipCount != hd.nodeCount) return invalidData("header: not every node has a mip value");
     if (hd.heldCount > hd.nodeCount) return invalidData("header: more held values than nodes");
-    // The file must end exactly after the tiles and the trailer.
     if (hd.tilesBytes > UINT64_MAX - hd.tilesOffset - kTrailerSize)
         return invalidData("header: the tiles' size is impossible");
-    const uint64_t expected = hd.tilesOffset + hd.tilesBytes + kTrailerSize;
+    return Status::ok();
+}
+
+uint64_t octrFileBytes(const OctrHeader& hd) { return hd.tilesOffset + hd.tilesBytes + kTrailerSize; }
+
+namespace {
+
+// The file must end exactly after the tiles and the trailer.
+Status checkFileSize(const OctrHeader& hd, uint64_t size) {
+    const uint64_t expected = octrFileBytes(hd);
     if (size < expected)
         return invalidData("truncated: " + str(size) + " bytes, the header says " + str(expected));
     if (size > expected) return invalidData("unexpected bytes after the trailer");
@@ -94,7 +105,7 @@ Status parseHeader(const uint8_t* d, size_t size, const OctrReadOptions& options
 // SPEC.md §6: the index entries, contiguous tiles in order.
 Status parseIndex(const uint8_t* d, const OctrHeader& hd, const OctrReadOptions& options,
                   std::vector<OctrTileEntry>& tiles) {
-    tiles.resize(hd.tileCount);  // bounded: the index lies inside the file (parseHeader)
+    tiles.resize(hd.tileCount);  // bounded: the index lies inside the file (checkFileSize)
     uint64_t offset = hd.tilesOffset;
     for (uint32_t t = 0; t < hd.tileCount; ++t) {
         const uint8_t* p = d + hd.indexOffset + kIndexEntrySize * t;
@@ -125,17 +136,24 @@ Status parseIndex(const uint8_t* d, const OctrHeader& hd, const OctrReadOptions&
 }  // namespace
 
 Status openOctrDirectory(OctrFile::Impl& f) {
-    OCTEX_RETURN_IF_ERROR(parseHeader(f.data, f.size, f.options, f.header));
+    std::vector<uint8_t> head(size_t(std::min<uint64_t>(f.size, kMaxHeaderSize)));
+    OCTEX_RETURN_IF_ERROR(f.readAt(0, head.size(), head.data()).withContext("header"));
+    OCTEX_RETURN_IF_ERROR(parseOctrHeader(head.data(), head.size(), f.options, f.header));
     const OctrHeader& hd = f.header;
+    OCTEX_RETURN_IF_ERROR(checkFileSize(hd, f.size));
+    // The directory (header, metadata, index) lies inside the file, as checked.
+    std::vector<uint8_t> directory(size_t(hd.tilesOffset));
+    OCTEX_RETURN_IF_ERROR(f.readAt(0, directory.size(), directory.data()).withContext("directory"));
     // SPEC.md §8: the trailer after the tiles; its checksum covers the directory.
-    const uint8_t* trailer = f.data + hd.tilesOffset + hd.tilesBytes;
+    uint8_t trailer[kTrailerSize];
+    OCTEX_RETURN_IF_ERROR(f.readAt(hd.tilesOffset + hd.tilesBytes, kTrailerSize, trailer).withContext("trailer"));
     if (std::memcmp(trailer, kEndMark, 8) != 0) return invalidData("no end mark after the last tile");
     f.checksum = le::get<uint64_t>(trailer + 8);
-    if (XXH3_64bits(f.data, hd.tilesOffset) != f.checksum)
+    if (XXH3_64bits(directory.data(), directory.size()) != f.checksum)
         return invalidData("checksum mismatch: the file's directory is corrupt");
-    f.metadata.assign(reinterpret_cast<const char*>(f.data) + hd.headerSize, hd.metadataBytes);
+    f.metadata.assign(reinterpret_cast<const char*>(directory.data()) + hd.headerSize, hd.metadataBytes);
     OCTEX_RETURN_IF_ERROR(checkOctMetadata(f.metadata, hd.layout));
-    OCTEX_RETURN_IF_ERROR(parseIndex(f.data, hd, f.options, f.tiles));
+    OCTEX_RETURN_IF_ERROR(parseIndex(directory.data(), hd, f.options, f.tiles));
     f.info.layout = hd.layout;
     f.info.root = hd.root;
     f.info.maxDepth = hd.maxDepth;

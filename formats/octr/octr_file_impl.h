@@ -1,4 +1,4 @@
-// The state of an open .octr file: its bytes, directory, tile 0 and tile cache (internal).
+// The state of an open .octr file: where its bytes come from, directory, tile 0 and tile cache (internal).
 #pragma once
 
 #include <cstdint>
@@ -19,12 +19,16 @@ struct OctrFile::Impl {
 
     std::string name;
     OctrReadOptions options;
-    // The file's bytes: a read-only mapping (mapped != nullptr) or an owned buffer.
-    void* mapped = nullptr;
-    size_t mappedBytes = 0;
+    // The file's bytes: read with pread from a regular file (fd >= 0), or owned
+    // (a stream read whole). `size` is the file's size when it was opened.
+    int fd = -1;
     std::vector<uint8_t> owned;
-    const uint8_t* data = nullptr;
-    size_t size = 0;
+    uint64_t size = 0;
+
+    /// Copies the n bytes at `offset` into `out`. Io saying so when the read
+    /// fails or the file now ends before them (truncated or replaced while
+    /// open); the caller names the part and the file.
+    Status readAt(uint64_t offset, size_t n, uint8_t* out) const;
 
     OctrHeader header;
     std::string metadata;
@@ -52,8 +56,16 @@ struct OctrFile::Impl {
     mutable OctrCacheStats stats;
 };
 
-/// Parses and verifies the directory of `impl.data` (header, metadata, index,
-/// trailer) into impl, then decodes tile 0 (SPEC.md §9).
+/// Parses and checks the header (SPEC.md §3) from the file's first `available`
+/// bytes at `d` (InvalidData "truncated" when they end inside it), all but
+/// whether the file's size matches it. Unsupported for a newer major version,
+/// LimitExceeded for metadata over the options' limit.
+Status parseOctrHeader(const uint8_t* d, uint64_t available, const OctrReadOptions& options, OctrHeader& hd);
+/// The bytes a file with this (parsed) header holds, trailer included.
+uint64_t octrFileBytes(const OctrHeader& hd);
+
+/// Reads, parses and verifies the directory of the file (header, metadata,
+/// index, trailer) into impl, then decodes tile 0 (SPEC.md §9).
 Status openOctrDirectory(OctrFile::Impl& impl);
 
 }  // namespace octex

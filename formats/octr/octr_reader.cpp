@@ -1,18 +1,43 @@
-// OctrFile: opening (mapped or owned bytes), the tile cache and look-up sessions.
+// OctrFile: opening (a file read by tiles, or a stream read whole), the tile cache and look-up sessions.
 #include <fcntl.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 
+#include "../io/little_endian.h"
 #include "octr_file_impl.h"
+#include "octr_wire.h"
 
 namespace octex {
 
 OctrFile::Impl::~Impl() {
-    if (mapped) ::munmap(mapped, mappedBytes);
+    if (fd >= 0) ::close(fd);
+}
+
+Status OctrFile::Impl::readAt(uint64_t offset, size_t n, uint8_t* out) const {
+    if (fd < 0) {
+        if (offset > owned.size() || n > owned.size() - offset)
+            return ioError("cannot read " + std::to_string(n) + " bytes at byte " + std::to_string(offset) +
+                           ": past the end of the bytes");
+        std::memcpy(out, owned.data() + offset, n);
+        return Status::ok();
+    }
+    for (size_t done = 0; done < n;) {
+        const ssize_t got = ::pread(fd, out + done, n - done, off_t(offset + done));
+        if (got < 0 && errno == EINTR) continue;
+        if (got < 0)
+            return ioError("cannot read " + std::to_string(n) + " bytes at byte " + std::to_string(offset) + ": " +
+                           std::strerror(errno));
+        if (got == 0)
+            return ioError("cannot read " + std::to_string(n) + " bytes at byte " + std::to_string(offset) +
+                           ": the file now ends at byte " + std::to_string(offset + done) + " (it was " +
+                           std::to_string(size) + " bytes when opened: truncated or replaced while open)");
+        done += size_t(got);
+    }
+    return Status::ok();
 }
 
 octr::TileShape OctrFile::Impl::shape(uint32_t tile) const {
@@ -31,8 +56,12 @@ octr::TileShape OctrFile::Impl::shape(uint32_t tile) const {
 
 Result<std::shared_ptr<const octr::DecodedTile>> OctrFile::Impl::decode(uint32_t tile) const {
     const OctrTileEntry& e = tiles[tile];
-    auto decoded = octr::decodeTile(data + e.offset, e, shape(tile));
-    if (!decoded) return decoded.status().withContext("tile " + std::to_string(tile));
+    const std::string what = "tile " + std::to_string(tile);
+    // storedBytes is bounded by the file's size (the index was checked against it).
+    std::vector<uint8_t> stored(e.storedBytes);
+    OCTEX_RETURN_IF_ERROR(readAt(e.offset, stored.size(), stored.data()).withContext(what));
+    auto decoded = octr::decodeTile(std::move(stored), e, shape(tile));
+    if (!decoded) return decoded.status().withContext(what);
     return decoded;
 }
 
@@ -119,9 +148,6 @@ OctrFile::OctrFile(std::unique_ptr<Impl> impl) : m_impl(std::move(impl)) {}
 OctrFile::~OctrFile() = default;
 
 Result<std::unique_ptr<OctrFile>> OctrFile::open(const std::string& path, const OctrReadOptions& options) {
-    auto impl = std::make_unique<Impl>();
-    impl->name = path;
-    impl->options = options;
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) return ioError(path + ": " + std::strerror(errno));
     struct stat st;
@@ -135,39 +161,72 @@ Result<std::unique_ptr<OctrFile>> OctrFile::open(const std::string& path, const 
         return ioError(path + ": is a directory");
     }
     if (!S_ISREG(st.st_mode)) {  // a pipe or a device: read it whole
-        for (;;) {
-            const size_t at = impl->owned.size();
-            impl->owned.resize(at + (size_t(1) << 20));
-            const ssize_t n = ::read(fd, impl->owned.data() + at, impl->owned.size() - at);
-            if (n < 0 && errno == EINTR) {
-                impl->owned.resize(at);
-                continue;
-            }
-            if (n < 0) {
-                const int err = errno;
-                ::close(fd);
-                return ioError(path + ": read failed: " + std::strerror(err));
-            }
-            impl->owned.resize(at + size_t(n));
-            if (n == 0) break;
+        std::FILE* file = ::fdopen(fd, "rb");
+        if (!file) {
+            const int err = errno;
+            ::close(fd);
+            return ioError(path + ": " + std::strerror(err));
         }
-        ::close(fd);
-        impl->data = impl->owned.data();
-        impl->size = impl->owned.size();
-    } else if (st.st_size > 0) {
-        void* map = ::mmap(nullptr, size_t(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
-        const int err = errno;
-        ::close(fd);
-        if (map == MAP_FAILED) return ioError(path + ": cannot map the file: " + std::strerror(err));
-        impl->mapped = map;
-        impl->mappedBytes = size_t(st.st_size);
-        impl->data = static_cast<const uint8_t*>(map);
-        impl->size = size_t(st.st_size);
-    } else {
-        ::close(fd);
+        FileInputStream in(file, path);
+        auto opened = read(in, options);
+        std::fclose(file);
+        return opened;
     }
+    auto impl = std::make_unique<Impl>();
+    impl->name = path;
+    impl->options = options;
+    impl->fd = fd;  // closed with impl
+    impl->size = uint64_t(st.st_size);
     OCTEX_RETURN_IF_ERROR(openOctrDirectory(*impl).withContext(path));
     return std::unique_ptr<OctrFile>(new OctrFile(std::move(impl)));
+}
+
+namespace {
+
+/// Reads up to n bytes, fewer only at the end of the stream.
+Result<size_t> readUpTo(InputStream& in, uint8_t* out, size_t n) {
+    size_t got = 0;
+    while (got < n) {
+        OCTEX_ASSIGN_OR_RETURN(const size_t r, in.read(out + got, n - got));
+        if (r == 0) break;
+        got += r;
+    }
+    return got;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<OctrFile>> OctrFile::read(InputStream& in, const OctrReadOptions& options) {
+    const std::string& name = in.name();
+    std::vector<uint8_t> bytes(octrwire::kHeaderSize);
+    OCTEX_ASSIGN_OR_RETURN(size_t got, readUpTo(in, bytes.data(), bytes.size()));
+    if (got == bytes.size()) {  // a header longer than this version's (a later minor version)
+        const uint32_t headerSize = le::get<uint32_t>(bytes.data() + octrwire::kOffHeaderSize);
+        if (headerSize > bytes.size() && headerSize <= octrwire::kMaxHeaderSize) {
+            bytes.resize(headerSize);
+            OCTEX_ASSIGN_OR_RETURN(const size_t more, readUpTo(in, bytes.data() + got, bytes.size() - got));
+            got += more;
+        }
+    }
+    bytes.resize(got);
+    // A stream that is no .octr, or whose header is bad, is refused before the rest is read.
+    OctrHeader header;
+    OCTEX_RETURN_IF_ERROR(parseOctrHeader(bytes.data(), bytes.size(), options, header).withContext(name));
+    const uint64_t declared = octrFileBytes(header);
+    if (declared > options.maxStreamBytes)
+        return limitExceeded(name + ": the header says the file holds " + std::to_string(declared) +
+                             " bytes, over the limit of " + std::to_string(options.maxStreamBytes) +
+                             " bytes for a .octr read whole from a stream");
+    // Grows as bytes arrive, so a header that lies allocates no more than the
+    // stream holds; reads one byte past the declared size, which fromBytes() refuses.
+    while (bytes.size() <= declared) {
+        const size_t at = bytes.size();
+        bytes.resize(size_t(std::min<uint64_t>(declared + 1, at + (uint64_t(1) << 20))));
+        OCTEX_ASSIGN_OR_RETURN(const size_t n, readUpTo(in, bytes.data() + at, bytes.size() - at));
+        bytes.resize(at + n);
+        if (n == 0) break;
+    }
+    return fromBytes(std::move(bytes), name, options);
 }
 
 Result<std::unique_ptr<OctrFile>> OctrFile::fromBytes(std::vector<uint8_t> bytes, const std::string& name,
@@ -176,7 +235,6 @@ Result<std::unique_ptr<OctrFile>> OctrFile::fromBytes(std::vector<uint8_t> bytes
     impl->name = name;
     impl->options = options;
     impl->owned = std::move(bytes);
-    impl->data = impl->owned.data();
     impl->size = impl->owned.size();
     OCTEX_RETURN_IF_ERROR(openOctrDirectory(*impl).withContext(name));
     return std::unique_ptr<OctrFile>(new OctrFile(std::move(impl)));

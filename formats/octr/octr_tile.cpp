@@ -145,11 +145,12 @@ size_t DecodedTile::memoryBytes() const {
 
 namespace {
 
-Status decodeStored(const uint8_t* stored, const OctrTileEntry& entry, std::vector<uint8_t>& out) {
+Status decodeStored(std::vector<uint8_t>&& storedBytes, const OctrTileEntry& entry, std::vector<uint8_t>& out) {
     if (entry.encoding == OctrTileEncoding::Raw) {
-        out.assign(stored, stored + entry.storedBytes);
+        out = std::move(storedBytes);
         return Status::ok();
     }
+    const uint8_t* stored = storedBytes.data();
     // Exactly one zstd frame (no skippable frames), decoding to exactly decodedBytes.
     if (entry.storedBytes < 4 || le::get<uint32_t>(stored) != kZstdFrameMagic)
         return invalidData("not a zstd frame");
@@ -282,14 +283,14 @@ Status buildTile(const TileShape& s, DecodedTile& t) {
 
 }  // namespace
 
-Result<std::shared_ptr<const DecodedTile>> decodeTile(const uint8_t* stored, const OctrTileEntry& entry,
+Result<std::shared_ptr<const DecodedTile>> decodeTile(std::vector<uint8_t> stored, const OctrTileEntry& entry,
                                                       const TileShape& shape) {
-    if (XXH3_64bits(stored, entry.storedBytes) != entry.checksum) return invalidData("checksum mismatch");
+    if (XXH3_64bits(stored.data(), stored.size()) != entry.checksum) return invalidData("checksum mismatch");
     if (entry.decodedBytes > shape.maxTileBytes)
         return limitExceeded("decodes to " + str(entry.decodedBytes) + " bytes, over the limit of " +
                              str(shape.maxTileBytes));
     auto tile = std::make_shared<DecodedTile>();
-    OCTEX_RETURN_IF_ERROR(decodeStored(stored, entry, tile->bytes));
+    OCTEX_RETURN_IF_ERROR(decodeStored(std::move(stored), entry, tile->bytes));
     OCTEX_RETURN_IF_ERROR(buildTile(shape, *tile));
     return std::shared_ptr<const DecodedTile>(std::move(tile));
 }

@@ -50,10 +50,12 @@ struct DecodedTile {
     size_t memoryBytes() const;
 };
 
-/// Verifies the stored bytes against the entry's checksum, decodes them and
-/// verifies the tile's structure. InvalidData naming the fault (without the
-/// tile number, which the caller adds); LimitExceeded past maxTileBytes.
-Result<std::shared_ptr<const DecodedTile>> decodeTile(const uint8_t* stored, const OctrTileEntry& entry,
+/// Verifies the stored bytes (entry.storedBytes of them, as read from the
+/// file; a raw tile keeps the buffer) against the entry's checksum, decodes
+/// them and verifies the tile's structure. InvalidData naming the fault
+/// (without the tile number, which the caller adds); LimitExceeded past
+/// maxTileBytes.
+Result<std::shared_ptr<const DecodedTile>> decodeTile(std::vector<uint8_t> stored, const OctrTileEntry& entry,
                                                       const TileShape& shape);
 
 }  // namespace octex::octr

@@ -9,10 +9,12 @@
 // alone are a valid coarser texture. Each tile carries its own XXH3-64 in the
 // index, verified (with the tile's structure) when the tile is loaded.
 //
-// The reader maps the file (or owns a buffer, for stdin), verifies the
-// directory and decodes tile 0 when it opens; tiles 1..N are decoded on first
-// touch into node blocks (node_block.h) held in an LRU cache under a byte
-// budget. It is a TextureAccess: Samplers on any number of threads share it.
+// The reader verifies the directory and decodes tile 0 when it opens; tiles
+// 1..N are read (pread, into a buffer of their own: the file is never mapped)
+// and decoded on first touch into node blocks (node_block.h) held in an LRU
+// cache under a byte budget. A stream (stdin, a pipe) cannot be read by tiles:
+// it is read whole, under a limit. It is a TextureAccess: Samplers on any
+// number of threads share it.
 #pragma once
 
 #include <cstddef>
@@ -123,6 +125,9 @@ struct OctrReadOptions {
     /// reader allocate more than this for one tile).
     uint32_t maxTileBytes = 1u << 30;
     uint32_t maxMetadataBytes = kMaxMetadataBytes;
+    /// The largest file read() (and open() of a pipe or device) reads whole:
+    /// past it, LimitExceeded as soon as the header says so.
+    uint64_t maxStreamBytes = uint64_t(16) << 30;
 };
 
 /// An open .octr file. Thread-safe: sessions, look-ups, tile loads and the
@@ -130,16 +135,26 @@ struct OctrReadOptions {
 /// sessions made from it.
 class OctrFile final : public TextureAccess {
 public:
-    /// Maps the file at `path` (a pipe or device is read whole instead) and
-    /// verifies its directory (header, metadata, index, trailer) and tile 0.
-    /// Io naming the path when it cannot be opened, read or mapped; otherwise
-    /// the errors of fromBytes(). A mapped file must not be truncated while it
-    /// is open (the system would kill the process on a read past its end).
+    /// Opens the file at `path` and verifies its directory (header, metadata,
+    /// index, trailer) and tile 0; the file stays open and tiles are read from
+    /// it as they are needed (a pipe or device is read whole instead, as
+    /// read()). Io naming the path when it cannot be opened or read; otherwise
+    /// the errors of fromBytes(). A file truncated or replaced while open makes
+    /// the tiles read after it an error: Io "PATH: tile K: cannot read ...:
+    /// the file now ends at byte B" past its new end, or the tile's checksum
+    /// mismatch (InvalidData) where its bytes changed.
     static Result<std::unique_ptr<OctrFile>> open(const std::string& path, const OctrReadOptions& options = {});
-    /// The same over bytes it takes (stdin read whole). `name` names it in
-    /// messages. InvalidData (the message names the part and, for a tile, its
-    /// number) for a malformed, truncated or corrupt file; Unsupported for a
-    /// newer major version; LimitExceeded past the options' limits.
+    /// Reads a .octr whole from a stream (stdin, a pipe), named by in.name():
+    /// the header first, so a stream that is no .octr (or a bad header) is
+    /// refused before anything more is read, and LimitExceeded at once when
+    /// the size the header gives is over options.maxStreamBytes; then the
+    /// bytes it gives (as they arrive: a header that lies costs no more than
+    /// the stream holds). The errors of fromBytes() and the stream's (Io).
+    static Result<std::unique_ptr<OctrFile>> read(InputStream& in, const OctrReadOptions& options = {});
+    /// The same over bytes it takes. `name` names it in messages. InvalidData
+    /// (the message names the part and, for a tile, its number) for a
+    /// malformed, truncated or corrupt file; Unsupported for a newer major
+    /// version; LimitExceeded past the options' limits.
     static Result<std::unique_ptr<OctrFile>> fromBytes(std::vector<uint8_t> bytes, const std::string& name,
                                                        const OctrReadOptions& options = {});
     ~OctrFile() override;
@@ -149,7 +164,8 @@ public:
     const TextureInfo& info() const override;
     /// A session: tile 0's block (linkDepth T-1), and linked(link) loads tile
     /// link + 1 through the cache (rootDepth T, no links). A tile that fails
-    /// its checksum or structure is an error "NAME: tile K: ...".
+    /// its checksum or structure is an error "NAME: tile K: ..." (InvalidData),
+    /// and so is one that cannot be read (Io).
     std::unique_ptr<NodeSession> newSession() const override;
 
     const std::string& name() const;
