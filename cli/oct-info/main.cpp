@@ -105,17 +105,6 @@ octex::Result<std::vector<uint8_t>> readUpTo(octex::InputStream& in, size_t n) {
     return bytes;
 }
 
-/// The rest of `in`, appended to `bytes`.
-octex::Status readRest(octex::InputStream& in, std::vector<uint8_t>& bytes) {
-    for (;;) {
-        const size_t at = bytes.size();
-        bytes.resize(at + (size_t(1) << 20));
-        OCTEX_ASSIGN_OR_RETURN(const size_t n, in.read(bytes.data() + at, bytes.size() - at));
-        bytes.resize(at + n);
-        if (n == 0) return octex::Status::ok();
-    }
-}
-
 bool isRenderMagic(const std::vector<uint8_t>& b) {
     static const uint8_t kMagic[8] = {0x89, 'O', 'C', 'T', 'R', '\r', '\n', 0x1A};
     return b.size() >= 8 && std::memcmp(b.data(), kMagic, 8) == 0;
@@ -296,7 +285,7 @@ int main(int argc, char** argv) {
     CLI::App& app = cmd.app();
     app.add_option("INPUT", input, "texture file (.oct or .octr), '-' for stdin")->required();
     app.add_flag("--check", check, "verify structure and checksums (every tile of a .octr); exit 1 on any fault");
-    app.add_option("--max-memory-mb", maxMemoryMb, "refuse a tree larger than this in memory")
+    app.add_option("--max-memory-mb", maxMemoryMb, "refuse a .oct tree, or a .octr (read whole), larger than this in memory")
         ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
         ->capture_default_str();
     std::string model, mapRole;
@@ -323,9 +312,10 @@ int main(int argc, char** argv) {
         if (isRenderMagic(head)) {
             if (!model.empty()) return octex::invalidArgument("--compare-2d reads .oct files; unpack the .octr first");
             // oct-info reads every tile anyway: the whole file, from the stream already open.
-            OCTEX_RETURN_IF_ERROR(readRest(*in, head));
-            OCTEX_ASSIGN_OR_RETURN(const std::unique_ptr<octex::OctrFile> octr,
-                                   octex::OctrFile::fromBytes(std::move(head), in->name()));
+            PrefixedInputStream whole(std::move(head), *in);
+            octex::OctrReadOptions octrOptions;
+            octrOptions.maxStreamBytes = maxMemoryMb << 20;
+            OCTEX_ASSIGN_OR_RETURN(const std::unique_ptr<octex::OctrFile> octr, octex::OctrFile::read(whole, octrOptions));
             OCTEX_ASSIGN_OR_RETURN(Report report, describeOctr(*octr));
             if (check) {
                 OCTEX_RETURN_IF_ERROR(octr->verifyAllTiles());

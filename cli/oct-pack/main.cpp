@@ -15,18 +15,6 @@ namespace {
 
 std::string versionOf(uint16_t major, uint16_t minor) { return std::to_string(major) + "." + std::to_string(minor); }
 
-/// All of `in`, for a render file arriving on stdin.
-octex::Result<std::vector<uint8_t>> readAll(octex::InputStream& in) {
-    std::vector<uint8_t> bytes;
-    for (;;) {
-        const size_t at = bytes.size();
-        bytes.resize(at + (size_t(1) << 20));
-        OCTEX_ASSIGN_OR_RETURN(const size_t n, in.read(bytes.data() + at, bytes.size() - at));
-        bytes.resize(at + n);
-        if (n == 0) return bytes;
-    }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -50,7 +38,8 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, octex::kMaxDepth))
         ->excludes(unpackOpt);
     app.add_flag("--compress", compress, "store each tile (or, with --unpack, the .oct body) as a zstd frame");
-    app.add_option("--max-memory-mb", maxMemoryMb, "refuse a tree larger than this in memory")
+    app.add_option("--max-memory-mb", maxMemoryMb,
+                   "refuse a tree, or a .octr read whole from stdin, larger than this in memory")
         ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
         ->capture_default_str();
 
@@ -64,8 +53,9 @@ int main(int argc, char** argv) {
             std::unique_ptr<octex::OctrFile> file;
             if (input == "-") {
                 OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(input));
-                OCTEX_ASSIGN_OR_RETURN(std::vector<uint8_t> bytes, readAll(*in));
-                OCTEX_ASSIGN_OR_RETURN(file, octex::OctrFile::fromBytes(std::move(bytes), in->name()));
+                octex::OctrReadOptions octrOptions;
+                octrOptions.maxStreamBytes = maxMemoryMb << 20;
+                OCTEX_ASSIGN_OR_RETURN(file, octex::OctrFile::read(*in, octrOptions));
             } else {
                 ctx.noteInput(input);
                 OCTEX_ASSIGN_OR_RETURN(file, octex::OctrFile::open(input));

@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
     bool uv = false;
     int spp = 16, turntable = 0;
     double frame = 0.0;
-    uint64_t cacheMb = 1024;
+    uint64_t cacheMb = 1024, maxMemoryMb = 16384;
     CLI::App& app = cmd.app();
     app.add_option("MODEL", model, "glTF model (.gltf or .glb)")->required();
     CLI::Option* texOpt = app.add_option("--texture", texture, "octree texture (.oct or .octr) looked up at the rest pose");
@@ -132,6 +132,10 @@ int main(int argc, char** argv) {
     CLI::Option* frameOpt = app.add_option("--frame", frame, "pose the model at this time of its animations, in seconds");
     app.add_option("--camera-out", cameraOut, "save the camera used as JSON (the first frame's with --turntable)");
     app.add_option("--cache-mb", cacheMb, "memory for the tiles of a .octr texture, in MiB")
+        ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
+        ->capture_default_str();
+    app.add_option("--max-memory-mb", maxMemoryMb,
+                   "refuse a .oct texture's tree, or a .octr read whole from stdin, larger than this in memory")
         ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
         ->capture_default_str();
 
@@ -165,6 +169,8 @@ int main(int argc, char** argv) {
         } else {
             octex::TextureOpenOptions open;
             open.octr.cacheBytes = size_t(cacheMb) << 20;
+            open.octr.maxStreamBytes = maxMemoryMb << 20;
+            open.oct.limits.maxMemoryBytes = size_t(maxMemoryMb) << 20;
             OCTEX_ASSIGN_OR_RETURN(access, octex::openTextureFile(texture, open));
             const double outside = shareOutside(scene, access->info());
             if (outside > 0.0)

@@ -3,6 +3,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -27,39 +28,69 @@ private:
     OctreeAccess m_access;
 };
 
-bool isRenderFile(const uint8_t* bytes, size_t size) {
-    return size >= 8 && std::memcmp(bytes, octrwire::kMagic, 8) == 0;
+bool hasMagic(const uint8_t* bytes, size_t size, const uint8_t (&magic)[8]) {
+    return size >= 8 && std::memcmp(bytes, magic, 8) == 0;
 }
 
-/// Reads all of `file` (stdin, or a path that cannot be mapped, such as a pipe).
-Result<std::vector<uint8_t>> readAll(std::FILE* file, const std::string& name) {
-    std::vector<uint8_t> bytes;
-    uint8_t chunk[1 << 16];
-    for (;;) {
-        const size_t n = std::fread(chunk, 1, sizeof chunk, file);
-        bytes.insert(bytes.end(), chunk, chunk + n);
-        if (n < sizeof chunk) break;
-    }
-    if (std::ferror(file)) return ioError(name + ": read failed: " + std::strerror(errno));
-    return bytes;
+Status notATexture(const std::string& name) {
+    return invalidData(name + ": neither an .oct nor an .octr file (bad magic number)");
 }
+
+/// The bytes already read from a stream (its magic number), then the rest of it.
+class PrefixedInputStream final : public InputStream {
+public:
+    PrefixedInputStream(const uint8_t* head, size_t size, InputStream& rest)
+        : m_head(head), m_size(size), m_rest(rest) {}
+    Result<size_t> read(void* data, size_t n) override {
+        if (m_used < m_size) {
+            const size_t got = std::min(n, m_size - m_used);
+            std::memcpy(data, m_head + m_used, got);
+            m_used += got;
+            m_read += got;
+            return got;
+        }
+        OCTEX_ASSIGN_OR_RETURN(const size_t got, m_rest.read(data, n));
+        m_read += got;
+        return got;
+    }
+    uint64_t bytesRead() const override { return m_read; }
+    const std::string& name() const override { return m_rest.name(); }
+
+private:
+    const uint8_t* m_head;
+    size_t m_size, m_used = 0;
+    InputStream& m_rest;
+    uint64_t m_read = 0;
+};
 
 /// A .oct reader's error, named by the file (a read error already names it).
 Status octError(const Status& s, const std::string& name) {
     return s.code() == Errc::Io ? s : s.withContext(name);
 }
 
-Result<std::unique_ptr<TextureAccess>> fromBytes(std::vector<uint8_t> bytes, const std::string& name,
-                                                 const TextureOpenOptions& options, TextureFormat* format) {
-    if (isRenderFile(bytes.data(), bytes.size())) {
+/// A texture from a stream (stdin, a pipe, a device), which cannot seek: its magic
+/// number first, refused at once when it is neither format; then a .octr read whole
+/// under options.octr.maxStreamBytes, or a .oct streamed into a tree under
+/// options.oct's memory limit.
+Result<std::unique_ptr<TextureAccess>> fromStream(InputStream& in, const TextureOpenOptions& options,
+                                                  TextureFormat* format) {
+    uint8_t magic[8];
+    size_t got = 0;
+    while (got < sizeof magic) {
+        OCTEX_ASSIGN_OR_RETURN(const size_t n, in.read(magic + got, sizeof magic - got));
+        if (n == 0) break;
+        got += n;
+    }
+    PrefixedInputStream stream(magic, got, in);
+    if (hasMagic(magic, got, octrwire::kMagic)) {
         if (format) *format = TextureFormat::Octr;
-        OCTEX_ASSIGN_OR_RETURN(std::unique_ptr<OctrFile> f, OctrFile::fromBytes(std::move(bytes), name, options.octr));
+        OCTEX_ASSIGN_OR_RETURN(std::unique_ptr<OctrFile> f, OctrFile::read(stream, options.octr));
         return std::unique_ptr<TextureAccess>(std::move(f));
     }
+    if (!hasMagic(magic, got, octrwire::kEditMagic)) return notATexture(in.name());
     if (format) *format = TextureFormat::Oct;
-    MemoryInputStream in(bytes, name);
-    auto file = readOct(in, options.oct);
-    if (!file) return octError(file.status(), name);
+    auto file = readOct(stream, options.oct);
+    if (!file) return octError(file.status(), in.name());
     return std::unique_ptr<TextureAccess>(new OctTexture(std::move(file).value()));
 }
 
@@ -68,8 +99,8 @@ Result<std::unique_ptr<TextureAccess>> fromBytes(std::vector<uint8_t> bytes, con
 Result<std::unique_ptr<TextureAccess>> openTextureFile(const std::string& pathOrDash,
                                                        const TextureOpenOptions& options, TextureFormat* format) {
     if (pathOrDash == "-") {
-        OCTEX_ASSIGN_OR_RETURN(std::vector<uint8_t> bytes, readAll(stdin, "<stdin>"));
-        return fromBytes(std::move(bytes), "<stdin>", options, format);
+        FileInputStream in(stdin, "<stdin>");
+        return fromStream(in, options, format);
     }
     std::FILE* file = std::fopen(pathOrDash.c_str(), "rb");
     if (!file) return ioError(pathOrDash + ": " + std::strerror(errno));
@@ -79,15 +110,15 @@ Result<std::unique_ptr<TextureAccess>> openTextureFile(const std::string& pathOr
         std::fclose(file);
         return ioError(pathOrDash + ": is a directory");
     }
-    if (!statOk || !S_ISREG(st.st_mode)) {  // a pipe or a device: read it whole
-        auto bytes = readAll(file, pathOrDash);
+    if (!statOk || !S_ISREG(st.st_mode)) {  // a pipe or a device
+        FileInputStream in(file, pathOrDash);
+        auto texture = fromStream(in, options, format);
         std::fclose(file);
-        if (!bytes) return bytes.status();
-        return fromBytes(std::move(bytes).value(), pathOrDash, options, format);
+        return texture;
     }
     uint8_t magic[8];
     const size_t got = std::fread(magic, 1, sizeof magic, file);
-    if (isRenderFile(magic, got)) {
+    if (hasMagic(magic, got, octrwire::kMagic)) {
         std::fclose(file);
         if (format) *format = TextureFormat::Octr;
         OCTEX_ASSIGN_OR_RETURN(std::unique_ptr<OctrFile> f, OctrFile::open(pathOrDash, options.octr));
