@@ -16,6 +16,7 @@
 #include "octex/uv_shader.h"
 #include "octex_cli/command.h"
 #include "octex_cli/json_report.h"
+#include "octex_cli/number_check.h"
 
 namespace {
 
@@ -129,7 +130,8 @@ int main(int argc, char** argv) {
     app.add_option("--shading", shadingName, "unlit, or lambert (a light at the camera)")
         ->check(CLI::IsMember({"unlit", "lambert"}))
         ->capture_default_str();
-    CLI::Option* frameOpt = app.add_option("--frame", frame, "pose the model at this time of its animations, in seconds");
+    CLI::Option* frameOpt = app.add_option("--frame", frame, "pose the model at this time of its animations, in seconds")
+                                    ->check(octex::cli::finiteNumber());
     app.add_option("--camera-out", cameraOut, "save the camera used as JSON (the first frame's with --turntable)");
     app.add_option("--cache-mb", cacheMb, "memory for the tiles of a .octr texture, in MiB")
         ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
@@ -145,7 +147,6 @@ int main(int argc, char** argv) {
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         if (texture.empty() && !uv) return octex::invalidArgument("give --texture TEX or --uv");
-        if (!std::isfinite(frame)) return octex::invalidArgument("--frame must be a finite number of seconds");
         OCTEX_ASSIGN_OR_RETURN(const octex::View view, octex::parseView(viewName));
         int width = 1024, height = 1024;
         if (!size.empty()) OCTEX_RETURN_IF_ERROR(parseSize(size, width, height));
@@ -154,6 +155,7 @@ int main(int argc, char** argv) {
         if (frameOpt->count()) loadOptions.poseSeconds = frame;
         loadOptions.allowOutsidePaths = allowOutsidePaths;
         OCTEX_ASSIGN_OR_RETURN(const octex::GltfScene scene, octex::loadGltfScene(model, loadOptions));
+        for (const std::string& file : scene.files) ctx.noteInput(file);  // the model, its buffers and maps
         if (frameOpt->count() && scene.poseClamped)
             ctx.warn(model + ": --frame " + std::to_string(frame) + " s is outside the animation (0.." +
                      std::to_string(scene.animationSeconds) + " s): clamped");
@@ -171,6 +173,7 @@ int main(int argc, char** argv) {
             open.octr.cacheBytes = size_t(cacheMb) << 20;
             open.octr.maxStreamBytes = maxMemoryMb << 20;
             open.oct.limits.maxMemoryBytes = size_t(maxMemoryMb) << 20;
+            ctx.noteInput(texture);
             OCTEX_ASSIGN_OR_RETURN(access, octex::openTextureFile(texture, open));
             const double outside = shareOutside(scene, access->info());
             if (outside > 0.0)
@@ -181,6 +184,7 @@ int main(int argc, char** argv) {
 
         octex::Camera camera;
         if (!cameraPath.empty()) {
+            ctx.noteInput(cameraPath);
             OCTEX_ASSIGN_OR_RETURN(camera, octex::readCamera(cameraPath));
             if (!size.empty()) camera.width = width, camera.height = height;
         } else if (!gltfCameraName.empty()) {
@@ -204,10 +208,30 @@ int main(int argc, char** argv) {
         octex::RenderOptions options;
         options.samplesPerPixel = spp;
         options.shading = shadingName == "lambert" ? octex::Shading::Lambert : octex::Shading::Unlit;
+        // The run's outputs, committed together at the end: a failure leaves none
+        // of them. The camera file and the first frame are opened before any
+        // rendering (a missing folder fails at once); every frame is closed as
+        // soon as it is written (a long turntable holds no open files).
+        std::vector<std::unique_ptr<octex::cli::AtomicOutput>> outputs;
+        if (!cameraOut.empty()) {
+            OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(cameraOut, false));
+            const std::string text = octex::cameraJson(cameras.front());
+            OCTEX_RETURN_IF_ERROR(out->write(text.data(), text.size()));
+            OCTEX_RETURN_IF_ERROR(out->finish());
+            outputs.push_back(std::move(out));
+        }
+        auto frameOutput = [&](size_t f) { return ctx.openOutput(turntable > 0 ? framePath(output, int(f)) : output, true); };
+        OCTEX_ASSIGN_OR_RETURN(auto firstFrame, frameOutput(0));
         octex::cli::Report frames = octex::cli::Report::array();
         octex::RenderStats total;
         for (size_t f = 0; f < cameras.size(); ++f) {
-            const std::string path = turntable > 0 ? framePath(output, int(f)) : output;
+            std::unique_ptr<octex::cli::AtomicOutput> out;
+            if (f == 0) {
+                out = std::move(firstFrame);
+            } else {
+                OCTEX_ASSIGN_OR_RETURN(out, frameOutput(f));
+            }
+            const std::string path = out->name();
             octex::RenderStats stats;
             OCTEX_ASSIGN_OR_RETURN(const std::vector<float> image, renderScene.render(cameras[f], *shader, options, &stats));
             if (stats.hits == 0)
@@ -215,7 +239,11 @@ int main(int argc, char** argv) {
             if (stats.noColour > 0)
                 ctx.warn(path + ": " + std::to_string(100.0 * double(stats.noColour) / double(stats.hits)) +
                          "% of the visible surface has no colour in the texture (shown magenta)");
-            OCTEX_RETURN_IF_ERROR(octex::writeRenderImage(path, cameras[f].width, cameras[f].height, image));
+            OCTEX_ASSIGN_OR_RETURN(const std::vector<uint8_t> encoded,
+                                   octex::encodeRenderImage(path, cameras[f].width, cameras[f].height, image));
+            OCTEX_RETURN_IF_ERROR(out->write(encoded.data(), encoded.size()));
+            OCTEX_RETURN_IF_ERROR(out->finish());
+            outputs.push_back(std::move(out));
             frames.push_back({{"image", path},
                               {"rays", stats.samples},
                               {"hits", stats.hits},
@@ -225,7 +253,9 @@ int main(int argc, char** argv) {
             total.samples += stats.samples;
             total.seconds += stats.seconds;
         }
-        if (!cameraOut.empty()) OCTEX_RETURN_IF_ERROR(octex::writeCamera(cameras.front(), cameraOut));
+        std::vector<octex::cli::AtomicOutput*> set;
+        for (const auto& out : outputs) set.push_back(out.get());
+        OCTEX_RETURN_IF_ERROR(octex::cli::commitAll(set));
 
         octex::cli::Report report;
         report["model"] = model;

@@ -13,7 +13,7 @@
 
 #include "octex/camera_file.h"
 
-#include "../io/temporary_file.h"
+#include "octex/output_file.h"
 
 namespace octex {
 
@@ -173,27 +173,7 @@ Status writeCamera(const Camera& camera, const std::string& path) {
     const Status valid = camera.validate();
     if (!valid) return valid.withContext(path);
     const std::string text = cameraJson(camera);
-
-    OCTEX_ASSIGN_OR_RETURN(const TemporaryFile temporary, createTemporaryBeside(path));
-    const int fd = temporary.fd;
-    const std::string& tempPath = temporary.path;
-    auto fail = [&](const char* what, int err) {
-        ::unlink(tempPath.c_str());
-        return ioError(path + ": " + what + ": " + std::strerror(err));
-    };
-    size_t done = 0;
-    while (done < text.size()) {
-        const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
-        if (w < 0 && errno == EINTR) continue;
-        if (w <= 0) {
-            const int err = w < 0 ? errno : EIO;
-            ::close(fd);
-            return fail("cannot write", err);
-        }
-        done += static_cast<size_t>(w);
-    }
-    if (::close(fd) != 0) return fail("cannot write", errno);
-    return renameOver(tempPath, path);
+    return writeFileAtomically(path, text.data(), text.size());
 }
 
 }  // namespace octex

@@ -1,9 +1,9 @@
 // The OpenImageIO adapter (DESIGN.md §10: OIIO types stay in this file).
 #include "octex/image_io.h"
 #include "octex/channels.h"
+#include "octex/output_file.h"
 #include "encoded_image.h"
 #include "regular_file.h"
-#include "../io/temporary_file.h"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -36,37 +36,30 @@ std::string orUnknown(std::string message) {
     return message.empty() ? "unknown error" : message;
 }
 
-// Writes one image of `spec` from `pixels` (of `pixelType`) to `path`
-// through a temporary file in the same directory, renamed over `path` when
-// complete. The plugin is picked from the final name.
-Status writeThroughTemporary(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc pixelType,
-                             const void* pixels) {
+// Encodes one image of `spec` from `pixels` (of `pixelType`) in memory, in the
+// format the extension of `name` names.
+Result<std::vector<uint8_t>> encode(const std::string& name, const OIIO::ImageSpec& spec, OIIO::TypeDesc pixelType,
+                                    const void* pixels) {
     takeGlobalError();
-    std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(path);
-    if (!out) {
+    std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(name);
+    if (!out || !out->supports("ioproxy")) {
         takeGlobalError();
-        return invalidArgument(path + ": no image format for this file name");
+        return invalidArgument(name + ": no image format for this file name");
     }
-
-    Result<TemporaryFile> temporary = createTemporaryBeside(path);
-    if (!temporary) return temporary.status();
-    ::close(temporary->fd);  // OpenImageIO opens it by name
-    const std::string tempPath = temporary->path;
-
-    auto fail = [&](const std::string& what) {
-        std::string message = orUnknown(out->geterror());
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput memory(bytes);
+    if (!out->set_ioproxy(&memory) || !out->open(name, spec) || !out->write_image(pixelType, pixels) ||
+        !out->close()) {
+        const std::string message = orUnknown(out->geterror());
         takeGlobalError();
-        out.reset();
-        ::unlink(tempPath.c_str());
-        return ioError(path + ": " + what + ": " + message);
-    };
-    // The temporary's name does not end in the format's extension: open it
-    // with the plugin chosen for `path`.
-    if (!out->open(tempPath, spec)) return fail("cannot create");
-    if (!out->write_image(pixelType, pixels)) return fail("cannot write");
-    if (!out->close()) return fail("cannot write");
-    out.reset();
-    return renameOver(tempPath, path);
+        return Status(Errc::Internal, name + ": cannot encode the image: " + message);
+    }
+    return std::vector<uint8_t>(bytes.begin(), bytes.end());
+}
+
+Status writeEncoded(const std::string& path, const Result<std::vector<uint8_t>>& bytes) {
+    if (!bytes) return bytes.status();
+    return writeFileAtomically(path, bytes->data(), bytes->size());
 }
 
 // The lower-case extension of the file name in `path` (after its last '.'), or "".
@@ -86,19 +79,22 @@ uint8_t toByte(float v) { return uint8_t(std::lround(unitClamp(v) * 255.0f)); }
 
 }  // namespace
 
-Status writeImage(const Image& image, const std::string& path) {
-    OCTEX_RETURN_IF_ERROR(validateImage(image).withContext(path));
+Result<std::vector<uint8_t>> encodeImage(const Image& image, const std::string& name) {
+    OCTEX_RETURN_IF_ERROR(validateImage(image).withContext(name));
     OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::UINT8);
     spec.attribute("oiio:ColorSpace", "sRGB");
     spec.attribute("oiio:UnassociatedAlpha", 1);  // straight alpha: write the bytes as they are
-    return writeThroughTemporary(path, spec, OIIO::TypeDesc::UINT8, image.pixels.data());
+    return encode(name, spec, OIIO::TypeDesc::UINT8, image.pixels.data());
 }
 
-Status writeRenderImage(const std::string& path, int width, int height, const std::vector<float>& rgba) {
+Status writeImage(const Image& image, const std::string& path) { return writeEncoded(path, encodeImage(image, path)); }
+
+Result<std::vector<uint8_t>> encodeRenderImage(const std::string& name, int width, int height,
+                                               const std::vector<float>& rgba) {
     if (width <= 0 || height <= 0 || rgba.size() != size_t(width) * size_t(height) * 4)
-        return invalidArgument(path + ": render image of " + std::to_string(width) + "x" + std::to_string(height) +
+        return invalidArgument(name + ": render image of " + std::to_string(width) + "x" + std::to_string(height) +
                                " has " + std::to_string(rgba.size()) + " values, not width*height*4");
-    const std::string ext = lowerExtension(path);
+    const std::string ext = lowerExtension(name);
     if (ext == "png") {
         std::vector<uint8_t> bytes(rgba.size());
         for (size_t p = 0; p < rgba.size(); p += 4) {
@@ -112,14 +108,18 @@ Status writeRenderImage(const std::string& path, int width, int height, const st
         OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
         spec.attribute("oiio:ColorSpace", "sRGB");
         spec.attribute("oiio:UnassociatedAlpha", 1);  // the bytes are straight already
-        return writeThroughTemporary(path, spec, OIIO::TypeDesc::UINT8, bytes.data());
+        return encode(name, spec, OIIO::TypeDesc::UINT8, bytes.data());
     }
     if (ext == "exr") {
         OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::HALF);
         spec.attribute("oiio:ColorSpace", "lin_rec709");
-        return writeThroughTemporary(path, spec, OIIO::TypeDesc::FLOAT, rgba.data());
+        return encode(name, spec, OIIO::TypeDesc::FLOAT, rgba.data());
     }
-    return invalidArgument(path + ": cannot write a render image with this file name (.png or .exr)");
+    return invalidArgument(name + ": cannot write a render image with this file name (.png or .exr)");
+}
+
+Status writeRenderImage(const std::string& path, int width, int height, const std::vector<float>& rgba) {
+    return writeEncoded(path, encodeRenderImage(path, width, height, rgba));
 }
 
 namespace {

@@ -36,8 +36,8 @@ Result<Camera> readCamera(const std::string& path);
 /// (a non-finite number has no JSON form).
 std::string cameraJson(const Camera& camera);
 
-/// Writes cameraJson(camera) to `path` through a temporary file in the same
-/// folder, renamed into place when complete: a failure leaves no file.
+/// Writes cameraJson(camera) to `path` through an OutputFile (output_file.h):
+/// a failure leaves no file.
 /// InvalidArgument when the camera does not validate(), Io when writing fails.
 Status writeCamera(const Camera& camera, const std::string& path);
 

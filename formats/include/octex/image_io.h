@@ -7,6 +7,7 @@
 // writeRenderImage encodes a linear premultiplied render for its format.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -17,23 +18,31 @@
 
 namespace octex {
 
-/// Writes `image` to `path` in the format its extension names (".png": PNG,
-/// tagged sRGB), through a temporary file in the same directory renamed over
-/// `path` when complete: a failure leaves no partial file.
+/// The bytes of `image` encoded in the format the extension of `name` names
+/// (".png": PNG, tagged sRGB). InvalidArgument naming `name`: an invalid
+/// image, or no image format for that name.
+Result<std::vector<uint8_t>> encodeImage(const Image& image, const std::string& name);
+
+/// encodeImage(image, path) written to `path` through an OutputFile
+/// (output_file.h): a failure leaves no partial file.
 ///  - InvalidArgument: an invalid image, or no image format for that name.
-///  - Io: the file cannot be created or written.
+///  - Io: the file cannot be created or written (a full disk included).
 Status writeImage(const Image& image, const std::string& path);
 
-/// Writes a rendered image: `rgba` holds width * height pixels of
+/// Encodes a rendered image: `rgba` holds width * height pixels of
 /// premultiplied linear RGBA floats, row 0 at the top, alpha the pixel's
-/// coverage. By the extension of `path` (any case):
+/// coverage. By the extension of `name` (any case):
 ///  - ".png": 8-bit sRGB RGBA: colour un-premultiplied (0 where alpha is 0),
 ///    clamped to [0,1], sRGB-encoded and rounded; alpha linear, rounded.
 ///  - ".exr": half-float linear RGBA, premultiplied (the EXR convention).
-/// Written through a temporary file renamed over `path` when complete.
-///  - InvalidArgument: another extension, or `rgba` not width * height * 4
-///    values (width, height > 0); the message names `path`.
-///  - Io: the file cannot be created or written.
+/// InvalidArgument naming `name`: another extension, or `rgba` not
+/// width * height * 4 values (width, height > 0).
+Result<std::vector<uint8_t>> encodeRenderImage(const std::string& name, int width, int height,
+                                               const std::vector<float>& rgba);
+
+/// encodeRenderImage(path, ...) written to `path` through an OutputFile: a
+/// failure leaves no partial file. Errors as encodeRenderImage, and Io when
+/// the file cannot be created or written (a full disk included).
 Status writeRenderImage(const std::string& path, int width, int height, const std::vector<float>& rgba);
 
 /// An image read for comparison, and how many channels its file had.
