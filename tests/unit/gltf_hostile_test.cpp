@@ -240,7 +240,7 @@ TEST(GltfHostile, BuffersAreNotLookedForInTheCurrentFolder) {
     ASSERT_TRUE(fs::exists("CMakeLists.txt"));
     ScratchDir dir;
     writeFile(dir.file("m.gltf"), triangleGltf("CMakeLists.txt"));
-    expectRefused(loadGltfScene(dir.file("m.gltf")).status(), dir.file("m.gltf"), "CMakeLists.txt");
+    expectRefused(loadGltfScene(dir.file("m.gltf")).status(), dir.file("m.gltf"), "File not found : CMakeLists.txt");
 }
 
 TEST(GltfHostile, NonRegularFilesAreRefused) {
