@@ -1,4 +1,8 @@
+// The pass over a glTF's JSON before tinygltf parses it (see gltf_validate.h).
 #include "gltf_validate.h"
+
+#include "../io/json_nesting.h"
+#include "../io/little_endian.h"
 
 #include "gltf_uri.h"
 
@@ -20,22 +24,18 @@ constexpr int64_t kMaxCount = int64_t(1) << 32;    // accessor element counts
 
 // ---- the container ------------------------------------------------------
 
-uint32_t littleEndian32(const unsigned char* p) {
-    return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
-}
-
 /// The JSON text of a .gltf (the whole file) or of a .glb (its JSON chunk).
 Result<std::string_view> jsonText(const std::vector<unsigned char>& file) {
     const char* text = reinterpret_cast<const char*>(file.data());
     if (file.size() < 4 || std::memcmp(file.data(), "glTF", 4) != 0) return std::string_view(text, file.size());
     if (file.size() < 20) return invalidData("GLB: the file ends inside its 20-byte header");
-    const uint32_t version = littleEndian32(file.data() + 4);
+    const uint32_t version = le::get<uint32_t>(file.data() + 4);
     if (version != 2) return invalidData("GLB: container version " + std::to_string(version) + " is not 2");
-    const uint32_t length = littleEndian32(file.data() + 8);
+    const uint32_t length = le::get<uint32_t>(file.data() + 8);
     if (length > file.size() || length < 20)
         return invalidData("GLB: the header's length " + std::to_string(length) + " does not fit the file's " +
                            std::to_string(file.size()) + " bytes");
-    const uint32_t chunkLength = littleEndian32(file.data() + 12);
+    const uint32_t chunkLength = le::get<uint32_t>(file.data() + 12);
     if (std::memcmp(file.data() + 16, "JSON", 4) != 0) return invalidData("GLB: the first chunk is not JSON");
     if (chunkLength > length - 20) return invalidData("GLB: the JSON chunk ends past the file's length");
     return std::string_view(text + 20, chunkLength);
@@ -43,24 +43,8 @@ Result<std::string_view> jsonText(const std::vector<unsigned char>& file) {
 
 /// InvalidData when arrays and objects nest deeper than kMaxJsonNesting.
 Status checkNesting(std::string_view text) {
-    int depth = 0;
-    bool inString = false, escaped = false;
-    for (const char c : text) {
-        if (inString) {
-            if (escaped) escaped = false;
-            else if (c == '\\') escaped = true;
-            else if (c == '"') inString = false;
-        } else if (c == '"') {
-            inString = true;
-        } else if (c == '[' || c == '{') {
-            if (++depth > kMaxJsonNesting)
-                return invalidData("the JSON nests arrays and objects deeper than " +
-                                   std::to_string(kMaxJsonNesting) + " levels");
-        } else if (c == ']' || c == '}') {
-            --depth;
-        }
-    }
-    return Status::ok();
+    if (!jsonNestsDeeperThan(text, kMaxJsonNesting)) return Status::ok();
+    return invalidData("the JSON nests arrays and objects deeper than " + std::to_string(kMaxJsonNesting) + " levels");
 }
 
 // ---- fields ---------------------------------------------------------------

@@ -1,6 +1,8 @@
 // Canonical metadata JSON: sorted keys, compact, the layout member derived from the header.
 #include "oct_metadata.h"
 
+#include "../io/json_nesting.h"
+
 #include <nlohmann/json.hpp>
 
 namespace octex {
@@ -10,24 +12,6 @@ namespace {
 // nlohmann's parser and dump() recurse per level: refuse deep nesting before parsing.
 constexpr int kMaxNesting = 64;
 
-bool nestsTooDeep(const std::string& text) {
-    int depth = 0;
-    bool inString = false, escaped = false;
-    for (const char ch : text) {
-        if (inString) {
-            if (escaped) escaped = false;
-            else if (ch == '\\') escaped = true;
-            else if (ch == '"') inString = false;
-        } else if (ch == '"') {
-            inString = true;
-        } else if (ch == '{' || ch == '[') {
-            if (++depth > kMaxNesting) return true;
-        } else if (ch == '}' || ch == ']') {
-            --depth;
-        }
-    }
-    return false;
-}
 
 nlohmann::json layoutJson(const ChannelLayout& l) {
     return {{"channels", l.channels},
@@ -39,7 +23,7 @@ nlohmann::json layoutJson(const ChannelLayout& l) {
 }  // namespace
 
 Result<std::string> canonicalOctMetadata(const std::string& metadata, const ChannelLayout& layout) {
-    if (nestsTooDeep(metadata))
+    if (jsonNestsDeeperThan(metadata, kMaxNesting))
         return invalidArgument("metadata nests deeper than " + std::to_string(kMaxNesting) + " levels");
     nlohmann::json j = nlohmann::json::parse(metadata.empty() ? "{}" : metadata, nullptr, false);
     if (j.is_discarded() || !j.is_object()) return invalidArgument("metadata is not a JSON object");
@@ -52,7 +36,7 @@ Result<std::string> canonicalOctMetadata(const std::string& metadata, const Chan
 }
 
 Status checkOctMetadata(const std::string& metadata, const ChannelLayout& layout) {
-    if (nestsTooDeep(metadata))
+    if (jsonNestsDeeperThan(metadata, kMaxNesting))
         return invalidData("metadata nests deeper than " + std::to_string(kMaxNesting) + " levels");
     const nlohmann::json j = nlohmann::json::parse(metadata, nullptr, false);
     if (j.is_discarded()) return invalidData("metadata is not valid JSON");
