@@ -67,40 +67,11 @@ Report describe(const std::string& name, const octex::OctFile& f) {
     return r;
 }
 
-/// Replays the bytes read to tell the format, then reads on from the stream.
-class PrefixedInputStream final : public octex::InputStream {
-public:
-    PrefixedInputStream(std::vector<uint8_t> prefix, octex::InputStream& rest)
-        : m_prefix(std::move(prefix)), m_rest(rest) {}
-    octex::Result<size_t> read(void* data, size_t n) override {
-        if (m_pos < m_prefix.size()) {
-            const size_t take = std::min(n, m_prefix.size() - m_pos);
-            std::memcpy(data, m_prefix.data() + m_pos, take);
-            m_pos += take;
-            return take;
-        }
-        OCTEX_ASSIGN_OR_RETURN(const size_t got, m_rest.read(data, n));
-        m_pos += got;
-        return got;
-    }
-    uint64_t bytesRead() const override { return m_pos; }
-    const std::string& name() const override { return m_rest.name(); }
-
-private:
-    std::vector<uint8_t> m_prefix;
-    octex::InputStream& m_rest;
-    uint64_t m_pos = 0;
-};
 
 /// Up to n bytes from the start of `in`.
-octex::Result<std::vector<uint8_t>> readUpTo(octex::InputStream& in, size_t n) {
+octex::Result<std::vector<uint8_t>> readHead(octex::InputStream& in, size_t n) {
     std::vector<uint8_t> bytes(n);
-    size_t got = 0;
-    while (got < n) {
-        OCTEX_ASSIGN_OR_RETURN(const size_t r, in.read(bytes.data() + got, n - got));
-        if (r == 0) break;
-        got += r;
-    }
+    OCTEX_ASSIGN_OR_RETURN(const size_t got, octex::readUpTo(in, bytes.data(), n));
     bytes.resize(got);
     return bytes;
 }
@@ -308,11 +279,11 @@ int main(int argc, char** argv) {
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(input));
-        OCTEX_ASSIGN_OR_RETURN(std::vector<uint8_t> head, readUpTo(*in, 8));
+        OCTEX_ASSIGN_OR_RETURN(std::vector<uint8_t> head, readHead(*in, 8));
         if (isRenderMagic(head)) {
             if (!model.empty()) return octex::invalidArgument("--compare-2d reads .oct files; unpack the .octr first");
             // oct-info reads every tile anyway: the whole file, from the stream already open.
-            PrefixedInputStream whole(std::move(head), *in);
+            octex::PrefixedInputStream whole(std::move(head), *in);
             octex::OctrReadOptions octrOptions;
             octrOptions.maxStreamBytes = maxMemoryMb << 20;
             OCTEX_ASSIGN_OR_RETURN(const std::unique_ptr<octex::OctrFile> octr, octex::OctrFile::read(whole, octrOptions));
@@ -324,7 +295,7 @@ int main(int argc, char** argv) {
             octex::cli::printReport(ctx, report, {"metadata"});
             return octex::Status::ok();
         }
-        PrefixedInputStream stream(std::move(head), *in);
+        octex::PrefixedInputStream stream(std::move(head), *in);
         octex::OctReadOptions options;
         options.limits.maxMemoryBytes = size_t(maxMemoryMb) << 20;
         auto file = octex::readOct(stream, options);

@@ -181,21 +181,6 @@ Result<std::unique_ptr<OctrFile>> OctrFile::open(const std::string& path, const 
     return std::unique_ptr<OctrFile>(new OctrFile(std::move(impl)));
 }
 
-namespace {
-
-/// Reads up to n bytes, fewer only at the end of the stream.
-Result<size_t> readUpTo(InputStream& in, uint8_t* out, size_t n) {
-    size_t got = 0;
-    while (got < n) {
-        OCTEX_ASSIGN_OR_RETURN(const size_t r, in.read(out + got, n - got));
-        if (r == 0) break;
-        got += r;
-    }
-    return got;
-}
-
-}  // namespace
-
 Result<std::unique_ptr<OctrFile>> OctrFile::read(InputStream& in, const OctrReadOptions& options) {
     const std::string& name = in.name();
     std::vector<uint8_t> bytes(octrwire::kHeaderSize);

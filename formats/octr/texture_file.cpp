@@ -36,32 +36,6 @@ Status notATexture(const std::string& name) {
     return invalidData(name + ": neither an .oct nor an .octr file (bad magic number)");
 }
 
-/// The bytes already read from a stream (its magic number), then the rest of it.
-class PrefixedInputStream final : public InputStream {
-public:
-    PrefixedInputStream(const uint8_t* head, size_t size, InputStream& rest)
-        : m_head(head), m_size(size), m_rest(rest) {}
-    Result<size_t> read(void* data, size_t n) override {
-        if (m_used < m_size) {
-            const size_t got = std::min(n, m_size - m_used);
-            std::memcpy(data, m_head + m_used, got);
-            m_used += got;
-            m_read += got;
-            return got;
-        }
-        OCTEX_ASSIGN_OR_RETURN(const size_t got, m_rest.read(data, n));
-        m_read += got;
-        return got;
-    }
-    uint64_t bytesRead() const override { return m_read; }
-    const std::string& name() const override { return m_rest.name(); }
-
-private:
-    const uint8_t* m_head;
-    size_t m_size, m_used = 0;
-    InputStream& m_rest;
-    uint64_t m_read = 0;
-};
 
 /// A .oct reader's error, named by the file (a read error already names it).
 Status octError(const Status& s, const std::string& name) {
@@ -75,13 +49,8 @@ Status octError(const Status& s, const std::string& name) {
 Result<std::unique_ptr<TextureAccess>> fromStream(InputStream& in, const TextureOpenOptions& options,
                                                   TextureFormat* format) {
     uint8_t magic[8];
-    size_t got = 0;
-    while (got < sizeof magic) {
-        OCTEX_ASSIGN_OR_RETURN(const size_t n, in.read(magic + got, sizeof magic - got));
-        if (n == 0) break;
-        got += n;
-    }
-    PrefixedInputStream stream(magic, got, in);
+    OCTEX_ASSIGN_OR_RETURN(const size_t got, readUpTo(in, magic, sizeof magic));
+    PrefixedInputStream stream(std::vector<uint8_t>(magic, magic + got), in);
     if (hasMagic(magic, got, octrwire::kMagic)) {
         if (format) *format = TextureFormat::Octr;
         OCTEX_ASSIGN_OR_RETURN(std::unique_ptr<OctrFile> f, OctrFile::read(stream, options.octr));

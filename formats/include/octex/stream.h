@@ -39,6 +39,26 @@ public:
     virtual const std::string& name() const = 0;
 };
 
+/// Reads up to n bytes into `data`: fewer only at the end of the stream.
+Result<size_t> readUpTo(InputStream& in, void* data, size_t n);
+
+/// Bytes already read from a stream (its magic number, to tell its format),
+/// then the rest of the stream: a reader sees the stream from its start.
+class PrefixedInputStream final : public InputStream {
+public:
+    /// `rest` must outlive this stream.
+    PrefixedInputStream(std::vector<uint8_t> prefix, InputStream& rest)
+        : m_prefix(std::move(prefix)), m_rest(rest) {}
+    Result<size_t> read(void* data, size_t n) override;
+    uint64_t bytesRead() const override { return m_read; }
+    const std::string& name() const override { return m_rest.name(); }
+
+private:
+    std::vector<uint8_t> m_prefix;
+    InputStream& m_rest;
+    uint64_t m_read = 0;
+};
+
 /// Writes to a vector.
 class MemoryOutputStream final : public OutputStream {
 public:
