@@ -37,12 +37,17 @@ std::string baseOf(const std::string& path) {
 }
 
 /// `path` with every symbolic link followed to what it finally names (which
-/// may not exist yet: a dangling link names the file to create).
+/// may not exist yet: a dangling link names the file to create). A link to a
+/// device, FIFO or socket is kept as it is: open() follows it, and the kernel's
+/// own links (/dev/stdout to "pipe:[N]") have no path to follow.
 Result<std::string> followLinks(const std::string& path) {
     std::string current = path;
     for (int hop = 0; hop < kMaxSymlinkHops; ++hop) {
         struct stat st;
         if (::lstat(current.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return current;
+        struct stat named;
+        if (::stat(current.c_str(), &named) == 0 && !S_ISREG(named.st_mode) && !S_ISDIR(named.st_mode))
+            return current;
         std::vector<char> target(size_t(st.st_size > 0 ? st.st_size : PATH_MAX) + 1);
         const ssize_t n = ::readlink(current.c_str(), target.data(), target.size() - 1);
         if (n < 0) return systemError(path, "cannot read the symbolic link", errno);

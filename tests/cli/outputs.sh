@@ -101,6 +101,12 @@ reader=$!
 wait "$reader"
 cmp -s "$tmp/from-fifo.oct" "$tmp/t.oct" || fail "the FIFO's reader did not get the texture"
 [ -p "$tmp/fifo" ] || fail "the FIFO was replaced"
+# /dev/stdout: the kernel's link to a pipe is written in place; to a file, that file is replaced.
+"$bin/uv2oct" "$tmp/s.gltf" --depth 5 -o /dev/stdout 2>"$tmp/err" | cat >"$tmp/via-pipe.oct" || fail "-o /dev/stdout to a pipe: $(cat "$tmp/err")"
+cmp -s "$tmp/via-pipe.oct" "$tmp/t.oct" || fail "-o /dev/stdout to a pipe: wrong bytes"
+"$bin/uv2oct" "$tmp/s.gltf" --depth 5 -o /dev/stdout >"$tmp/via-file.oct" 2>"$tmp/err" || fail "-o /dev/stdout to a file: $(cat "$tmp/err")"
+cmp -s "$tmp/via-file.oct" "$tmp/t.oct" || fail "-o /dev/stdout to a file: wrong bytes"
+[ -L /dev/stdout ] || [ -c /dev/stdout ] || fail "/dev/stdout was replaced"
 mkdir "$tmp/real"
 ln -s real/target.oct "$tmp/link.oct"
 "$bin/uv2oct" "$tmp/s.gltf" --depth 5 -o "$tmp/link.oct" 2>"$tmp/err" || fail "uv2oct -o a dangling link: $(cat "$tmp/err")"
