@@ -22,7 +22,7 @@ Status OctrFile::Impl::readAt(uint64_t offset, size_t n, uint8_t* out) const {
         if (offset > owned.size() || n > owned.size() - offset)
             return ioError("cannot read " + std::to_string(n) + " bytes at byte " + std::to_string(offset) +
                            ": past the end of the bytes");
-        std::memcpy(out, owned.data() + offset, n);
+        if (n) std::memcpy(out, owned.data() + offset, n);
         return Status::ok();
     }
     for (size_t done = 0; done < n;) {

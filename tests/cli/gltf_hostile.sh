@@ -19,13 +19,18 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 [ -f "$tmp/s.bin" ] && [ -f "$tmp/s_baseColor.png" ] || fail "the sample asset is not s.gltf + s.bin + s_baseColor.png"
 "$bin/uv2oct" "$tmp/s.gltf" -o "$tmp/ref.oct" --depth 6 2>/dev/null || fail "the sample asset does not convert"
 
+# Tools run under an address-space cap, so an allocation sized from a lying count
+# fails; sanitizer builds reserve more than that up front, so they run uncapped.
+cap=1500000
+(ulimit -v "$cap"; "$bin/uv2oct" --version) >/dev/null 2>&1 || cap=unlimited
+
 # expect CODE WHAT PATTERN TOOL ARGS...: exit CODE, one stderr line matching PATTERN, no output left.
 expect() {
     local code=$1 what=$2 pattern=$3 tool=$4
     shift 4
     rm -f "$tmp/out.oct" "$tmp/out.png"
     local rc=0
-    (ulimit -v 1500000; timeout 60 "$bin/$tool" "$@" >"$tmp/stdout" 2>"$tmp/stderr") || rc=$?
+    (ulimit -v "$cap"; timeout 60 "$bin/$tool" "$@" >"$tmp/stdout" 2>"$tmp/stderr") || rc=$?
     [ "$rc" = "$code" ] || fail "$what ($tool): exit $rc, wanted $code: $(cat "$tmp/stderr")"
     [ "$(wc -l <"$tmp/stderr")" = 1 ] || fail "$what ($tool): wanted one line on stderr, got: $(cat "$tmp/stderr")"
     grep -Eq -- "$pattern" "$tmp/stderr" || fail "$what ($tool): '$pattern' not in: $(cat "$tmp/stderr")"

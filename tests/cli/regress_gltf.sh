@@ -16,6 +16,11 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 models=(tests/data/regress/gltf/*.gltf)
 [ -e "${models[0]}" ] || fail "no regression inputs in tests/data/regress/gltf"
 
+# Tools run under an address-space cap, so an allocation sized from a lying count
+# fails; sanitizer builds reserve more than that up front, so they run uncapped.
+cap=1500000
+(ulimit -v "$cap"; "$bin/uv2oct" --version) >/dev/null 2>&1 || cap=unlimited
+
 for model in "${models[@]}"; do
     name=$(basename "$model")
     for flag in "" --allow-outside-paths; do
@@ -28,7 +33,7 @@ for model in "${models[@]}"; do
             esac
             [ -z "$flag" ] || args+=("$flag")
             rc=0
-            (ulimit -v 1500000; timeout 60 "$bin/$tool" "${args[@]}" >/dev/null 2>"$tmp/err") || rc=$?
+            (ulimit -v "$cap"; timeout 60 "$bin/$tool" "${args[@]}" >/dev/null 2>"$tmp/err") || rc=$?
             what="$name: $tool${flag:+ $flag}"
             [ "$rc" = 1 ] || fail "$what: exit $rc, wanted 1 (124: a hang; 134/139: a crash): $(head -c 400 "$tmp/err")"
             [ "$(wc -l <"$tmp/err")" = 1 ] || fail "$what: wanted one line on stderr: $(head -c 400 "$tmp/err")"

@@ -23,12 +23,17 @@ head[112:120] = struct.pack("<Q", 1 << 40)
 open(f"{tmp}/lying.head", "wb").write(head)
 PY
 
+# Tools run under an address-space cap, so an allocation sized from a lying count
+# fails; sanitizer builds reserve more than that up front, so they run uncapped.
+cap=2000000
+(ulimit -v "$cap"; "$bin/oct-sample" --version) >/dev/null 2>&1 || cap=unlimited
+
 # refused NAME COMMAND...: exit 1 within 20 s under 2 GB of address space, one stderr
 # line naming <stdin> (or the pipe).
 refused() {
     local name=$1 rc=0
     shift
-    (ulimit -v 2000000; timeout 20 "$@") 2>"$tmp/err" || rc=$?
+    (ulimit -v "$cap"; timeout 20 "$@") 2>"$tmp/err" || rc=$?
     [ "$rc" -eq 1 ] || { cat "$tmp/err" >&2; fail "$name: exit $rc, not 1"; }
     [ "$(wc -l <"$tmp/err")" -eq 1 ] || { cat "$tmp/err" >&2; fail "$name: not one line on stderr"; }
 }

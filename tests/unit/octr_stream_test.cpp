@@ -123,7 +123,7 @@ public:
         m_writer = std::thread([this, prefix = std::move(prefix), fill] {
             std::FILE* f = std::fopen(m_path.c_str(), "wb");
             if (!f) return;
-            std::fwrite(prefix.data(), 1, prefix.size(), f);
+            if (!prefix.empty()) std::fwrite(prefix.data(), 1, prefix.size(), f);
             const std::vector<uint8_t> chunk(1 << 16, fill);
             // Until the reader closes its end (EPIPE), at most 4 GiB.
             while (std::fwrite(chunk.data(), 1, chunk.size(), f) == chunk.size() && m_written < (uint64_t(1) << 32))
