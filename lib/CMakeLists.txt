@@ -1,6 +1,24 @@
 # octex_core: the octree and its algorithms. Pure C++: no file formats, no CLI (DESIGN.md §10).
 configure_file(include/octex/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/octex/version.h @ONLY)
-file(GLOB OCTEX_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+# lib/src by subsystem (docs/DESIGN.md §10); the public headers stay flat in include/octex.
+set(OCTEX_CORE_SUBSYSTEMS
+  core      # cells, channels, the octree, its assembler and its build from cells
+  lookup    # the look-ups: the descents and the B-spline reconstruction
+  geometry  # meshes, triangle-box tests, rasterizing, surface sampling, cameras
+  image     # 2D maps in memory and their sampling, image comparison
+  ops       # whole-tree operations: UV baking, adaptive merging, mip values
+  render    # the one Embree user: ray-traced frames of a textured model
+  assets    # generated inputs: the sample asset, procedural textures
+)
+set(OCTEX_CORE_SOURCES)
+foreach(subsystem ${OCTEX_CORE_SUBSYSTEMS})
+  file(GLOB subsystem_sources CONFIGURE_DEPENDS src/${subsystem}/*.cpp)
+  list(APPEND OCTEX_CORE_SOURCES ${subsystem_sources})
+endforeach()
+file(GLOB stray_sources CONFIGURE_DEPENDS src/*.cpp)
+if(stray_sources)
+  message(FATAL_ERROR "lib/src/*.cpp belongs in a subsystem folder (lib/CMakeLists.txt): ${stray_sources}")
+endif()
 add_library(octex_core ${OCTEX_CORE_SOURCES})
 add_library(octex::core ALIAS octex_core)
 set_target_properties(octex_core PROPERTIES EXPORT_NAME core OUTPUT_NAME octex_core)

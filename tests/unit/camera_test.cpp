@@ -1,4 +1,4 @@
-// Cameras (lib/src/camera.cpp) and the camera JSON file (formats/camera/camera_json.cpp):
+// Cameras (lib/src/geometry/camera.cpp) and the camera JSON file (formats/camera/camera_json.cpp):
 // ray geometry, framing and turntables as properties over random cameras, exact JSON round
 // trips, and refusal of every kind of malformed file.
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // A slow, direct model of the look-up's definitions (DESIGN.md §3, lookup.h), for tests only.
 //
-// It shares no code with lib/src/lookup.cpp: the texture is a map of cells, a
+// It shares no code with lib/src/lookup/: the texture is a map of cells, a
 // virtual cell is computed recursively from the refinement mask of the
 // B-spline (derived here from its two-scale relation, not copied from the
 // header's weights), the finish is the cardinal B-spline by Cox–de Boor, all
