@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 
+#include "octex/refinement.h"
 #include "value_decoder.h"
 
 namespace octex {
@@ -68,9 +69,9 @@ struct ChildSets {
 };
 constexpr ChildSets kChildSets{};
 
-// The refinement of the degree-(N-1) B-spline per axis: 3/4, 1/4 (N = 3) or
-// 10/16, 5/16, 1/16 (N = 5), the largest weight on the main parent, the next
-// on the parent toward the child's side.
+// The refinement of the degree-(N-1) B-spline per axis (refinement.h): the
+// largest weight on the main parent, the next on the parent toward the
+// child's side.
 template <int N>
 AxisTable<N> makeAxisTable() {
     constexpr int R = N / 2;
@@ -85,16 +86,10 @@ AxisTable<N> makeAxisTable() {
             AxisChild& a = t.child[b][i];
             a.main = main;
             a.parity = parity;
-            if (N == 3) {
-                a.taps = 2;
-                a.tap[0] = {main, 0.75f};
-                a.tap[1] = {main + toward, 0.25f};
-            } else {
-                a.taps = 3;
-                a.tap[0] = {main, 10.0f / 16.0f};
-                a.tap[1] = {main + toward, 5.0f / 16.0f};
-                a.tap[2] = {main - toward, 1.0f / 16.0f};
-            }
+            using Weights = RefinementWeights<N>;
+            const int parents[3] = {main, main + toward, main - toward};
+            a.taps = Weights::kTaps;
+            for (int k = 0; k < Weights::kTaps; ++k) a.tap[k] = {parents[k], Weights::kWeight[k]};
             // Kids of one main parent are consecutive.
             if (i == 0 || t.group[b][g - 1].main != main)
                 t.group[b][g++] = {main, i, 1, 0u};

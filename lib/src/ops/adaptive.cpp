@@ -15,6 +15,7 @@
 #include "octex/lookup.h"
 #include "octex/mip.h"
 #include "octex/rasterize.h"
+#include "octex/refinement.h"
 
 namespace octex {
 
@@ -154,7 +155,9 @@ bool Merger::valuesReproduced(const Octree& tree, const Candidate& cand) const {
         double sum[4] = {}, cov = 0.0;
         for (int t = 0; t < 8; ++t) {
             const int o[3] = {(t & 1) ? side[0] : 0, (t & 2) ? side[1] : 0, (t & 4) ? side[2] : 0};
-            const double w = ((t & 1) ? 0.25 : 0.75) * ((t & 2) ? 0.25 : 0.75) * ((t & 4) ? 0.25 : 0.75);
+            constexpr const float* kW = RefinementWeights<3>::kWeight;  // [0] main, [1] toward
+            const double w = double(kW[(t & 1) ? 1 : 0]) * double(kW[(t & 2) ? 1 : 0]) *
+                             double(kW[(t & 4) ? 1 : 0]);
             const int slot = (o[0] + 1) + 3 * (o[1] + 1) + 9 * (o[2] + 1);
             if (coverage[slot] == 0.0f) continue;
             for (int ch = 0; ch < m_channels; ++ch) sum[ch] += w * double(value[slot][ch]);
