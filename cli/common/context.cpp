@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "input_file.h"
+#include "octex_cli/exit_codes.h"
 #include "input_files.h"
 #include "stderr_line.h"
 
@@ -45,9 +46,9 @@ Result<std::unique_ptr<InputStream>> Context::openInput(const std::string& path,
         noteInput(path);
         return detail::openInputFile(path);
     }
-    if (m_stdinOpened) return invalidArgument("stdin ('-') given as more than one input");
+    if (m_stdinOpened) return usageError("stdin ('-') given as more than one input");
     if (binary && ::isatty(STDIN_FILENO) == 1)
-        return invalidArgument("refusing to read binary data from a terminal");
+        return usageError("refusing to read binary data from a terminal");
     m_stdinOpened = true;
     m_inputs->note("<stdin>", regularFileIdentity(STDIN_FILENO));
     return std::unique_ptr<InputStream>(new FileInputStream(stdin, "<stdin>"));
@@ -58,10 +59,11 @@ void Context::noteInput(const std::string& path) {
 }
 
 Result<std::unique_ptr<AtomicOutput>> Context::openOutput(const std::string& path, bool binary) {
+    if (path.empty()) return usageError("an output path is empty");
     if (path != "-") return AtomicOutput::create(path, *m_inputs);
-    if (m_stdoutOpened) return invalidArgument("stdout ('-') given as more than one output");
+    if (m_stdoutOpened) return usageError("stdout ('-') given as more than one output");
     if (binary && ::isatty(STDOUT_FILENO) == 1)
-        return invalidArgument("refusing to write binary data to a terminal; use -o FILE");
+        return usageError("refusing to write binary data to a terminal; use -o FILE");
     m_stdoutOpened = true;
     return AtomicOutput::toStdout();
 }

@@ -7,7 +7,8 @@ int exitCodeFor(const Status& status) {
     switch (status.code()) {
     case Errc::Ok: return kExitOk;
     case Errc::Io: return kExitSystem;
-    case Errc::InvalidArgument: return kExitUsage;
+    case Errc::Usage: return kExitUsage;
+    case Errc::InvalidArgument:  // a value the tool passed the library unchecked: its bug
     case Errc::InvalidData:
     case Errc::Unsupported:
     case Errc::LimitExceeded:

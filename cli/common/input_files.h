@@ -16,7 +16,7 @@ public:
     /// Records the file `name` (a path, or "<stdin>") with identity `id`; nullopt is ignored.
     void note(const std::string& name, const std::optional<FileIdentity>& id);
 
-    /// InvalidArgument when `id` is one of the inputs: writing the output
+    /// Usage when `id` is one of the inputs: writing the output
     /// `output` would replace it. Ok for nullopt (a file that does not exist yet).
     Status checkNotInput(const std::string& output, const std::optional<FileIdentity>& id) const;
 

@@ -214,13 +214,13 @@ int main(int argc, char** argv) {
         app.get_footer());
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
-        if (a == "-" && b == "-") return octex::invalidArgument("A and B cannot both be stdin");
+        if (a == "-" && b == "-") return octex::cli::usageError("A and B cannot both be stdin");
         Report report;
         if (mesh.empty()) {
             for (const std::string* path : {&a, &b}) {
-                if (*path == "-") return octex::invalidArgument("images cannot be read from stdin: name a file");
+                if (*path == "-") return octex::cli::usageError("images cannot be read from stdin: name a file");
                 if (isTextureName(*path))
-                    return octex::invalidArgument(*path + ": comparing textures needs --mesh MODEL.gltf");
+                    return octex::cli::usageError(*path + ": comparing textures needs --mesh MODEL.gltf");
             }
             OCTEX_ASSIGN_OR_RETURN(report, diffImageFiles(ctx, a, b, threshold));
         } else {

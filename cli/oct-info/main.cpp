@@ -281,7 +281,7 @@ int main(int argc, char** argv) {
         OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(input));
         OCTEX_ASSIGN_OR_RETURN(std::vector<uint8_t> head, readHead(*in, 8));
         if (isRenderMagic(head)) {
-            if (!model.empty()) return octex::invalidArgument("--compare-2d reads .oct files; unpack the .octr first");
+            if (!model.empty()) return octex::cli::usageError("--compare-2d reads .oct files; unpack the .octr first");
             // oct-info reads every tile anyway: the whole file, from the stream already open.
             octex::PrefixedInputStream whole(std::move(head), *in);
             octex::OctrReadOptions octrOptions;
@@ -307,7 +307,7 @@ int main(int argc, char** argv) {
             if (role.empty()) {
                 role = octex::toString(file->header.layout.role);
                 if (kMapRoles.find(role) == kMapRoles.end())
-                    return octex::invalidArgument(in->name() + ": the texture's role is '" + role +
+                    return octex::cli::usageError(in->name() + ": the texture's role is '" + role +
                                                   "'; name the maps to compare with --map");
             }
             OCTEX_ASSIGN_OR_RETURN(report["compare_2d"], compare2d(*file, model, role, allowOutsidePaths));

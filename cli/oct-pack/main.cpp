@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
             if (!file) return file.status().withContext(in->name());
             octex::Octree& tree = file->tree;
             if (tileDepth > tree.maxDepth())
-                return octex::invalidArgument("--tile-depth " + std::to_string(tileDepth) + " is over " +
+                return octex::cli::usageError("--tile-depth " + std::to_string(tileDepth) + " is over " +
                                               in->name() + "'s maximum depth " + std::to_string(tree.maxDepth()));
             const size_t computed = octex::computeMipValues(tree);
             octex::OctrWriteOptions options;

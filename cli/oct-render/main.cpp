@@ -25,7 +25,7 @@ octex::Status parseSize(const std::string& text, int& width, int& height) {
     unsigned w = 0, h = 0;
     char rest = 0;
     if (std::sscanf(text.c_str(), "%ux%u%c", &w, &h, &rest) != 2 || w < 1 || h < 1 || w > 32768 || h > 32768)
-        return octex::invalidArgument("--size " + text + ": expected WxH, each 1..32768");
+        return octex::cli::usageError("--size " + text + ": expected WxH, each 1..32768");
     width = int(w);
     height = int(h);
     return octex::Status::ok();
@@ -113,13 +113,26 @@ int main(int argc, char** argv) {
     CLI::Option* texOpt = app.add_option("--texture", texture, "octree texture (.oct or .octr) looked up at the rest pose");
     CLI::Option* uvOpt = app.add_flag("--uv", uv, "shade with the model's own baseColor maps through its UVs instead");
     texOpt->excludes(uvOpt);
-    app.add_option("-o,--output", output, "image to write: .png (8-bit sRGB) or .exr (half, linear)")->required();
+    app.add_option("-o,--output", output, "image to write: .png (8-bit sRGB) or .exr (half, linear)")
+        ->required()
+        ->check(CLI::Validator(
+            [](std::string& name) {
+                if (name.empty()) return std::string("an output path is empty");
+                return octex::isRenderImageName(name) ? std::string() : name + ": not a .png or .exr name";
+            },
+            "FILE.png|FILE.exr"));
     std::string gltfCameraName;
     CLI::Option* camOpt = app.add_option("--camera", cameraPath, "camera JSON (formats/camera/SPEC.md)");
     CLI::Option* gltfCamOpt =
             app.add_option("--gltf-camera", gltfCameraName, "one of the model's own cameras, by name or index")
                     ->excludes(camOpt);
     app.add_option("--view", viewName, "automatic framing: front, back, left, right, top, bottom, iso")
+        ->check(CLI::Validator(
+            [](std::string& name) {
+                const octex::Result<octex::View> view = octex::parseView(name);
+                return view ? std::string() : view.status().message();
+            },
+            "VIEW"))
         ->excludes(camOpt)
         ->excludes(gltfCamOpt)
         ->capture_default_str();
@@ -146,8 +159,8 @@ int main(int argc, char** argv) {
                  "read buffers and maps the model names outside its folder (absolute or ../ URIs; refused by default)");
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
-        if (texture.empty() && !uv) return octex::invalidArgument("give --texture TEX or --uv");
-        OCTEX_ASSIGN_OR_RETURN(const octex::View view, octex::parseView(viewName));
+        if (texture.empty() && !uv) return octex::cli::usageError("give --texture TEX or --uv");
+        OCTEX_ASSIGN_OR_RETURN(const octex::View view, octex::parseView(viewName));  // checked by --view
         int width = 1024, height = 1024;
         if (!size.empty()) OCTEX_RETURN_IF_ERROR(parseSize(size, width, height));
 

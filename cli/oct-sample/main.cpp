@@ -243,7 +243,7 @@ int main(int argc, char** argv) {
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         if (texture == "-" && points == "-")
-            return octex::invalidArgument(
+            return octex::cli::usageError(
                 "the texture and the points cannot both come from stdin: give the points with --points FILE");
         const octex::Filter filter = filterName == "nearest"   ? octex::Filter::Nearest
                                      : filterName == "quartic" ? octex::Filter::Quartic

@@ -6,6 +6,7 @@
 #include "octex/gltf_write.h"
 #include "octex/sample_asset.h"
 #include "octex_cli/command.h"
+#include "octex_cli/exit_codes.h"
 #include "octex_cli/json_report.h"
 
 int main(int argc, char** argv) {
@@ -24,6 +25,8 @@ int main(int argc, char** argv) {
         ->capture_default_str();
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
+        if (const octex::Status bad = octex::checkGltfOutputPath(output); !bad)
+            return octex::cli::usageError(bad.message());  // the user's -o
         OCTEX_ASSIGN_OR_RETURN(const octex::SampleAsset asset, octex::makeSampleAsset(options));
         OCTEX_RETURN_IF_ERROR(octex::writeGltf(asset.mesh, asset.baseColor, output));
         ctx.info("wrote " + output + ": " + std::to_string(asset.mesh.vertexCount()) + " vertices, " +

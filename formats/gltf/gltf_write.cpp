@@ -94,13 +94,20 @@ Status moveInto(const std::string& from, const std::string& to) {
 
 }  // namespace
 
-Status writeGltf(const TriangleMesh& mesh, const Image& baseColor, const std::string& gltfPath) {
+Status checkGltfOutputPath(const std::string& gltfPath) {
     if (gltfPath.empty() || gltfPath == "-")
         return invalidArgument("a glTF output needs a file path (its .bin and PNG are written beside it)");
     const fs::path outPath(gltfPath);
     const std::string stem = outPath.stem().string();
     if (!outPath.has_filename() || stem.empty() || stem == "." || stem == "..")
         return invalidArgument(gltfPath + ": the glTF path has no file name");
+    return Status::ok();
+}
+
+Status writeGltf(const TriangleMesh& mesh, const Image& baseColor, const std::string& gltfPath) {
+    OCTEX_RETURN_IF_ERROR(checkGltfOutputPath(gltfPath));
+    const fs::path outPath(gltfPath);
+    const std::string stem = outPath.stem().string();
     OCTEX_RETURN_IF_ERROR(validateMesh(mesh).withContext(gltfPath));
     if (mesh.positions.empty() || mesh.triangles.empty())
         return invalidArgument(gltfPath + ": the mesh has no triangles");

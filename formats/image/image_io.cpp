@@ -89,6 +89,11 @@ Result<std::vector<uint8_t>> encodeImage(const Image& image, const std::string& 
 
 Status writeImage(const Image& image, const std::string& path) { return writeEncoded(path, encodeImage(image, path)); }
 
+bool isRenderImageName(const std::string& name) {
+    const std::string ext = lowerExtension(name);
+    return ext == "png" || ext == "exr";
+}
+
 Result<std::vector<uint8_t>> encodeRenderImage(const std::string& name, int width, int height,
                                                const std::vector<float>& rgba) {
     if (width <= 0 || height <= 0 || rgba.size() != size_t(width) * size_t(height) * 4)

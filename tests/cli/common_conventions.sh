@@ -120,6 +120,11 @@ expect_rc 0 "gate passed"
 run --throw
 expect_error 1 "exception" "internal error: thrown on request"
 
+# A value the library refuses (InvalidArgument) that a tool passed on is the
+# tool's bug, not a usage error: exit 1, never 2 (which says "fix your command").
+run --library-error
+expect_error 1 "library InvalidArgument" "given twice"
+
 # --json: on stdout, or on stderr when stdout carries data.
 run --bytes 100 --json
 expect_rc 0 "--json"

@@ -29,4 +29,9 @@ namespace octex {
 ///  - Io: a file cannot be created or written.
 Status writeGltf(const TriangleMesh& mesh, const Image& baseColor, const std::string& gltfPath);
 
+/// The path check writeGltf() makes first, for a caller to make before its
+/// work: InvalidArgument when the path is empty or "-" (three files need a
+/// folder), or names no file (ends in '/', ".", "..").
+Status checkGltfOutputPath(const std::string& gltfPath);
+
 }  // namespace octex

@@ -29,6 +29,10 @@ Result<std::vector<uint8_t>> encodeImage(const Image& image, const std::string& 
 ///  - Io: the file cannot be created or written (a full disk included).
 Status writeImage(const Image& image, const std::string& path);
 
+/// Whether encodeRenderImage() takes this name: it ends in ".png" or ".exr",
+/// in any case.
+bool isRenderImageName(const std::string& name);
+
 /// Encodes a rendered image: `rgba` holds width * height pixels of
 /// premultiplied linear RGBA floats, row 0 at the top, alpha the pixel's
 /// coverage. By the extension of `name` (any case):

@@ -21,6 +21,11 @@ enum class Errc {
     LimitExceeded,    ///< the input needs more than a limit the caller set (memory, size)
     Io,               ///< the system failed: a file cannot be opened, a read or write failed
     Internal,         ///< a bug or a third-party failure
+    /// The command line asks for something impossible. Raised only by the
+    /// command-line tools' own checks of their options (octex::cli::usageError),
+    /// never by the library: an InvalidArgument from the library reaching a tool
+    /// is the tool's bug, not the user's mistake, and exits as such.
+    Usage,
 };
 
 /// A success or an error with a one-line message naming the thing at fault.

@@ -38,8 +38,8 @@ Status commitAll(const std::vector<AtomicOutput*>& outputs);
 /// Not thread-safe: one writer at a time.
 class AtomicOutput final : public OutputStream {
 public:
-    /// Io or InvalidArgument naming `path` as OutputFile::create; InvalidArgument
-    /// when the path names one of `inputs` (it would replace a file the run reads).
+    /// Io naming `path` as OutputFile::create; Usage when the path names one of
+    /// `inputs` (it would replace a file the run reads).
     static Result<std::unique_ptr<AtomicOutput>> create(const std::string& path, const detail::InputFiles& inputs);
 
     /// Writes to stdout, named "<stdout>" in messages.
@@ -62,7 +62,7 @@ public:
 
     /// commitAll({this}): finishes, checks again that the output is not one of
     /// the run's inputs (some are known only after the output was opened), and
-    /// renames the file into place. Io (InvalidArgument for an input) naming the
+    /// renames the file into place. Io (Usage for an input) naming the
     /// final path, after which the final path is untouched. A second call after
     /// a successful one returns ok.
     Status commit();

@@ -62,7 +62,7 @@ public:
 
     /// Opens an input: "-" is stdin, named "<stdin>"; anything else a path,
     /// named by that path in messages. Either is recorded as an input (noteInput).
-    ///  - InvalidArgument when `path` is "-" and `binary` and stdin is a
+    ///  - Usage when `path` is "-" and `binary` and stdin is a
     ///    terminal ("refusing to read binary data from a terminal"), or when
     ///    stdin was already opened (at most one input may be "-").
     ///  - Io naming the path and the system's reason when it cannot be opened
@@ -81,7 +81,7 @@ public:
     /// (AtomicOutput). Call commit() (or commitAll()) on it before returning
     /// success: an output dropped uncommitted is discarded. Open outputs after
     /// the inputs are known, so a clash is found before the work.
-    ///  - InvalidArgument when `path` is empty; when it is "-" and `binary`
+    ///  - Usage when `path` is empty; when it is "-" and `binary`
     ///    and stdout is a terminal ("refusing to write binary data to a
     ///    terminal; use -o FILE"), or stdout was already opened; when it names
     ///    a file the run reads (openInput, noteInput), by any path or link.
