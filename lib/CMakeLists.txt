@@ -6,7 +6,7 @@ set(OCTEX_CORE_SUBSYSTEMS
   lookup    # the look-ups: the descents and the B-spline reconstruction
   geometry  # meshes, triangle-box tests, rasterizing, surface sampling, cameras
   image     # 2D maps in memory and their sampling, image comparison
-  ops       # whole-tree operations: UV baking, adaptive merging, mip values
+  ops       # whole-tree operations: UV baking, adaptive merging, mip values, tree editing
   render    # the one Embree user: ray-traced frames of a textured model
   assets    # generated inputs: the sample asset, procedural textures
 )

@@ -32,7 +32,9 @@
 // has one), so look-ups in the merged leaf see its colour rather than an
 // empty cell (DESIGN.md §2). Held and mip values of the input stay on the
 // nodes that remain; normal flags stay as they were (a merged leaf's are
-// those of the node it was, ORed upward).
+// those of the node it was, ORed upward). Every tree of the merge is built
+// by rebuildOctree(), and test (1)'s virtual children are virtualChild()'s
+// (tree_edit.h).
 //
 // Between probes nothing is checked: on the real models the Smooth look-up
 // at random surface points moved by up to 1.5–2× the tolerance at 1/255 and

@@ -61,6 +61,10 @@ bool depthFirstLess(const CellCoord& a, const CellCoord& b);
 /// Whether `outer` is `inner` or one of its ancestors.
 bool contains(const CellCoord& outer, const CellCoord& inner);
 
+/// The cell at c's depth offset by (dx, dy, dz) cells from c, or nothing when
+/// it is outside the cube.
+std::optional<CellCoord> offsetCell(const CellCoord& c, int dx, int dy, int dz);
+
 /// 2^d for d = 0..kMaxDepth, exactly.
 struct PowersOfTwo {
     double of[kMaxDepth + 1];

@@ -116,6 +116,9 @@ public:
     /// slot array on first use. Changes no cell, so node numbers stay valid.
     void setHeldValue(NodeIndex n, const uint8_t* value);
     void setMipValue(NodeIndex n, const uint8_t* value);
+    /// Replaces node n's six normal flags (bits outside kNormalAll are
+    /// ignored). Changes no cell or value, so no point look-up.
+    void setNormalFlags(NodeIndex n, uint8_t flags);
 
     /// The node arrays as one block (node 0 the root, no links), for look-ups.
     /// Valid until the tree is changed or destroyed.

@@ -62,6 +62,13 @@ bool contains(const CellCoord& outer, const CellCoord& inner) {
     return outer.depth <= inner.depth && inner.ancestor(outer.depth) == outer;
 }
 
+std::optional<CellCoord> offsetCell(const CellCoord& c, int dx, int dy, int dz) {
+    const int64_t n = int64_t(1) << c.depth;
+    const int64_t i = int64_t(c.i) + dx, j = int64_t(c.j) + dy, k = int64_t(c.k) + dz;
+    if (i < 0 || j < 0 || k < 0 || i >= n || j >= n || k >= n) return std::nullopt;
+    return CellCoord{c.depth, uint32_t(i), uint32_t(j), uint32_t(k)};
+}
+
 RootCube RootCube::around(const std::array<double, 3>& boxMin, const std::array<double, 3>& boxMax,
                           int maxDepth) {
     double extent = 0.0;

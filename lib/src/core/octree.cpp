@@ -34,6 +34,10 @@ void Octree::setNodeValue(std::vector<uint8_t>& slots, uint8_t bit, NodeIndex n,
 void Octree::setHeldValue(NodeIndex n, const uint8_t* value) { setNodeValue(m_heldValues, kHeldBit, n, value); }
 void Octree::setMipValue(NodeIndex n, const uint8_t* value) { setNodeValue(m_mipValues, kMipBit, n, value); }
 
+void Octree::setNormalFlags(NodeIndex n, uint8_t flags) {
+    m_nodes[n].flags = uint8_t((m_nodes[n].flags & ~kNormalAll) | (flags & kNormalAll));
+}
+
 NodeBlock Octree::nodeBlock() const {
     NodeBlock b;
     b.nodes = m_nodes.data();

@@ -9,20 +9,18 @@
 #include <limits>
 #include <optional>
 #include <string>
-#include <unordered_map>
 #include <utility>
 
 #include "octex/lookup.h"
 #include "octex/mip.h"
 #include "octex/rasterize.h"
-#include "octex/refinement.h"
+#include "octex/tree_edit.h"
 
 namespace octex {
 
 namespace {
 
 using Vec3 = std::array<double, 3>;
-using Value = std::array<uint8_t, 16>;
 
 // The channels of a stored value in its stored encoding scaled to [0,1].
 void storedScaled(const ChannelLayout& layout, const uint8_t* stored, float* out) {
@@ -41,14 +39,6 @@ double difference(int channels, const float* a, const float* b) {
         d = std::max(d, std::abs(double(a[c]) - double(b[c])));
     }
     return d;
-}
-
-// The cell at `depth` offset by (dx, dy, dz) from c, when it is inside the cube.
-std::optional<CellCoord> offsetCell(const CellCoord& c, int dx, int dy, int dz) {
-    const int64_t n = int64_t(1) << c.depth;
-    const int64_t i = int64_t(c.i) + dx, j = int64_t(c.j) + dy, k = int64_t(c.k) + dz;
-    if (i < 0 || j < 0 || k < 0 || i >= n || j >= n || k >= n) return std::nullopt;
-    return CellCoord{c.depth, uint32_t(i), uint32_t(j), uint32_t(k)};
 }
 
 // A node that may become a leaf.
@@ -73,12 +63,10 @@ private:
     const uint8_t* average(const CellCoord& cell) const {
         return &m_averages[size_t(m_input.locate(cell).node) * m_bytes];
     }
-    // The same for node n of the tree being merged (m_inputNode maps it).
-    const uint8_t* averageOfNode(Octree::NodeIndex n) const {
-        return &m_averages[size_t(m_inputNode[n]) * m_bytes];
-    }
-    Value valueOf(const uint8_t* v) const {
-        Value out{};
+    // The same for node n of the tree being merged.
+    const uint8_t* averageOfNode(Octree::NodeIndex n) const { return &m_levelAverages[size_t(n) * m_bytes]; }
+    StoredValue valueOf(const uint8_t* v) const {
+        StoredValue out{};
         std::copy(v, v + m_bytes, out.begin());
         return out;
     }
@@ -89,7 +77,7 @@ private:
     using LevelNodes = std::vector<std::pair<uint64_t, Octree::NodeIndex>>;  // (cellKey, node), sorted
     std::vector<CellCoord> heldBeside(const Octree& tree, const std::vector<Candidate>& merged,
                                       const std::vector<uint64_t>& mergedKeys, const LevelNodes& levelNodes) const;
-    Result<Octree> build(const std::vector<LeafSample>& leaves, const std::vector<CellCoord>& extraHeld) const;
+    Result<Octree> build(std::vector<LeafSample> leaves, const std::vector<CellCoord>& extraHeld) const;
     std::vector<size_t> probesNear(const std::vector<CellCoord>& changed, int depth) const;
     Status mergeLevel(int depth, Octree& tree, AdaptiveLevel& level, uint64_t& checks);
 
@@ -104,9 +92,9 @@ private:
     std::vector<Vec3> m_probes;      // inside the cube, sorted
     std::vector<uint64_t> m_probeMorton;  // their cells' Morton codes at the finest depth
     std::vector<float> m_reference;  // the input's look-ups at m_probes, stored encoding
-    std::vector<LeafSample> m_leaves;              // the current tree's leaves, depth-first
-    std::unordered_map<uint64_t, Value> m_held;    // cellKey -> held value of the current tree's nodes
-    std::vector<Octree::NodeIndex> m_inputNode;    // per node of the current tree: the input's node of its cell
+    std::vector<LeafSample> m_leaves;     // the current tree's leaves, depth-first
+    NodeValues m_carried;                 // the current tree's held values, the input's mip values
+    std::vector<uint8_t> m_levelAverages;  // per node of the current tree: the input's average of its cell
 };
 
 Status Merger::sampleProbes(const Octree& tree, const std::vector<size_t>& which,
@@ -124,47 +112,18 @@ Status Merger::sampleProbes(const Octree& tree, const std::vector<size_t>& which
 // Test (1): each present child against the virtual child the merged node
 // gives it, its neighbours at the node's level as they will be.
 bool Merger::valuesReproduced(const Octree& tree, const Candidate& cand) const {
-    // The 3×3×3 cells around the candidate: linear value and coverage.
-    float value[27][4] = {};
-    float coverage[27] = {};
-    for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-                const int slot = (dx + 1) + 3 * (dy + 1) + 9 * (dz + 1);
-                const uint8_t* v = nullptr;
-                if (dx == 0 && dy == 0 && dz == 0) {
-                    v = averageOfNode(cand.node);
-                } else if (const auto nb = offsetCell(cand.cell, dx, dy, dz)) {
-                    const Octree::Location loc = tree.locate(*nb);
-                    if (loc.kind == Octree::Location::Kind::Node) {
-                        const uint8_t* held = tree.heldValue(loc.node);
-                        v = held ? held : averageOfNode(loc.node);
-                    } else if (loc.kind == Octree::Location::Kind::Leaf) {
-                        // A leaf above this level stands in for the virtual cell it makes here.
-                        v = tree.leafValue(loc.node, loc.child);
-                    }
-                }
-                if (!v) continue;
-                decodeValue(m_layout, v, value[slot]);
-                coverage[slot] = 1.0f;
-            }
+    // Neighbour nodes counted with their average (their held value to be), the
+    // candidate with its own: the leaf it would become.
+    NeighbourhoodRule rule;
+    rule.nodeValues = m_levelAverages.data();
+    rule.virtualCells = false;
+    RefinementNeighbourhood around = refinementNeighbourhood(tree, cand.cell, rule);
+    around.set(m_layout, RefinementNeighbourhood::kCentre, averageOfNode(cand.node));
     const uint8_t mask = tree.childMask(cand.node);
     for (int c = 0; c < 8; ++c) {
         if (!(mask >> c & 1u)) continue;
-        const int side[3] = {(c & 1) ? 1 : -1, (c & 2) ? 1 : -1, (c & 4) ? 1 : -1};
-        double sum[4] = {}, cov = 0.0;
-        for (int t = 0; t < 8; ++t) {
-            const int o[3] = {(t & 1) ? side[0] : 0, (t & 2) ? side[1] : 0, (t & 4) ? side[2] : 0};
-            constexpr const float* kW = RefinementWeights<3>::kWeight;  // [0] main, [1] toward
-            const double w = double(kW[(t & 1) ? 1 : 0]) * double(kW[(t & 2) ? 1 : 0]) *
-                             double(kW[(t & 4) ? 1 : 0]);
-            const int slot = (o[0] + 1) + 3 * (o[1] + 1) + 9 * (o[2] + 1);
-            if (coverage[slot] == 0.0f) continue;
-            for (int ch = 0; ch < m_channels; ++ch) sum[ch] += w * double(value[slot][ch]);
-            cov += w;
-        }
         float rebuilt[4], stored[4];
-        for (int ch = 0; ch < m_channels; ++ch) rebuilt[ch] = float(sum[ch] / cov);
+        virtualChild(around, c, rebuilt);
         toStoredSpace(m_layout, rebuilt);
         storedScaled(m_layout, tree.leafValue(cand.node, c), stored);
         if (difference(m_channels, rebuilt, stored) > m_limit) return false;
@@ -229,13 +188,10 @@ std::vector<CellCoord> Merger::heldBeside(const Octree& tree, const std::vector<
     return out;
 }
 
-Result<Octree> Merger::build(const std::vector<LeafSample>& leaves,
-                             const std::vector<CellCoord>& extraHeld) const {
-    OCTEX_ASSIGN_OR_RETURN(Octree tree, buildOctree(m_layout, m_input.root(), m_input.maxDepth(),
-                                                    leaves, m_limits));
-    for (const auto& [key, value] : m_held) tree.setHeldValue(tree.locate(cellFromKey(key)).node, value.data());
-    for (const CellCoord& c : extraHeld) tree.setHeldValue(tree.locate(c).node, average(c));
-    return tree;
+Result<Octree> Merger::build(std::vector<LeafSample> leaves, const std::vector<CellCoord>& extraHeld) const {
+    NodeValues carried = m_carried;
+    for (const CellCoord& c : extraHeld) carried.held[cellKey(c)] = valueOf(average(c));
+    return rebuildOctree(m_layout, m_input.root(), m_input.maxDepth(), std::move(leaves), carried, m_limits);
 }
 
 // The probes whose look-up a change of the cells `changed` (at `depth`) can
@@ -290,14 +246,17 @@ Status Merger::mergeLevel(int depth, Octree& tree, AdaptiveLevel& level, uint64_
     level.depth = depth;
     level.candidates = cands.size();
     if (cands.empty()) return Status::ok();
-    struct InputNodes {
-        const Octree& input;
-        std::vector<Octree::NodeIndex>& out;
-        void node(Octree::NodeIndex n, const CellCoord& cell) { out[n] = input.locate(cell).node; }
+    struct LevelAverages {
+        const Merger& merger;
+        std::vector<uint8_t>& out;
+        void node(Octree::NodeIndex n, const CellCoord& cell) {
+            const uint8_t* a = merger.average(cell);
+            std::copy(a, a + merger.m_bytes, out.begin() + ptrdiff_t(size_t(n) * merger.m_bytes));
+        }
         void leaf(Octree::NodeIndex, int, const CellCoord&, const uint8_t*) {}
     };
-    m_inputNode.assign(tree.nodeCount(), 0);
-    tree.visitDepthFirst(InputNodes{m_input, m_inputNode});
+    m_levelAverages.assign(tree.nodeCount() * m_bytes, 0);
+    tree.visitDepthFirst(LevelAverages{*this, m_levelAverages});
 
     std::vector<uint8_t> pass(cands.size());
     tbb::parallel_for(size_t(0), cands.size(), [&](size_t n) { pass[n] = valuesReproduced(tree, cands[n]); });
@@ -371,8 +330,8 @@ Status Merger::mergeLevel(int depth, Octree& tree, AdaptiveLevel& level, uint64_
     level.merged = merged.size();
     if (merged.empty()) return Status::ok();
     m_leaves = std::move(leaves);
-    for (const Candidate& c : merged) m_held.erase(cellKey(c.cell));
-    for (const CellCoord& c : held) m_held.emplace(cellKey(c), valueOf(average(c)));
+    for (const Candidate& c : merged) m_carried.held.erase(cellKey(c.cell));
+    for (const CellCoord& c : held) m_carried.held.emplace(cellKey(c), valueOf(average(c)));
     tree = std::move(*next);
     return Status::ok();
 }
@@ -396,27 +355,12 @@ Result<Octree> Merger::run(const std::vector<Vec3>& probes, AdaptiveReport& repo
     for (size_t n = 0; n < all.size(); ++n) all[n] = n;
     OCTEX_RETURN_IF_ERROR(sampleProbes(m_input, all, m_reference));
 
-    struct Collector {
-        const Octree& t;
-        std::vector<LeafSample>& leaves;
-        std::unordered_map<uint64_t, Value>& held;
-        size_t bytes;
-        void node(Octree::NodeIndex n, const CellCoord& cell) {
-            if (const uint8_t* h = t.heldValue(n)) {
-                Value v{};
-                std::copy(h, h + bytes, v.begin());
-                held.emplace(cellKey(cell), v);
-            }
-        }
-        void leaf(Octree::NodeIndex parent, int, const CellCoord& cell, const uint8_t* value) {
-            LeafSample s;
-            s.cell = cell;
-            std::copy(value, value + bytes, s.value.begin());
-            s.normalFlags = t.normalFlags(parent);
-            leaves.push_back(s);
-        }
-    };
-    m_input.visitDepthFirst(Collector{m_input, m_leaves, m_held, m_bytes});
+    m_leaves = collectLeaves(m_input);
+    // Held and mip values stay on the nodes that remain. Normal flags are not
+    // carried: buildOctree() ORs them up from the leaves, each carrying its
+    // parent's (a merged leaf, those of the node it was).
+    m_carried = collectNodeValues(m_input);
+    m_carried.normalFlags.clear();
 
     Octree tree = m_input;
     uint64_t checks = 0;
@@ -425,18 +369,6 @@ Result<Octree> Merger::run(const std::vector<Vec3>& probes, AdaptiveReport& repo
         OCTEX_RETURN_IF_ERROR(mergeLevel(depth, tree, level, checks));
         if (level.candidates) report.levels.push_back(level);
     }
-    // Mip values of the input stay on the nodes that remain.
-    struct MipCarrier {
-        const Octree& input;
-        Octree& out;
-        void node(Octree::NodeIndex n, const CellCoord& cell) {
-            const Octree::Location loc = input.locate(cell);
-            if (const uint8_t* mip = input.mipValue(loc.node)) out.setMipValue(n, mip);
-        }
-        void leaf(Octree::NodeIndex, int, const CellCoord&, const uint8_t*) {}
-    };
-    if (m_input.stats().mipValues) tree.visitDepthFirst(MipCarrier{m_input, tree});
-
     std::vector<float> after;
     OCTEX_RETURN_IF_ERROR(sampleProbes(tree, all, after));
     double sum = 0.0;
@@ -451,7 +383,7 @@ Result<Octree> Merger::run(const std::vector<Vec3>& probes, AdaptiveReport& repo
     report.probeChecks = checks;
     report.leavesBefore = m_input.leafCount();
     report.leavesAfter = tree.leafCount();
-    for (const auto& held : m_held)
+    for (const auto& held : m_carried.held)
         report.heldValuesAdded += !m_input.hasHeldValue(m_input.locate(cellFromKey(held.first)).node);
     return tree;
 }
