@@ -55,9 +55,11 @@ Octree fullTree(int depth, uint32_t seed) {
     return build(kLinear, depth + 2, leaves);
 }
 
-// Random leaves at depths 1..maxDepth (some cells empty), random normal flags,
-// held values on some nodes.
-Octree mixedTree(uint32_t seed, int maxDepth = 4) {
+// Random leaves at depths minLeafDepth..maxDepth (a share `emptyShare` of the
+// cells empty), random normal flags, random held values on every
+// `heldEvery`th node.
+Octree mixedTree(uint32_t seed, int maxDepth = 4, float emptyShare = 0.15f, Octree::NodeIndex heldEvery = 3,
+                 int minLeafDepth = 1) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
     std::vector<LeafSample> leaves;
@@ -66,14 +68,14 @@ Octree mixedTree(uint32_t seed, int maxDepth = 4) {
         const CellCoord cell = stack.back();
         stack.pop_back();
         const float roll = u(rng);
-        if (cell.depth == 0 || (cell.depth < maxDepth && roll < 0.45f)) {
+        if (cell.depth < minLeafDepth || (cell.depth < maxDepth && roll < 0.45f)) {
             for (int c = 0; c < 8; ++c) stack.push_back(cell.child(c));
-        } else if (roll < 0.85f) {
+        } else if (u(rng) >= emptyShare) {
             leaves.push_back(leafOf(kLinear, cell, {u(rng), u(rng), u(rng)}, uint8_t(1u << (rng() % 6))));
         }
     }
     Octree t = build(kLinear, maxDepth, leaves);
-    for (Octree::NodeIndex n = 0; n < t.nodeCount(); n += 3) {
+    for (Octree::NodeIndex n = 0; n < t.nodeCount(); n += heldEvery) {
         const std::array<float, 3> held{u(rng), u(rng), u(rng)};
         uint8_t stored[16];
         encodeValue(kLinear, held.data(), stored);
@@ -244,6 +246,39 @@ TEST(TreeEdit, RefineKeepsLookupsAndTheOldValueAsHeldValue) {
     }
 }
 
+// Refining beside leaves of other depths: the cells around a refined leaf
+// inside shallower leaves are the look-up's virtual cells. Every cell covered,
+// every node with a held value, leaves at depths 3..5 and refined leaves away
+// from the cube's faces (outside it is empty), so no coverage is partial.
+TEST(TreeEdit, RefineKeepsLookupsAtAnyMixOfDepths) {
+    for (uint32_t seed = 1; seed <= 6; ++seed) {
+        const Octree t = mixedTree(seed, 5, 0.0f, 1, 3);
+        std::vector<CellCoord> refinable;
+        for (const LeafSample& s : collectLeaves(t)) {
+            const CellCoord base = s.cell.ancestor(3);
+            const bool inner = std::min({base.i, base.j, base.k}) >= 2 && std::max({base.i, base.j, base.k}) <= 5;
+            if (inner && s.cell.depth < t.maxDepth()) refinable.push_back(s.cell);
+        }
+        ASSERT_FALSE(refinable.empty());
+        std::mt19937 rng(seed);
+        for (int pick = 0; pick < 6; ++pick) {
+            const CellCoord cell = refinable[rng() % refinable.size()];
+            const Octree r = valueOf(refineLeaves(t, {cell}));
+            std::vector<V3> points = pointsIn(t, cell);
+            for (int d = -1; d <= 1; d += 2)
+                if (const auto beside = offsetCell(cell, d, 0, 0)) {
+                    const std::vector<V3> more = pointsIn(t, *beside);
+                    points.insert(points.end(), more.begin(), more.end());
+                }
+            expectSameLookups(t, r, points);
+            // And once more inside, at a corner beside the cells around it.
+            if (cell.depth + 1 == t.maxDepth()) continue;
+            const Octree twice = valueOf(refineLeaves(r, {cell.child(7)}));
+            expectSameLookups(t, twice, pointsIn(t, cell.child(7)));
+        }
+    }
+}
+
 TEST(TreeEdit, RefineRefusesWhatIsNotARefinableLeaf) {
     const Octree t = mixedTree(2);
     const Octree full = fullTree(2, 1);  // max depth 4
@@ -267,11 +302,17 @@ TEST(TreeEdit, MergePrecedence) {
     underLeaves.push_back(leafOf(L, {1, 1, 0, 0}, {0.3f, 0.3f, 0.3f}, kNormalPosZ));
     Octree under = build(L, 4, underLeaves);
     computeMipValues(under);
+    uint8_t grey[16], dark[16];
+    encodeValue(L, std::array<float, 3>{0.7f, 0.7f, 0.7f}.data(), grey);
+    encodeValue(L, std::array<float, 3>{0.2f, 0.2f, 0.2f}.data(), dark);
+    under.setHeldValue(under.locate(CellCoord{1, 0, 0, 0}).node, grey);
+    under.setHeldValue(under.locate(CellCoord{1, 1, 1, 1}).node, grey);  // under a leaf of over: dropped
     // over: the same cell as one of under's leaves, a depth-1 leaf over under's
     // octant 7, and a depth-3 leaf inside under's depth-1 leaf.
     const CellCoord same{2, 1, 0, 0}, coarse{1, 1, 1, 1}, fine{3, 5, 0, 0};
-    const Octree over = build(L, 4, {leafOf(L, same, {1, 0, 0}, kNormalNegX), leafOf(L, coarse, {0, 1, 0}, kNormalNegX),
-                                     leafOf(L, fine, {0, 0, 1}, kNormalNegX)});
+    Octree over = build(L, 4, {leafOf(L, same, {1, 0, 0}, kNormalNegX), leafOf(L, coarse, {0, 1, 0}, kNormalNegX),
+                               leafOf(L, fine, {0, 0, 1}, kNormalNegX)});
+    over.setHeldValue(over.locate(CellCoord{1, 0, 0, 0}).node, dark);
     const Octree m = valueOf(mergeOctrees(under, over));
 
     const auto valueAt = [&](const Octree& t, const CellCoord& c) {
@@ -306,6 +347,9 @@ TEST(TreeEdit, MergePrecedence) {
             EXPECT_EQ(valueAt(m, finer), valueAt(refinedTwice, finer));
         }
     }
+    // Held values: over's where both have one, the refined leaves' old values.
+    EXPECT_EQ(decoded(L, m.heldValue(m.locate(CellCoord{1, 0, 0, 0}).node)), (std::array<float, 3>{0.2f, 0.2f, 0.2f}));
+    EXPECT_EQ(m.stats().heldValues, 3u);
     // Flags of both trees, no mip values.
     EXPECT_EQ(m.normalFlags(Octree::kRoot), kNormalPosZ | kNormalNegX);
     EXPECT_EQ(m.stats().mipValues, 0u);
