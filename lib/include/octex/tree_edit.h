@@ -6,8 +6,9 @@
 // canonical depth-first layout, octree.h), so every edit collects the leaves
 // and node values it keeps, changes them, and builds a new tree with
 // rebuildOctree(): buildOctree() plus the node values put back on the nodes
-// that still exist. The adaptive merge (adaptive.h), culling, painting, mip
-// and farm merges all edit this way.
+// that still exist. The adaptive merge (adaptive.h) edits this way, and
+// culling and painting (issue 14), oct-mip (issue 11) and farm merges are
+// meant to.
 //
 // One refinement rule. virtualChild() is the value the look-up's
 // tri-quadratic refinement (refinement.h, lookup.h) gives a child of a cell
@@ -16,8 +17,9 @@
 //
 // Determinism: every result depends only on the arguments (not on the thread
 // count, nor on the iteration order of the maps in NodeValues).
-// Thread safety: no function keeps state; the trees passed in are only read,
-// so they may be read by other threads at the same time.
+// Thread safety: no function keeps state; the trees passed in are only read
+// (other threads may read them too, none may change them meanwhile). Builds
+// sort on the caller's oneTBB arena (buildOctree()).
 #pragma once
 
 #include <array>
@@ -128,12 +130,15 @@ float virtualChild(const RefinementNeighbourhood& around, int child, float* out)
 /// as held value, whose eight children are leaves holding virtualChild() of
 /// the leaf's neighbourhood as the look-up reads it (the default
 /// NeighbourhoodRule), encoded into the layout, each with the normal flags of
-/// the leaf's parent. Leaves are refined at once against `tree`, which is the
-/// same as one at a time (a refined neighbour's held value is its old value).
+/// the leaf's parent. All are refined against `tree` as given (for leaves of
+/// one depth the same as one at a time: a refined neighbour's held value is
+/// its old value; a neighbour refined first at another depth would be read
+/// as its quantized, fully covered children instead of its virtual cells).
 /// Look-ups in a refined cell are unchanged within float rounding and the
-/// layout's quantizing, except beside cells of partial coverage (empty cells
-/// around), where the children's full coverage changes them as DESIGN.md §3
-/// measures. A cell listed twice counts once.
+/// layout's quantizing, except where the refinement gives a child partial
+/// coverage (beside empty cells, nodes without a held value or the cube's
+/// faces): the child is stored fully covered, which changes look-ups as
+/// DESIGN.md §3 measures. A cell listed twice counts once.
 /// InvalidArgument for a cell that is not a leaf of `tree` or is at
 /// maxDepth(); LimitExceeded past `limits`.
 Result<Octree> refineLeaves(const Octree& tree, const std::vector<CellCoord>& leaves,

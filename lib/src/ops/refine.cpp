@@ -1,7 +1,6 @@
 // The refinement of a cell into its children (virtualChild, the one statement
 // of the rule outside the look-up) and refineLeaves.
 #include <algorithm>
-#include <cmath>
 #include <limits>
 #include <string>
 #include <unordered_map>
@@ -110,16 +109,15 @@ Result<Octree> refineLeaves(const Octree& tree, const std::vector<CellCoord>& le
     NodeValues carried = collectNodeValues(tree);
     CellReader reader(tree, NeighbourhoodRule{});
     for (const CellCoord& cell : leaves) {
-        const std::string name = "cell (" + std::to_string(cell.depth) + ", " + std::to_string(cell.i) +
-                                 ", " + std::to_string(cell.j) + ", " + std::to_string(cell.k) + ")";
+        const auto refuse = [&cell](const char* why) {
+            return invalidArgument("cell (" + std::to_string(cell.depth) + ", " + std::to_string(cell.i) + ", " +
+                                   std::to_string(cell.j) + ", " + std::to_string(cell.k) + ") " + why);
+        };
         const uint64_t perAxis = cell.depth >= 0 && cell.depth <= kMaxDepth ? uint64_t(1) << cell.depth : 0;
-        if (cell.i >= perAxis || cell.j >= perAxis || cell.k >= perAxis)
-            return invalidArgument(name + " is not a cell");
+        if (cell.i >= perAxis || cell.j >= perAxis || cell.k >= perAxis) return refuse("is not a cell");
         const Octree::Location loc = tree.locate(cell);
-        if (loc.kind != Octree::Location::Kind::Leaf || loc.cell != cell)
-            return invalidArgument(name + " is not a leaf");
-        if (cell.depth >= tree.maxDepth())
-            return invalidArgument(name + " is at the maximum depth and cannot be refined");
+        if (loc.kind != Octree::Location::Kind::Leaf || loc.cell != cell) return refuse("is not a leaf");
+        if (cell.depth >= tree.maxDepth()) return refuse("is at the maximum depth and cannot be refined");
         if (!refined.insert(cellKey(cell)).second) continue;
 
         const uint8_t* old = tree.leafValue(loc.node, loc.child);
