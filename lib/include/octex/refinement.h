@@ -10,7 +10,7 @@
 // (lookup.h) refines this way on its way down, which makes a missing child
 // virtual; every tool that must reproduce what the look-up would see below a
 // leaf (the adaptive merge, refining a leaf into children) uses the same
-// weights.
+// weights, through virtualChild() (tree_edit.h).
 #pragma once
 
 namespace octex {

@@ -155,8 +155,8 @@ Result<Octree> refineLeaves(const Octree& tree, const std::vector<CellCoord>& le
 ///    both have one (a refined leaf's old value counts as `under`'s); normal
 ///    flags are the OR of both trees' at a node; mip values are not carried
 ///    (the surface below a node has changed: computeMipValues() again).
-/// The merge of two trees where no leaf of one is at, inside or around a leaf
-/// of the other is their union. InvalidArgument when the
+/// The merge of two trees where no leaf of one is at, inside or above a leaf
+/// of the other is their union (without mip values). InvalidArgument when the
 /// layouts, root cubes or max depths differ; LimitExceeded past `limits`.
 Result<Octree> mergeOctrees(const Octree& under, const Octree& over, const OctreeLimits& limits = {});
 
