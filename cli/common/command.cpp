@@ -15,7 +15,6 @@
 
 #include "octex/file_mode.h"
 #include "octex/output_file.h"
-#include "octex/version.h"
 
 namespace octex::cli {
 namespace {
@@ -83,6 +82,13 @@ void Command::addJson() {
 
 void Command::setFormatVersions(std::string versions) { m_formats = std::move(versions); }
 
+void Command::setFormats(std::initializer_list<TextureFormat> formats) {
+    std::string versions;
+    for (const TextureFormat f : formats)
+        versions += (versions.empty() ? "" : " ") + std::string(toString(f)) + " " + formatVersion(f);
+    setFormatVersions(versions);
+}
+
 int Command::run(int argc, char** argv, std::function<Status(Context&)> body) {
     std::locale::global(std::locale::classic());
     std::setlocale(LC_ALL, "C");
@@ -147,7 +153,7 @@ int Command::finishStdout(int code) const {
 }
 
 std::string Command::versionLine() const {
-    std::string line = m_name + " " OCTEX_VERSION_STRING " (liboctex " OCTEX_VERSION_STRING ")";
+    std::string line = m_name + " " + octexVersion() + " (liboctex " + octexVersion() + ")";
     if (!m_formats.empty()) line += " formats: " + m_formats;
     return line;
 }

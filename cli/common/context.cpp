@@ -5,8 +5,8 @@
 
 #include <cstdio>
 
-#include "input_file.h"
 #include "input_files.h"
+#include "octex/input_file.h"
 #include "stderr_line.h"
 
 namespace octex::cli {
@@ -43,7 +43,8 @@ void Context::failGate(const std::string& message) {
 Result<std::unique_ptr<InputStream>> Context::openInput(const std::string& path, bool binary) {
     if (path != "-") {
         noteInput(path);
-        return detail::openInputFile(path);
+        OCTEX_ASSIGN_OR_RETURN(std::unique_ptr<InputFile> file, InputFile::open(path));
+        return std::unique_ptr<InputStream>(std::move(file));
     }
     if (m_stdinOpened) return invalidArgument("stdin ('-') given as more than one input");
     if (binary && ::isatty(STDIN_FILENO) == 1)

@@ -24,6 +24,7 @@
 #include "octex_cli/command.h"
 #include "octex_cli/json_report.h"
 #include "octex_cli/number_check.h"
+#include "octex_cli/texture_input.h"
 
 namespace {
 
@@ -76,12 +77,6 @@ octex::Result<Report> diffImageFiles(const octex::cli::Context& ctx, const std::
     return r;
 }
 
-/// Opens a texture; "-" reads it whole from stdin (at most one input may be "-").
-octex::Result<std::unique_ptr<octex::TextureAccess>> openTexture(octex::cli::Context& ctx, const std::string& path) {
-    if (path == "-") OCTEX_RETURN_IF_ERROR(ctx.openInput(path).status());  // terminal check; stdin taken
-    return octex::openTextureFile(path);
-}
-
 /// RGB of a look-up in the stored encoding (u8/u16 clamped to [0,1] as oct-sample
 /// prints them); false where it has no colour. One- and two-channel textures
 /// fill R, G and B with their first channel.
@@ -100,8 +95,8 @@ bool storedRgb(const octex::ChannelLayout& layout, float* v, float* rgb) {
 octex::Result<Report> diffTextureFiles(octex::cli::Context& ctx, const std::string& a, const std::string& b,
                                        const std::string& meshPath, uint64_t points, uint64_t seed,
                                        double threshold, bool allowOutsidePaths) {
-    OCTEX_ASSIGN_OR_RETURN(const auto ta, openTexture(ctx, a));
-    OCTEX_ASSIGN_OR_RETURN(const auto tb, openTexture(ctx, b));
+    OCTEX_ASSIGN_OR_RETURN(const auto ta, octex::cli::openTexture(ctx, a));
+    OCTEX_ASSIGN_OR_RETURN(const auto tb, octex::cli::openTexture(ctx, b));
     const octex::ChannelLayout& la = ta->info().layout;
     const octex::ChannelLayout& lb = tb->info().layout;
     if (la != lb)

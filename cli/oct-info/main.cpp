@@ -17,6 +17,7 @@
 #include "octex/image_probe.h"
 #include "octex/oct_file.h"
 #include "octex/octr_file.h"
+#include "octex/versions.h"
 #include "octex_cli/command.h"
 #include "octex_cli/json_report.h"
 #include "octex_cli/number_check.h"
@@ -39,7 +40,7 @@ Report describe(const std::string& name, const octex::OctFile& f) {
     Report r;
     r["file"] = name;
     r["format"] = "oct";
-    r["version"] = std::to_string(h.versionMajor) + "." + std::to_string(h.versionMinor);
+    r["version"] = octex::formatVersion(h.versionMajor, h.versionMinor);
     r["header_bytes"] = h.headerSize;
     r["layout"] = {{"channels", h.layout.channels},
                    {"sample_type", octex::toString(h.layout.type)},
@@ -119,7 +120,7 @@ octex::Result<Report> describeOctr(const octex::OctrFile& f) {
     Report r;
     r["file"] = f.name();
     r["format"] = "octr";
-    r["version"] = std::to_string(h.versionMajor) + "." + std::to_string(h.versionMinor);
+    r["version"] = octex::formatVersion(h.versionMajor, h.versionMinor);
     r["header_bytes"] = h.headerSize;
     r["layout"] = layoutReport(h.layout);
     r["max_depth"] = h.maxDepth;
@@ -245,10 +246,7 @@ octex::Result<Report> compare2d(const octex::OctFile& f, const std::string& mode
 
 int main(int argc, char** argv) {
     octex::cli::Command cmd("oct-info", "Print a texture file's header, metadata, cells per depth and sizes");
-    cmd.setFormatVersions("oct " + std::to_string(octex::kOctVersionMajor) + "." +
-                          std::to_string(octex::kOctVersionMinor) + " octr " +
-                          std::to_string(octex::kOctrVersionMajor) + "." +
-                          std::to_string(octex::kOctrVersionMinor));
+    cmd.setFormats({octex::TextureFormat::Oct, octex::TextureFormat::Octr});
     cmd.addJson();
     std::string input;
     bool check = false;

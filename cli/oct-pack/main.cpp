@@ -10,23 +10,19 @@
 #include "octex/octr_file.h"
 #include "octex_cli/command.h"
 #include "octex_cli/json_report.h"
-
-namespace {
-
-std::string versionOf(uint16_t major, uint16_t minor) { return std::to_string(major) + "." + std::to_string(minor); }
-
-}  // namespace
+#include "octex_cli/texture_input.h"
+#include "octex_cli/texture_output.h"
 
 int main(int argc, char** argv) {
     octex::cli::Command cmd("oct-pack", "Convert an editing texture (.oct) to a tiled render texture (.octr), or back");
-    cmd.setFormatVersions("oct " + versionOf(octex::kOctVersionMajor, octex::kOctVersionMinor) + " octr " +
-                          versionOf(octex::kOctrVersionMajor, octex::kOctrVersionMinor));
+    cmd.setFormats({octex::TextureFormat::Oct, octex::TextureFormat::Octr});
     cmd.addThreads();
     cmd.addJson();
     std::string input, output;
     int tileDepth = 0;
-    bool compress = false, unpack = false;
-    uint64_t maxMemoryMb = 16384;
+    bool unpack = false;
+    octex::cli::TextureInputOptions textureInput;
+    octex::cli::TextureOutputOptions textureOutput;
     CLI::App& app = cmd.app();
     app.add_option("INPUT", input, "texture to read: .oct, or .octr with --unpack ('-' = stdin)")->required();
     app.add_option("-o,--output", output, "texture to write: .octr, or .oct with --unpack ('-' = stdout)")
@@ -37,36 +33,20 @@ int main(int argc, char** argv) {
                    "about 16384 leaves per tile)")
         ->check(CLI::Range(1, octex::kMaxDepth))
         ->excludes(unpackOpt);
-    app.add_flag("--compress", compress, "store each tile (or, with --unpack, the .oct body) as a zstd frame");
-    app.add_option("--max-memory-mb", maxMemoryMb,
-                   "refuse a tree, or a .octr read whole from stdin, larger than this in memory")
-        ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
-        ->capture_default_str();
+    textureOutput.addCompressOption(app, "store each tile (or, with --unpack, the .oct body) as a zstd frame");
+    textureInput.addMaxMemoryOption(app);
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         const auto start = std::chrono::steady_clock::now();
-        octex::OctreeLimits limits;
-        limits.maxMemoryBytes = size_t(maxMemoryMb) << 20;
         octex::cli::Report report;
 
         if (unpack) {
-            std::unique_ptr<octex::OctrFile> file;
-            if (input == "-") {
-                OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(input));
-                octex::OctrReadOptions octrOptions;
-                octrOptions.maxStreamBytes = maxMemoryMb << 20;
-                OCTEX_ASSIGN_OR_RETURN(file, octex::OctrFile::read(*in, octrOptions));
-            } else {
-                ctx.noteInput(input);
-                OCTEX_ASSIGN_OR_RETURN(file, octex::OctrFile::open(input));
-            }
+            OCTEX_ASSIGN_OR_RETURN(const std::unique_ptr<octex::OctrFile> file,
+                                   octex::cli::openOctrTexture(ctx, input, textureInput));
             OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, true));
-            OCTEX_ASSIGN_OR_RETURN(const octex::Octree tree, file->toOctree(limits));
-            octex::OctWriteOptions options;
-            if (compress) options.encoding = octex::OctBodyEncoding::Zstd;
-            OCTEX_RETURN_IF_ERROR(octex::writeOct(*out, tree, file->metadata(), options).withContext(out->name()));
-            const uint64_t bytes = out->bytesWritten();
-            OCTEX_RETURN_IF_ERROR(out->commit());
+            OCTEX_ASSIGN_OR_RETURN(const octex::Octree tree, file->toOctree(textureInput.openOptions().oct.limits));
+            OCTEX_ASSIGN_OR_RETURN(const uint64_t bytes,
+                                   octex::cli::writeOctTexture(*out, tree, file->metadata(), textureOutput));
             report = {{"input", file->name()},
                       {"output", out->name()},
                       {"format", "oct"},
@@ -75,25 +55,21 @@ int main(int argc, char** argv) {
                       {"tiles", file->header().tileCount},
                       {"bytes", bytes}};
         } else {
-            OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(input));
+            OCTEX_ASSIGN_OR_RETURN(octex::cli::NamedOctFile in, octex::cli::readOctTexture(ctx, input, textureInput));
             OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, true));
-            octex::OctReadOptions readOptions;
-            readOptions.limits = limits;
-            auto file = octex::readOct(*in, readOptions);
-            if (!file) return file.status().withContext(in->name());
-            octex::Octree& tree = file->tree;
+            octex::Octree& tree = in.file.tree;
             if (tileDepth > tree.maxDepth())
                 return octex::invalidArgument("--tile-depth " + std::to_string(tileDepth) + " is over " +
-                                              in->name() + "'s maximum depth " + std::to_string(tree.maxDepth()));
+                                              in.name + "'s maximum depth " + std::to_string(tree.maxDepth()));
             const size_t computed = octex::computeMipValues(tree);
             octex::OctrWriteOptions options;
             options.tileDepth = tileDepth > 0 ? tileDepth : octex::chooseOctrTileDepth(tree);
-            options.compress = compress;
-            OCTEX_RETURN_IF_ERROR(octex::writeOctr(*out, tree, file->metadata, options).withContext(out->name()));
+            options.compress = textureOutput.compress;
+            OCTEX_RETURN_IF_ERROR(octex::writeOctr(*out, tree, in.file.metadata, options).withContext(out->name()));
             const uint64_t bytes = out->bytesWritten();
             OCTEX_RETURN_IF_ERROR(out->commit());
             const octex::OctreeStats s = tree.stats();
-            report = {{"input", in->name()},
+            report = {{"input", in.name},
                       {"output", out->name()},
                       {"format", "octr"},
                       {"tile_depth", options.tileDepth},

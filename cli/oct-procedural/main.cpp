@@ -4,19 +4,19 @@
 
 #include "octex/oct_file.h"
 #include "octex/procedural.h"
-#include "octex/version.h"
 #include "octex_cli/command.h"
+#include "octex_cli/history.h"
 #include "octex_cli/json_report.h"
+#include "octex_cli/texture_output.h"
 
 int main(int argc, char** argv) {
     octex::cli::Command cmd("oct-procedural", "Write a procedural octree texture (a coloured sphere shell) as .oct");
-    cmd.setFormatVersions("oct " + std::to_string(octex::kOctVersionMajor) + "." +
-                          std::to_string(octex::kOctVersionMinor));
+    cmd.setFormats({octex::TextureFormat::Oct});
     cmd.addThreads();
     cmd.addJson();
     std::string output, shape = "sphere";
     int depth = 8;
-    bool compress = false;
+    octex::cli::TextureOutputOptions textureOutput;
     CLI::App& app = cmd.app();
     app.add_option("-o,--output", output, "texture to write ('-' = stdout)")->required();
     app.add_option("--shape", shape, "surface whose cells are coloured")
@@ -25,21 +25,15 @@ int main(int argc, char** argv) {
     app.add_option("--depth", depth, "depth of every leaf")
         ->check(CLI::Range(1, octex::kMaxDepth))
         ->capture_default_str();
-    app.add_flag("--compress", compress, "store the node records as a zstd frame");
+    textureOutput.addCompressOption(app);
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, true));
         OCTEX_ASSIGN_OR_RETURN(const octex::Octree tree, octex::makeSphereShellTexture(depth));
-        const octex::cli::Report metadata = {
-            {"source", {{"procedural", shape}}},
-            {"history", {{{"tool", "oct-procedural"},
-                          {"version", OCTEX_VERSION_STRING},
-                          {"settings", {{"shape", shape}, {"depth", depth}}}}}}};
-        octex::OctWriteOptions options;
-        if (compress) options.encoding = octex::OctBodyEncoding::Zstd;
-        OCTEX_RETURN_IF_ERROR(octex::writeOct(*out, tree, metadata.dump(), options));
-        const uint64_t bytes = out->bytesWritten();
-        OCTEX_RETURN_IF_ERROR(out->commit());
+        octex::cli::Report metadata = {{"source", {{"procedural", shape}}}};
+        OCTEX_RETURN_IF_ERROR(octex::cli::appendHistory(ctx, metadata, {{"shape", shape}, {"depth", depth}}));
+        OCTEX_ASSIGN_OR_RETURN(const uint64_t bytes,
+                               octex::cli::writeOctTexture(*out, tree, metadata.dump(), textureOutput));
         if (ctx.json())
             octex::cli::printJsonReport(ctx, {{"output", output}, {"depth", depth}, {"nodes", tree.nodeCount()},
                                               {"leaves", tree.leafCount()}, {"bytes", bytes}});

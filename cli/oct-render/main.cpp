@@ -17,6 +17,7 @@
 #include "octex_cli/command.h"
 #include "octex_cli/json_report.h"
 #include "octex_cli/number_check.h"
+#include "octex_cli/texture_input.h"
 
 namespace {
 
@@ -98,19 +99,18 @@ octex::Result<octex::Camera> gltfCamera(const octex::GltfScene& scene, const std
 
 int main(int argc, char** argv) {
     octex::cli::Command cmd("oct-render", "Render a glTF model with its octree texture, or with --uv its own 2D maps");
-    cmd.setFormatVersions("oct " + std::to_string(octex::kOctVersionMajor) + "." +
-                          std::to_string(octex::kOctVersionMinor) + " octr " +
-                          std::to_string(octex::kOctrVersionMajor) + "." + std::to_string(octex::kOctrVersionMinor));
+    cmd.setFormats({octex::TextureFormat::Oct, octex::TextureFormat::Octr});
     cmd.addThreads();
     cmd.addJson();
     std::string model, texture, output, cameraPath, cameraOut, viewName = "iso", size, shadingName = "unlit";
     bool uv = false;
     int spp = 16, turntable = 0;
     double frame = 0.0;
-    uint64_t cacheMb = 1024, maxMemoryMb = 16384;
+    octex::cli::TextureInputOptions textureInput;
+    textureInput.cacheMb = 1024;
     CLI::App& app = cmd.app();
     app.add_option("MODEL", model, "glTF model (.gltf or .glb)")->required();
-    CLI::Option* texOpt = app.add_option("--texture", texture, "octree texture (.oct or .octr) looked up at the rest pose");
+    CLI::Option* texOpt = app.add_option("--texture", texture, "octree texture (.oct or .octr, '-' = stdin) looked up at the rest pose");
     CLI::Option* uvOpt = app.add_flag("--uv", uv, "shade with the model's own baseColor maps through its UVs instead");
     texOpt->excludes(uvOpt);
     app.add_option("-o,--output", output, "image to write: .png (8-bit sRGB) or .exr (half, linear)")->required();
@@ -133,13 +133,8 @@ int main(int argc, char** argv) {
     CLI::Option* frameOpt = app.add_option("--frame", frame, "pose the model at this time of its animations, in seconds")
                                     ->check(octex::cli::finiteNumber());
     app.add_option("--camera-out", cameraOut, "save the camera used as JSON (the first frame's with --turntable)");
-    app.add_option("--cache-mb", cacheMb, "memory for the tiles of a .octr texture, in MiB")
-        ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
-        ->capture_default_str();
-    app.add_option("--max-memory-mb", maxMemoryMb,
-                   "refuse a .oct texture's tree, or a .octr read whole from stdin, larger than this in memory")
-        ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
-        ->capture_default_str();
+    textureInput.addCacheOption(app);
+    textureInput.addMaxMemoryOption(app);
 
     bool allowOutsidePaths = false;
     app.add_flag("--allow-outside-paths", allowOutsidePaths,
@@ -169,12 +164,7 @@ int main(int argc, char** argv) {
         if (uv) {
             OCTEX_ASSIGN_OR_RETURN(shader, octex::makeUvShader(scene));
         } else {
-            octex::TextureOpenOptions open;
-            open.octr.cacheBytes = size_t(cacheMb) << 20;
-            open.octr.maxStreamBytes = maxMemoryMb << 20;
-            open.oct.limits.maxMemoryBytes = size_t(maxMemoryMb) << 20;
-            ctx.noteInput(texture);
-            OCTEX_ASSIGN_OR_RETURN(access, octex::openTextureFile(texture, open));
+            OCTEX_ASSIGN_OR_RETURN(access, octex::cli::openTexture(ctx, texture, textureInput.openOptions()));
             const double outside = shareOutside(scene, access->info());
             if (outside > 0.0)
                 ctx.warn(texture + ": " + std::to_string(outside * 100.0) +

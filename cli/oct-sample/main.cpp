@@ -26,6 +26,7 @@
 #include "octex/lookup.h"
 #include "octex/texture_file.h"
 #include "octex_cli/command.h"
+#include "octex_cli/texture_input.h"
 
 namespace {
 
@@ -191,29 +192,15 @@ void formatText(const float* values, size_t count, int channels, std::string& ou
     out.resize(size_t(p - out.data()));
 }
 
-/// Opens the texture (.oct or .octr); "-" reads it from stdin, which must not be a
-/// terminal. `maxMemoryMb` bounds a .oct's tree and a .octr read whole from a stream.
-octex::Result<std::unique_ptr<octex::TextureAccess>> openTexture(octex::cli::Context& ctx, const std::string& path,
-                                                                 uint64_t cacheMb, uint64_t maxMemoryMb) {
-    if (path == "-") OCTEX_RETURN_IF_ERROR(ctx.openInput(path).status());  // the terminal check; stdin taken
-    octex::TextureOpenOptions options;
-    options.octr.cacheBytes = size_t(cacheMb) << 20;
-    options.octr.maxStreamBytes = maxMemoryMb << 20;
-    options.oct.limits.maxMemoryBytes = size_t(maxMemoryMb) << 20;
-    return octex::openTextureFile(path, options);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
     octex::cli::Command cmd("oct-sample", "Look up an octree texture at points read as 'x y z' lines");
-    cmd.setFormatVersions("oct " + std::to_string(octex::kOctVersionMajor) + "." +
-                          std::to_string(octex::kOctVersionMinor) + " octr " +
-                          std::to_string(octex::kOctrVersionMajor) + "." + std::to_string(octex::kOctrVersionMinor));
+    cmd.setFormats({octex::TextureFormat::Oct, octex::TextureFormat::Octr});
     cmd.addThreads();
     std::string texture, points = "-", output = "-", filterName = "smooth";
     bool linear = false, binary = false;
-    uint64_t cacheMb = 256, maxMemoryMb = 16384;
+    octex::cli::TextureInputOptions textureInput;
     CLI::App& app = cmd.app();
     app.add_option("TEXTURE", texture, "texture file (.oct or .octr), '-' for stdin (then --points names a file)")
         ->required();
@@ -224,13 +211,8 @@ int main(int argc, char** argv) {
                    "nearest (the leaf), smooth (3x3x3, tri-quadratic B-spline), quartic (5x5x5)")
         ->check(CLI::IsMember({"nearest", "smooth", "quartic"}))
         ->capture_default_str();
-    app.add_option("--cache-mb", cacheMb, "memory for the tiles of a .octr file, in MiB")
-        ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
-        ->capture_default_str();
-    app.add_option("--max-memory-mb", maxMemoryMb,
-                   "refuse a .oct tree, or a .octr read whole from a pipe or stdin, larger than this in memory")
-        ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
-        ->capture_default_str();
+    textureInput.addCacheOption(app);
+    textureInput.addMaxMemoryOption(app);
     app.add_flag("--linear", linear, "print linear values, not the texture's stored colour space");
     app.add_flag("--binary", binary, "points as float64 little-endian x y z, values as float32 little-endian");
     app.footer(
@@ -248,8 +230,7 @@ int main(int argc, char** argv) {
         const octex::Filter filter = filterName == "nearest"   ? octex::Filter::Nearest
                                      : filterName == "quartic" ? octex::Filter::Quartic
                                                                : octex::Filter::Smooth;
-        ctx.noteInput(texture);
-        OCTEX_ASSIGN_OR_RETURN(const auto tex, openTexture(ctx, texture, cacheMb, maxMemoryMb));
+        OCTEX_ASSIGN_OR_RETURN(const auto tex, octex::cli::openTexture(ctx, texture, textureInput.openOptions()));
         OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(points, binary));
         OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, binary));
         const octex::TextureAccess& access = *tex;

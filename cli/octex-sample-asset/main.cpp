@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
         ->capture_default_str();
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
+        if (output == "-")  // three files: no stdout
+            return octex::invalidArgument("a glTF output needs a file path (its .bin and PNG are written beside it)");
         OCTEX_ASSIGN_OR_RETURN(const octex::SampleAsset asset, octex::makeSampleAsset(options));
         OCTEX_RETURN_IF_ERROR(octex::writeGltf(asset.mesh, asset.baseColor, output));
         ctx.info("wrote " + output + ": " + std::to_string(asset.mesh.vertexCount()) + " vertices, " +

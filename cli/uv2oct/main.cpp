@@ -9,20 +9,21 @@
 #include "octex/adaptive.h"
 #include "octex/gltf_bake.h"
 #include "octex/oct_file.h"
-#include "octex/version.h"
 #include "octex_cli/command.h"
+#include "octex_cli/history.h"
 #include "octex_cli/json_report.h"
 #include "octex_cli/number_check.h"
+#include "octex_cli/texture_output.h"
 
 int main(int argc, char** argv) {
     octex::cli::Command cmd("uv2oct", "Convert a UV-textured glTF model's 2D map into an octree texture");
-    cmd.setFormatVersions("oct " + std::to_string(octex::kOctVersionMajor) + "." +
-                          std::to_string(octex::kOctVersionMinor));
+    cmd.setFormats({octex::TextureFormat::Oct});
     cmd.addThreads();
     cmd.addJson();
     std::string model, output, mapName = "baseColor";
     int depth = 0;
-    bool matchTexels = false, compress = false, adaptive = false;
+    bool matchTexels = false, adaptive = false;
+    octex::cli::TextureOutputOptions textureOutput;
     double tolerance = octex::kAdaptiveDefaultTolerance;
     const std::map<std::string, octex::GltfMapRole> roles = {
         {"baseColor", octex::GltfMapRole::BaseColor},
@@ -40,7 +41,7 @@ int main(int argc, char** argv) {
     app.add_option("--map", mapName, "the material map to convert")
         ->check(CLI::IsMember({"baseColor", "emissive", "metallicRoughness", "occlusion"}))
         ->capture_default_str();
-    app.add_flag("--compress", compress, "store the node records as a zstd frame");
+    textureOutput.addCompressOption(app);
     auto* adaptiveFlag = app.add_flag(
         "--adaptive", adaptive,
         "merge children that their parent reconstructs within --tolerance: coarse leaves where the map is flat");
@@ -89,14 +90,10 @@ int main(int argc, char** argv) {
         octex::cli::Report settings = {{"map", mapName}, {"depth", tree.maxDepth()},
                                        {"depth_from", depth ? "--depth" : "texels"}, {"maps", job->mapNames}};
         if (adaptive) settings["adaptive"] = {{"tolerance", tolerance}, {"probes", "surface centroids"}};
-        const octex::cli::Report metadata = {
-            {"source", {{"asset", asset}, {"mesh_fingerprint", scene.meshFingerprint}}},
-            {"history", {{{"tool", "uv2oct"}, {"version", OCTEX_VERSION_STRING}, {"settings", settings}}}}};
-        octex::OctWriteOptions options;
-        if (compress) options.encoding = octex::OctBodyEncoding::Zstd;
-        OCTEX_RETURN_IF_ERROR(octex::writeOct(*out, tree, metadata.dump(), options).withContext(out->name()));
-        const uint64_t bytes = out->bytesWritten();
-        OCTEX_RETURN_IF_ERROR(out->commit());
+        octex::cli::Report metadata = {{"source", {{"asset", asset}, {"mesh_fingerprint", scene.meshFingerprint}}}};
+        OCTEX_RETURN_IF_ERROR(octex::cli::appendHistory(ctx, metadata, settings));
+        OCTEX_ASSIGN_OR_RETURN(const uint64_t bytes,
+                               octex::cli::writeOctTexture(*out, tree, metadata.dump(), textureOutput));
 
         const octex::OctreeStats s = tree.stats();
         ctx.info("wrote " + out->name() + ": depth " + std::to_string(tree.maxDepth()) + ", " +

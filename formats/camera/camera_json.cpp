@@ -1,18 +1,12 @@
 // The camera JSON file: a closed set of keys, strictly typed, canonical on output.
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <vector>
 
 #include "octex/camera_file.h"
-
+#include "octex/input_file.h"
 #include "octex/output_file.h"
 
 namespace octex {
@@ -128,31 +122,17 @@ Result<Camera> parseCamera(const std::string& text, const std::string& name) {
 }
 
 Result<Camera> readCamera(const std::string& path) {
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) return ioError(path + ": cannot open: " + std::strerror(errno));
-    struct stat st;
-    if (::fstat(::fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
-        std::fclose(f);
-        return ioError(path + ": is a directory");
-    }
+    OCTEX_ASSIGN_OR_RETURN(const std::unique_ptr<InputFile> in, InputFile::open(path));
     std::string text;
     std::vector<char> chunk(1 << 16);
-    bool tooLarge = false;
-    size_t n;
-    while ((n = std::fread(chunk.data(), 1, chunk.size(), f)) > 0) {
+    for (;;) {
+        OCTEX_ASSIGN_OR_RETURN(const size_t n, in->read(chunk.data(), chunk.size()));
+        if (n == 0) break;
         text.append(chunk.data(), n);
-        if (text.size() > kMaxCameraFileBytes) {
-            tooLarge = true;
-            break;
-        }
+        if (text.size() > kMaxCameraFileBytes)
+            return invalidData(path + ": larger than " + std::to_string(kMaxCameraFileBytes) +
+                               " bytes: not a camera file");
     }
-    const bool failed = std::ferror(f) != 0;
-    const int err = errno;
-    std::fclose(f);
-    if (failed) return ioError(path + ": cannot read: " + std::strerror(err));
-    if (tooLarge)
-        return invalidData(path + ": larger than " + std::to_string(kMaxCameraFileBytes) +
-                           " bytes: not a camera file");
     return parseCamera(text, path);
 }
 

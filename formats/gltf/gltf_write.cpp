@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "octex/image_io.h"
-#include "octex/version.h"
+#include "octex/versions.h"
 
 namespace octex {
 namespace {
@@ -95,7 +95,7 @@ Status moveInto(const std::string& from, const std::string& to) {
 }  // namespace
 
 Status writeGltf(const TriangleMesh& mesh, const Image& baseColor, const std::string& gltfPath) {
-    if (gltfPath.empty() || gltfPath == "-")
+    if (gltfPath.empty())
         return invalidArgument("a glTF output needs a file path (its .bin and PNG are written beside it)");
     const fs::path outPath(gltfPath);
     const std::string stem = outPath.stem().string();
@@ -115,7 +115,7 @@ Status writeGltf(const TriangleMesh& mesh, const Image& baseColor, const std::st
     // ---- The model. ----
     tinygltf::Model model;
     model.asset.version = "2.0";
-    model.asset.generator = "octex " OCTEX_VERSION_STRING;
+    model.asset.generator = std::string("octex ") + octexVersion();
 
     tinygltf::Buffer buffer;
     buffer.uri = encodeUri(binName);

@@ -12,9 +12,10 @@
 
 namespace octex::detail {
 
-/// Ok when `path` names a regular file (symbolic links followed).
-///  - Io: it cannot be examined ("cannot open: " and the system's reason), or
-///    it is a directory (as every tool reports a directory given as input).
+/// Ok when `path` names a regular file (symbolic links followed) that can be
+/// opened for reading: the refusals of openForReading(RegularOnly).
+///  - Io: it cannot be opened (the system's reason), or it is a directory (as
+///    every tool reports a directory given as input).
 ///  - InvalidData: it is a device, FIFO or socket ("is not a regular file").
 /// Messages do not name the path: the caller adds it (Status::withContext).
 Status requireRegularFile(const std::string& path);

@@ -15,61 +15,47 @@ namespace {
 
 using namespace octwire;
 
-std::string versionString(uint16_t major, uint16_t minor) {
-    return std::to_string(major) + "." + std::to_string(minor);
-}
+/// The header as read from the stream, as far as decodeHeaderStart asks.
+class StreamHeader final : public container::HeaderBytes {
+public:
+    explicit StreamHeader(HashingReader& r) : m_reader(r) {}
+    Status need(size_t n, const char* what) override {
+        if (n > m_have) {
+            OCTEX_RETURN_IF_ERROR(m_reader.readExact(m_bytes + m_have, n - m_have, what));
+            m_have = n;
+        }
+        return Status::ok();
+    }
+    const uint8_t* data() const override { return m_bytes; }
 
-// SPEC.md §3: reads the fixed header and skips fields of later minor versions.
+private:
+    HashingReader& m_reader;
+    uint8_t m_bytes[container::kMaxHeaderSize];
+    size_t m_have = 0;
+};
+
+// SPEC §3: the fixed header, with the fields of later minor versions skipped
+// (SPEC §3.3); its rules are SPEC §7's V1-V12.
 Result<OctHeader> readHeader(HashingReader& r) {
-    uint8_t h[kHeaderSize];
-    OCTEX_RETURN_IF_ERROR(r.readExact(h, 8, "magic number"));
-    if (std::memcmp(h, kMagic, 8) != 0) {
-        if (std::memcmp(h, kRenderMagic, 8) == 0)
-            return invalidData("this is an .octr render file, not an .oct editing file");
-        return invalidData("not an .oct file (bad magic number)");
-    }
-    OCTEX_RETURN_IF_ERROR(r.readExact(h + 8, 8, "header"));
+    StreamHeader bytes(r);
+    container::HeaderStart start;
     OctHeader hd;
-    hd.versionMajor = le::get<uint16_t>(h + kOffVersionMajor);
-    hd.versionMinor = le::get<uint16_t>(h + kOffVersionMinor);
-    hd.headerSize = le::get<uint32_t>(h + kOffHeaderSize);
-    if (hd.versionMajor == 0) return invalidData("format version 0 does not exist");
-    if (hd.versionMajor > kOctVersionMajor)
-        return unsupported("format version " + versionString(hd.versionMajor, hd.versionMinor) +
-                                       " is not readable by this octex (reads 1.x up to " +
-                                       versionString(kOctVersionMajor, kOctVersionMinor) + ")");
-    if (hd.headerSize < kHeaderSize || hd.headerSize > kMaxHeaderSize)
-        return invalidData("header size " + std::to_string(hd.headerSize) + " is not " +
-                           std::to_string(kHeaderSize) + ".." + std::to_string(kMaxHeaderSize));
-    OCTEX_RETURN_IF_ERROR(r.readExact(h + 16, kHeaderSize - 16, "header"));
-    for (uint32_t skip = hd.headerSize - kHeaderSize; skip > 0;) {
-        uint8_t scratch[256];
-        const uint32_t n = std::min<uint32_t>(skip, sizeof scratch);
-        OCTEX_RETURN_IF_ERROR(r.readExact(scratch, n, "header"));
-        skip -= n;
-    }
-
-    hd.layout.channels = h[kOffChannels];
-    hd.layout.type = SampleType(h[kOffSampleType]);
-    hd.layout.space = ColorSpace(h[kOffColorSpace]);
-    hd.layout.role = Role(h[kOffRole]);
-    if (h[kOffChannelFlags] & ~kChannelFlagAlpha)
-        return invalidData("channel flags use undefined bits");
-    hd.layout.hasAlpha = (h[kOffChannelFlags] & kChannelFlagAlpha) != 0;
-    const Status layoutOk = hd.layout.validate();
-    if (!layoutOk) return invalidData("header: " + layoutOk.message());
-    hd.maxDepth = h[kOffMaxDepth];
-    if (hd.maxDepth < 1 || hd.maxDepth > kMaxDepth)
-        return invalidData("header: maximum depth " + std::to_string(hd.maxDepth) + " is not 1.." +
-                           std::to_string(kMaxDepth));
-    if (h[kOffEncoding] > uint8_t(OctBodyEncoding::Zstd))
-        return invalidData("header: body encoding " + std::to_string(h[kOffEncoding]) + " is unknown");
-    hd.encoding = OctBodyEncoding(h[kOffEncoding]);
-    if (h[kOffReserved0] != 0 || le::get<uint32_t>(h + kOffReserved1) != 0)
-        return invalidData("header: reserved fields are not zero");
-    for (int a = 0; a < 3; ++a) hd.root.origin[a] = le::get<double>(h + kOffRootOrigin + 8 * a);
-    hd.root.edge = le::get<double>(h + kOffRootEdge);
-    if (!isValidRootCube(hd.root)) return invalidData("header: root cube is not finite with a positive edge");
+    OCTEX_RETURN_IF_ERROR(container::decodeHeaderStart(bytes, kHeaderFormat, start, [&](const uint8_t* h) {
+        // SPEC §7 V10: the body encoding; V11: the reserved bytes.
+        if (h[kOffEncoding] > uint8_t(OctBodyEncoding::Zstd))
+            return invalidData("header: body encoding " + std::to_string(h[kOffEncoding]) + " is unknown");
+        hd.encoding = OctBodyEncoding(h[kOffEncoding]);
+        if (h[kOffReserved0] != 0 || le::get<uint32_t>(h + kOffReserved1) != 0)
+            return invalidData("header: reserved fields are not zero");
+        return Status::ok();
+    }));
+    hd.versionMajor = start.versionMajor;
+    hd.versionMinor = start.versionMinor;
+    hd.headerSize = start.headerSize;
+    hd.layout = start.layout;
+    hd.root = start.root;
+    hd.maxDepth = start.maxDepth;
+    const uint8_t* h = bytes.data();
     hd.nodeCount = le::get<uint64_t>(h + kOffNodeCount);
     hd.leafCount = le::get<uint64_t>(h + kOffLeafCount);
     hd.heldCount = le::get<uint64_t>(h + kOffHeldCount);
@@ -132,7 +118,7 @@ Result<OctFile> readOct(InputStream& in, const OctReadOptions& options) {
     // SPEC.md §6: the trailer.
     uint8_t mark[8], stored[8];
     OCTEX_RETURN_IF_ERROR(r.readExact(mark, 8, "trailer"));
-    if (std::memcmp(mark, kEndMark, 8) != 0)
+    if (std::memcmp(mark, container::kEndMark, 8) != 0)
         return invalidData("no end mark after the last node record (byte " +
                            std::to_string(r.offset() - 8) + ")");
     const uint64_t computed = r.digest();

@@ -17,20 +17,8 @@ using namespace octwire;
 void encodeHeader(const Octree& tree, const OctWriteOptions& options, uint32_t metadataBytes,
                   uint8_t* h) {
     std::memset(h, 0, kHeaderSize);
-    std::memcpy(h + kOffMagic, kMagic, 8);
-    le::put<uint16_t>(h + kOffVersionMajor, kOctVersionMajor);
-    le::put<uint16_t>(h + kOffVersionMinor, kOctVersionMinor);
-    le::put<uint32_t>(h + kOffHeaderSize, kHeaderSize);
-    const ChannelLayout& l = tree.layout();
-    h[kOffChannels] = l.channels;
-    h[kOffSampleType] = uint8_t(l.type);
-    h[kOffColorSpace] = uint8_t(l.space);
-    h[kOffRole] = uint8_t(l.role);
-    h[kOffChannelFlags] = l.hasAlpha ? kChannelFlagAlpha : 0;
-    h[kOffMaxDepth] = uint8_t(tree.maxDepth());
+    container::encodeHeaderStart(kHeaderFormat, tree.layout(), tree.maxDepth(), tree.root(), h);
     h[kOffEncoding] = uint8_t(options.encoding);
-    for (int a = 0; a < 3; ++a) le::put<double>(h + kOffRootOrigin + 8 * a, tree.root().origin[a]);
-    le::put<double>(h + kOffRootEdge, tree.root().edge);
     const OctreeStats s = tree.stats();
     le::put<uint64_t>(h + kOffNodeCount, s.nodes);
     le::put<uint64_t>(h + kOffLeafCount, s.leaves);
@@ -91,7 +79,7 @@ Status writeOct(OutputStream& out, const Octree& tree, const std::string& metada
     OCTEX_RETURN_IF_ERROR(writeRecords(tree, Octree::kRoot, body));
     OCTEX_RETURN_IF_ERROR(body.finish());
 
-    OCTEX_RETURN_IF_ERROR(w.write(kEndMark, sizeof kEndMark));
+    OCTEX_RETURN_IF_ERROR(w.write(container::kEndMark, sizeof container::kEndMark));
     uint8_t checksum[8];
     le::put<uint64_t>(checksum, w.digest());
     OCTEX_RETURN_IF_ERROR(w.writeUnhashed(checksum, sizeof checksum));

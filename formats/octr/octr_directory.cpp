@@ -17,54 +17,46 @@ using namespace octrwire;
 namespace {
 
 std::string str(uint64_t v) { return std::to_string(v); }
-std::string versionString(uint64_t major, uint64_t minor) { return str(major) + "." + str(minor); }
+
+/// The header in the first `available` bytes of the file.
+class BufferedHeader final : public container::HeaderBytes {
+public:
+    BufferedHeader(const uint8_t* d, uint64_t available) : m_data(d), m_available(available) {}
+    Status need(size_t n, const char* what) override {
+        if (n > m_available) return invalidData(std::string("truncated in the ") + what);
+        return Status::ok();
+    }
+    const uint8_t* data() const override { return m_data; }
+
+private:
+    const uint8_t* m_data;
+    uint64_t m_available;
+};
 
 }  // namespace
 
-// SPEC.md §3, rules R1-R13 but the file's size (checkFileSize).
+// SPEC §9.1: the header's rules R1-R16 but the file's size (checkFileSize).
 Status parseOctrHeader(const uint8_t* d, uint64_t available, const OctrReadOptions& options, OctrHeader& hd) {
-    if (available < 8) return invalidData("truncated in the magic number");
-    if (std::memcmp(d, kMagic, 8) != 0) {
-        if (std::memcmp(d, kEditMagic, 8) == 0)
-            return invalidData("this is an .oct editing file, not an .octr render file");
-        return invalidData("not an .octr file (bad magic number)");
-    }
-    if (available < 16) return invalidData("truncated in the header");
-    hd.versionMajor = le::get<uint16_t>(d + kOffVersionMajor);
-    hd.versionMinor = le::get<uint16_t>(d + kOffVersionMinor);
-    hd.headerSize = le::get<uint32_t>(d + kOffHeaderSize);
-    if (hd.versionMajor == 0) return invalidData("format version 0 does not exist");
-    if (hd.versionMajor > kOctrVersionMajor)
-        return unsupported("format version " + versionString(hd.versionMajor, hd.versionMinor) +
-                           " is not readable by this octex (reads 1.x up to " +
-                           versionString(kOctrVersionMajor, kOctrVersionMinor) + ")");
-    if (hd.headerSize < kHeaderSize || hd.headerSize > kMaxHeaderSize)
-        return invalidData("header size " + str(hd.headerSize) + " is not " + str(kHeaderSize) + ".." +
-                           str(kMaxHeaderSize));
-    if (available < hd.headerSize) return invalidData("truncated in the header");
-
-    hd.layout.channels = d[kOffChannels];
-    hd.layout.type = SampleType(d[kOffSampleType]);
-    hd.layout.space = ColorSpace(d[kOffColorSpace]);
-    hd.layout.role = Role(d[kOffRole]);
-    if (d[kOffChannelFlags] & ~kChannelFlagAlpha) return invalidData("channel flags use undefined bits");
-    hd.layout.hasAlpha = (d[kOffChannelFlags] & kChannelFlagAlpha) != 0;
-    const Status layoutOk = hd.layout.validate();
-    if (!layoutOk) return invalidData("header: " + layoutOk.message());
-    hd.maxDepth = d[kOffMaxDepth];
-    if (hd.maxDepth < 1 || hd.maxDepth > kMaxDepth)
-        return invalidData("header: maximum depth " + str(uint64_t(hd.maxDepth)) + " is not 1.." + str(kMaxDepth));
-    hd.tileDepth = d[kOffTileDepth];
-    if (hd.tileDepth < 1 || hd.tileDepth > hd.maxDepth)
-        return invalidData("header: tile depth " + str(uint64_t(hd.tileDepth)) + " is not 1.." +
-                           str(uint64_t(hd.maxDepth)));
-    hd.leafDepth = d[kOffLeafDepth];
-    if (hd.leafDepth > hd.maxDepth)
-        return invalidData("header: leaf depth " + str(uint64_t(hd.leafDepth)) + " is over the maximum depth");
-    if (le::get<uint64_t>(d + kOffReserved1) != 0) return invalidData("header: reserved fields are not zero");
-    for (int a = 0; a < 3; ++a) hd.root.origin[a] = le::get<double>(d + kOffRootOrigin + 8 * a);
-    hd.root.edge = le::get<double>(d + kOffRootEdge);
-    if (!isValidRootCube(hd.root)) return invalidData("header: root cube is not finite with a positive edge");
+    BufferedHeader bytes(d, available);
+    container::HeaderStart start;
+    OCTEX_RETURN_IF_ERROR(container::decodeHeaderStart(bytes, kHeaderFormat, start, [&](const uint8_t* h) {
+        // SPEC §9.1 R9: the tile depth; R10: the leaf depth and the reserved bytes.
+        hd.tileDepth = h[kOffTileDepth];
+        if (hd.tileDepth < 1 || hd.tileDepth > start.maxDepth)
+            return invalidData("header: tile depth " + str(uint64_t(hd.tileDepth)) + " is not 1.." +
+                               str(uint64_t(start.maxDepth)));
+        hd.leafDepth = h[kOffLeafDepth];
+        if (hd.leafDepth > start.maxDepth)
+            return invalidData("header: leaf depth " + str(uint64_t(hd.leafDepth)) + " is over the maximum depth");
+        if (le::get<uint64_t>(h + kOffReserved1) != 0) return invalidData("header: reserved fields are not zero");
+        return Status::ok();
+    }));
+    hd.versionMajor = start.versionMajor;
+    hd.versionMinor = start.versionMinor;
+    hd.headerSize = start.headerSize;
+    hd.layout = start.layout;
+    hd.root = start.root;
+    hd.maxDepth = start.maxDepth;
     hd.nodeCount = le::get<uint64_t>(d + kOffNodeCount);
     hd.leafCount = le::get<uint64_t>(d + kOffLeafCount);
     hd.heldCount = le::get<uint64_t>(d + kOffHeldCount);
@@ -74,6 +66,7 @@ Status parseOctrHeader(const uint8_t* d, uint64_t available, const OctrReadOptio
     hd.indexOffset = le::get<uint64_t>(d + kOffIndexOffset);
     hd.tilesOffset = le::get<uint64_t>(d + kOffTilesOffset);
     hd.tilesBytes = le::get<uint64_t>(d + kOffTilesBytes);
+    // SPEC §9.1 R12 (limit), R13-R16: the metadata's size, the tiles, the offsets, the counts.
     if (hd.metadataBytes > options.maxMetadataBytes)
         return limitExceeded("metadata of " + str(hd.metadataBytes) + " bytes exceeds the limit of " +
                              str(options.maxMetadataBytes));
@@ -136,7 +129,7 @@ Status parseIndex(const uint8_t* d, const OctrHeader& hd, const OctrReadOptions&
 }  // namespace
 
 Status openOctrDirectory(OctrFile::Impl& f) {
-    std::vector<uint8_t> head(size_t(std::min<uint64_t>(f.size, kMaxHeaderSize)));
+    std::vector<uint8_t> head(size_t(std::min<uint64_t>(f.size, container::kMaxHeaderSize)));
     OCTEX_RETURN_IF_ERROR(f.readAt(0, head.size(), head.data()).withContext("header"));
     OCTEX_RETURN_IF_ERROR(parseOctrHeader(head.data(), head.size(), f.options, f.header));
     const OctrHeader& hd = f.header;
@@ -147,7 +140,7 @@ Status openOctrDirectory(OctrFile::Impl& f) {
     // SPEC.md §8: the trailer after the tiles; its checksum covers the directory.
     uint8_t trailer[kTrailerSize];
     OCTEX_RETURN_IF_ERROR(f.readAt(hd.tilesOffset + hd.tilesBytes, kTrailerSize, trailer).withContext("trailer"));
-    if (std::memcmp(trailer, kEndMark, 8) != 0) return invalidData("no end mark after the last tile");
+    if (std::memcmp(trailer, container::kEndMark, 8) != 0) return invalidData("no end mark after the last tile");
     f.checksum = le::get<uint64_t>(trailer + 8);
     if (XXH3_64bits(directory.data(), directory.size()) != f.checksum)
         return invalidData("checksum mismatch: the file's directory is corrupt");

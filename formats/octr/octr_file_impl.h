@@ -9,19 +9,18 @@
 #include <unordered_map>
 #include <vector>
 
+#include "octex/input_file.h"
 #include "octex/octr_file.h"
 #include "octr_tile.h"
 
 namespace octex {
 
 struct OctrFile::Impl {
-    ~Impl();
-
     std::string name;
     OctrReadOptions options;
-    // The file's bytes: read with pread from a regular file (fd >= 0), or owned
+    // The file's bytes: read with pread from a regular file (`file`), or owned
     // (a stream read whole). `size` is the file's size when it was opened.
-    int fd = -1;
+    std::unique_ptr<InputFile> file;
     std::vector<uint8_t> owned;
     uint64_t size = 0;
 

@@ -1,10 +1,4 @@
 // OctrFile: opening (a file read by tiles, or a stream read whole), the tile cache and look-up sessions.
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstdio>
 #include <cstring>
 
 #include "../io/little_endian.h"
@@ -13,30 +7,22 @@
 
 namespace octex {
 
-OctrFile::Impl::~Impl() {
-    if (fd >= 0) ::close(fd);
-}
-
 Status OctrFile::Impl::readAt(uint64_t offset, size_t n, uint8_t* out) const {
-    if (fd < 0) {
+    if (!file) {
         if (offset > owned.size() || n > owned.size() - offset)
             return ioError("cannot read " + std::to_string(n) + " bytes at byte " + std::to_string(offset) +
                            ": past the end of the bytes");
         if (n) std::memcpy(out, owned.data() + offset, n);
         return Status::ok();
     }
-    for (size_t done = 0; done < n;) {
-        const ssize_t got = ::pread(fd, out + done, n - done, off_t(offset + done));
-        if (got < 0 && errno == EINTR) continue;
-        if (got < 0)
-            return ioError("cannot read " + std::to_string(n) + " bytes at byte " + std::to_string(offset) + ": " +
-                           std::strerror(errno));
-        if (got == 0)
-            return ioError("cannot read " + std::to_string(n) + " bytes at byte " + std::to_string(offset) +
-                           ": the file now ends at byte " + std::to_string(offset + done) + " (it was " +
-                           std::to_string(size) + " bytes when opened: truncated or replaced while open)");
-        done += size_t(got);
-    }
+    auto got = file->readAt(offset, out, n);
+    if (!got)
+        return ioError("cannot read " + std::to_string(n) + " bytes at byte " + std::to_string(offset) + ": " +
+                       got.status().message());
+    if (*got < n)
+        return ioError("cannot read " + std::to_string(n) + " bytes at byte " + std::to_string(offset) +
+                       ": the file now ends at byte " + std::to_string(offset + *got) + " (it was " +
+                       std::to_string(size) + " bytes when opened: truncated or replaced while open)");
     return Status::ok();
 }
 
@@ -148,36 +134,18 @@ OctrFile::OctrFile(std::unique_ptr<Impl> impl) : m_impl(std::move(impl)) {}
 OctrFile::~OctrFile() = default;
 
 Result<std::unique_ptr<OctrFile>> OctrFile::open(const std::string& path, const OctrReadOptions& options) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) return ioError(path + ": " + std::strerror(errno));
-    struct stat st;
-    if (::fstat(fd, &st) != 0) {
-        const int err = errno;
-        ::close(fd);
-        return ioError(path + ": " + std::strerror(err));
-    }
-    if (S_ISDIR(st.st_mode)) {
-        ::close(fd);
-        return ioError(path + ": is a directory");
-    }
-    if (!S_ISREG(st.st_mode)) {  // a pipe or a device: read it whole
-        std::FILE* file = ::fdopen(fd, "rb");
-        if (!file) {
-            const int err = errno;
-            ::close(fd);
-            return ioError(path + ": " + std::strerror(err));
-        }
-        FileInputStream in(file, path);
-        auto opened = read(in, options);
-        std::fclose(file);
-        return opened;
-    }
+    OCTEX_ASSIGN_OR_RETURN(std::unique_ptr<InputFile> file, InputFile::open(path));
+    return open(std::move(file), options);
+}
+
+Result<std::unique_ptr<OctrFile>> OctrFile::open(std::unique_ptr<InputFile> file, const OctrReadOptions& options) {
+    if (!file->isRegular()) return read(*file, options);  // a pipe or a device: read it whole
     auto impl = std::make_unique<Impl>();
-    impl->name = path;
+    impl->name = file->name();
     impl->options = options;
-    impl->fd = fd;  // closed with impl
-    impl->size = uint64_t(st.st_size);
-    OCTEX_RETURN_IF_ERROR(openOctrDirectory(*impl).withContext(path));
+    impl->size = file->size();
+    impl->file = std::move(file);
+    OCTEX_RETURN_IF_ERROR(openOctrDirectory(*impl).withContext(impl->name));
     return std::unique_ptr<OctrFile>(new OctrFile(std::move(impl)));
 }
 
@@ -186,8 +154,8 @@ Result<std::unique_ptr<OctrFile>> OctrFile::read(InputStream& in, const OctrRead
     std::vector<uint8_t> bytes(octrwire::kHeaderSize);
     OCTEX_ASSIGN_OR_RETURN(size_t got, readUpTo(in, bytes.data(), bytes.size()));
     if (got == bytes.size()) {  // a header longer than this version's (a later minor version)
-        const uint32_t headerSize = le::get<uint32_t>(bytes.data() + octrwire::kOffHeaderSize);
-        if (headerSize > bytes.size() && headerSize <= octrwire::kMaxHeaderSize) {
+        const uint32_t headerSize = le::get<uint32_t>(bytes.data() + container::kOffHeaderSize);
+        if (headerSize > bytes.size() && headerSize <= container::kMaxHeaderSize) {
             bytes.resize(headerSize);
             OCTEX_ASSIGN_OR_RETURN(const size_t more, readUpTo(in, bytes.data() + got, bytes.size() - got));
             got += more;

@@ -1,39 +1,26 @@
-// The .octr wire layout: header, index and tile offsets of formats/octr/SPEC.md (internal).
+// The .octr wire layout: the header fields after the shared start
+// (../io/header_start.h), index and tile offsets of formats/octr/SPEC.md (internal).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
+#include "../io/header_start.h"
+#include "octex/octr_file.h"
+
 namespace octex::octrwire {
 
-/// SPEC.md §3: 0x89 'O' 'C' 'T' 'R' '\r' '\n' 0x1A (the same as octwire::kRenderMagic).
-inline constexpr uint8_t kMagic[8] = {0x89, 'O', 'C', 'T', 'R', '\r', '\n', 0x1A};
-/// The editing file's magic, recognised only to name it in an error.
-inline constexpr uint8_t kEditMagic[8] = {0x89, 'O', 'C', 'T', '\r', '\n', 0x1A, '\n'};
-/// SPEC.md §8: the trailer's end mark (the same as .oct's).
-inline constexpr uint8_t kEndMark[8] = {0x89, 'E', 'N', 'D', '\r', '\n', 0x1A, '\n'};
+/// SPEC.md §8: the trailer, the end mark and the directory's checksum.
 inline constexpr size_t kTrailerSize = 16;
 
-/// Header size written by this version, and the largest a reader accepts.
+/// Header size written by this version, and the fewest bytes a reader accepts.
 inline constexpr uint32_t kHeaderSize = 128;
-inline constexpr uint32_t kMaxHeaderSize = 4096;
 
-/// Byte offsets of the header fields (SPEC.md §3).
+/// Byte offsets of the .octr header's own fields (SPEC.md §3); bytes 0-21 and
+/// 24-55 are the shared start (container::Offset).
 enum Offset : size_t {
-    kOffMagic = 0,
-    kOffVersionMajor = 8,
-    kOffVersionMinor = 10,
-    kOffHeaderSize = 12,
-    kOffChannels = 16,
-    kOffSampleType = 17,
-    kOffColorSpace = 18,
-    kOffRole = 19,
-    kOffChannelFlags = 20,
-    kOffMaxDepth = 21,
     kOffTileDepth = 22,
     kOffLeafDepth = 23,
-    kOffRootOrigin = 24,
-    kOffRootEdge = 48,
     kOffNodeCount = 56,
     kOffLeafCount = 64,
     kOffHeldCount = 72,
@@ -46,7 +33,10 @@ enum Offset : size_t {
     kOffReserved1 = 120,
 };
 
-inline constexpr uint8_t kChannelFlagAlpha = 1u << 0;
+/// What tells a .octr header from a .oct one (SPEC.md §3).
+inline constexpr container::HeaderFormat kHeaderFormat{
+    container::kOctrMagic, container::kOctMagic, "not an .octr file (bad magic number)",
+    "this is an .oct editing file, not an .octr render file", kOctrVersionMajor, kOctrVersionMinor, kHeaderSize};
 
 /// SPEC.md §6: one index entry.
 inline constexpr size_t kIndexEntrySize = 32;

@@ -30,17 +30,7 @@ namespace {
 void encodeHeader(const Octree& tree, int tileDepth, uint32_t tileCount, uint32_t metadataBytes,
                   uint64_t tilesBytes, uint8_t* h) {
     std::memset(h, 0, kHeaderSize);
-    std::memcpy(h + kOffMagic, kMagic, 8);
-    le::put<uint16_t>(h + kOffVersionMajor, kOctrVersionMajor);
-    le::put<uint16_t>(h + kOffVersionMinor, kOctrVersionMinor);
-    le::put<uint32_t>(h + kOffHeaderSize, kHeaderSize);
-    const ChannelLayout& l = tree.layout();
-    h[kOffChannels] = l.channels;
-    h[kOffSampleType] = uint8_t(l.type);
-    h[kOffColorSpace] = uint8_t(l.space);
-    h[kOffRole] = uint8_t(l.role);
-    h[kOffChannelFlags] = l.hasAlpha ? kChannelFlagAlpha : 0;
-    h[kOffMaxDepth] = uint8_t(tree.maxDepth());
+    container::encodeHeaderStart(kHeaderFormat, tree.layout(), tree.maxDepth(), tree.root(), h);
     h[kOffTileDepth] = uint8_t(tileDepth);
     const OctreeStats s = tree.stats();
     int depths = 0;
@@ -50,8 +40,6 @@ void encodeHeader(const Octree& tree, int tileDepth, uint32_t tileCount, uint32_
             ++depths;
         }
     if (depths != 1) h[kOffLeafDepth] = 0;
-    for (int a = 0; a < 3; ++a) le::put<double>(h + kOffRootOrigin + 8 * a, tree.root().origin[a]);
-    le::put<double>(h + kOffRootEdge, tree.root().edge);
     le::put<uint64_t>(h + kOffNodeCount, s.nodes);
     le::put<uint64_t>(h + kOffLeafCount, s.leaves);
     le::put<uint64_t>(h + kOffHeldCount, s.heldValues);
@@ -129,7 +117,7 @@ Status writeOctr(OutputStream& out, const Octree& tree, const std::string& metad
     for (size_t t = 0; t < tileCount; ++t) encodeEntry(entries[t], &index[kIndexEntrySize * t]);
     OCTEX_RETURN_IF_ERROR(w.write(index.data(), index.size()));
     uint8_t trailer[kTrailerSize];
-    std::memcpy(trailer, kEndMark, 8);
+    std::memcpy(trailer, container::kEndMark, 8);
     le::put<uint64_t>(trailer + 8, w.digest());  // the directory: header, metadata, index
     for (const std::vector<uint8_t>& bytes : stored)
         OCTEX_RETURN_IF_ERROR(w.writeUnhashed(bytes.data(), bytes.size()));

@@ -570,7 +570,7 @@ TEST(GltfWrite, ReportsErrors) {
     EXPECT_EQ(s.code(), Errc::Io) << s.message();
     EXPECT_TRUE(dir.entries().empty());
 
-    EXPECT_EQ(writeGltf(asset.mesh, asset.baseColor, "-").code(), Errc::InvalidArgument);
+    EXPECT_EQ(writeGltf(asset.mesh, asset.baseColor, "").code(), Errc::InvalidArgument);
     EXPECT_EQ(writeGltf(asset.mesh, asset.baseColor, dir.path + "/").code(), Errc::InvalidArgument);
     TriangleMesh noUvs = asset.mesh;
     noUvs.uvs.clear();

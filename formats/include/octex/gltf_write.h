@@ -25,7 +25,7 @@ namespace octex {
 /// renamed into place (the .gltf last), so a failure leaves none of them half
 /// written and never a .gltf pointing to missing files.
 ///  - InvalidArgument: the mesh is invalid or has no UVs, the image is invalid,
-///    or the path is "-" or has no file name.
+///    or the path is empty or has no file name.
 ///  - Io: a file cannot be created or written.
 Status writeGltf(const TriangleMesh& mesh, const Image& baseColor, const std::string& gltfPath);
 

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "octex/input_file.h"
 #include "octex/lookup.h"
 #include "octex/oct_file.h"
 #include "octex/octree.h"
@@ -144,6 +145,10 @@ public:
     /// the file now ends at byte B" past its new end, or the tile's checksum
     /// mismatch (InvalidData) where its bytes changed.
     static Result<std::unique_ptr<OctrFile>> open(const std::string& path, const OctrReadOptions& options = {});
+    /// The same for a file already open (InputFile::open), named by its path;
+    /// the OctrFile keeps it. A pipe or device is read whole (read()).
+    static Result<std::unique_ptr<OctrFile>> open(std::unique_ptr<InputFile> file,
+                                                  const OctrReadOptions& options = {});
     /// Reads a .octr whole from a stream (stdin, a pipe), named by in.name():
     /// the header first, so a stream that is no .octr (or a bad header) is
     /// refused before anything more is read, and LimitExceeded at once when

@@ -5,29 +5,23 @@
 // (.octr) is opened with OctrFile (tiles read and decoded on demand under a
 // cache budget); an editing file (.oct) is read whole with readOct() and kept
 // in memory. Both come back as a TextureAccess that Samplers share. A stream
-// (stdin, a pipe) is refused as soon as its first 8 bytes are neither magic
-// number; a .octr from a stream is read whole, under a limit.
+// (stdin, a pipe: readTextureStream) is refused as soon as its first 8 bytes
+// are neither magic number; a .octr from a stream is read whole, under a limit.
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <string>
 
+#include "octex/input_file.h"
 #include "octex/lookup.h"
 #include "octex/oct_file.h"
 #include "octex/octr_file.h"
 #include "octex/status.h"
+#include "octex/stream.h"
+#include "octex/versions.h"
 
 namespace octex {
-
-/// The two container formats.
-enum class TextureFormat : uint8_t {
-    Oct = 0,   ///< the depth-first editing file, read whole into memory
-    Octr = 1,  ///< the tiled render file, tiles loaded on demand
-};
-
-/// "oct" or "octr".
-const char* toString(TextureFormat f);
 
 struct TextureOpenOptions {
     /// Limits for a .oct file (its whole tree is read into memory:
@@ -38,17 +32,30 @@ struct TextureOpenOptions {
     OctrReadOptions octr;
 };
 
-/// Opens `pathOrDash` ("-" = stdin) as a .oct or a .octr file, decided by its
-/// magic number, and says which in `*format` when given. A stream (stdin, a
-/// pipe, a device) is read as it comes: InvalidData right after its first 8
-/// bytes when they are neither magic number; a .oct is streamed into its
-/// tree, a .octr read whole (OctrFile::read). Io naming the path when it
-/// cannot be opened or read; InvalidData when it is neither format or fails
-/// its checks; Unsupported for a newer major version; LimitExceeded past the
-/// options' limits. Every message starts with the file's name (the path, or
-/// "<stdin>").
-Result<std::unique_ptr<TextureAccess>> openTextureFile(const std::string& pathOrDash,
+/// Opens the file `path` names as a .oct or a .octr, decided by its magic
+/// number, and says which in `*format` when given. A regular file's .octr is
+/// read by tiles (OctrFile::open); a pipe or a device is read as a stream
+/// (readTextureStream). Io naming the path when it cannot be opened or read
+/// (or is a directory); otherwise the errors of readTextureStream(). `path`
+/// is a file's name only: "-" for stdin is the tools' convention, and they
+/// call readTextureStream() for it.
+Result<std::unique_ptr<TextureAccess>> openTextureFile(const std::string& path, const TextureOpenOptions& options = {},
+                                                       TextureFormat* format = nullptr);
+
+/// The same for a file already open (InputFile::open), which the texture keeps
+/// when it is a .octr read by tiles.
+Result<std::unique_ptr<TextureAccess>> openTextureFile(std::unique_ptr<InputFile> file,
                                                        const TextureOpenOptions& options = {},
                                                        TextureFormat* format = nullptr);
+
+/// Reads a texture from a stream (stdin, a pipe), which cannot seek, named by
+/// in.name(): InvalidData right after its first 8 bytes when they are neither
+/// magic number; a .oct is streamed into its tree (readOct), a .octr read
+/// whole (OctrFile::read). InvalidData when it fails its format's checks;
+/// Unsupported for a newer major version; LimitExceeded past the options'
+/// limits; the stream's error (Io) when a read fails. Every message starts
+/// with the stream's name.
+Result<std::unique_ptr<TextureAccess>> readTextureStream(InputStream& in, const TextureOpenOptions& options = {},
+                                                         TextureFormat* format = nullptr);
 
 }  // namespace octex

@@ -4,26 +4,35 @@
 //
 //     int main(int argc, char** argv) {
 //         octex::cli::Command cmd("oct-mip", "Compute node averages and normal flags");
+//         cmd.setFormats({octex::TextureFormat::Oct});
 //         std::string input, output;
+//         octex::cli::TextureInputOptions in;    // texture_input.h
+//         octex::cli::TextureOutputOptions out;  // texture_output.h
 //         cmd.app().add_option("INPUT", input, "texture to read ('-' = stdin)")->required();
 //         cmd.app().add_option("-o,--output", output, "texture to write ('-' = stdout)")
 //             ->required();
+//         in.addMaxMemoryOption(cmd.app());
+//         out.addCompressOption(cmd.app());
 //         cmd.addThreads();
 //         return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
-//             OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(input));
-//             OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, true));
-//             ...  // read, work, write to *out
-//             return out->commit();
+//             OCTEX_ASSIGN_OR_RETURN(octex::cli::NamedOctFile texture, octex::cli::readOctTexture(ctx, input, in));
+//             OCTEX_ASSIGN_OR_RETURN(auto sink, ctx.openOutput(output, true));
+//             ...  // work on texture.file.tree
+//             octex::cli::Report metadata = octex::cli::Report::parse(texture.file.metadata);
+//             OCTEX_RETURN_IF_ERROR(octex::cli::appendHistory(ctx, metadata, {{"filter", "box"}}));  // history.h
+//             return octex::cli::writeOctTexture(*sink, texture.file.tree, metadata.dump(), out).status();
 //         });
 //     }
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <initializer_list>
 #include <optional>
 #include <string>
 
 #include "octex/status.h"
+#include "octex/versions.h"
 #include "octex_cli/context.h"
 #include "octex_cli/exit_codes.h"
 
@@ -49,6 +58,9 @@ public:
     void addJson();
     /// What --version lists after `formats:`, e.g. "oct 1.0 octr 1.0".
     void setFormatVersions(std::string versions);
+    /// setFormatVersions with the versions this library reads and writes of
+    /// `formats`: {Oct, Octr} lists "oct 1.0 octr 1.0".
+    void setFormats(std::initializer_list<TextureFormat> formats);
 
     /// Runs the tool and returns its exit code, for main() to return:
     ///  1. Sets the C locale (numbers print and parse with '.' whatever the

@@ -1,0 +1,17 @@
+// appendHistory: one more entry in a texture's "history".
+#include "octex_cli/history.h"
+
+#include "octex/versions.h"
+
+namespace octex::cli {
+
+Status appendHistory(const Context& ctx, Report& metadata, Report settings) {
+    if (!metadata.is_object()) return invalidData("metadata is not a JSON object");
+    Report& history = metadata["history"];
+    if (history.is_null()) history = Report::array();
+    if (!history.is_array()) return invalidData("metadata \"history\" is not an array");
+    history.push_back({{"tool", ctx.toolName()}, {"version", octexVersion()}, {"settings", std::move(settings)}});
+    return Status::ok();
+}
+
+}  // namespace octex::cli

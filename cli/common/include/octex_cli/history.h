@@ -1,0 +1,18 @@
+// The "history" of a texture's metadata (formats/oct/SPEC.md §4.4): one entry
+// per tool that made or changed the texture, oldest first.
+#pragma once
+
+#include "octex/status.h"
+#include "octex_cli/context.h"
+#include "octex_cli/json_report.h"
+
+namespace octex::cli {
+
+/// Appends {"tool": ctx.toolName(), "version": the octex release, "settings":
+/// `settings`} to the "history" array of `metadata` (a JSON object: a new
+/// texture's, or one read from a file, Report::parse), creating the array
+/// when there is none. InvalidData when metadata is not an object or its
+/// "history" is not an array.
+Status appendHistory(const Context& ctx, Report& metadata, Report settings);
+
+}  // namespace octex::cli

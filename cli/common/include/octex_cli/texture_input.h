@@ -1,0 +1,61 @@
+// The texture input of a texture-in tool (DESIGN.md §10.1): a .oct or .octr
+// named by a path, or '-' for stdin, opened by the conventions of DESIGN.md
+// §11 (stdin refused at a terminal and taken once; the file recorded as an
+// input, so no output replaces it), and the options that bound it.
+//
+//     octex::cli::TextureInputOptions input;
+//     input.addMaxMemoryOption(cmd.app());
+//     ...
+//     OCTEX_ASSIGN_OR_RETURN(octex::cli::NamedOctFile in, octex::cli::readOctTexture(ctx, path, input));
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "octex/oct_file.h"
+#include "octex/octr_file.h"
+#include "octex/status.h"
+#include "octex/texture_file.h"
+#include "octex_cli/context.h"
+
+namespace octex::cli {
+
+/// What bounds a texture read: the memory a tree (or a .octr read whole from
+/// a stream) may take, and the tile cache of a .octr looked up by tiles.
+struct TextureInputOptions {
+    uint64_t maxMemoryMb = 16384;  ///< --max-memory-mb
+    uint64_t cacheMb = 256;        ///< --cache-mb
+
+    /// Declares `--max-memory-mb N` (1..2^30 MiB, default 16384).
+    void addMaxMemoryOption(CLI::App& app);
+    /// Declares `--cache-mb N` (1..2^30 MiB, default 256), for tools that look a texture up.
+    void addCacheOption(CLI::App& app);
+
+    /// The limits as the formats library takes them.
+    TextureOpenOptions openOptions() const;
+};
+
+/// Opens the texture `path` names for look-ups, .oct or .octr by its magic
+/// (openTextureFile); "-" reads it from stdin (readTextureStream). The errors
+/// of Context::openInput (a terminal on stdin, stdin twice) and of those.
+Result<std::unique_ptr<TextureAccess>> openTexture(Context& ctx, const std::string& path,
+                                                   const TextureOpenOptions& options = {});
+
+/// A .oct read whole, and what messages call it (its path, or "<stdin>").
+struct NamedOctFile {
+    std::string name;
+    OctFile file;
+};
+
+/// Reads the .oct `path` names ("-" = stdin) whole, for a tool that edits its
+/// tree: the errors of Context::openInput and readOct, named by the file.
+Result<NamedOctFile> readOctTexture(Context& ctx, const std::string& path, const TextureInputOptions& options);
+
+/// Opens the .octr `path` names ("-" = stdin, read whole under
+/// --max-memory-mb): the errors of Context::openInput and OctrFile.
+Result<std::unique_ptr<OctrFile>> openOctrTexture(Context& ctx, const std::string& path,
+                                                  const TextureInputOptions& options);
+
+}  // namespace octex::cli

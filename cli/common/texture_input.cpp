@@ -1,0 +1,55 @@
+// A tool's texture input: '-' or a path, by the conventions of every input.
+#include "octex_cli/texture_input.h"
+
+namespace octex::cli {
+
+void TextureInputOptions::addMaxMemoryOption(CLI::App& app) {
+    app.add_option("--max-memory-mb", maxMemoryMb,
+                   "refuse a texture's tree, or a .octr read whole from a pipe or stdin, larger than this in memory")
+        ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
+        ->capture_default_str();
+}
+
+void TextureInputOptions::addCacheOption(CLI::App& app) {
+    app.add_option("--cache-mb", cacheMb, "memory for the tiles of a .octr texture, in MiB")
+        ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
+        ->capture_default_str();
+}
+
+TextureOpenOptions TextureInputOptions::openOptions() const {
+    TextureOpenOptions options;
+    options.oct.limits.maxMemoryBytes = size_t(maxMemoryMb) << 20;
+    options.octr.cacheBytes = size_t(cacheMb) << 20;
+    options.octr.maxStreamBytes = maxMemoryMb << 20;
+    return options;
+}
+
+Result<std::unique_ptr<TextureAccess>> openTexture(Context& ctx, const std::string& path,
+                                                   const TextureOpenOptions& options) {
+    if (path == "-") {
+        OCTEX_ASSIGN_OR_RETURN(const std::unique_ptr<InputStream> in, ctx.openInput(path));
+        return readTextureStream(*in, options);
+    }
+    ctx.noteInput(path);
+    return openTextureFile(path, options);
+}
+
+Result<NamedOctFile> readOctTexture(Context& ctx, const std::string& path, const TextureInputOptions& options) {
+    OCTEX_ASSIGN_OR_RETURN(const std::unique_ptr<InputStream> in, ctx.openInput(path));
+    auto file = readOct(*in, options.openOptions().oct);
+    if (!file) return file.status().withContext(in->name());
+    return NamedOctFile{in->name(), std::move(file).value()};
+}
+
+Result<std::unique_ptr<OctrFile>> openOctrTexture(Context& ctx, const std::string& path,
+                                                  const TextureInputOptions& options) {
+    const OctrReadOptions octr = options.openOptions().octr;
+    if (path == "-") {
+        OCTEX_ASSIGN_OR_RETURN(const std::unique_ptr<InputStream> in, ctx.openInput(path));
+        return OctrFile::read(*in, octr);
+    }
+    ctx.noteInput(path);
+    return OctrFile::open(path, octr);
+}
+
+}  // namespace octex::cli
