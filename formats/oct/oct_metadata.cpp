@@ -22,6 +22,7 @@ nlohmann::json layoutJson(const ChannelLayout& l) {
 }
 }  // namespace
 
+// SPEC §4.2: the canonical form; SPEC §4.3: the "layout" member.
 Result<std::string> canonicalOctMetadata(const std::string& metadata, const ChannelLayout& layout) {
     if (jsonNestsDeeperThan(metadata, kMaxNesting))
         return invalidArgument("metadata nests deeper than " + std::to_string(kMaxNesting) + " levels");
@@ -35,6 +36,7 @@ Result<std::string> canonicalOctMetadata(const std::string& metadata, const Chan
     }
 }
 
+// SPEC §7 V28: nesting, JSON, an object with a "layout"; V29: the layout agrees (SPEC §4.3).
 Status checkOctMetadata(const std::string& metadata, const ChannelLayout& layout) {
     if (jsonNestsDeeperThan(metadata, kMaxNesting))
         return invalidData("metadata nests deeper than " + std::to_string(kMaxNesting) + " levels");

@@ -1,4 +1,5 @@
-// readOct: parses and verifies a .oct stream, growing the tree as records arrive.
+// readOct: parses and verifies a .oct stream, growing the tree as records arrive,
+// in the order of SPEC §7 (its rules are named V1-V33 in the comments).
 #include <cmath>
 #include <cstring>
 
@@ -64,7 +65,8 @@ Result<OctHeader> readHeader(HashingReader& r) {
     return hd;
 }
 
-// SPEC.md §4: the metadata block, read in chunks so a lying length fails at the end of the stream.
+// SPEC §4: the metadata block, read in chunks so a lying length fails at the end of the stream
+// (SPEC §4.5, SPEC §7 V13-V14).
 Result<std::string> readMetadata(HashingReader& r, uint32_t bytes, uint32_t limit) {
     if (bytes > limit)
         return limitExceeded("metadata of " + std::to_string(bytes) +
@@ -79,7 +81,8 @@ Result<std::string> readMetadata(HashingReader& r, uint32_t bytes, uint32_t limi
     return text;
 }
 
-// SPEC.md §5: node records in depth-first pre-order, until the tree is complete.
+// SPEC §5: node records (SPEC §5.3) in depth-first pre-order, until the tree is complete
+// (SPEC §5.4); the assembler checks SPEC §5.5's structure rules (SPEC §7 V15-V23).
 Status readRecords(BodyReader& body, OctreeAssembler& assembler, size_t bpv) {
     uint8_t values[10 * 16];
     for (uint64_t record = 0; !assembler.complete(); ++record) {
@@ -115,7 +118,7 @@ Result<OctFile> readOct(InputStream& in, const OctReadOptions& options) {
     BodyReader body(r, header.encoding == OctBodyEncoding::Zstd);
     OCTEX_RETURN_IF_ERROR(readRecords(body, assembler, header.layout.bytesPerValue()));
 
-    // SPEC.md §6: the trailer.
+    // SPEC §6: the trailer (SPEC §7 V24-V27).
     uint8_t mark[8], stored[8];
     OCTEX_RETURN_IF_ERROR(r.readExact(mark, 8, "trailer"));
     if (std::memcmp(mark, container::kEndMark, 8) != 0)
@@ -127,8 +130,10 @@ Result<OctFile> readOct(InputStream& in, const OctReadOptions& options) {
     OCTEX_ASSIGN_OR_RETURN(const HashingReader::Span rest, r.available());
     if (rest.size != 0) return invalidData("unexpected bytes after the trailer");
 
+    // SPEC §7 V28-V29: the metadata's content (SPEC §4.3), once the checksum holds.
     OCTEX_RETURN_IF_ERROR(checkOctMetadata(metadata, header.layout));
     OCTEX_ASSIGN_OR_RETURN(Octree tree, std::move(assembler).finish());
+    // SPEC §7 V30-V33: the header's counts (SPEC §3.4), checked last.
     const OctreeStats s = tree.stats();
     OCTEX_RETURN_IF_ERROR(checkCount("nodes", header.nodeCount, s.nodes));
     OCTEX_RETURN_IF_ERROR(checkCount("leaves", header.leafCount, s.leaves));

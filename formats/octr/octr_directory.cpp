@@ -1,4 +1,5 @@
-// The directory of a .octr file: header, metadata, tile index and trailer, verified at open.
+// The directory of a .octr file: header, metadata, tile index and trailer, verified
+// at open in the order of SPEC §9 (its rules are named R1-R26 in the comments).
 #include <xxhash.h>
 
 #include <algorithm>
@@ -86,7 +87,7 @@ uint64_t octrFileBytes(const OctrHeader& hd) { return hd.tilesOffset + hd.tilesB
 
 namespace {
 
-// The file must end exactly after the tiles and the trailer.
+// SPEC §9.1 R16-R17: the file must end exactly after the tiles and the trailer.
 Status checkFileSize(const OctrHeader& hd, uint64_t size) {
     const uint64_t expected = octrFileBytes(hd);
     if (size < expected)
@@ -95,7 +96,7 @@ Status checkFileSize(const OctrHeader& hd, uint64_t size) {
     return Status::ok();
 }
 
-// SPEC.md §6: the index entries, contiguous tiles in order.
+// SPEC §6: the index entries, contiguous tiles in order (SPEC §9.3 R22-R26).
 Status parseIndex(const uint8_t* d, const OctrHeader& hd, const OctrReadOptions& options,
                   std::vector<OctrTileEntry>& tiles) {
     tiles.resize(hd.tileCount);  // bounded: the index lies inside the file (checkFileSize)
@@ -137,7 +138,7 @@ Status openOctrDirectory(OctrFile::Impl& f) {
     // The directory (header, metadata, index) lies inside the file, as checked.
     std::vector<uint8_t> directory(size_t(hd.tilesOffset));
     OCTEX_RETURN_IF_ERROR(f.readAt(0, directory.size(), directory.data()).withContext("directory"));
-    // SPEC.md §8: the trailer after the tiles; its checksum covers the directory.
+    // SPEC §8: the trailer after the tiles; its checksum covers the directory (SPEC §9.2 R18-R19).
     uint8_t trailer[kTrailerSize];
     OCTEX_RETURN_IF_ERROR(f.readAt(hd.tilesOffset + hd.tilesBytes, kTrailerSize, trailer).withContext("trailer"));
     if (std::memcmp(trailer, container::kEndMark, 8) != 0) return invalidData("no end mark after the last tile");
@@ -145,13 +146,16 @@ Status openOctrDirectory(OctrFile::Impl& f) {
     if (XXH3_64bits(directory.data(), directory.size()) != f.checksum)
         return invalidData("checksum mismatch: the file's directory is corrupt");
     f.metadata.assign(reinterpret_cast<const char*>(directory.data()) + hd.headerSize, hd.metadataBytes);
+    // SPEC §9.2 R20-R21: the metadata (SPEC §4).
     OCTEX_RETURN_IF_ERROR(checkOctMetadata(f.metadata, hd.layout));
+    // SPEC §9.3: the index.
     OCTEX_RETURN_IF_ERROR(parseIndex(directory.data(), hd, f.options, f.tiles));
     f.info.layout = hd.layout;
     f.info.root = hd.root;
     f.info.maxDepth = hd.maxDepth;
     f.info.hasHeldValues = hd.heldCount > 0;
     f.info.leafDepth = hd.leafDepth > 0 ? hd.leafDepth : -1;
+    // SPEC §9.4: tile 0, checked at open.
     OCTEX_ASSIGN_OR_RETURN(f.top, f.decode(0));
     return Status::ok();
 }

@@ -139,7 +139,7 @@ Result<std::unique_ptr<OctrFile>> OctrFile::open(const std::string& path, const 
 }
 
 Result<std::unique_ptr<OctrFile>> OctrFile::open(std::unique_ptr<InputFile> file, const OctrReadOptions& options) {
-    if (!file->isRegular()) return read(*file, options);  // a pipe or a device: read it whole
+    if (!file->isRegular()) return read(*file, options);  // a pipe or a device: read it whole (SPEC §9)
     auto impl = std::make_unique<Impl>();
     impl->name = file->name();
     impl->options = options;
@@ -162,7 +162,8 @@ Result<std::unique_ptr<OctrFile>> OctrFile::read(InputStream& in, const OctrRead
         }
     }
     bytes.resize(got);
-    // A stream that is no .octr, or whose header is bad, is refused before the rest is read.
+    // SPEC §9: a stream that is no .octr, or whose header is bad (SPEC §9.1), is refused before the
+    // rest is read, and one whose size is over the caller's limit at once.
     OctrHeader header;
     OCTEX_RETURN_IF_ERROR(parseOctrHeader(bytes.data(), bytes.size(), options, header).withContext(name));
     const uint64_t declared = octrFileBytes(header);

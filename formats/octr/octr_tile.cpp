@@ -20,7 +20,7 @@ constexpr uint32_t kZstdFrameMagic = 0xFD2FB528u;
 
 uint64_t prefixBlocks(uint64_t nodes) { return (nodes + kPrefixBlock - 1) / kPrefixBlock; }
 
-// SPEC.md §7.1: the decoded size of a tile with these counts.
+// SPEC §7.1: the decoded size of a tile with these counts.
 uint64_t tileBytes(uint64_t levels, uint64_t nodes, uint64_t leaves, uint64_t held, uint64_t bpv) {
     return kTileHeaderSize + 4 * levels + 3 * nodes + 4 * kPrefixFields * prefixBlocks(nodes) +
            bpv * (nodes + held + leaves);
@@ -151,7 +151,7 @@ Status decodeStored(std::vector<uint8_t>&& storedBytes, const OctrTileEntry& ent
         return Status::ok();
     }
     const uint8_t* stored = storedBytes.data();
-    // Exactly one zstd frame (no skippable frames), decoding to exactly decodedBytes.
+    // SPEC §9.4 T2: exactly one zstd frame (no skippable frames), decoding to exactly decodedBytes.
     if (entry.storedBytes < 4 || le::get<uint32_t>(stored) != kZstdFrameMagic)
         return invalidData("not a zstd frame");
     const size_t frame = ZSTD_findFrameCompressedSize(stored, entry.storedBytes);
@@ -169,9 +169,10 @@ Status decodeStored(std::vector<uint8_t>&& storedBytes, const OctrTileEntry& ent
     return Status::ok();
 }
 
-// SPEC.md §7.3: checks the decoded bytes and builds the two-pointer form.
+// SPEC §7.3: checks the decoded bytes (SPEC §9.4 T3-T18) and builds the two-pointer form.
 Status buildTile(const TileShape& s, DecodedTile& t) {
     const std::vector<uint8_t>& b = t.bytes;
+    // SPEC §9.4 T3-T6: the tile's own header (SPEC §7).
     if (b.size() < kTileHeaderSize) return invalidData("shorter than a tile header");
     const int rootDepth = b[kTileRootDepth], levels = b[kTileLevels];
     if (rootDepth != s.rootDepth)
@@ -184,6 +185,7 @@ Status buildTile(const TileShape& s, DecodedTile& t) {
     const uint64_t leaves = le::get<uint32_t>(b.data() + kTileLeafCount);
     const uint64_t held = le::get<uint32_t>(b.data() + kTileHeldCount);
     const uint64_t bpv = s.bytesPerValue;
+    // SPEC §9.4 T7: the size the counts give (SPEC §7.1).
     if (tileBytes(uint64_t(levels), nodes, leaves, held, bpv) != b.size())
         return invalidData("its counts need " + str(tileBytes(uint64_t(levels), nodes, leaves, held, bpv)) +
                            " bytes, it has " + str(b.size()));
@@ -205,6 +207,7 @@ Status buildTile(const TileShape& s, DecodedTile& t) {
     t.info.held = held;
     uint64_t n = 0, interiorBefore = 0, leavesBefore = 0, heldBefore = 0, levelSum = 0;
     for (int level = 0; level < levels; ++level) {
+        // SPEC §9.4 T8: the nodes per level.
         const uint64_t count = le::get<uint32_t>(perLevel + 4 * size_t(level));
         if (count == 0 || (level == 0 && count != 1))
             return invalidData("level " + str(uint64_t(level)) + " holds " + str(count) + " nodes");
@@ -215,6 +218,7 @@ Status buildTile(const TileShape& s, DecodedTile& t) {
         uint64_t children = 0, levelLeaves = 0, levelHeld = 0;
         for (const uint64_t end = n + count; n < end; ++n) {
             const NodeHeader& h = headers[n];
+            // SPEC §9.4 T9: the prefix counts (SPEC §7.4); T10-T13, T17, T18: the node's record (SPEC §7.3).
             if (n % kPrefixBlock == 0) {
                 const uint8_t* q = prefix + 4 * kPrefixFields * (n / kPrefixBlock);
                 if (le::get<uint32_t>(q) != interiorBefore || le::get<uint32_t>(q + 4) != leavesBefore ||
@@ -247,6 +251,7 @@ Status buildTile(const TileShape& s, DecodedTile& t) {
         t.info.heldPerLevel.push_back(uint32_t(levelHeld));
         const bool lastLevel = level + 1 == levels;
         const uint64_t wanted = lastLevel ? 0 : le::get<uint32_t>(perLevel + 4 * size_t(level + 1));
+        // SPEC §9.4 T14, T15: each level's interior children are the next level (SPEC §7.5: or the links).
         if (links) {  // the last level of tile 0, since levels <= tileDepth
             if (children != s.links)
                 return invalidData("links to " + str(children) + " tiles, the index lists " + str(s.links));
@@ -257,6 +262,7 @@ Status buildTile(const TileShape& s, DecodedTile& t) {
     }
     if (s.top && levels < s.tileDepth && s.links != 0)
         return invalidData("links to no tile, the index lists " + str(uint64_t(s.links)));
+    // SPEC §9.4 T8, T16: the tile's counts.
     if (levelSum != nodes) return invalidData("its levels hold " + str(levelSum) + " nodes, not " + str(nodes));
     if (leavesBefore != leaves) return invalidData("holds " + str(leavesBefore) + " leaves, not " + str(leaves));
     if (heldBefore != held) return invalidData("holds " + str(heldBefore) + " held values, not " + str(held));
@@ -285,6 +291,7 @@ Status buildTile(const TileShape& s, DecodedTile& t) {
 
 Result<std::shared_ptr<const DecodedTile>> decodeTile(std::vector<uint8_t> stored, const OctrTileEntry& entry,
                                                       const TileShape& shape) {
+    // SPEC §9.4 T1: the stored bytes' checksum, before anything is decoded.
     if (XXH3_64bits(stored.data(), stored.size()) != entry.checksum) return invalidData("checksum mismatch");
     if (entry.decodedBytes > shape.maxTileBytes)
         return limitExceeded("decodes to " + str(entry.decodedBytes) + " bytes, over the limit of " +

@@ -14,6 +14,7 @@ Status checkCount(const char* what, uint64_t header, uint64_t actual) {
                        std::to_string(actual));
 }
 
+// SPEC §9.5 W1: the tiles together hold the header's counts.
 Status checkTotals(const OctrHeader& h, uint64_t nodes, uint64_t leaves, uint64_t held) {
     OCTEX_RETURN_IF_ERROR(checkCount("nodes", h.nodeCount, nodes));
     OCTEX_RETURN_IF_ERROR(checkCount("leaves", h.leafCount, leaves));
