@@ -1,8 +1,9 @@
 // Byte streams for the file formats: sequential, never seeking, so pipes work.
 //
 // Readers and writers of every octex format take these interfaces. File
-// streams wrap a FILE* (a path, or stdin/stdout for "-"); memory streams serve
-// tests and in-process pipelines. Every failure is a Status naming the stream.
+// streams wrap a FILE* (a file the caller opened, stdin, stdout; InputFile
+// opens one by path); memory streams serve tests and in-process pipelines.
+// Every failure is a Status naming the stream.
 #pragma once
 
 #include <cstddef>

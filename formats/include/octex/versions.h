@@ -18,7 +18,7 @@ enum class TextureFormat : uint8_t {
 /// "oct" or "octr".
 const char* toString(TextureFormat f);
 
-/// The octex release, OCTEX_VERSION_STRING ("1.2.0").
+/// The octex release, OCTEX_VERSION_STRING (the CMake project version).
 const char* octexVersion();
 
 /// A format version as printed: "MAJOR.MINOR".
