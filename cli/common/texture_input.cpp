@@ -34,11 +34,10 @@ Result<std::unique_ptr<TextureAccess>> openTexture(Context& ctx, const std::stri
     return openTextureFile(path, options);
 }
 
-Result<NamedOctFile> readOctTexture(Context& ctx, const std::string& path, const TextureInputOptions& options) {
-    OCTEX_ASSIGN_OR_RETURN(const std::unique_ptr<InputStream> in, ctx.openInput(path));
-    auto file = readOct(*in, options.openOptions().oct);
-    if (!file) return file.status().withContext(in->name());
-    return NamedOctFile{in->name(), std::move(file).value()};
+Result<OctFile> readOctTexture(InputStream& in, const TextureInputOptions& options) {
+    auto file = readOct(in, options.openOptions().oct);
+    if (!file) return file.status().withContext(in.name());
+    return file;
 }
 
 Result<std::unique_ptr<OctrFile>> openOctrTexture(Context& ctx, const std::string& path,

@@ -55,21 +55,22 @@ int main(int argc, char** argv) {
                       {"tiles", file->header().tileCount},
                       {"bytes", bytes}};
         } else {
-            OCTEX_ASSIGN_OR_RETURN(octex::cli::NamedOctFile in, octex::cli::readOctTexture(ctx, input, textureInput));
+            OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(input));
             OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, true));
-            octex::Octree& tree = in.file.tree;
+            OCTEX_ASSIGN_OR_RETURN(octex::OctFile file, octex::cli::readOctTexture(*in, textureInput));
+            octex::Octree& tree = file.tree;
             if (tileDepth > tree.maxDepth())
                 return octex::invalidArgument("--tile-depth " + std::to_string(tileDepth) + " is over " +
-                                              in.name + "'s maximum depth " + std::to_string(tree.maxDepth()));
+                                              in->name() + "'s maximum depth " + std::to_string(tree.maxDepth()));
             const size_t computed = octex::computeMipValues(tree);
             octex::OctrWriteOptions options;
             options.tileDepth = tileDepth > 0 ? tileDepth : octex::chooseOctrTileDepth(tree);
             options.compress = textureOutput.compress;
-            OCTEX_RETURN_IF_ERROR(octex::writeOctr(*out, tree, in.file.metadata, options).withContext(out->name()));
+            OCTEX_RETURN_IF_ERROR(octex::writeOctr(*out, tree, file.metadata, options).withContext(out->name()));
             const uint64_t bytes = out->bytesWritten();
             OCTEX_RETURN_IF_ERROR(out->commit());
             const octex::OctreeStats s = tree.stats();
-            report = {{"input", in.name},
+            report = {{"input", in->name()},
                       {"output", out->name()},
                       {"format", "octr"},
                       {"tile_depth", options.tileDepth},

@@ -15,12 +15,13 @@
 //         out.addCompressOption(cmd.app());
 //         cmd.addThreads();
 //         return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
-//             OCTEX_ASSIGN_OR_RETURN(octex::cli::NamedOctFile texture, octex::cli::readOctTexture(ctx, input, in));
+//             OCTEX_ASSIGN_OR_RETURN(auto source, ctx.openInput(input));
 //             OCTEX_ASSIGN_OR_RETURN(auto sink, ctx.openOutput(output, true));
-//             ...  // work on texture.file.tree
-//             octex::cli::Report metadata = octex::cli::Report::parse(texture.file.metadata);
+//             OCTEX_ASSIGN_OR_RETURN(octex::OctFile file, octex::cli::readOctTexture(*source, in));
+//             ...  // work on file.tree
+//             octex::cli::Report metadata = octex::cli::Report::parse(file.metadata);
 //             OCTEX_RETURN_IF_ERROR(octex::cli::appendHistory(ctx, metadata, {{"filter", "box"}}));  // history.h
-//             return octex::cli::writeOctTexture(*sink, texture.file.tree, metadata.dump(), out).status();
+//             return octex::cli::writeOctTexture(*sink, file.tree, metadata.dump(), out).status();
 //         });
 //     }
 #pragma once

@@ -6,7 +6,9 @@
 //     octex::cli::TextureInputOptions input;
 //     input.addMaxMemoryOption(cmd.app());
 //     ...
-//     OCTEX_ASSIGN_OR_RETURN(octex::cli::NamedOctFile in, octex::cli::readOctTexture(ctx, path, input));
+//     OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(path));
+//     OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, true));
+//     OCTEX_ASSIGN_OR_RETURN(octex::OctFile file, octex::cli::readOctTexture(*in, input));
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -43,15 +45,11 @@ struct TextureInputOptions {
 Result<std::unique_ptr<TextureAccess>> openTexture(Context& ctx, const std::string& path,
                                                    const TextureOpenOptions& options = {});
 
-/// A .oct read whole, and what messages call it (its path, or "<stdin>").
-struct NamedOctFile {
-    std::string name;
-    OctFile file;
-};
-
-/// Reads the .oct `path` names ("-" = stdin) whole, for a tool that edits its
-/// tree: the errors of Context::openInput and readOct, named by the file.
-Result<NamedOctFile> readOctTexture(Context& ctx, const std::string& path, const TextureInputOptions& options);
+/// Reads a .oct whole from `in` (from Context::openInput: a path or "-"), for
+/// a tool that edits its tree, under --max-memory-mb: the errors of readOct,
+/// named by the stream. Open the outputs between openInput and this call, so
+/// that a clash or a missing folder fails before the work (DESIGN.md §11).
+Result<OctFile> readOctTexture(InputStream& in, const TextureInputOptions& options);
 
 /// Opens the .octr `path` names ("-" = stdin, read whole under
 /// --max-memory-mb): the errors of Context::openInput and OctrFile.
