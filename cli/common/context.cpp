@@ -5,9 +5,9 @@
 
 #include <cstdio>
 
-#include "input_file.h"
-#include "octex_cli/exit_codes.h"
 #include "input_files.h"
+#include "octex/input_file.h"
+#include "octex_cli/exit_codes.h"
 #include "stderr_line.h"
 
 namespace octex::cli {
@@ -44,7 +44,8 @@ void Context::failGate(const std::string& message) {
 Result<std::unique_ptr<InputStream>> Context::openInput(const std::string& path, bool binary) {
     if (path != "-") {
         noteInput(path);
-        return detail::openInputFile(path);
+        OCTEX_ASSIGN_OR_RETURN(std::unique_ptr<InputFile> file, InputFile::open(path));
+        return std::unique_ptr<InputStream>(std::move(file));
     }
     if (m_stdinOpened) return usageError("stdin ('-') given as more than one input");
     if (binary && ::isatty(STDIN_FILENO) == 1)

@@ -1,4 +1,5 @@
-// The directory of a .octr file: header, metadata, tile index and trailer, verified at open.
+// The directory of a .octr file: header, metadata, tile index and trailer, verified
+// at open in the order of SPEC §9 (its rules are named R1-R26 in the comments).
 #include <xxhash.h>
 
 #include <algorithm>
@@ -17,54 +18,46 @@ using namespace octrwire;
 namespace {
 
 std::string str(uint64_t v) { return std::to_string(v); }
-std::string versionString(uint64_t major, uint64_t minor) { return str(major) + "." + str(minor); }
+
+/// The header in the first `available` bytes of the file.
+class BufferedHeader final : public container::HeaderBytes {
+public:
+    BufferedHeader(const uint8_t* d, uint64_t available) : m_data(d), m_available(available) {}
+    Status need(size_t n, const char* what) override {
+        if (n > m_available) return invalidData(std::string("truncated in the ") + what);
+        return Status::ok();
+    }
+    const uint8_t* data() const override { return m_data; }
+
+private:
+    const uint8_t* m_data;
+    uint64_t m_available;
+};
 
 }  // namespace
 
-// SPEC.md §3, rules R1-R13 but the file's size (checkFileSize).
+// SPEC §9.1: the header's rules R1-R16 but the file's size (checkFileSize).
 Status parseOctrHeader(const uint8_t* d, uint64_t available, const OctrReadOptions& options, OctrHeader& hd) {
-    if (available < 8) return invalidData("truncated in the magic number");
-    if (std::memcmp(d, kMagic, 8) != 0) {
-        if (std::memcmp(d, kEditMagic, 8) == 0)
-            return invalidData("this is an .oct editing file, not an .octr render file");
-        return invalidData("not an .octr file (bad magic number)");
-    }
-    if (available < 16) return invalidData("truncated in the header");
-    hd.versionMajor = le::get<uint16_t>(d + kOffVersionMajor);
-    hd.versionMinor = le::get<uint16_t>(d + kOffVersionMinor);
-    hd.headerSize = le::get<uint32_t>(d + kOffHeaderSize);
-    if (hd.versionMajor == 0) return invalidData("format version 0 does not exist");
-    if (hd.versionMajor > kOctrVersionMajor)
-        return unsupported("format version " + versionString(hd.versionMajor, hd.versionMinor) +
-                           " is not readable by this octex (reads 1.x up to " +
-                           versionString(kOctrVersionMajor, kOctrVersionMinor) + ")");
-    if (hd.headerSize < kHeaderSize || hd.headerSize > kMaxHeaderSize)
-        return invalidData("header size " + str(hd.headerSize) + " is not " + str(kHeaderSize) + ".." +
-                           str(kMaxHeaderSize));
-    if (available < hd.headerSize) return invalidData("truncated in the header");
-
-    hd.layout.channels = d[kOffChannels];
-    hd.layout.type = SampleType(d[kOffSampleType]);
-    hd.layout.space = ColorSpace(d[kOffColorSpace]);
-    hd.layout.role = Role(d[kOffRole]);
-    if (d[kOffChannelFlags] & ~kChannelFlagAlpha) return invalidData("channel flags use undefined bits");
-    hd.layout.hasAlpha = (d[kOffChannelFlags] & kChannelFlagAlpha) != 0;
-    const Status layoutOk = hd.layout.validate();
-    if (!layoutOk) return invalidData("header: " + layoutOk.message());
-    hd.maxDepth = d[kOffMaxDepth];
-    if (hd.maxDepth < 1 || hd.maxDepth > kMaxDepth)
-        return invalidData("header: maximum depth " + str(uint64_t(hd.maxDepth)) + " is not 1.." + str(kMaxDepth));
-    hd.tileDepth = d[kOffTileDepth];
-    if (hd.tileDepth < 1 || hd.tileDepth > hd.maxDepth)
-        return invalidData("header: tile depth " + str(uint64_t(hd.tileDepth)) + " is not 1.." +
-                           str(uint64_t(hd.maxDepth)));
-    hd.leafDepth = d[kOffLeafDepth];
-    if (hd.leafDepth > hd.maxDepth)
-        return invalidData("header: leaf depth " + str(uint64_t(hd.leafDepth)) + " is over the maximum depth");
-    if (le::get<uint64_t>(d + kOffReserved1) != 0) return invalidData("header: reserved fields are not zero");
-    for (int a = 0; a < 3; ++a) hd.root.origin[a] = le::get<double>(d + kOffRootOrigin + 8 * a);
-    hd.root.edge = le::get<double>(d + kOffRootEdge);
-    if (!isValidRootCube(hd.root)) return invalidData("header: root cube is not finite with a positive edge");
+    BufferedHeader bytes(d, available);
+    container::HeaderStart start;
+    OCTEX_RETURN_IF_ERROR(container::decodeHeaderStart(bytes, kHeaderFormat, start, [&](const uint8_t* h) {
+        // SPEC §9.1 R9: the tile depth; R10: the leaf depth and the reserved bytes.
+        hd.tileDepth = h[kOffTileDepth];
+        if (hd.tileDepth < 1 || hd.tileDepth > start.maxDepth)
+            return invalidData("header: tile depth " + str(uint64_t(hd.tileDepth)) + " is not 1.." +
+                               str(uint64_t(start.maxDepth)));
+        hd.leafDepth = h[kOffLeafDepth];
+        if (hd.leafDepth > start.maxDepth)
+            return invalidData("header: leaf depth " + str(uint64_t(hd.leafDepth)) + " is over the maximum depth");
+        if (le::get<uint64_t>(h + kOffReserved1) != 0) return invalidData("header: reserved fields are not zero");
+        return Status::ok();
+    }));
+    hd.versionMajor = start.versionMajor;
+    hd.versionMinor = start.versionMinor;
+    hd.headerSize = start.headerSize;
+    hd.layout = start.layout;
+    hd.root = start.root;
+    hd.maxDepth = start.maxDepth;
     hd.nodeCount = le::get<uint64_t>(d + kOffNodeCount);
     hd.leafCount = le::get<uint64_t>(d + kOffLeafCount);
     hd.heldCount = le::get<uint64_t>(d + kOffHeldCount);
@@ -74,6 +67,7 @@ Status parseOctrHeader(const uint8_t* d, uint64_t available, const OctrReadOptio
     hd.indexOffset = le::get<uint64_t>(d + kOffIndexOffset);
     hd.tilesOffset = le::get<uint64_t>(d + kOffTilesOffset);
     hd.tilesBytes = le::get<uint64_t>(d + kOffTilesBytes);
+    // SPEC §9.1 R12 (limit), R13-R16: the metadata's size, the tiles, the offsets, the counts.
     if (hd.metadataBytes > options.maxMetadataBytes)
         return limitExceeded("metadata of " + str(hd.metadataBytes) + " bytes exceeds the limit of " +
                              str(options.maxMetadataBytes));
@@ -93,7 +87,7 @@ uint64_t octrFileBytes(const OctrHeader& hd) { return hd.tilesOffset + hd.tilesB
 
 namespace {
 
-// The file must end exactly after the tiles and the trailer.
+// SPEC §9.1 R16-R17: the file must end exactly after the tiles and the trailer.
 Status checkFileSize(const OctrHeader& hd, uint64_t size) {
     const uint64_t expected = octrFileBytes(hd);
     if (size < expected)
@@ -102,7 +96,7 @@ Status checkFileSize(const OctrHeader& hd, uint64_t size) {
     return Status::ok();
 }
 
-// SPEC.md §6: the index entries, contiguous tiles in order.
+// SPEC §6: the index entries, contiguous tiles in order (SPEC §9.3 R22-R26).
 Status parseIndex(const uint8_t* d, const OctrHeader& hd, const OctrReadOptions& options,
                   std::vector<OctrTileEntry>& tiles) {
     tiles.resize(hd.tileCount);  // bounded: the index lies inside the file (checkFileSize)
@@ -136,7 +130,7 @@ Status parseIndex(const uint8_t* d, const OctrHeader& hd, const OctrReadOptions&
 }  // namespace
 
 Status openOctrDirectory(OctrFile::Impl& f) {
-    std::vector<uint8_t> head(size_t(std::min<uint64_t>(f.size, kMaxHeaderSize)));
+    std::vector<uint8_t> head(size_t(std::min<uint64_t>(f.size, container::kMaxHeaderSize)));
     OCTEX_RETURN_IF_ERROR(f.readAt(0, head.size(), head.data()).withContext("header"));
     OCTEX_RETURN_IF_ERROR(parseOctrHeader(head.data(), head.size(), f.options, f.header));
     const OctrHeader& hd = f.header;
@@ -144,21 +138,24 @@ Status openOctrDirectory(OctrFile::Impl& f) {
     // The directory (header, metadata, index) lies inside the file, as checked.
     std::vector<uint8_t> directory(size_t(hd.tilesOffset));
     OCTEX_RETURN_IF_ERROR(f.readAt(0, directory.size(), directory.data()).withContext("directory"));
-    // SPEC.md §8: the trailer after the tiles; its checksum covers the directory.
+    // SPEC §8: the trailer after the tiles; its checksum covers the directory (SPEC §9.2 R18-R19).
     uint8_t trailer[kTrailerSize];
     OCTEX_RETURN_IF_ERROR(f.readAt(hd.tilesOffset + hd.tilesBytes, kTrailerSize, trailer).withContext("trailer"));
-    if (std::memcmp(trailer, kEndMark, 8) != 0) return invalidData("no end mark after the last tile");
+    if (std::memcmp(trailer, container::kEndMark, 8) != 0) return invalidData("no end mark after the last tile");
     f.checksum = le::get<uint64_t>(trailer + 8);
     if (XXH3_64bits(directory.data(), directory.size()) != f.checksum)
         return invalidData("checksum mismatch: the file's directory is corrupt");
     f.metadata.assign(reinterpret_cast<const char*>(directory.data()) + hd.headerSize, hd.metadataBytes);
+    // SPEC §9.2 R20-R21: the metadata (SPEC §4).
     OCTEX_RETURN_IF_ERROR(checkOctMetadata(f.metadata, hd.layout));
+    // SPEC §9.3: the index.
     OCTEX_RETURN_IF_ERROR(parseIndex(directory.data(), hd, f.options, f.tiles));
     f.info.layout = hd.layout;
     f.info.root = hd.root;
     f.info.maxDepth = hd.maxDepth;
     f.info.hasHeldValues = hd.heldCount > 0;
     f.info.leafDepth = hd.leafDepth > 0 ? hd.leafDepth : -1;
+    // SPEC §9.4: tile 0, checked at open.
     OCTEX_ASSIGN_OR_RETURN(f.top, f.decode(0));
     return Status::ok();
 }

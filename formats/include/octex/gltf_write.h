@@ -25,13 +25,13 @@ namespace octex {
 /// renamed into place (the .gltf last), so a failure leaves none of them half
 /// written and never a .gltf pointing to missing files.
 ///  - InvalidArgument: the mesh is invalid or has no UVs, the image is invalid,
-///    or the path is "-" or has no file name.
+///    or the path is empty or has no file name.
 ///  - Io: a file cannot be created or written.
 Status writeGltf(const TriangleMesh& mesh, const Image& baseColor, const std::string& gltfPath);
 
 /// The path check writeGltf() makes first, for a caller to make before its
-/// work: InvalidArgument when the path is empty or "-" (three files need a
-/// folder), or names no file (ends in '/', ".", "..").
+/// work: InvalidArgument when the path is empty or names no file (ends in
+/// '/', ".", "..").
 Status checkGltfOutputPath(const std::string& gltfPath);
 
 }  // namespace octex
