@@ -1,0 +1,35 @@
+// GeneralDescent: the N×N×N descent keeping one neighbourhood per level, for any texture (internal to the look-up).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "neighbourhood.h"
+#include "octex/status.h"
+#include "sampler_state.h"
+
+namespace octex::lookup {
+
+// The descent of lookup.h for N = 3 (Smooth) or 5 (Quartic): leaves at any
+// depths, held values, virtual cells. It keeps the neighbourhoods of its last
+// descent, one per level, and restarts from the deepest level the next point
+// shares.
+template <int N>
+class GeneralDescent {
+public:
+    // Looks up the point of `state` into out.
+    Status lookup(SamplerState& state, float* out);
+    // Forgets the kept neighbourhoods.
+    void forget() { m_top = -1; }
+
+private:
+    std::vector<Level<N>> m_levels;
+    int m_top = -1;  // deepest level built by the last descent; -1: none
+    std::array<int64_t, 3> m_q{};  // the cell of that descent's point at the texture's depth
+};
+
+extern template class GeneralDescent<3>;
+extern template class GeneralDescent<5>;
+
+}  // namespace octex::lookup
