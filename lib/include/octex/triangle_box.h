@@ -13,9 +13,9 @@
 #include <array>
 #include <cstddef>
 
-namespace octex {
+#include "octex/vec3.h"
 
-using Vec3d = std::array<double, 3>;
+namespace octex {
 
 /// Whether triangle (a, b, c) and the closed box [boxMin, boxMax] share a point.
 ///
@@ -64,8 +64,5 @@ ClippedPolygon clipTriangleToBox(const Vec3d& a, const Vec3d& b, const Vec3d& c,
 /// fills one layer of cells, not two, and a cell it only touches along an edge
 /// or at a point holds none of it.
 bool cellOwnsPart(const ClippedPolygon& part, const Vec3d& boxMax);
-
-/// Area of triangle (a, b, c).
-double triangleArea(const Vec3d& a, const Vec3d& b, const Vec3d& c);
 
 }  // namespace octex

@@ -4,33 +4,26 @@
 #include <cmath>
 #include <cstdio>
 
+#include "octex/vec3.h"
+
 namespace octex {
 
 namespace {
-
-using Vec3 = std::array<double, 3>;
 
 constexpr double kPi = 3.14159265358979323846;
 // The smallest sine of the angle between up and the view that validate() accepts.
 constexpr double kMinUpSine = 1e-6;
 
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 add(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-Vec3 scale(const Vec3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double length(const Vec3& a) { return std::sqrt(dot(a, a)); }
-Vec3 normalize(const Vec3& a) { return scale(a, 1.0 / length(a)); }
+Vec3d add(const Vec3d& a, const Vec3d& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+Vec3d scale(const Vec3d& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
+Vec3d normalize(const Vec3d& a) { return scale(a, 1.0 / length(a)); }
 // a / |a| for any finite non-zero a: scaled by its largest component first, so that
 // neither tiny nor huge components underflow or overflow.
-Vec3 unit(const Vec3& a) {
+Vec3d unit(const Vec3d& a) {
     return normalize(scale(a, 1.0 / std::max({std::abs(a[0]), std::abs(a[1]), std::abs(a[2])})));
 }
 
-bool finite(const Vec3& a) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
-double largestMagnitude(const Vec3& a) { return std::max({std::abs(a[0]), std::abs(a[1]), std::abs(a[2])}); }
+double largestMagnitude(const Vec3d& a) { return std::max({std::abs(a[0]), std::abs(a[1]), std::abs(a[2])}); }
 
 // A number in a message: %g, so 1e300 stays short.
 std::string shortNumber(double v) {
@@ -47,23 +40,23 @@ std::array<double, 2> halfExtent(const Camera& c) {
 }
 
 // p rotated by `angle` radians about the unit axis `k` through `centre` (Rodrigues).
-Vec3 rotateAbout(const Vec3& p, const Vec3& centre, const Vec3& k, double angle) {
-    const Vec3 v = sub(p, centre);
+Vec3d rotateAbout(const Vec3d& p, const Vec3d& centre, const Vec3d& k, double angle) {
+    const Vec3d v = sub(p, centre);
     const double c = std::cos(angle), s = std::sin(angle);
-    const Vec3 r = add(add(scale(v, c), scale(cross(k, v), s)), scale(k, dot(k, v) * (1 - c)));
+    const Vec3d r = add(add(scale(v, c), scale(cross(k, v), s)), scale(k, dot(k, v) * (1 - c)));
     return add(centre, r);
 }
 
 }  // namespace
 
 Status Camera::validate() const {
-    if (!finite(position)) return invalidArgument("position is not finite");
-    if (!finite(target)) return invalidArgument("target is not finite");
-    if (!finite(up)) return invalidArgument("up is not finite");
-    const Vec3 view = sub(target, position);
-    if (!finite(view)) return invalidArgument("target - position overflows");
-    if (view == Vec3{0, 0, 0}) return invalidArgument("target equals position");
-    if (up == Vec3{0, 0, 0}) return invalidArgument("up is the zero vector");
+    if (!isFinite(position)) return invalidArgument("position is not finite");
+    if (!isFinite(target)) return invalidArgument("target is not finite");
+    if (!isFinite(up)) return invalidArgument("up is not finite");
+    const Vec3d view = sub(target, position);
+    if (!isFinite(view)) return invalidArgument("target - position overflows");
+    if (view == Vec3d{0, 0, 0}) return invalidArgument("target equals position");
+    if (up == Vec3d{0, 0, 0}) return invalidArgument("up is the zero vector");
     if (!(length(cross(unit(view), unit(up))) >= kMinUpSine))
         return invalidArgument("up is parallel to the view direction (target - position)");
     if (!(yfovDeg >= kMinCameraExtent && yfovDeg < 180))
@@ -115,7 +108,7 @@ Ray primaryRay(const Camera& camera, double x, double y) {
     const auto half = halfExtent(camera);
     const double sx = (2 * x / camera.width - 1) * half[1];
     const double sy = (1 - 2 * y / camera.height) * half[0];
-    const Vec3 offset = add(scale(b.right, sx), scale(b.upward, sy));
+    const Vec3d offset = add(scale(b.right, sx), scale(b.upward, sy));
     if (camera.orthoHeight) return {add(camera.position, offset), b.forward};
     return {camera.position, normalize(add(b.forward, offset))};
 }
@@ -123,7 +116,7 @@ Ray primaryRay(const Camera& camera, double x, double y) {
 std::optional<ImagePoint> projectPoint(const Camera& camera, const std::array<double, 3>& p) {
     const CameraBasis b = cameraBasis(camera);
     const auto half = halfExtent(camera);
-    const Vec3 v = sub(p, camera.position);
+    const Vec3d v = sub(p, camera.position);
     const double depth = dot(v, b.forward);
     double sx = dot(v, b.right), sy = dot(v, b.upward);
     if (!camera.orthoHeight) {
@@ -154,15 +147,15 @@ const char* toString(View v) {
 }
 
 Camera frameView(const Aabb& box, View view, int width, int height, double yfovDeg) {
-    Vec3 centre{0, 0, 0};
+    Vec3d centre{0, 0, 0};
     double radius = 1.0;
     if (!box.empty()) {
-        const Vec3 e = box.extent();
+        const Vec3d e = box.extent();
         centre = scale(add(box.min, box.max), 0.5);
         const double largest = std::max({std::abs(centre[0]), std::abs(centre[1]), std::abs(centre[2])});
         radius = std::max(length(e) / 2, 1e-6 * (1 + largest));
     }
-    Vec3 dir{0, 0, 1}, up{0, 1, 0};
+    Vec3d dir{0, 0, 1}, up{0, 1, 0};
     switch (view) {
         case View::Front: break;
         case View::Back: dir = {0, 0, -1}; break;
@@ -190,8 +183,8 @@ std::vector<Camera> turntable(const Camera& start, const Aabb& box, int frames) 
     std::vector<Camera> out;
     if (frames < 1) return out;
     out.reserve(static_cast<size_t>(frames));
-    const Vec3 centre = scale(add(box.min, box.max), 0.5);
-    const Vec3 axis = normalize(start.up);
+    const Vec3d centre = scale(add(box.min, box.max), 0.5);
+    const Vec3d axis = normalize(start.up);
     out.push_back(start);
     for (int k = 1; k < frames; ++k) {
         const double angle = 2 * kPi * k / frames;

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "octex/triangle_box.h"
+#include "octex/vec3.h"
 
 namespace octex {
 namespace {
@@ -28,14 +29,6 @@ struct Record {
         return morton != o.morton ? morton < o.morton : triangle < o.triangle;
     }
 };
-
-Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3d cross(const Vec3d& a, const Vec3d& b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double norm(const Vec3d& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
-
-bool finite3(const Vec3d& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
 
 // Per-thread scratch space.
 struct Scratch {
@@ -128,7 +121,7 @@ private:
             for (size_t f = 1; f + 1 < poly.count; ++f) {
                 const ClipVertex& v1 = poly.vertices[f];
                 const ClipVertex& v2 = poly.vertices[f + 1];
-                const double area = 0.5 * norm(cross(sub(v1.position, v0.position), sub(v2.position, v0.position)));
+                const double area = triangleArea(v0.position, v1.position, v2.position);
                 if (!(area > 0.0)) continue;
                 const int n = samplesPerEdge(t, v0, v1, v2);
                 // Centroids of the n × n sub-triangles, in the fan triangle's (s, t) parameters.
@@ -194,7 +187,7 @@ Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& o
     valid.reserve(input.triangles.size());
     for (size_t t = 0; t < input.triangles.size(); ++t) {
         const RasterTriangle& tri = input.triangles[t];
-        bool finite = finite3(tri[0]) && finite3(tri[1]) && finite3(tri[2]);
+        bool finite = isFinite(tri[0]) && isFinite(tri[1]) && isFinite(tri[2]);
         if (finite && !input.cornerUvs.empty())
             for (const auto& uv : input.cornerUvs[t]) finite = finite && std::isfinite(uv[0]) && std::isfinite(uv[1]);
         if (!finite) {
@@ -205,7 +198,7 @@ Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& o
         const double longest2 = std::max({e0[0] * e0[0] + e0[1] * e0[1] + e0[2] * e0[2],
                                           e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2],
                                           e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2]});
-        const double n = norm(cross(e0, e1));
+        const double n = length(cross(e0, e1));
         if (!(n > 1e-14 * longest2)) {
             ++rep.skippedDegenerate;
             continue;

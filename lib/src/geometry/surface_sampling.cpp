@@ -5,21 +5,14 @@
 #include <cmath>
 #include <utility>
 
+#include "octex/vec3.h"
+
 namespace octex {
 namespace {
 
-using Vec3 = std::array<double, 3>;
-
-Vec3 toDouble(const std::array<float, 3>& p) { return {p[0], p[1], p[2]}; }
-
-double doubleArea(const TriangleMesh& mesh, const std::array<uint32_t, 3>& tri) {
-    const Vec3 a = toDouble(mesh.positions[tri[0]]);
-    const Vec3 b = toDouble(mesh.positions[tri[1]]);
-    const Vec3 c = toDouble(mesh.positions[tri[2]]);
-    const Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-    const Vec3 v{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    const Vec3 n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-    return std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+double areaOf(const TriangleMesh& mesh, const std::array<uint32_t, 3>& tri) {
+    return triangleArea(toDouble(mesh.positions[tri[0]]), toDouble(mesh.positions[tri[1]]),
+                        toDouble(mesh.positions[tri[2]]));
 }
 
 // A uniform double in [0, 1) from the top 53 bits of one draw.
@@ -33,7 +26,7 @@ SurfaceSampler::SurfaceSampler(std::vector<const TriangleMesh*> meshes, uint64_t
     for (size_t m = 0; m < m_meshes.size(); ++m) {
         const TriangleMesh& mesh = *m_meshes[m];
         for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-            const double area = 0.5 * doubleArea(mesh, mesh.triangles[t]);
+            const double area = areaOf(mesh, mesh.triangles[t]);
             if (!(area > 0.0) || !std::isfinite(area)) continue;
             total += area;
             m_cumulative.push_back(total);

@@ -7,13 +7,6 @@
 namespace octex {
 namespace {
 
-Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3d cross(const Vec3d& a, const Vec3d& b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double norm(const Vec3d& a) { return std::sqrt(dot(a, a)); }
-
 // Whether `axis` separates the triangle (vertices relative to the box centre)
 // from the box of half-extents h: strictly apart projections only.
 bool separates(const Vec3d& axis, const Vec3d& v0, const Vec3d& v1, const Vec3d& v2, const Vec3d& h) {
@@ -24,10 +17,6 @@ bool separates(const Vec3d& axis, const Vec3d& v0, const Vec3d& v1, const Vec3d&
 }
 
 }  // namespace
-
-double triangleArea(const Vec3d& a, const Vec3d& b, const Vec3d& c) {
-    return 0.5 * norm(cross(sub(b, a), sub(c, a)));
-}
 
 bool triangleBoxOverlap(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& boxMin,
                         const Vec3d& boxMax) {
@@ -109,7 +98,7 @@ ClippedPolygon clipTriangleToBox(const Vec3d& a, const Vec3d& b, const Vec3d& c,
             const Vec3d cr = cross(sub(poly.vertices[i].position, o), sub(poly.vertices[i + 1].position, o));
             for (int k = 0; k < 3; ++k) sum[k] += cr[k];
         }
-        poly.area = 0.5 * norm(sum);
+        poly.area = 0.5 * length(sum);
     }
     return poly;
 }

@@ -4,22 +4,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "octex/vec3.h"
+
 namespace octex {
 
 namespace {
 
-using Vec3 = std::array<double, 3>;
-
-double triangleArea3(const Vec3& a, const Vec3& b, const Vec3& c) {
-    const Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    const Vec3 n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-    return 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-}
-
-Vec3 corner(const TriangleMesh& m, uint32_t vertex) {
-    const auto& p = m.positions[vertex];
-    return {p[0], p[1], p[2]};
-}
+Vec3d corner(const TriangleMesh& m, uint32_t vertex) { return toDouble(m.positions[vertex]); }
 
 std::array<double, 2> uvOf(const BakePrimitive& p, uint32_t vertex) {
     const auto& uv = (*p.uvs)[vertex];
@@ -54,7 +45,7 @@ double medianTexelSize(const BakeInput& input) {
         const TextureMap* map = input.materials[size_t(p.material)].map;
         if (!map || !p.uvs) continue;
         for (const auto& t : p.mesh->triangles) {
-            const double area = triangleArea3(corner(*p.mesh, t[0]), corner(*p.mesh, t[1]), corner(*p.mesh, t[2]));
+            const double area = triangleArea(corner(*p.mesh, t[0]), corner(*p.mesh, t[1]), corner(*p.mesh, t[2]));
             const auto a = uvOf(p, t[0]), b = uvOf(p, t[1]), c = uvOf(p, t[2]);
             const double uvArea =
                 0.5 * std::abs((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]));

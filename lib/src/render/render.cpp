@@ -12,6 +12,8 @@
 #include <limits>
 #include <string>
 
+#include "octex/vec3.h"
+
 namespace octex {
 
 namespace {
@@ -41,10 +43,6 @@ const char* positionFault(const std::array<float, 3>& p) {
         if (std::abs(double(c)) > kMaxRenderCoordinate) return "lies beyond the range float rays can trace";
     }
     return nullptr;
-}
-
-std::array<double, 3> sub(const std::array<float, 3>& a, const std::array<float, 3>& b) {
-    return {double(a[0]) - b[0], double(a[1]) - b[1], double(a[2]) - b[2]};
 }
 
 }  // namespace
@@ -195,12 +193,11 @@ Result<std::vector<float>> RenderScene::render(const Camera& camera, const Surfa
                     for (int a = 0; a < 3; ++a)
                         hit.rest[size_t(a)] = w0 * mesh.rest[tri[0]][size_t(a)] + double(hit.u) * mesh.rest[tri[1]][size_t(a)] +
                                               double(hit.v) * mesh.rest[tri[2]][size_t(a)];
-                    const std::array<double, 3> e1 = sub(mesh.posed[tri[1]], mesh.posed[tri[0]]);
-                    const std::array<double, 3> e2 = sub(mesh.posed[tri[2]], mesh.posed[tri[0]]);
-                    const std::array<double, 3> ng{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                                                   e1[0] * e2[1] - e1[1] * e2[0]};
-                    const double len = std::sqrt(ng[0] * ng[0] + ng[1] * ng[1] + ng[2] * ng[2]);
-                    const double facing = ng[0] * ray.direction[0] + ng[1] * ray.direction[1] + ng[2] * ray.direction[2];
+                    const Vec3d corner0 = toDouble(mesh.posed[tri[0]]);
+                    const Vec3d ng = cross(sub(toDouble(mesh.posed[tri[1]]), corner0),
+                                           sub(toDouble(mesh.posed[tri[2]]), corner0));
+                    const double len = length(ng);
+                    const double facing = dot(ng, ray.direction);
                     const double sign = (facing > 0.0 ? -1.0 : 1.0) / (len > 0.0 ? len : 1.0);
                     for (int a = 0; a < 3; ++a) {
                         hit.normal[size_t(a)] = float(ng[size_t(a)] * sign);
