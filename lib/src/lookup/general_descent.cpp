@@ -10,7 +10,7 @@ namespace octex::lookup {
 namespace {
 
 // A node: its held value at its level, or empty there when it has none.
-void setNode(Cell& c, const ValueDecoder& decoder, const NodeBlock* block, uint32_t node) {
+inline void setNode(Cell& c, const ValueDecoder& decoder, const NodeBlock* block, uint32_t node) {
     const uint8_t* held = block->heldValues ? block->held(node) : nullptr;
     if (held)
         setLeaf(c, decoder, held);
