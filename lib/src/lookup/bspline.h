@@ -1,4 +1,4 @@
-// The finish of the N×N×N look-ups: the uniform B-spline basis and its value over a level's cells (internal to the look-up).
+// The finish of the N×N×N look-ups: the B-spline basis and its value over a level (internal to the look-up).
 #pragma once
 
 #include <array>

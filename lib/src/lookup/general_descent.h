@@ -1,4 +1,4 @@
-// GeneralDescent: the N×N×N descent keeping one neighbourhood per level, for any texture (internal to the look-up).
+// GeneralDescent: the N×N×N descent keeping one neighbourhood per level, for any tree (look-up internal).
 #pragma once
 
 #include <array>

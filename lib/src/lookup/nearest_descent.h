@@ -1,4 +1,4 @@
-// NearestDescent: the path of nodes from the root to the leaf holding the point (internal to the look-up).
+// NearestDescent: the path of nodes from the root to the leaf holding the point (look-up internal).
 #pragma once
 
 #include <array>

@@ -1,4 +1,4 @@
-// The cells a descent carries: a node of a block, a neighbourhood cell, a level of N×N×N cells (internal to the look-up).
+// What a descent carries: a node of a block, a neighbourhood cell, a level of N×N×N cells (look-up internal).
 #pragma once
 
 #include <array>

@@ -1,10 +1,11 @@
 // Sampler: the point in cells, the descent its filter and texture call for, and the last stencil.
+#include "octex/lookup.h"
+
 #include <algorithm>
 #include <string>
 
 #include "general_descent.h"
 #include "nearest_descent.h"
-#include "octex/lookup.h"
 #include "sampler_state.h"
 #include "uniform_descent.h"
 

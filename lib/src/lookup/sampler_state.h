@@ -1,4 +1,4 @@
-// SamplerState: what every descent of a Sampler reads and shares: the point, the session, the stats, the stencil (internal to the look-up).
+// SamplerState: what all descents share: the point, the session, the stats, the stencil (look-up internal).
 #pragma once
 
 #include <array>

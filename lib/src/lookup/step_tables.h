@@ -1,4 +1,4 @@
-// The refinement tables of one descent step: where each of the N×N×N kids comes from (internal to the look-up).
+// The refinement tables of a descent step: where each of the N×N×N kids comes from (look-up internal).
 #pragma once
 
 #include <cstdint>

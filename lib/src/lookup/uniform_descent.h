@@ -1,4 +1,4 @@
-// UniformDescent: the N×N×N look-up of a texture whose leaves are all at one depth and whose nodes hold no values (internal to the look-up).
+// UniformDescent: the N×N×N look-up when all leaves are at one depth and no node holds a value (look-up internal).
 #pragma once
 
 #include <array>
