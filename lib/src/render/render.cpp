@@ -124,8 +124,7 @@ Result<RenderScene> RenderScene::build(std::vector<RenderMesh> meshes) {
 Status RenderScene::checkCamera(const Camera& camera) const {
     OCTEX_RETURN_IF_ERROR(camera.validate());
     const Aabb& box = m_impl->bounds;
-    const std::array<double, 3> e = box.extent();
-    const double size = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+    const double size = length(box.extent());
     const double extent = rayOriginExtent(camera), spacing = extent * FLT_EPSILON;
     if (!(spacing > size && size > 0)) return Status::ok();
     const std::array<double, 3>& p = camera.position;
