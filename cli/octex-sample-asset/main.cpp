@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         if (output == "-")  // three files: no stdout
-            return octex::cli::usageError("-o -: a glTF output needs a file path (its .bin and PNG are written beside it)");
+            return octex::cli::usageError("a glTF output needs a file path (its .bin and PNG are written beside it)");
         if (const octex::Status bad = octex::checkGltfOutputPath(output); !bad)
             return octex::cli::usageError(bad.message());  // the user's -o
         OCTEX_ASSIGN_OR_RETURN(const octex::SampleAsset asset, octex::makeSampleAsset(options));
