@@ -7,11 +7,13 @@
 #   make bench          build, then run the benchmarks (when they are built)
 #   make test-sanitize  configure $(BUILD_SANITIZE) (Debug, ASan+UBSan), build, test
 #   make install        build, then install into $(PREFIX)
+#   make format         clang-format every C++ file in place (scripts/format.sh, .clang-format)
+#   make lint           check them, naming each file that differs (ctest runs it: cli.format_lint)
 #   make clean          remove the build folders
 #
 # Overridable: BUILD, BUILD_SANITIZE, PREFIX, JOBS, CTEST_JOBS, GENERATOR,
 # CMAKE_ARGS (extra -D flags for both configures), CTEST_ARGS (e.g. -R octree),
-# DETECT_LEAKS (0 to turn LeakSanitizer off).
+# DETECT_LEAKS (0 to turn LeakSanitizer off), CLANG_FORMAT (the clang-format 14 binary).
 
 BUILD          ?= build
 BUILD_SANITIZE ?= build-sanitize
@@ -22,6 +24,8 @@ CMAKE          ?= cmake
 CTEST          ?= ctest
 CMAKE_ARGS     ?=
 CTEST_ARGS     ?=
+# Empty: scripts/format.sh takes clang-format-14, else clang-format.
+CLANG_FORMAT   ?=
 # Ninja when it is installed (scripts/install-deps.sh does not list it), Make otherwise.
 GENERATOR      ?= $(if $(shell command -v ninja 2>/dev/null),Ninja,Unix Makefiles)
 
@@ -36,7 +40,7 @@ SANITIZE_ENV    = ASAN_OPTIONS=detect_leaks=$(DETECT_LEAKS):new_delete_type_mism
                   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
 .DEFAULT_GOAL := build
-.PHONY: all build deps configure test demo bench test-sanitize install clean
+.PHONY: all build deps configure test demo bench test-sanitize install format lint clean
 
 # run_ctest DIR [ENV...]: every test in DIR, the failures' output shown, and a
 # list of what failed at the end; fails when a test fails or none is found.
@@ -88,6 +92,14 @@ test-sanitize: deps
 
 install: build
 	$(CMAKE) --install $(BUILD) --prefix $(PREFIX)
+
+# The files are scripts/cxx-files.sh's list (lib formats cli tests bench: *.cpp *.h), the
+# same for both targets and for ctest's cli.format_lint.
+format:
+	@CLANG_FORMAT='$(CLANG_FORMAT)' bash scripts/format.sh
+
+lint:
+	@CLANG_FORMAT='$(CLANG_FORMAT)' bash scripts/format.sh --check
 
 clean:
 	rm -rf $(BUILD) $(BUILD_SANITIZE)

@@ -10,7 +10,10 @@ packages=(
   libosd-dev libembree-dev libtbb-dev
   libcli11-dev libzstd-dev libxxhash-dev libimath-dev
   libgtest-dev libbenchmark-dev
+  clang-format
 )
+# clang-format: make format / make lint and ctest's cli.format_lint. .clang-format was tuned
+# with version 14, which is Debian 12's; scripts/format.sh refuses another major version.
 
 missing=()
 for p in "${packages[@]}"; do
