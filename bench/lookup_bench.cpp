@@ -24,8 +24,8 @@
 // Every row is skipped with a message when ../shared/assets/WaterBottle is absent.
 #include <benchmark/benchmark.h>
 #include <stdlib.h>
-#include <time.h>
 #include <tbb/global_control.h>
+#include <time.h>
 
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/texture.h>
@@ -134,8 +134,7 @@ void build(Setup& s) {
     // The points a renderer's primary rays see, seen from the front (looking
     // down -z, the bottle upright, +y up): the nearest of each pixel, in
     // scanline order; the random order shuffles the same points.
-    s.coherent = points.permuted(
-            octex::bench::scanlineOrder(points, {0, 0, -1}, {0, 1, 0}, kScanlineResolution, true));
+    s.coherent = points.permuted(octex::bench::scanlineOrder(points, {0, 0, -1}, {0, 1, 0}, kScanlineResolution, true));
     s.random = s.coherent.permuted(octex::bench::shuffledOrder(s.coherent.size(), kOrderSeed));
 }
 
@@ -146,9 +145,7 @@ const Setup& setup() {
     return s;
 }
 
-const octex::bench::SurfacePoints& pointsIn(const Setup& s, bool coherent) {
-    return coherent ? s.coherent : s.random;
-}
+const octex::bench::SurfacePoints& pointsIn(const Setup& s, bool coherent) { return coherent ? s.coherent : s.random; }
 
 /// ns per look-up of the rows run so far, by "ROW/ORDER" (the ratios read them).
 std::map<std::string, double>& measured() {
@@ -235,8 +232,7 @@ void oiioBilinear(benchmark::State& state, bool coherent) {
 void octexLookups(benchmark::State& state, octex::Filter filter, bool coherent, bool fromOctr) {
     const Setup& s = setup();
     if (!s.skip.empty()) return state.SkipWithError(s.skip.c_str());
-    const octex::TextureAccess& access =
-        fromOctr ? static_cast<const octex::TextureAccess&>(*s.octr) : *s.memory;
+    const octex::TextureAccess& access = fromOctr ? static_cast<const octex::TextureAccess&>(*s.octr) : *s.memory;
     const auto& pts = pointsIn(s, coherent);
     octex::Status status;
     octex::SamplerStats stats;
@@ -353,8 +349,9 @@ std::string buildDense(const octex::Octree& tree, DenseGrid& g) {
             for (int64_t k = 0; k < n; ++k)
                 for (int64_t j = 0; j < n; ++j)
                     for (int64_t i = 0; i < n; ++i)
-                        std::copy(v, v + 3, g.rgb.data() + g.index((int64_t(c.i) << s) + i,
-                                                                  (int64_t(c.j) << s) + j, (int64_t(c.k) << s) + k));
+                        std::copy(v, v + 3,
+                                  g.rgb.data() + g.index((int64_t(c.i) << s) + i, (int64_t(c.j) << s) + j,
+                                                         (int64_t(c.k) << s) + k));
         }
     };
     tree.visitDepthFirst(Fill{g});

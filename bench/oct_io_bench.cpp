@@ -25,8 +25,8 @@ std::vector<uint8_t> encoded(octex::OctBodyEncoding encoding) {
 
 void setCounters(benchmark::State& state, size_t bytes) {
     state.SetBytesProcessed(int64_t(state.iterations() * bytes));
-    state.counters["leaves/s"] = benchmark::Counter(double(state.iterations() * sphere().leafCount()),
-                                                    benchmark::Counter::kIsRate);
+    state.counters["leaves/s"] =
+        benchmark::Counter(double(state.iterations() * sphere().leafCount()), benchmark::Counter::kIsRate);
 }
 
 void BM_Baseline_Memcpy(benchmark::State& state) {

@@ -125,11 +125,11 @@ void renderRow(benchmark::State& state, bool octree) {
 
 const bool registered = [] {
     benchmark::RegisterBenchmark("render/flighthelmet_uv", [](benchmark::State& st) { renderRow(st, false); })
-            ->Unit(benchmark::kMillisecond)
-            ->Iterations(1);
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
     benchmark::RegisterBenchmark("render/flighthelmet_octree", [](benchmark::State& st) { renderRow(st, true); })
-            ->Unit(benchmark::kMillisecond)
-            ->Iterations(1);
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
     return true;
 }();
 

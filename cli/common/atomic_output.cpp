@@ -7,8 +7,7 @@
 
 namespace octex::cli {
 
-Result<std::unique_ptr<AtomicOutput>> AtomicOutput::create(const std::string& path,
-                                                           const detail::InputFiles& inputs) {
+Result<std::unique_ptr<AtomicOutput>> AtomicOutput::create(const std::string& path, const detail::InputFiles& inputs) {
     OCTEX_ASSIGN_OR_RETURN(std::unique_ptr<OutputFile> file, OutputFile::create(path));
     OCTEX_RETURN_IF_ERROR(inputs.checkNotInput(path, file->existingTarget()));
     return std::unique_ptr<AtomicOutput>(new AtomicOutput(std::move(file), &inputs));

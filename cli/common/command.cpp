@@ -1,9 +1,9 @@
 // Command::run(): parse, run the body, map every outcome to one exit code.
 #include "octex_cli/command.h"
 
-#include <csignal>
 #include <cerrno>
 #include <clocale>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -34,7 +34,7 @@ std::string oneLine(std::string text) {
 // The signals whose default action ends the process and that a program can
 // catch: a tool they stop removes its temporary outputs first, then dies by the
 // same signal, so its parent sees what happened.
-constexpr int kFatalSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE, SIGALRM,
+constexpr int kFatalSignals[] = {SIGINT,  SIGTERM, SIGHUP,  SIGQUIT, SIGPIPE,   SIGALRM,
                                  SIGUSR1, SIGUSR2, SIGXCPU, SIGXFSZ, SIGVTALRM, SIGPROF};
 
 extern "C" void removeTemporariesAndDie(int sig) {
@@ -63,21 +63,18 @@ void removeTemporariesOnFatalSignals() {
 Command::Command(std::string toolName, std::string description)
     : m_name(std::move(toolName)), m_app(std::move(description), m_name) {
     m_app.footer(kExitCodesEpilogue);
-    m_app.set_version_flag("--version", [this] { return versionLine(); },
-                           "Print the tool, library and format versions and exit");
+    m_app.set_version_flag(
+        "--version", [this] { return versionLine(); }, "Print the tool, library and format versions and exit");
     CLI::Option* quiet = m_app.add_flag("-q,--quiet", m_quiet, "Print errors only, no progress");
-    m_app.add_flag("-v,--verbose", m_verbose, "Also print stage summaries and statistics")
-        ->excludes(quiet);
+    m_app.add_flag("-v,--verbose", m_verbose, "Also print stage summaries and statistics")->excludes(quiet);
 }
 
 void Command::addThreads() {
-    m_app.add_option("-j,--threads", m_threads, "Worker threads, 0 = all cores")
-        ->capture_default_str();
+    m_app.add_option("-j,--threads", m_threads, "Worker threads, 0 = all cores")->capture_default_str();
 }
 
 void Command::addJson() {
-    m_app.add_flag("--json", m_json,
-                   "Print a JSON report (on stdout, or stderr when stdout carries data)");
+    m_app.add_flag("--json", m_json, "Print a JSON report (on stdout, or stderr when stdout carries data)");
 }
 
 void Command::setFormatVersions(std::string versions) { m_formats = std::move(versions); }
@@ -108,8 +105,8 @@ std::optional<int> Command::parse(int argc, char** argv) {
     } catch (const CLI::CallForVersion& e) {
         std::printf("%s\n", e.what());
     } catch (const CLI::ParseError& e) {
-        std::fprintf(stderr, "%s: error: %s (see '%s --help')\n", m_name.c_str(),
-                     oneLine(e.what()).c_str(), m_name.c_str());
+        std::fprintf(stderr, "%s: error: %s (see '%s --help')\n", m_name.c_str(), oneLine(e.what()).c_str(),
+                     m_name.c_str());
         return kExitUsage;
     }
     return kExitOk;
@@ -118,8 +115,7 @@ std::optional<int> Command::parse(int argc, char** argv) {
 int Command::runBody(Context& ctx, const std::function<Status(Context&)>& body) const {
     // --threads N caps every oneTBB algorithm the library runs; outputs do not depend on it.
     std::optional<tbb::global_control> threadLimit;
-    if (ctx.threads() > 0)
-        threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(ctx.threads()));
+    if (ctx.threads() > 0) threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(ctx.threads()));
     try {
         const Status status = body(ctx);
         if (!status.isOk()) {
@@ -147,8 +143,8 @@ int Command::finishStdout(int code) const {
     std::cout.flush();  // synced with stdio: its state records a failed << on it
     if (flushed && !std::ferror(stdout) && std::cout.good()) return code;
     if (code != kExitOk && code != kExitGate) return code;  // already reported
-    std::fprintf(stderr, "%s: error: <stdout>: write failed%s%s\n", m_name.c_str(),
-                 err ? ": " : "", err ? std::strerror(err) : "");
+    std::fprintf(stderr, "%s: error: <stdout>: write failed%s%s\n", m_name.c_str(), err ? ": " : "",
+                 err ? std::strerror(err) : "");
     return kExitSystem;
 }
 

@@ -22,9 +22,7 @@ Context::Context(std::string toolName, Verbosity verbosity, unsigned threads, bo
 
 Context::~Context() = default;
 
-void Context::print(const std::string& text) const {
-    m_stderr->printLine(m_toolName + ": " + text);
-}
+void Context::print(const std::string& text) const { m_stderr->printLine(m_toolName + ": " + text); }
 
 void Context::error(const std::string& message) const { print("error: " + message); }
 
@@ -48,8 +46,7 @@ Result<std::unique_ptr<InputStream>> Context::openInput(const std::string& path,
         return std::unique_ptr<InputStream>(std::move(file));
     }
     if (m_stdinOpened) return usageError("stdin ('-') given as more than one input");
-    if (binary && ::isatty(STDIN_FILENO) == 1)
-        return usageError("refusing to read binary data from a terminal");
+    if (binary && ::isatty(STDIN_FILENO) == 1) return usageError("refusing to read binary data from a terminal");
     m_stdinOpened = true;
     m_inputs->note("<stdin>", regularFileIdentity(STDIN_FILENO));
     return std::unique_ptr<InputStream>(new FileInputStream(stdin, "<stdin>"));

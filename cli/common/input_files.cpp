@@ -13,8 +13,9 @@ Status InputFiles::checkNotInput(const std::string& output, const std::optional<
     if (!id) return Status::ok();
     for (const auto& [name, input] : m_files)
         if (input == *id)
-            return usageError(output + ": is " + (name == output ? "also an input" : "the same file as the input " + name) +
-                                   " of this run: refusing to overwrite it");
+            return usageError(output + ": is " +
+                              (name == output ? "also an input" : "the same file as the input " + name) +
+                              " of this run: refusing to overwrite it");
     return Status::ok();
 }
 

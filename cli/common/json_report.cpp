@@ -32,8 +32,7 @@ void flatten(const Report& value, const std::string& key, const std::vector<std:
     if (value.is_array() && !asJson) {
         for (const auto& v : value) text += (text.empty() ? "" : " ") + scalarText(v);
     } else {
-        text = asJson ? value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
-                      : scalarText(value);
+        text = asJson ? value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) : scalarText(value);
     }
     out += key + ": " + text + "\n";
 }
@@ -43,13 +42,11 @@ std::FILE* reportStream(const Context& ctx) { return ctx.stdoutCarriesData() ? s
 }  // namespace
 
 void printJsonReport(const Context& ctx, const Report& report) {
-    const std::string text =
-        report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+    const std::string text = report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
     std::fputs(text.c_str(), reportStream(ctx));
 }
 
-void printKeyValueReport(const Context& ctx, const Report& report,
-                         const std::vector<std::string>& jsonValued) {
+void printKeyValueReport(const Context& ctx, const Report& report, const std::vector<std::string>& jsonValued) {
     std::string text;
     flatten(report, "", jsonValued, text);
     std::fputs(text.c_str(), reportStream(ctx));

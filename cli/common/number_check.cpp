@@ -20,9 +20,12 @@ CLI::Validator finiteNumber(double min, double max) {
     const bool lower = min > -std::numeric_limits<double>::max();
     const bool upper = max < std::numeric_limits<double>::max();
     std::string range = "a finite number";
-    if (lower && upper) range += " in [" + number(min) + ", " + number(max) + "]";
-    else if (lower) range += " >= " + number(min);
-    else if (upper) range += " <= " + number(max);
+    if (lower && upper)
+        range += " in [" + number(min) + ", " + number(max) + "]";
+    else if (lower)
+        range += " >= " + number(min);
+    else if (upper)
+        range += " <= " + number(max);
     return CLI::Validator(
         [min, max, range](std::string& text) {
             char* end = nullptr;

@@ -14,8 +14,7 @@ constexpr int kBarColumns = 30;
 constexpr std::size_t kMaxLabelColumns = 32;
 
 int64_t nowNs() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::steady_clock::now().time_since_epoch())
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
         .count();
 }
 
@@ -54,8 +53,7 @@ void Progress::maybeDraw() {
     const int64_t now = nowNs();
     int64_t next = m_nextDrawNs.load(std::memory_order_relaxed);
     // One thread wins each redraw slot; the others return at once.
-    if (now < next || !m_nextDrawNs.compare_exchange_strong(next, now + kRedrawIntervalNs,
-                                                            std::memory_order_relaxed))
+    if (now < next || !m_nextDrawNs.compare_exchange_strong(next, now + kRedrawIntervalNs, std::memory_order_relaxed))
         return;
     std::lock_guard<std::mutex> lock(m_drawMutex);
     if (!m_finished) m_line->drawBar(render(m_done.load(std::memory_order_relaxed)));
@@ -64,16 +62,14 @@ void Progress::maybeDraw() {
 std::string Progress::render(uint64_t done) const {
     char text[128];
     if (m_total == 0) {
-        std::snprintf(text, sizeof text, "%s %llu", m_label.c_str(),
-                      static_cast<unsigned long long>(done));
+        std::snprintf(text, sizeof text, "%s %llu", m_label.c_str(), static_cast<unsigned long long>(done));
         return text;
     }
     const double fraction = done >= m_total ? 1.0 : static_cast<double>(done) / m_total;
     const int filled = static_cast<int>(fraction * kBarColumns);
     std::string bar(filled, '#');
     bar.resize(kBarColumns, '.');
-    std::snprintf(text, sizeof text, "%s [%s] %3d%%", m_label.c_str(), bar.c_str(),
-                  static_cast<int>(fraction * 100));
+    std::snprintf(text, sizeof text, "%s [%s] %3d%%", m_label.c_str(), bar.c_str(), static_cast<int>(fraction * 100));
     return text;
 }
 

@@ -57,13 +57,14 @@ void addStatistics(Report& r, const octex::ImageDiff& d) {
     r["over_threshold_share"] = d.overThresholdShare;
 }
 
-octex::Result<Report> diffImageFiles(const octex::cli::Context& ctx, const std::string& a, const std::string& b, double threshold) {
+octex::Result<Report> diffImageFiles(const octex::cli::Context& ctx, const std::string& a, const std::string& b,
+                                     double threshold) {
     OCTEX_ASSIGN_OR_RETURN(const octex::DiffImage ia, octex::readImageForDiff(a));
     OCTEX_ASSIGN_OR_RETURN(const octex::DiffImage ib, octex::readImageForDiff(b));
     if (ia.image.width != ib.image.width || ia.image.height != ib.image.height)
         return octex::invalidData(b + ": image is " + std::to_string(ib.image.width) + "x" +
-                                  std::to_string(ib.image.height) + ", " + a + " is " +
-                                  std::to_string(ia.image.width) + "x" + std::to_string(ia.image.height));
+                                  std::to_string(ib.image.height) + ", " + a + " is " + std::to_string(ia.image.width) +
+                                  "x" + std::to_string(ia.image.height));
     OCTEX_ASSIGN_OR_RETURN(const octex::ImageDiff d, octex::diffImages(ia.image, ib.image, threshold));
     if (d.compared == 0) ctx.warn("neither image covers any pixel (alpha is 0 everywhere): nothing compared");
     Report r;
@@ -93,8 +94,8 @@ bool storedRgb(const octex::ChannelLayout& layout, float* v, float* rgb) {
 }
 
 octex::Result<Report> diffTextureFiles(octex::cli::Context& ctx, const std::string& a, const std::string& b,
-                                       const std::string& meshPath, uint64_t points, uint64_t seed,
-                                       double threshold, bool allowOutsidePaths) {
+                                       const std::string& meshPath, uint64_t points, uint64_t seed, double threshold,
+                                       bool allowOutsidePaths) {
     OCTEX_ASSIGN_OR_RETURN(const auto ta, octex::cli::openTexture(ctx, a));
     OCTEX_ASSIGN_OR_RETURN(const auto tb, octex::cli::openTexture(ctx, b));
     const octex::ChannelLayout& la = ta->info().layout;
@@ -219,7 +220,8 @@ int main(int argc, char** argv) {
             }
             OCTEX_ASSIGN_OR_RETURN(report, diffImageFiles(ctx, a, b, threshold));
         } else {
-            OCTEX_ASSIGN_OR_RETURN(report, diffTextureFiles(ctx, a, b, mesh, points, seed, threshold, allowOutsidePaths));
+            OCTEX_ASSIGN_OR_RETURN(report,
+                                   diffTextureFiles(ctx, a, b, mesh, points, seed, threshold, allowOutsidePaths));
         }
         const double rmse = report["rmse"].get<double>();
         const bool over = maxRmse >= 0.0 && !(rmse <= maxRmse);

@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <memory>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -60,14 +60,12 @@ Report describe(const std::string& name, const octex::OctFile& f) {
         levels.push_back({{"nodes", s.nodesPerDepth[size_t(d)]}, {"leaves", s.leavesPerDepth[size_t(d)]}});
     r["levels"] = levels;
     r["bytes"] = {{"on_disk", f.fileBytes}, {"in_memory", s.memoryBytes}, {"metadata", h.metadataBytes}};
-    r["bytes_per_leaf"] = {{"on_disk", ratio(f.fileBytes, s.leaves)},
-                           {"in_memory", ratio(s.memoryBytes, s.leaves)}};
+    r["bytes_per_leaf"] = {{"on_disk", ratio(f.fileBytes, s.leaves)}, {"in_memory", ratio(s.memoryBytes, s.leaves)}};
     r["nodes_per_leaf"] = ratio(s.nodes, s.leaves);
     r["checksum"] = "xxh3-64:" + hex64(f.checksum);
     r["metadata"] = Report::parse(f.metadata, nullptr, false);
     return r;
 }
-
 
 /// Up to n bytes from the start of `in`.
 octex::Result<std::vector<uint8_t>> readHead(octex::InputStream& in, size_t n) {
@@ -176,8 +174,8 @@ std::string baseName(const std::string& path) {
 /// The "compare_2d" member: the octree's bytes beside the distinct images the
 /// model's primitives use for `roleName` (deduplicated by resolved path, or by
 /// image index for embedded images), and the ratios octree / 2D.
-octex::Result<Report> compare2d(const octex::OctFile& f, const std::string& modelPath,
-                                const std::string& roleName, bool allowOutsidePaths) {
+octex::Result<Report> compare2d(const octex::OctFile& f, const std::string& modelPath, const std::string& roleName,
+                                bool allowOutsidePaths) {
     const octex::GltfMapRole role = kMapRoles.at(roleName);
     octex::GltfLoadOptions loadOptions;
     loadOptions.allowOutsidePaths = allowOutsidePaths;
@@ -203,16 +201,16 @@ octex::Result<Report> compare2d(const octex::OctFile& f, const std::string& mode
         const std::string key = embedded ? "#" + std::to_string(ref->image) : ref->imagePath;
         if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
         seen.push_back(key);
-        const std::string name = embedded ? "image " + std::to_string(ref->image) + " (embedded)"
-                                          : baseName(ref->imagePath);
+        const std::string name =
+            embedded ? "image " + std::to_string(ref->image) + " (embedded)" : baseName(ref->imagePath);
         auto probe = embedded ? octex::probeImage(ref->encodedBytes, modelPath + ": " + name, ref->mimeType)
                               : octex::probeImage(ref->imagePath);
         if (!probe) {
             // A missing or unreadable map is the model's fault, not the system's.
             const octex::Status s = probe.status();
             return octex::Status(s.code() == octex::Errc::Io ? octex::Errc::InvalidData : s.code(),
-                                 embedded ? s.message() : modelPath + ": material " + std::to_string(m) + ": " +
-                                                              s.message());
+                                 embedded ? s.message()
+                                          : modelPath + ": material " + std::to_string(m) + ": " + s.message());
         }
         diskTotal += probe->bytesOnDisk;
         rawTotal += probe->rawBytes();
@@ -225,8 +223,7 @@ octex::Result<Report> compare2d(const octex::OctFile& f, const std::string& mode
                           {"on_disk", probe->bytesOnDisk},
                           {"raw", probe->rawBytes()}});
     }
-    if (images.empty())
-        return octex::invalidData(modelPath + ": no material has a map for role '" + roleName + "'");
+    if (images.empty()) return octex::invalidData(modelPath + ": no material has a map for role '" + roleName + "'");
 
     const octex::OctreeStats s = f.tree.stats();
     const uint64_t bpv = f.header.layout.bytesPerValue();
@@ -254,13 +251,14 @@ int main(int argc, char** argv) {
     CLI::App& app = cmd.app();
     app.add_option("INPUT", input, "texture file (.oct or .octr), '-' for stdin")->required();
     app.add_flag("--check", check, "verify structure and checksums (every tile of a .octr); exit 1 on any fault");
-    app.add_option("--max-memory-mb", maxMemoryMb, "refuse a .oct tree, or a .octr (read whole), larger than this in memory")
+    app.add_option("--max-memory-mb", maxMemoryMb,
+                   "refuse a .oct tree, or a .octr (read whole), larger than this in memory")
         ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
         ->capture_default_str();
     std::string model, mapRole;
     double maxRatio = 0.0;
-    CLI::Option* compareOpt = app.add_option("--compare-2d", model,
-                                             "size the texture against this glTF model's 2D maps");
+    CLI::Option* compareOpt =
+        app.add_option("--compare-2d", model, "size the texture against this glTF model's 2D maps");
     std::vector<std::string> roleNames;
     for (const auto& entry : kMapRoles) roleNames.push_back(entry.first);
     app.add_option("--map", mapRole, "the maps to compare with (default: the texture's role)")
@@ -284,7 +282,8 @@ int main(int argc, char** argv) {
             octex::PrefixedInputStream whole(std::move(head), *in);
             octex::OctrReadOptions octrOptions;
             octrOptions.maxStreamBytes = maxMemoryMb << 20;
-            OCTEX_ASSIGN_OR_RETURN(const std::unique_ptr<octex::OctrFile> octr, octex::OctrFile::read(whole, octrOptions));
+            OCTEX_ASSIGN_OR_RETURN(const std::unique_ptr<octex::OctrFile> octr,
+                                   octex::OctrFile::read(whole, octrOptions));
             OCTEX_ASSIGN_OR_RETURN(Report report, describeOctr(*octr));
             if (check) {
                 OCTEX_RETURN_IF_ERROR(octr->verifyAllTiles());
@@ -315,8 +314,9 @@ int main(int argc, char** argv) {
             const double onDisk = report["compare_2d"]["ratio"]["on_disk"].get<double>();
             if (onDisk > maxRatio) {
                 char text[160];
-                std::snprintf(text, sizeof text, "octree texture is %.3g\u00d7 its 2D maps on disk, over --max-ratio %g",
-                              onDisk, maxRatio);
+                std::snprintf(text, sizeof text,
+                              "octree texture is %.3g\u00d7 its 2D maps on disk, over --max-ratio %g", onDisk,
+                              maxRatio);
                 ctx.failGate(text);
             }
         }

@@ -25,8 +25,7 @@ int main(int argc, char** argv) {
     octex::cli::TextureOutputOptions textureOutput;
     CLI::App& app = cmd.app();
     app.add_option("INPUT", input, "texture to read: .oct, or .octr with --unpack ('-' = stdin)")->required();
-    app.add_option("-o,--output", output, "texture to write: .octr, or .oct with --unpack ('-' = stdout)")
-        ->required();
+    app.add_option("-o,--output", output, "texture to write: .octr, or .oct with --unpack ('-' = stdout)")->required();
     CLI::Option* unpackOpt = app.add_flag("--unpack", unpack, "read a .octr and write the .oct it holds");
     app.add_option("--tile-depth", tileDepth,
                    "depth whose nodes root the tiles, 1..the texture's maximum depth (default: automatic, "
@@ -60,8 +59,8 @@ int main(int argc, char** argv) {
             OCTEX_ASSIGN_OR_RETURN(octex::OctFile file, octex::cli::readOctTexture(*in, textureInput));
             octex::Octree& tree = file.tree;
             if (tileDepth > tree.maxDepth())
-                return octex::cli::usageError("--tile-depth " + std::to_string(tileDepth) + " is over " +
-                                              in->name() + "'s maximum depth " + std::to_string(tree.maxDepth()));
+                return octex::cli::usageError("--tile-depth " + std::to_string(tileDepth) + " is over " + in->name() +
+                                              "'s maximum depth " + std::to_string(tree.maxDepth()));
             const size_t computed = octex::computeMipValues(tree);
             octex::OctrWriteOptions options;
             options.tileDepth = tileDepth > 0 ? tileDepth : octex::chooseOctrTileDepth(tree);
@@ -83,8 +82,8 @@ int main(int argc, char** argv) {
                       {"bytes_per_leaf", s.leaves ? double(bytes) / double(s.leaves) : 0.0}};
         }
         report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        ctx.info("wrote " + report["output"].get<std::string>() + ": " + std::to_string(report["bytes"].get<uint64_t>()) +
-                 " bytes");
+        ctx.info("wrote " + report["output"].get<std::string>() + ": " +
+                 std::to_string(report["bytes"].get<uint64_t>()) + " bytes");
         if (ctx.json()) octex::cli::printJsonReport(ctx, report);
         return octex::Status::ok();
     });

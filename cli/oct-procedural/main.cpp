@@ -35,8 +35,11 @@ int main(int argc, char** argv) {
         OCTEX_ASSIGN_OR_RETURN(const uint64_t bytes,
                                octex::cli::writeOctTexture(*out, tree, metadata.dump(), textureOutput));
         if (ctx.json())
-            octex::cli::printJsonReport(ctx, {{"output", output}, {"depth", depth}, {"nodes", tree.nodeCount()},
-                                              {"leaves", tree.leafCount()}, {"bytes", bytes}});
+            octex::cli::printJsonReport(ctx, {{"output", output},
+                                              {"depth", depth},
+                                              {"nodes", tree.nodeCount()},
+                                              {"leaves", tree.leafCount()},
+                                              {"bytes", bytes}});
         return octex::Status::ok();
     });
 }

@@ -66,15 +66,16 @@ double shareOutside(const octex::GltfScene& scene, const octex::TextureInfo& inf
 }
 
 /// The glTF camera named `which` (its name, or its index as a number).
-octex::Result<octex::Camera> gltfCamera(const octex::GltfScene& scene, const std::string& which, int width,
-                                        int height, bool sizeGiven) {
+octex::Result<octex::Camera> gltfCamera(const octex::GltfScene& scene, const std::string& which, int width, int height,
+                                        bool sizeGiven) {
     const octex::GltfCamera* found = nullptr;
     for (const octex::GltfCamera& c : scene.cameras)
         if (c.name == which || std::to_string(c.index) == which) found = &c;
     if (!found) {
         std::string names;
         for (const octex::GltfCamera& c : scene.cameras)
-            names += (names.empty() ? "" : ", ") + std::to_string(c.index) + (c.name.empty() ? "" : " '" + c.name + "'");
+            names +=
+                (names.empty() ? "" : ", ") + std::to_string(c.index) + (c.name.empty() ? "" : " '" + c.name + "'");
         return octex::invalidData(scene.path + ": no camera '" + which + "' (the model has " +
                                   (names.empty() ? "none" : names) + ")");
     }
@@ -110,7 +111,8 @@ int main(int argc, char** argv) {
     textureInput.cacheMb = 1024;
     CLI::App& app = cmd.app();
     app.add_option("MODEL", model, "glTF model (.gltf or .glb)")->required();
-    CLI::Option* texOpt = app.add_option("--texture", texture, "octree texture (.oct or .octr, '-' = stdin) looked up at the rest pose");
+    CLI::Option* texOpt =
+        app.add_option("--texture", texture, "octree texture (.oct or .octr, '-' = stdin) looked up at the rest pose");
     CLI::Option* uvOpt = app.add_flag("--uv", uv, "shade with the model's own baseColor maps through its UVs instead");
     texOpt->excludes(uvOpt);
     app.add_option("-o,--output", output, "image to write: .png (8-bit sRGB) or .exr (half, linear)")
@@ -124,8 +126,8 @@ int main(int argc, char** argv) {
     std::string gltfCameraName;
     CLI::Option* camOpt = app.add_option("--camera", cameraPath, "camera JSON (formats/camera/SPEC.md)");
     CLI::Option* gltfCamOpt =
-            app.add_option("--gltf-camera", gltfCameraName, "one of the model's own cameras, by name or index")
-                    ->excludes(camOpt);
+        app.add_option("--gltf-camera", gltfCameraName, "one of the model's own cameras, by name or index")
+            ->excludes(camOpt);
     app.add_option("--view", viewName, "automatic framing: front, back, left, right, top, bottom, iso")
         ->check(CLI::Validator(
             [](std::string& name) {
@@ -143,8 +145,9 @@ int main(int argc, char** argv) {
     app.add_option("--shading", shadingName, "unlit, or lambert (a light at the camera)")
         ->check(CLI::IsMember({"unlit", "lambert"}))
         ->capture_default_str();
-    CLI::Option* frameOpt = app.add_option("--frame", frame, "pose the model at this time of its animations, in seconds")
-                                    ->check(octex::cli::finiteNumber());
+    CLI::Option* frameOpt =
+        app.add_option("--frame", frame, "pose the model at this time of its animations, in seconds")
+            ->check(octex::cli::finiteNumber());
     app.add_option("--camera-out", cameraOut, "save the camera used as JSON (the first frame's with --turntable)");
     textureInput.addCacheOption(app);
     textureInput.addMaxMemoryOption(app);
@@ -200,10 +203,12 @@ int main(int argc, char** argv) {
         const octex::Aabb& box = renderScene.bounds();
         bool inside = true;
         for (int a = 0; a < 3; ++a)
-            inside = inside && camera.position[size_t(a)] > box.min[size_t(a)] && camera.position[size_t(a)] < box.max[size_t(a)];
+            inside = inside && camera.position[size_t(a)] > box.min[size_t(a)] &&
+                     camera.position[size_t(a)] < box.max[size_t(a)];
         if (inside) ctx.warn("the camera is inside the model's bounding box: the view may show only its inside");
-        const std::vector<octex::Camera> cameras =
-                turntable > 0 ? octex::turntable(camera, renderScene.bounds(), turntable) : std::vector<octex::Camera>{camera};
+        const std::vector<octex::Camera> cameras = turntable > 0
+                                                       ? octex::turntable(camera, renderScene.bounds(), turntable)
+                                                       : std::vector<octex::Camera>{camera};
         for (const octex::Camera& c : cameras)  // float rays must reach the model from every frame
             if (const octex::Status traceable = renderScene.checkCamera(c); !traceable)
                 return octex::invalidData((cameraPath.empty() ? "camera" : cameraPath) + ": " + traceable.message());
@@ -223,7 +228,9 @@ int main(int argc, char** argv) {
             OCTEX_RETURN_IF_ERROR(out->finish());
             outputs.push_back(std::move(out));
         }
-        auto frameOutput = [&](size_t f) { return ctx.openOutput(turntable > 0 ? framePath(output, int(f)) : output, true); };
+        auto frameOutput = [&](size_t f) {
+            return ctx.openOutput(turntable > 0 ? framePath(output, int(f)) : output, true);
+        };
         OCTEX_ASSIGN_OR_RETURN(auto firstFrame, frameOutput(0));
         octex::cli::Report frames = octex::cli::Report::array();
         octex::RenderStats total;
@@ -236,7 +243,8 @@ int main(int argc, char** argv) {
             }
             const std::string path = out->name();
             octex::RenderStats stats;
-            OCTEX_ASSIGN_OR_RETURN(const std::vector<float> image, renderScene.render(cameras[f], *shader, options, &stats));
+            OCTEX_ASSIGN_OR_RETURN(const std::vector<float> image,
+                                   renderScene.render(cameras[f], *shader, options, &stats));
             if (stats.hits == 0)
                 ctx.warn(path + ": the camera sees none of the model (inside it, or looking away): the image is empty");
             if (stats.noColour > 0)

@@ -272,9 +272,8 @@ int main(int argc, char** argv) {
         }
         OCTEX_RETURN_IF_ERROR(out->commit());
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        ctx.info(std::to_string(total) + " points (" + octex::toString(filter) + ") in " +
-                 std::to_string(seconds) + " s: " + std::to_string(seconds > 0 ? uint64_t(total / seconds) : 0) +
-                 " points/s");
+        ctx.info(std::to_string(total) + " points (" + octex::toString(filter) + ") in " + std::to_string(seconds) +
+                 " s: " + std::to_string(seconds > 0 ? uint64_t(total / seconds) : 0) + " points/s");
         return octex::Status::ok();
     });
 }

@@ -33,8 +33,7 @@ int main(int argc, char** argv) {
     CLI::App& app = cmd.app();
     app.add_option("MODEL", model, "glTF model (.gltf or .glb)")->required();
     app.add_option("-o,--output", output, "octree texture to write (.oct, '-' = stdout)")->required();
-    auto* depthOption = app.add_option("--depth", depth, "depth of every leaf")
-                            ->check(CLI::Range(1, octex::kMaxDepth));
+    auto* depthOption = app.add_option("--depth", depth, "depth of every leaf")->check(CLI::Range(1, octex::kMaxDepth));
     app.add_flag("--match-texels", matchTexels,
                  "the depth whose cells match the maps' median texel on the surface (the default)")
         ->excludes(depthOption);
@@ -68,9 +67,9 @@ int main(int argc, char** argv) {
         OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, true));
         octex::RasterReport raster;
         octex::cli::Progress progress = ctx.progress("rasterizing", scene.triangleCount());
-        OCTEX_ASSIGN_OR_RETURN(octex::Octree tree,
-                               octex::bakeUvMaps(job->input, &raster,
-                                                 [&](uint64_t done, uint64_t) { progress.update(done); }));
+        OCTEX_ASSIGN_OR_RETURN(octex::Octree tree, octex::bakeUvMaps(job->input, &raster, [&](uint64_t done, uint64_t) {
+                                   progress.update(done);
+                               }));
         progress.finish();
         if (raster.skippedDegenerate + raster.skippedNonFinite == raster.triangles)
             return octex::invalidData(model + ": no surface to texture: all " + std::to_string(raster.triangles) +
@@ -87,8 +86,10 @@ int main(int argc, char** argv) {
         }
 
         const std::string asset = std::filesystem::path(model).filename().string();
-        octex::cli::Report settings = {{"map", mapName}, {"depth", tree.maxDepth()},
-                                       {"depth_from", depth ? "--depth" : "texels"}, {"maps", job->mapNames}};
+        octex::cli::Report settings = {{"map", mapName},
+                                       {"depth", tree.maxDepth()},
+                                       {"depth_from", depth ? "--depth" : "texels"},
+                                       {"maps", job->mapNames}};
         if (adaptive) settings["adaptive"] = {{"tolerance", tolerance}, {"probes", "surface centroids"}};
         octex::cli::Report metadata = {{"source", {{"asset", asset}, {"mesh_fingerprint", scene.meshFingerprint}}}};
         OCTEX_RETURN_IF_ERROR(octex::cli::appendHistory(ctx, metadata, settings));
@@ -106,21 +107,23 @@ int main(int argc, char** argv) {
             octex::cli::Report levels = octex::cli::Report::array();
             for (int d = 0; d <= std::max(s.deepestLeaf, 0); ++d)
                 levels.push_back({{"nodes", s.nodesPerDepth[size_t(d)]}, {"leaves", s.leavesPerDepth[size_t(d)]}});
-            octex::cli::Report report = {{"model", model},
-                      {"output", out->name()},
-                      {"map", mapName},
-                      {"depth", tree.maxDepth()},
-                      {"matched_depth", job->matchedDepth},
-                      {"median_texel", job->texelSize},
-                      {"triangles", raster.triangles},
-                      {"skipped", {{"degenerate", raster.skippedDegenerate},
-                                   {"non_finite", raster.skippedNonFinite},
-                                   {"primitives", scene.skippedPrimitives}}},
-                      {"levels", levels},
-                      {"nodes", s.nodes},
-                      {"leaves", s.leaves},
-                      {"bytes", bytes},
-                      {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
+            octex::cli::Report report = {
+                {"model", model},
+                {"output", out->name()},
+                {"map", mapName},
+                {"depth", tree.maxDepth()},
+                {"matched_depth", job->matchedDepth},
+                {"median_texel", job->texelSize},
+                {"triangles", raster.triangles},
+                {"skipped",
+                 {{"degenerate", raster.skippedDegenerate},
+                  {"non_finite", raster.skippedNonFinite},
+                  {"primitives", scene.skippedPrimitives}}},
+                {"levels", levels},
+                {"nodes", s.nodes},
+                {"leaves", s.leaves},
+                {"bytes", bytes},
+                {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
             if (adaptive) {
                 octex::cli::Report merges = octex::cli::Report::array();
                 for (const octex::AdaptiveLevel& l : merged.levels)

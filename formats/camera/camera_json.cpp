@@ -36,8 +36,7 @@ std::string detail(const json::exception& e) {
 }
 
 Result<std::array<double, 3>> vec3(const json& j, const char* key, const std::string& name) {
-    if (!j.is_array() || j.size() != 3)
-        return bad(name, std::string("\"") + key + "\" must be an array of 3 numbers");
+    if (!j.is_array() || j.size() != 3) return bad(name, std::string("\"") + key + "\" must be an array of 3 numbers");
     std::array<double, 3> v{};
     for (size_t i = 0; i < 3; ++i) {
         if (!j[i].is_number()) return bad(name, std::string("\"") + key + "\" must be an array of 3 numbers");
@@ -52,8 +51,8 @@ Result<double> number(const json& j, const char* key, const std::string& name) {
 }
 
 Result<int> pixels(const json& j, const char* key, const std::string& name) {
-    const std::string what = std::string("\"") + key + "\" must be an integer from 1 to " +
-                             std::to_string(kMaxCameraPixels);
+    const std::string what =
+        std::string("\"") + key + "\" must be an integer from 1 to " + std::to_string(kMaxCameraPixels);
     if (!j.is_number()) return bad(name, what);
     const double v = j.get<double>();
     if (!(v >= 1 && v <= kMaxCameraPixels) || v != std::floor(v)) return bad(name, what);

@@ -131,13 +131,13 @@ const char* componentName(int type) {
 
 Result<Values> readAccessor(const tinygltf::Model& model, int index, const std::string& context) {
     const std::string what = context + "accessor " + std::to_string(index);
-    if (index < 0 || static_cast<size_t>(index) >= model.accessors.size())
-        return invalidData(what + " does not exist");
+    if (index < 0 || static_cast<size_t>(index) >= model.accessors.size()) return invalidData(what + " does not exist");
     const tinygltf::Accessor& acc = model.accessors[static_cast<size_t>(index)];
     const int comps = componentCount(acc.type);
     const size_t elementSize = static_cast<size_t>(componentSize(acc.componentType)) * static_cast<size_t>(comps);
     if (elementSize == 0) return invalidData(what + ": unknown type or component type");
-    if (acc.count > (size_t{1} << 32)) return invalidData(what + ": count " + std::to_string(acc.count) + " is too large");
+    if (acc.count > (size_t{1} << 32))
+        return invalidData(what + ": count " + std::to_string(acc.count) + " is too large");
     // Every count is checked against the bytes backing it before anything is allocated.
     std::optional<ViewSpan> dense;
     if (acc.bufferView >= 0) {
@@ -154,14 +154,12 @@ Result<Values> readAccessor(const tinygltf::Model& model, int index, const std::
                                std::to_string(acc.count));
         const size_t indexSize = static_cast<size_t>(componentSize(acc.sparse.indices.componentType));
         if (indexSize == 0) return invalidData(what + " sparse indices: unknown component type");
-        OCTEX_ASSIGN_OR_RETURN(sparseIndices,
-                               locate(model, acc.sparse.indices.bufferView,
-                                      static_cast<size_t>(std::max(acc.sparse.indices.byteOffset, 0)), sparseCount,
-                                      indexSize, what + " sparse indices"));
-        OCTEX_ASSIGN_OR_RETURN(sparseValues,
-                               locate(model, acc.sparse.values.bufferView,
-                                      static_cast<size_t>(std::max(acc.sparse.values.byteOffset, 0)), sparseCount,
-                                      elementSize, what + " sparse values"));
+        OCTEX_ASSIGN_OR_RETURN(sparseIndices, locate(model, acc.sparse.indices.bufferView,
+                                                     static_cast<size_t>(std::max(acc.sparse.indices.byteOffset, 0)),
+                                                     sparseCount, indexSize, what + " sparse indices"));
+        OCTEX_ASSIGN_OR_RETURN(sparseValues, locate(model, acc.sparse.values.bufferView,
+                                                    static_cast<size_t>(std::max(acc.sparse.values.byteOffset, 0)),
+                                                    sparseCount, elementSize, what + " sparse values"));
     }
 
     Values v;
@@ -186,8 +184,8 @@ Result<Values> readAccessor(const tinygltf::Model& model, int index, const std::
     return v;
 }
 
-Status checkAttributeFormat(const tinygltf::Model& model, int index, const std::string& semantic,
-                            bool meshQuantization, const std::string& context) {
+Status checkAttributeFormat(const tinygltf::Model& model, int index, const std::string& semantic, bool meshQuantization,
+                            const std::string& context) {
     if (index < 0 || static_cast<size_t>(index) >= model.accessors.size())
         return invalidData(context + semantic + ": accessor " + std::to_string(index) + " does not exist");
     const tinygltf::Accessor& acc = model.accessors[static_cast<size_t>(index)];

@@ -44,7 +44,7 @@ Result<Values> readAccessor(const tinygltf::Model& model, int index, const std::
 ///    UNSIGNED_BYTE, SHORT or UNSIGNED_SHORT (normalized or not), NORMAL as
 ///    normalized BYTE or SHORT.
 /// InvalidData naming `context + semantic` and the accessor otherwise.
-Status checkAttributeFormat(const tinygltf::Model& model, int index, const std::string& semantic,
-                            bool meshQuantization, const std::string& context);
+Status checkAttributeFormat(const tinygltf::Model& model, int index, const std::string& semantic, bool meshQuantization,
+                            const std::string& context);
 
 }  // namespace octex::gltf_detail

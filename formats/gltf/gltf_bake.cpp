@@ -89,15 +89,18 @@ Result<std::unique_ptr<UvBakeJob>> prepareUvBake(const GltfScene& scene, GltfMap
                 Result<DecodedMap> map = ref->imagePath.empty()
                                              ? readTextureMap(ref->encodedBytes, name, isSrgb(role), ref->mimeType)
                                              : readTextureMap(ref->imagePath, isSrgb(role));
-                if (!map) return invalidData(model + ": material " + std::to_string(mi) + ": " + map.status().message());
+                if (!map)
+                    return invalidData(model + ": material " + std::to_string(mi) + ": " + map.status().message());
                 job->maps.push_back(std::make_unique<DecodedMap>(std::move(map).value()));
                 job->mapNames.push_back(name);
                 found = decoded.emplace(ref->image, job->maps.back().get()).first;
             }
             const DecodedMap& d = *found->second;
             if (d.channels == 2 || d.channels == 4) alpha = alpha || role == GltfMapRole::BaseColor;
-            if (d.isFloat) type = SampleType::F16;
-            else if (d.bitsPerChannel > 8 && type == SampleType::U8) type = SampleType::U16;
+            if (d.isFloat)
+                type = SampleType::F16;
+            else if (d.bitsPerChannel > 8 && type == SampleType::U8)
+                type = SampleType::U16;
             b.map = &d.map;
             b.wrapS = wrapOf(ref->wrapS);
             b.wrapT = wrapOf(ref->wrapT);

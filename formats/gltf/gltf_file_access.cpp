@@ -1,7 +1,7 @@
 #include "gltf_file_access.h"
 
-#include "gltf_uri.h"
 #include "../image/regular_file.h"
+#include "gltf_uri.h"
 
 #include <cerrno>
 #include <cstring>

@@ -20,9 +20,9 @@ namespace octex::gltf_detail {
 
 /// What the callbacks share: where the model lies, and what happened.
 struct ModelFileAccess {
-    std::string baseDir;             ///< the model's folder ("" for the current one)
-    std::vector<std::string> read;   ///< every file read, resolved, in the order read
-    Status refused;                  ///< the first path refused for not being a regular file
+    std::string baseDir;            ///< the model's folder ("" for the current one)
+    std::vector<std::string> read;  ///< every file read, resolved, in the order read
+    Status refused;                 ///< the first path refused for not being a regular file
 };
 
 /// Callbacks for tinygltf::TinyGLTF::SetFsCallbacks over `access`, which must

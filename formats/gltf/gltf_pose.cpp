@@ -34,14 +34,15 @@ Path pathOf(const std::string& p) {
 
 Trs restTrs(const tinygltf::Node& node) {
     Trs trs;
-    if (node.translation.size() == 3) std::copy(node.translation.begin(), node.translation.end(), trs.translation.begin());
+    if (node.translation.size() == 3)
+        std::copy(node.translation.begin(), node.translation.end(), trs.translation.begin());
     if (node.rotation.size() == 4) std::copy(node.rotation.begin(), node.rotation.end(), trs.rotation.begin());
     if (node.scale.size() == 3) std::copy(node.scale.begin(), node.scale.end(), trs.scale.begin());
     return trs;
 }
 
-Result<Track> readTrack(const tinygltf::Model& model, const tinygltf::Animation& anim, const tinygltf::AnimationChannel& ch,
-                        const std::string& what) {
+Result<Track> readTrack(const tinygltf::Model& model, const tinygltf::Animation& anim,
+                        const tinygltf::AnimationChannel& ch, const std::string& what) {
     Track tr;
     tr.path = pathOf(ch.target_path);
     if (ch.sampler < 0 || static_cast<size_t>(ch.sampler) >= anim.samplers.size())
@@ -62,7 +63,8 @@ Result<Track> readTrack(const tinygltf::Model& model, const tinygltf::Animation&
     }
     if (tr.path != Path::Other && tr.path != Path::Weights &&
         model.nodes[static_cast<size_t>(tr.node)].matrix.size() == 16)
-        return invalidData(what + ": target node " + std::to_string(tr.node) + " has a matrix, which cannot be animated");
+        return invalidData(what + ": target node " + std::to_string(tr.node) +
+                           " has a matrix, which cannot be animated");
 
     OCTEX_ASSIGN_OR_RETURN(Values in, readAccessor(model, s.input, what + ": input "));
     if (in.components != 1 || in.count == 0) return invalidData(what + ": input is not one or more scalar times");
@@ -137,7 +139,8 @@ Vec4 evaluate(const Track& tr, double t) {
     } else if (t >= tr.times.back()) {
         r = key(keys - 1);
     } else {
-        const size_t k = static_cast<size_t>(std::upper_bound(tr.times.begin(), tr.times.end(), t) - tr.times.begin()) - 1;
+        const size_t k =
+            static_cast<size_t>(std::upper_bound(tr.times.begin(), tr.times.end(), t) - tr.times.begin()) - 1;
         const double t0 = tr.times[k], dt = tr.times[k + 1] - t0;
         const double s = (t - t0) / dt;
         if (tr.interp == Interp::Step) {
@@ -178,7 +181,8 @@ Result<AnimatedLocals> animatedLocalMatrices(const tinygltf::Model& model, doubl
         const std::string aname =
             "animation " + std::to_string(a) + (anim.name.empty() ? std::string() : " '" + anim.name + "'");
         for (size_t c = 0; c < anim.channels.size(); ++c) {
-            OCTEX_ASSIGN_OR_RETURN(Track tr, readTrack(model, anim, anim.channels[c], aname + " channel " + std::to_string(c)));
+            OCTEX_ASSIGN_OR_RETURN(Track tr,
+                                   readTrack(model, anim, anim.channels[c], aname + " channel " + std::to_string(c)));
             out.animationSeconds = std::max(out.animationSeconds, tr.times.back());
             if (tr.path != Path::Weights && tr.path != Path::Other) tracks.push_back(std::move(tr));
         }

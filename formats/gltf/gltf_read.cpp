@@ -1,13 +1,13 @@
 // The tinygltf reader adapter (DESIGN.md §10: tinygltf types stay in formats/gltf).
 #include "octex/gltf_read.h"
 
+#include "../image/regular_file.h"
 #include "gltf_accessor.h"
 #include "gltf_file_access.h"
 #include "gltf_pose.h"
 #include "gltf_transform.h"
 #include "gltf_uri.h"
 #include "gltf_validate.h"
-#include "../image/regular_file.h"
 
 #include <tiny_gltf.h>
 #include <xxhash.h>
@@ -77,7 +77,6 @@ bool keepEncodedImage(tinygltf::Image* image, const int, std::string*, std::stri
     return true;
 }
 
-
 double numberAt(const tinygltf::Value& v, int i, double fallback) {
     if (!v.IsArray() || i >= static_cast<int>(v.ArrayLen())) return fallback;
     const tinygltf::Value& e = v.Get(i);
@@ -137,14 +136,14 @@ Result<GltfMaterial> material(const tinygltf::Model& model, const std::string& b
     out.roughnessFactor = pbr.roughnessFactor;
     out.occlusionStrength = m.occlusionTexture.strength;
     if (pbr.baseColorTexture.index >= 0) {
-        OCTEX_ASSIGN_OR_RETURN(out.baseColor, textureRef(model, baseDir, pbr.baseColorTexture.index,
-                                                         pbr.baseColorTexture.texCoord,
-                                                         pbr.baseColorTexture.extensions, what + " baseColor"));
+        OCTEX_ASSIGN_OR_RETURN(out.baseColor,
+                               textureRef(model, baseDir, pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                                          pbr.baseColorTexture.extensions, what + " baseColor"));
     }
     if (m.emissiveTexture.index >= 0) {
-        OCTEX_ASSIGN_OR_RETURN(out.emissive, textureRef(model, baseDir, m.emissiveTexture.index,
-                                                        m.emissiveTexture.texCoord, m.emissiveTexture.extensions,
-                                                        what + " emissive"));
+        OCTEX_ASSIGN_OR_RETURN(out.emissive,
+                               textureRef(model, baseDir, m.emissiveTexture.index, m.emissiveTexture.texCoord,
+                                          m.emissiveTexture.extensions, what + " emissive"));
     }
     if (pbr.metallicRoughnessTexture.index >= 0) {
         OCTEX_ASSIGN_OR_RETURN(out.metallicRoughness,
@@ -153,9 +152,9 @@ Result<GltfMaterial> material(const tinygltf::Model& model, const std::string& b
                                           pbr.metallicRoughnessTexture.extensions, what + " metallicRoughness"));
     }
     if (m.occlusionTexture.index >= 0) {
-        OCTEX_ASSIGN_OR_RETURN(out.occlusion, textureRef(model, baseDir, m.occlusionTexture.index,
-                                                         m.occlusionTexture.texCoord, m.occlusionTexture.extensions,
-                                                         what + " occlusion"));
+        OCTEX_ASSIGN_OR_RETURN(out.occlusion,
+                               textureRef(model, baseDir, m.occlusionTexture.index, m.occlusionTexture.texCoord,
+                                          m.occlusionTexture.extensions, what + " occlusion"));
     }
     return out;
 }
@@ -164,7 +163,7 @@ Result<GltfMaterial> material(const tinygltf::Model& model, const std::string& b
 bool usesExtension(const tinygltf::Model& model, const std::string& name) {
     return std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(), name) != model.extensionsUsed.end() ||
            std::find(model.extensionsRequired.begin(), model.extensionsRequired.end(), name) !=
-                   model.extensionsRequired.end();
+               model.extensionsRequired.end();
 }
 
 class Loader {
@@ -215,8 +214,8 @@ public:
             for (size_t i = 0; i < idx.count; ++i) {
                 const double v = idx.data[i];
                 if (v >= static_cast<double>(n))
-                    return invalidData(ctx + ": index " + std::to_string(static_cast<uint64_t>(v)) +
-                                       " is past the " + std::to_string(n) + " vertices");
+                    return invalidData(ctx + ": index " + std::to_string(static_cast<uint64_t>(v)) + " is past the " +
+                                       std::to_string(n) + " vertices");
                 corners[i] = static_cast<uint32_t>(v);
             }
         } else {
@@ -226,7 +225,8 @@ public:
         std::vector<std::array<uint32_t, 3>> tris;
         if (mode == TINYGLTF_MODE_TRIANGLES) {
             tris.reserve(corners.size() / 3);
-            for (size_t i = 0; i + 2 < corners.size(); i += 3) tris.push_back({{corners[i], corners[i + 1], corners[i + 2]}});
+            for (size_t i = 0; i + 2 < corners.size(); i += 3)
+                tris.push_back({{corners[i], corners[i + 1], corners[i + 2]}});
         } else {
             for (size_t i = 0; i + 2 < corners.size(); ++i) {
                 std::array<uint32_t, 3> t;
@@ -257,8 +257,8 @@ public:
             auto it = prim.attributes.find("TEXCOORD_" + std::to_string(set));
             if (it == prim.attributes.end()) break;
             OCTEX_RETURN_IF_ERROR(checkAttributeFormat(m_model, it->second, it->first, m_meshQuantization, actx));
-            OCTEX_ASSIGN_OR_RETURN(Values uv, readAccessor(m_model, it->second,
-                                                           actx + "TEXCOORD_" + std::to_string(set) + ": "));
+            OCTEX_ASSIGN_OR_RETURN(Values uv,
+                                   readAccessor(m_model, it->second, actx + "TEXCOORD_" + std::to_string(set) + ": "));
             if (uv.components != 2 || uv.count != n)
                 return invalidData(ctx + ": TEXCOORD_" + std::to_string(set) + " is not VEC2 with one per vertex");
             std::vector<std::array<float, 2>> uvs(n);
@@ -303,8 +303,7 @@ public:
         }
         for (auto& t : tris) {
             bool mirrored = nodeMirrored;
-            if (!skinMats.empty())
-                mirrored = det3(skinMats[t[0]]) + det3(skinMats[t[1]]) + det3(skinMats[t[2]]) < 0;
+            if (!skinMats.empty()) mirrored = det3(skinMats[t[0]]) + det3(skinMats[t[1]]) + det3(skinMats[t[2]]) < 0;
             if (mirrored) std::swap(t[1], t[2]);
         }
         out.mesh.triangles = std::move(tris);
@@ -343,8 +342,8 @@ private:
 
     /// Per-vertex skin matrices with the joints at `world`; `out` stays empty
     /// when the primitive has no JOINTS_0 / WEIGHTS_0.
-    Status skinMatrices(const std::vector<Mat4>& world, const tinygltf::Node& node, const tinygltf::Primitive& prim, size_t n, const std::string& ctx,
-                        const Mat4& nodeWorld, std::vector<Mat4>& out) {
+    Status skinMatrices(const std::vector<Mat4>& world, const tinygltf::Node& node, const tinygltf::Primitive& prim,
+                        size_t n, const std::string& ctx, const Mat4& nodeWorld, std::vector<Mat4>& out) {
         if (static_cast<size_t>(node.skin) >= m_model.skins.size())
             return invalidData(ctx + ": skin " + std::to_string(node.skin) + " does not exist");
         const tinygltf::Skin& skin = m_model.skins[static_cast<size_t>(node.skin)];
@@ -355,7 +354,8 @@ private:
         std::vector<Mat4> jointMats(skin.joints.size(), kIdentity);
         std::optional<Values> ibm;
         if (skin.inverseBindMatrices >= 0) {
-            OCTEX_ASSIGN_OR_RETURN(Values v, readAccessor(m_model, skin.inverseBindMatrices, sctx + ": inverse bind matrices "));
+            OCTEX_ASSIGN_OR_RETURN(Values v,
+                                   readAccessor(m_model, skin.inverseBindMatrices, sctx + ": inverse bind matrices "));
             if (v.components != 16 || v.count < skin.joints.size())
                 return invalidData(sctx + ": inverse bind matrices are not one MAT4 per joint");
             ibm = std::move(v);
@@ -455,7 +455,8 @@ Result<std::vector<Mat4>> worldMatrices(const std::vector<int>& parent, const st
         size_t k = i;
         while (!done[k]) {
             chain.push_back(k);
-            if (chain.size() > nodeCount) return invalidData("node " + std::to_string(i) + ": the hierarchy has a cycle");
+            if (chain.size() > nodeCount)
+                return invalidData("node " + std::to_string(i) + ": the hierarchy has a cycle");
             if (parent[k] < 0) break;
             k = static_cast<size_t>(parent[k]);
         }
@@ -476,7 +477,8 @@ Vec3 unit(const Vec3& v) {
 Result<GltfCamera> camera(const tinygltf::Model& model, int ni, const std::vector<Mat4>& world) {
     const tinygltf::Node& node = model.nodes[static_cast<size_t>(ni)];
     if (static_cast<size_t>(node.camera) >= model.cameras.size())
-        return invalidData("node " + std::to_string(ni) + ": camera " + std::to_string(node.camera) + " does not exist");
+        return invalidData("node " + std::to_string(ni) + ": camera " + std::to_string(node.camera) +
+                           " does not exist");
     const tinygltf::Camera& c = model.cameras[static_cast<size_t>(node.camera)];
     GltfCamera out;
     out.name = c.name.empty() ? node.name : c.name;
@@ -506,8 +508,7 @@ Result<GltfCamera> camera(const tinygltf::Model& model, int ni, const std::vecto
 
 /// The files of `model` for GltfScene::files: the model, every file read,
 /// every image file named (read or not), each once.
-std::vector<std::string> filesOf(const std::string& path, const tinygltf::Model& model,
-                                 const ModelFileAccess& access) {
+std::vector<std::string> filesOf(const std::string& path, const tinygltf::Model& model, const ModelFileAccess& access) {
     std::vector<std::string> files{path};
     auto add = [&](const std::string& f) {
         if (std::find(files.begin(), files.end(), f) == files.end()) files.push_back(f);
@@ -599,14 +600,16 @@ Result<GltfScene> load(const std::string& path, const GltfLoadOptions& options) 
     while (!stack.empty()) {
         const int ni = stack.back();
         stack.pop_back();
-        if (ni < 0 || static_cast<size_t>(ni) >= nodeCount) return invalidData("scene node " + std::to_string(ni) + " does not exist");
+        if (ni < 0 || static_cast<size_t>(ni) >= nodeCount)
+            return invalidData("scene node " + std::to_string(ni) + " does not exist");
         if (visited[static_cast<size_t>(ni)]) continue;
         visited[static_cast<size_t>(ni)] = 1;
         const tinygltf::Node& node = model.nodes[static_cast<size_t>(ni)];
         if (node.camera >= 0) cameraNodes.push_back(ni);
         if (node.mesh >= 0) {
             if (static_cast<size_t>(node.mesh) >= model.meshes.size())
-                return invalidData("node " + std::to_string(ni) + ": mesh " + std::to_string(node.mesh) + " does not exist");
+                return invalidData("node " + std::to_string(ni) + ": mesh " + std::to_string(node.mesh) +
+                                   " does not exist");
             const size_t pc = model.meshes[static_cast<size_t>(node.mesh)].primitives.size();
             for (size_t p = 0; p < pc; ++p) OCTEX_RETURN_IF_ERROR(l.primitive(ni, node.mesh, static_cast<int>(p)));
         }

@@ -18,9 +18,9 @@ namespace {
 
 using json = nlohmann::json;
 
-constexpr int64_t kMaxIndex = 2147483647;          // indices and sizes tinygltf holds in an int
-constexpr int64_t kMaxOffset = int64_t(1) << 53;   // byte offsets and lengths: JSON's exact integers
-constexpr int64_t kMaxCount = int64_t(1) << 32;    // accessor element counts
+constexpr int64_t kMaxIndex = 2147483647;         // indices and sizes tinygltf holds in an int
+constexpr int64_t kMaxOffset = int64_t(1) << 53;  // byte offsets and lengths: JSON's exact integers
+constexpr int64_t kMaxCount = int64_t(1) << 32;   // accessor element counts
 
 // ---- the container ------------------------------------------------------
 
@@ -177,7 +177,8 @@ Status object(const json& o, const char* key, const std::string& at, Check check
 Status indexValues(const json& o, const std::string& at) {
     for (auto it = o.begin(); it != o.end(); ++it)
         if (!isWhole(*it, 0, kMaxIndex))
-            return invalidData(at + "." + it.key() + ": " + shown(*it) + " is not an index (a whole number 0..2147483647)");
+            return invalidData(at + "." + it.key() + ": " + shown(*it) +
+                               " is not an index (a whole number 0..2147483647)");
     return Status::ok();
 }
 
@@ -216,7 +217,8 @@ Status extensionsRequired(const json& root) {
     for (size_t i = 0; i < it->size(); ++i) {
         const json& e = (*it)[i];
         bool known = false;
-        for (const char* name : kImplementedExtensions) known = known || (e.is_string() && e.get<std::string>() == name);
+        for (const char* name : kImplementedExtensions)
+            known = known || (e.is_string() && e.get<std::string>() == name);
         if (!known)
             return invalidData(item("extensionsRequired", i) + ": " + shown(e) +
                                " is not implemented by octex (only KHR_texture_transform and KHR_mesh_quantization)");

@@ -146,9 +146,9 @@ Status writeGltf(const TriangleMesh& mesh, const Image& baseColor, const std::st
                                                      TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
     primitive.attributes["TEXCOORD_0"] = addAccessor(model, uvOffset, n * 8, TINYGLTF_TARGET_ARRAY_BUFFER,
                                                      TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, n);
-    primitive.indices = addAccessor(model, idxOffset, mesh.triangles.size() * 12, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER,
-                                    TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
-                                    mesh.triangles.size() * 3);
+    primitive.indices =
+        addAccessor(model, idxOffset, mesh.triangles.size() * 12, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER,
+                    TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, mesh.triangles.size() * 3);
     const size_t bufferBytes = buffer.data.size();
     model.buffers.push_back(std::move(buffer));
 

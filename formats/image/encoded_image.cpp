@@ -61,15 +61,15 @@ Status checkJpeg(const uint8_t* b, size_t size, const std::string& name) {
         while (pos < size && b[pos] == 0xFF) ++pos;
         if (pos >= size) return truncated;
         const uint8_t marker = b[pos++];
-        if (marker == 0xD9) return Status::ok();  // EOI
+        if (marker == 0xD9) return Status::ok();                                    // EOI
         if (marker == 0x00 || marker == 0x01 || isRestartMarker(marker)) continue;  // no length
         if (size - pos < 2) return truncated;
         const size_t length = size_t(b[pos]) << 8 | b[pos + 1];
         if (length < 2 || length > size - pos) return truncated;
         pos += length;
         if (marker == 0xDA) {  // SOS: entropy-coded data up to the next marker other than RSTn
-            while (pos + 1 < size && !(b[pos] == 0xFF && b[pos + 1] != 0x00 && b[pos + 1] != 0xFF &&
-                                       !isRestartMarker(b[pos + 1])))
+            while (pos + 1 < size &&
+                   !(b[pos] == 0xFF && b[pos + 1] != 0x00 && b[pos + 1] != 0xFF && !isRestartMarker(b[pos + 1])))
                 ++pos;
             if (pos + 1 >= size) return truncated;
         }

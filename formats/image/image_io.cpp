@@ -1,8 +1,8 @@
 // The OpenImageIO adapter (DESIGN.md §10: OIIO types stay in this file).
 #include "octex/image_io.h"
+#include "encoded_image.h"
 #include "octex/channels.h"
 #include "octex/output_file.h"
-#include "encoded_image.h"
 #include "regular_file.h"
 
 #include <sys/stat.h>
@@ -48,8 +48,7 @@ Result<std::vector<uint8_t>> encode(const std::string& name, const OIIO::ImageSp
     }
     std::vector<unsigned char> bytes;
     OIIO::Filesystem::IOVecOutput memory(bytes);
-    if (!out->set_ioproxy(&memory) || !out->open(name, spec) || !out->write_image(pixelType, pixels) ||
-        !out->close()) {
+    if (!out->set_ioproxy(&memory) || !out->open(name, spec) || !out->write_image(pixelType, pixels) || !out->close()) {
         const std::string message = orUnknown(out->geterror());
         takeGlobalError();
         return Status(Errc::Internal, name + ": cannot encode the image: " + message);
@@ -155,8 +154,8 @@ Result<OpenedImage> openEncoded(const uint8_t* bytes, size_t size, const std::st
     if (!opened.in) return invalidData(name + ": cannot decode the image: " + orUnknown(takeGlobalError()));
     const OIIO::ImageSpec& spec = opened.in->spec();
     if (spec.nchannels < 1 || spec.nchannels > 4)
-        return Status(Errc::Unsupported, name + ": " + std::to_string(spec.nchannels) +
-                                             " channels are not supported (1 to 4)");
+        return Status(Errc::Unsupported,
+                      name + ": " + std::to_string(spec.nchannels) + " channels are not supported (1 to 4)");
     if (spec.width <= 0 || spec.height <= 0 || spec.depth > 1)
         return invalidData(name + ": image size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
                            " is not a 2D image");

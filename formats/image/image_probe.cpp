@@ -77,8 +77,9 @@ Result<ImageProbe> probeImage(const std::vector<uint8_t>& encoded, const std::st
     if (encoded.empty()) return invalidData(name + ": empty image data");
     takeGlobalError();
     OIIO::Filesystem::IOMemReader proxy(encoded.data(), encoded.size());
-    std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(
-        "embedded" + detail::encodedImageExtension(encoded.data(), encoded.size(), mimeType), nullptr, &proxy);
+    std::unique_ptr<OIIO::ImageInput> in =
+        OIIO::ImageInput::open("embedded" + detail::encodedImageExtension(encoded.data(), encoded.size(), mimeType),
+                               nullptr, &proxy);
     if (!in) return invalidData(name + ": cannot decode the image: " + firstLine(takeGlobalError()));
     Result<ImageProbe> probe = fromSpec(*in, name);
     in->close();

@@ -5,8 +5,6 @@
 
 namespace octex::detail {
 
-Status requireRegularFile(const std::string& path) {
-    return openForReading(path, OpenAccepts::RegularOnly).status();
-}
+Status requireRegularFile(const std::string& path) { return openForReading(path, OpenAccepts::RegularOnly).status(); }
 
 }  // namespace octex::detail

@@ -61,8 +61,7 @@ Status BodyWriter::finish() {
     do {
         ZSTD_outBuffer out{m_out_buffer.data(), m_out_buffer.size(), 0};
         remaining = ZSTD_compressStream2(m_zstd, &out, &in, ZSTD_e_end);
-        if (ZSTD_isError(remaining))
-            return internalError(std::string("zstd: ") + ZSTD_getErrorName(remaining));
+        if (ZSTD_isError(remaining)) return internalError(std::string("zstd: ") + ZSTD_getErrorName(remaining));
         OCTEX_RETURN_IF_ERROR(m_out.write(m_out_buffer.data(), out.pos));
     } while (remaining != 0);
     return Status::ok();
@@ -91,8 +90,8 @@ Status BodyReader::refill() {
         const size_t r = ZSTD_decompressStream(m_zstd, &out, &in);
         m_in.consume(in.pos);
         if (ZSTD_isError(r))
-            return invalidData(std::string("corrupt compressed body at byte ") +
-                               std::to_string(m_in.offset()) + ": " + ZSTD_getErrorName(r));
+            return invalidData(std::string("corrupt compressed body at byte ") + std::to_string(m_in.offset()) + ": " +
+                               ZSTD_getErrorName(r));
         m_frameDone = r == 0;
         m_end = out.pos;
     }
@@ -126,8 +125,7 @@ Status BodyReader::finish() {
         ZSTD_outBuffer out{m_decoded.data(), m_decoded.size(), 0};
         const size_t r = ZSTD_decompressStream(m_zstd, &out, &in);
         m_in.consume(in.pos);
-        if (ZSTD_isError(r))
-            return invalidData(std::string("corrupt compressed body: ") + ZSTD_getErrorName(r));
+        if (ZSTD_isError(r)) return invalidData(std::string("corrupt compressed body: ") + ZSTD_getErrorName(r));
         if (out.pos > 0) return invalidData("data after the end of the tree in the compressed body");
         m_frameDone = r == 0;
     }

@@ -23,8 +23,7 @@ Status HashingWriter::write(const void* data, size_t n) {
 
 uint64_t HashingWriter::digest() const { return XXH3_64bits_digest(m_state); }
 
-HashingReader::HashingReader(InputStream& in)
-    : m_in(in), m_state(XXH3_createState()), m_buffer(kReadBuffer) {
+HashingReader::HashingReader(InputStream& in) : m_in(in), m_state(XXH3_createState()), m_buffer(kReadBuffer) {
     XXH3_64bits_reset(m_state);
 }
 HashingReader::~HashingReader() { XXH3_freeState(m_state); }
@@ -49,8 +48,8 @@ Status HashingReader::readExactImpl(void* data, size_t n, const char* what, bool
     while (n > 0) {
         OCTEX_ASSIGN_OR_RETURN(const Span span, available());
         if (span.size == 0)
-            return invalidData(std::string("truncated: the stream ends in the ") + what +
-                               " at byte " + std::to_string(m_offset));
+            return invalidData(std::string("truncated: the stream ends in the ") + what + " at byte " +
+                               std::to_string(m_offset));
         const size_t take = std::min(n, span.size);
         std::memcpy(out, span.data, take);
         if (hashed) {
@@ -65,9 +64,7 @@ Status HashingReader::readExactImpl(void* data, size_t n, const char* what, bool
     return Status::ok();
 }
 
-Status HashingReader::readExact(void* data, size_t n, const char* what) {
-    return readExactImpl(data, n, what, true);
-}
+Status HashingReader::readExact(void* data, size_t n, const char* what) { return readExactImpl(data, n, what, true); }
 
 Status HashingReader::readExactUnhashed(void* data, size_t n, const char* what) {
     return readExactImpl(data, n, what, false);

@@ -30,8 +30,7 @@ Status decodeHeaderStart(HeaderBytes& bytes, const HeaderFormat& format, HeaderS
     // oct SPEC §3.1 (V1-V2), octr SPEC §9.1 (R1-R2): the magic.
     OCTEX_RETURN_IF_ERROR(bytes.need(8, "magic number"));
     if (std::memcmp(bytes.data(), format.magic, 8) != 0)
-        return invalidData(std::memcmp(bytes.data(), format.otherMagic, 8) == 0 ? format.otherFormat
-                                                                                 : format.badMagic);
+        return invalidData(std::memcmp(bytes.data(), format.otherMagic, 8) == 0 ? format.otherFormat : format.badMagic);
     // oct SPEC §3.2 (V3-V4), octr SPEC §9.1 (R3-R4): the version, decided from bytes 8-11 alone.
     OCTEX_RETURN_IF_ERROR(bytes.need(16, "header"));
     const uint8_t* d = bytes.data();

@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <functional>
 
-#include "octex/channels.h"
 #include "octex/cell.h"
+#include "octex/channels.h"
 #include "octex/status.h"
 
 namespace octex::container {
@@ -46,9 +46,9 @@ inline constexpr uint8_t kChannelFlagAlpha = 1u << 0;
 /// What tells one format's header from the other's.
 struct HeaderFormat {
     const uint8_t (&magic)[8];
-    const uint8_t (&otherMagic)[8];  ///< the other format's, recognised to name it
-    const char* badMagic;            ///< "not an .oct file (bad magic number)"
-    const char* otherFormat;         ///< "this is an .octr render file, not an .oct editing file"
+    const uint8_t (&otherMagic)[8];       ///< the other format's, recognised to name it
+    const char* badMagic;                 ///< "not an .oct file (bad magic number)"
+    const char* otherFormat;              ///< "this is an .octr render file, not an .oct editing file"
     uint16_t versionMajor, versionMinor;  ///< the version this library writes and reads up to
     uint32_t headerSize;                  ///< the bytes this version writes, the fewest a reader accepts
 };

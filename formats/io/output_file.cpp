@@ -19,7 +19,7 @@
 namespace octex {
 namespace {
 
-constexpr int kMaxSymlinkHops = 40;  // as the kernel's own limit
+constexpr int kMaxSymlinkHops = 40;    // as the kernel's own limit
 constexpr size_t kMaxNameBytes = 255;  // NAME_MAX on every Linux file system
 
 Status systemError(const std::string& path, const std::string& what, int err) {
@@ -46,8 +46,7 @@ Result<std::string> followLinks(const std::string& path) {
         struct stat st;
         if (::lstat(current.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return current;
         struct stat named;
-        if (::stat(current.c_str(), &named) == 0 && !S_ISREG(named.st_mode) && !S_ISDIR(named.st_mode))
-            return current;
+        if (::stat(current.c_str(), &named) == 0 && !S_ISREG(named.st_mode) && !S_ISDIR(named.st_mode)) return current;
         std::vector<char> target(size_t(st.st_size > 0 ? st.st_size : PATH_MAX) + 1);
         const ssize_t n = ::readlink(current.c_str(), target.data(), target.size() - 1);
         if (n < 0) return systemError(path, "cannot read the symbolic link", errno);

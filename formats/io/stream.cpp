@@ -44,8 +44,7 @@ Result<size_t> MemoryInputStream::read(void* data, size_t n) {
 }
 
 Status FileOutputStream::write(const void* data, size_t n) {
-    if (n && std::fwrite(data, 1, n, m_file) != n)
-        return ioError(m_name + ": write failed: " + std::strerror(errno));
+    if (n && std::fwrite(data, 1, n, m_file) != n) return ioError(m_name + ": write failed: " + std::strerror(errno));
     m_written += n;
     return Status::ok();
 }

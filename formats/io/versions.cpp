@@ -11,7 +11,9 @@ const char* toString(TextureFormat f) { return f == TextureFormat::Octr ? "octr"
 
 const char* octexVersion() { return OCTEX_VERSION_STRING; }
 
-std::string formatVersion(uint16_t major, uint16_t minor) { return std::to_string(major) + "." + std::to_string(minor); }
+std::string formatVersion(uint16_t major, uint16_t minor) {
+    return std::to_string(major) + "." + std::to_string(minor);
+}
 
 std::string formatVersion(TextureFormat format) {
     return format == TextureFormat::Octr ? formatVersion(kOctrVersionMajor, kOctrVersionMinor)

@@ -12,7 +12,6 @@ namespace {
 // nlohmann's parser and dump() recurse per level: refuse deep nesting before parsing.
 constexpr int kMaxNesting = 64;
 
-
 nlohmann::json layoutJson(const ChannelLayout& l) {
     return {{"channels", l.channels},
             {"sample_type", toString(l.type)},

@@ -69,8 +69,8 @@ Result<OctHeader> readHeader(HashingReader& r) {
 // (SPEC §4.5, SPEC §7 V13-V14).
 Result<std::string> readMetadata(HashingReader& r, uint32_t bytes, uint32_t limit) {
     if (bytes > limit)
-        return limitExceeded("metadata of " + std::to_string(bytes) +
-                                         " bytes exceeds the limit of " + std::to_string(limit));
+        return limitExceeded("metadata of " + std::to_string(bytes) + " bytes exceeds the limit of " +
+                             std::to_string(limit));
     std::string text;
     while (text.size() < bytes) {
         const size_t n = std::min<size_t>(bytes - text.size(), 64 * 1024);
@@ -94,8 +94,8 @@ Status readRecords(BodyReader& body, OctreeAssembler& assembler, size_t bpv) {
         const size_t nodeValues = (held ? 1 : 0) + (mip ? 1 : 0);
         const size_t count = nodeValues + size_t(__builtin_popcount(leafMask));
         OCTEX_RETURN_IF_ERROR(body.readExact(values, count * bpv, "node records"));
-        const Status added = assembler.addNode(childMask, leafMask, flags & kNormalAll, held, mip,
-                                               values + nodeValues * bpv);
+        const Status added =
+            assembler.addNode(childMask, leafMask, flags & kNormalAll, held, mip, values + nodeValues * bpv);
         if (!added) return added.withContext("node record " + std::to_string(record));
     }
     return body.finish();
@@ -103,8 +103,8 @@ Status readRecords(BodyReader& body, OctreeAssembler& assembler, size_t bpv) {
 
 Status checkCount(const char* what, uint64_t header, uint64_t actual) {
     if (header == actual) return Status::ok();
-    return invalidData(std::string("header says ") + std::to_string(header) + " " + what +
-                       ", the body holds " + std::to_string(actual));
+    return invalidData(std::string("header says ") + std::to_string(header) + " " + what + ", the body holds " +
+                       std::to_string(actual));
 }
 
 }  // namespace
@@ -122,8 +122,7 @@ Result<OctFile> readOct(InputStream& in, const OctReadOptions& options) {
     uint8_t mark[8], stored[8];
     OCTEX_RETURN_IF_ERROR(r.readExact(mark, 8, "trailer"));
     if (std::memcmp(mark, container::kEndMark, 8) != 0)
-        return invalidData("no end mark after the last node record (byte " +
-                           std::to_string(r.offset() - 8) + ")");
+        return invalidData("no end mark after the last node record (byte " + std::to_string(r.offset() - 8) + ")");
     const uint64_t computed = r.digest();
     OCTEX_RETURN_IF_ERROR(r.readExactUnhashed(stored, 8, "trailer"));
     if (le::get<uint64_t>(stored) != computed) return invalidData("checksum mismatch: the file is corrupt");

@@ -27,9 +27,13 @@ enum Offset : size_t {
 };
 
 /// What tells a .oct header from a .octr one (SPEC.md §3.1-§3.3).
-inline constexpr container::HeaderFormat kHeaderFormat{
-    container::kOctMagic, container::kOctrMagic, "not an .oct file (bad magic number)",
-    "this is an .octr render file, not an .oct editing file", kOctVersionMajor, kOctVersionMinor, kHeaderSize};
+inline constexpr container::HeaderFormat kHeaderFormat{container::kOctMagic,
+                                                       container::kOctrMagic,
+                                                       "not an .oct file (bad magic number)",
+                                                       "this is an .octr render file, not an .oct editing file",
+                                                       kOctVersionMajor,
+                                                       kOctVersionMinor,
+                                                       kHeaderSize};
 
 /// Node record flags byte: bits 0-5 normal flags, then:
 inline constexpr uint8_t kRecordHeld = 1u << 6;

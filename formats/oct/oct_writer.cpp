@@ -14,8 +14,7 @@ namespace {
 
 using namespace octwire;
 
-void encodeHeader(const Octree& tree, const OctWriteOptions& options, uint32_t metadataBytes,
-                  uint8_t* h) {
+void encodeHeader(const Octree& tree, const OctWriteOptions& options, uint32_t metadataBytes, uint8_t* h) {
     std::memset(h, 0, kHeaderSize);
     container::encodeHeaderStart(kHeaderFormat, tree.layout(), tree.maxDepth(), tree.root(), h);
     h[kOffEncoding] = uint8_t(options.encoding);
@@ -47,16 +46,14 @@ Status writeRecords(const Octree& tree, Octree::NodeIndex n, BodyWriter& body) {
     }
     OCTEX_RETURN_IF_ERROR(body.write(record, size));
     for (int c = 0; c < 8; ++c) {
-        if (tree.interiorMask(n) >> c & 1u)
-            OCTEX_RETURN_IF_ERROR(writeRecords(tree, tree.childNode(n, c), body));
+        if (tree.interiorMask(n) >> c & 1u) OCTEX_RETURN_IF_ERROR(writeRecords(tree, tree.childNode(n, c), body));
     }
     return Status::ok();
 }
 
 }  // namespace
 
-Status writeOct(OutputStream& out, const Octree& tree, const std::string& metadata,
-                const OctWriteOptions& options) {
+Status writeOct(OutputStream& out, const Octree& tree, const std::string& metadata, const OctWriteOptions& options) {
     OCTEX_RETURN_IF_ERROR(tree.layout().validate());
     if (tree.maxDepth() < 1 || tree.maxDepth() > kMaxDepth)
         return invalidArgument("maximum depth " + std::to_string(tree.maxDepth()) + " is not 1.." +

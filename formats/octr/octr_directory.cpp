@@ -90,8 +90,7 @@ namespace {
 // SPEC §9.1 R16-R17: the file must end exactly after the tiles and the trailer.
 Status checkFileSize(const OctrHeader& hd, uint64_t size) {
     const uint64_t expected = octrFileBytes(hd);
-    if (size < expected)
-        return invalidData("truncated: " + str(size) + " bytes, the header says " + str(expected));
+    if (size < expected) return invalidData("truncated: " + str(size) + " bytes, the header says " + str(expected));
     if (size > expected) return invalidData("unexpected bytes after the trailer");
     return Status::ok();
 }

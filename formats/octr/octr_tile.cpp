@@ -76,8 +76,7 @@ std::vector<uint8_t> encodeTile(const Octree& tree, Octree::NodeIndex root, int 
     for (const Octree::NodeIndex n : order) {
         *p++ = tree.childMask(n);
         *p++ = tree.leafMask(n);
-        *p++ = uint8_t(tree.normalFlags(n) | (tree.hasHeldValue(n) ? NodeHeader::kHeldBit : 0) |
-                       NodeHeader::kMipBit);
+        *p++ = uint8_t(tree.normalFlags(n) | (tree.hasHeldValue(n) ? NodeHeader::kHeldBit : 0) | NodeHeader::kMipBit);
     }
     uint32_t interiorBefore = 0, leavesBefore = 0, heldBefore = 0;
     for (size_t i = 0; i < order.size(); ++i) {
@@ -152,11 +151,9 @@ Status decodeStored(std::vector<uint8_t>&& storedBytes, const OctrTileEntry& ent
     }
     const uint8_t* stored = storedBytes.data();
     // SPEC §9.4 T2: exactly one zstd frame (no skippable frames), decoding to exactly decodedBytes.
-    if (entry.storedBytes < 4 || le::get<uint32_t>(stored) != kZstdFrameMagic)
-        return invalidData("not a zstd frame");
+    if (entry.storedBytes < 4 || le::get<uint32_t>(stored) != kZstdFrameMagic) return invalidData("not a zstd frame");
     const size_t frame = ZSTD_findFrameCompressedSize(stored, entry.storedBytes);
-    if (ZSTD_isError(frame) || frame != entry.storedBytes)
-        return invalidData("not exactly one zstd frame");
+    if (ZSTD_isError(frame) || frame != entry.storedBytes) return invalidData("not exactly one zstd frame");
     out.resize(entry.decodedBytes);
     ZSTD_DCtx* dctx = ZSTD_createDCtx();
     if (!dctx) return internalError("zstd: cannot create a decompression context");
@@ -164,8 +161,7 @@ Status decodeStored(std::vector<uint8_t>&& storedBytes, const OctrTileEntry& ent
     ZSTD_freeDCtx(dctx);
     if (ZSTD_isError(n)) return invalidData(std::string("corrupt zstd frame: ") + ZSTD_getErrorName(n));
     if (n != entry.decodedBytes)
-        return invalidData("the zstd frame decodes to " + str(n) + " bytes, the index says " +
-                           str(entry.decodedBytes));
+        return invalidData("the zstd frame decodes to " + str(n) + " bytes, the index says " + str(entry.decodedBytes));
     return Status::ok();
 }
 

@@ -27,8 +27,8 @@ Status storeTile(std::vector<uint8_t> decoded, bool compress, int zstdLevel, Oct
 
 /// What a tile must be, from the header and index (SPEC.md §7.3).
 struct TileShape {
-    bool top = false;        ///< tile 0
-    int rootDepth = 0;       ///< 0 for tile 0, else the tile depth
+    bool top = false;   ///< tile 0
+    int rootDepth = 0;  ///< 0 for tile 0, else the tile depth
     int tileDepth = 1;
     int maxDepth = 1;
     size_t bytesPerValue = 1;

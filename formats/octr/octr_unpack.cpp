@@ -31,8 +31,8 @@ struct Rebuild {
     Status node(const NodeBlock& b, uint32_t n) {
         const NodeHeader& h = b.nodes[n];
         const uint8_t* values = b.leafValues + size_t(b.firstLeaf[n]) * b.bytesPerValue;
-        OCTEX_RETURN_IF_ERROR(
-            assembler.addNode(h.childMask, h.leafMask, h.flags & kNormalAll, b.held(n), b.mip(n), values));
+        OCTEX_RETURN_IF_ERROR(assembler.addNode(h.childMask, h.leafMask, h.flags & kNormalAll, b.held(n), b.mip(n),
+                                                values));
         for (int c = 0; c < 8; ++c) {
             if (!(h.interiorMask() >> c & 1u)) continue;
             if (b.linkDepth >= 0 && n >= linkLevelStart) {

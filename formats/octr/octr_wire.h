@@ -34,9 +34,13 @@ enum Offset : size_t {
 };
 
 /// What tells a .octr header from a .oct one (SPEC.md §3).
-inline constexpr container::HeaderFormat kHeaderFormat{
-    container::kOctrMagic, container::kOctMagic, "not an .octr file (bad magic number)",
-    "this is an .oct editing file, not an .octr render file", kOctrVersionMajor, kOctrVersionMinor, kHeaderSize};
+inline constexpr container::HeaderFormat kHeaderFormat{container::kOctrMagic,
+                                                       container::kOctMagic,
+                                                       "not an .octr file (bad magic number)",
+                                                       "this is an .oct editing file, not an .octr render file",
+                                                       kOctrVersionMajor,
+                                                       kOctrVersionMinor,
+                                                       kHeaderSize};
 
 /// SPEC.md §6: one index entry.
 inline constexpr size_t kIndexEntrySize = 32;

@@ -27,8 +27,8 @@ int chooseOctrTileDepth(const Octree& tree) {
 
 namespace {
 
-void encodeHeader(const Octree& tree, int tileDepth, uint32_t tileCount, uint32_t metadataBytes,
-                  uint64_t tilesBytes, uint8_t* h) {
+void encodeHeader(const Octree& tree, int tileDepth, uint32_t tileCount, uint32_t metadataBytes, uint64_t tilesBytes,
+                  uint8_t* h) {
     std::memset(h, 0, kHeaderSize);
     container::encodeHeaderStart(kHeaderFormat, tree.layout(), tree.maxDepth(), tree.root(), h);
     h[kOffTileDepth] = uint8_t(tileDepth);
@@ -63,8 +63,7 @@ void encodeEntry(const OctrTileEntry& e, uint8_t* p) {
 
 }  // namespace
 
-Status writeOctr(OutputStream& out, const Octree& tree, const std::string& metadata,
-                 const OctrWriteOptions& options) {
+Status writeOctr(OutputStream& out, const Octree& tree, const std::string& metadata, const OctrWriteOptions& options) {
     OCTEX_RETURN_IF_ERROR(tree.layout().validate());
     if (tree.maxDepth() < 1 || tree.maxDepth() > kMaxDepth)
         return invalidArgument("maximum depth " + std::to_string(tree.maxDepth()) + " is not 1.." +
@@ -100,8 +99,7 @@ Status writeOctr(OutputStream& out, const Octree& tree, const std::string& metad
     });
     for (const Status& s : status) OCTEX_RETURN_IF_ERROR(s);
 
-    const uint64_t tilesOffset =
-        uint64_t(kHeaderSize) + canonical.size() + kIndexEntrySize * uint64_t(tileCount);
+    const uint64_t tilesOffset = uint64_t(kHeaderSize) + canonical.size() + kIndexEntrySize * uint64_t(tileCount);
     uint64_t offset = tilesOffset;
     for (OctrTileEntry& e : entries) {
         e.offset = offset;
@@ -119,8 +117,7 @@ Status writeOctr(OutputStream& out, const Octree& tree, const std::string& metad
     uint8_t trailer[kTrailerSize];
     std::memcpy(trailer, container::kEndMark, 8);
     le::put<uint64_t>(trailer + 8, w.digest());  // the directory: header, metadata, index
-    for (const std::vector<uint8_t>& bytes : stored)
-        OCTEX_RETURN_IF_ERROR(w.writeUnhashed(bytes.data(), bytes.size()));
+    for (const std::vector<uint8_t>& bytes : stored) OCTEX_RETURN_IF_ERROR(w.writeUnhashed(bytes.data(), bytes.size()));
     OCTEX_RETURN_IF_ERROR(w.writeUnhashed(trailer, sizeof trailer));
     return out.flush();
 }

@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <map>
 
+#include "../image/encoded_image.h"
 #include "octex/channels.h"
 #include "octex/image_io.h"
-#include "../image/encoded_image.h"
 
 namespace octex {
 
@@ -79,8 +79,8 @@ public:
             file = OIIO::ustring("embedded image " + std::to_string(ref.image) +
                                  detail::encodedImageExtension(ref.encodedBytes.data(), ref.encodedBytes.size(),
                                                                ref.mimeType));
-            m_embedded.push_back(
-                std::make_unique<OIIO::Filesystem::IOMemReader>(ref.encodedBytes.data(), ref.encodedBytes.size()));
+            m_embedded.push_back(std::make_unique<OIIO::Filesystem::IOMemReader>(ref.encodedBytes.data(),
+                                                                                 ref.encodedBytes.size()));
             OIIO::Filesystem::IOProxy* proxy = m_embedded.back().get();
             OIIO::ImageSpec config;
             config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
@@ -142,8 +142,9 @@ Result<std::unique_ptr<SurfaceShader>> makeUvShader(const GltfScene& scene, Gltf
     std::map<int, OpenedMap> opened;  // by glTF image: each map checked and opened once
     for (const GltfPrimitive& prim : scene.primitives) {
         PrimitiveMap map;
-        const GltfMaterial* material =
-                prim.material >= 0 && size_t(prim.material) < scene.materials.size() ? &scene.materials[size_t(prim.material)] : nullptr;
+        const GltfMaterial* material = prim.material >= 0 && size_t(prim.material) < scene.materials.size()
+                                           ? &scene.materials[size_t(prim.material)]
+                                           : nullptr;
         if (material && role == GltfMapRole::BaseColor)
             for (int c = 0; c < 3; ++c) map.factor[size_t(c)] = float(material->baseColorFactor[size_t(c)]);
         if (material && role == GltfMapRole::Emissive)
@@ -154,9 +155,9 @@ Result<std::unique_ptr<SurfaceShader>> makeUvShader(const GltfScene& scene, Gltf
             auto found = opened.find(ref->image);
             if (found == opened.end()) {
                 const std::string name = ref->imagePath.empty()
-                                                 ? scene.path + ": image " + std::to_string(ref->image) + " (embedded)"
-                                                 : ref->imagePath;
-                OCTEX_ASSIGN_OR_RETURN(OIIO::TextureSystem::TextureHandle* handle, shader->openMap(*ref, name));
+                                             ? scene.path + ": image " + std::to_string(ref->image) + " (embedded)"
+                                             : ref->imagePath;
+                OCTEX_ASSIGN_OR_RETURN(OIIO::TextureSystem::TextureHandle * handle, shader->openMap(*ref, name));
                 found = opened.emplace(ref->image, OpenedMap{handle, name}).first;
             }
             map.handle = found->second.handle;

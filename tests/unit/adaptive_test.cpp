@@ -70,9 +70,7 @@ std::vector<V3> leafCentres(const Octree& t) {
         const Octree& t;
         std::vector<V3>& out;
         void node(Octree::NodeIndex, const CellCoord&) {}
-        void leaf(Octree::NodeIndex, int, const CellCoord& c, const uint8_t*) {
-            out.push_back(t.root().cellCenter(c));
-        }
+        void leaf(Octree::NodeIndex, int, const CellCoord& c, const uint8_t*) { out.push_back(t.root().cellCenter(c)); }
     };
     std::vector<V3> out;
     t.visitDepthFirst(V{t, out});
@@ -218,7 +216,8 @@ TEST(Adaptive, HeldValuesBesideMergedLeavesAndFlagsKept) {
                         const int64_t i = int64_t(c.i) + dx, j = int64_t(c.j) + dy, k = int64_t(c.k) + dz;
                         const int64_t size = int64_t(1) << c.depth;
                         if (i < 0 || j < 0 || k < 0 || i >= size || j >= size || k >= size) continue;
-                        const Octree::Location l = out.locate(CellCoord{c.depth, uint32_t(i), uint32_t(j), uint32_t(k)});
+                        const Octree::Location l =
+                            out.locate(CellCoord{c.depth, uint32_t(i), uint32_t(j), uint32_t(k)});
                         if (l.kind != Octree::Location::Kind::Leaf || l.cell.depth == kDepth) continue;
                         besideMerged = besideMerged || l.cell.depth == c.depth;
                         nearMerged = true;
@@ -341,17 +340,19 @@ void bakeAndMerge(const std::string& gltf, int depth, const char* name) {
         const std::vector<double> d = changes(in, out, surfacePoints(job.value()->input, 100000));
         double worst = 0, sum = 0;
         for (double x : d) worst = std::max(worst, x), sum += x;
-        std::printf("%s depth %d tolerance %.5f: leaves %zu -> %zu (%.1f%%), held +%llu; probes max %.5f mean %.6f; "
-                    "random surface points max %.5f mean %.6f; look-ups for checks %llu; %.2f s\n",
-                    name, in.maxDepth(), tol, in.leafCount(), out.leafCount(),
-                    100.0 * double(out.leafCount()) / double(in.leafCount()),
-                    (unsigned long long)r.heldValuesAdded, r.maxLookupChange, r.meanLookupChange, worst,
-                    sum / double(d.size()), (unsigned long long)r.probeChecks, mergeSeconds);
+        std::printf(
+            "%s depth %d tolerance %.5f: leaves %zu -> %zu (%.1f%%), held +%llu; probes max %.5f mean %.6f; "
+            "random surface points max %.5f mean %.6f; look-ups for checks %llu; %.2f s\n",
+            name, in.maxDepth(), tol, in.leafCount(), out.leafCount(),
+            100.0 * double(out.leafCount()) / double(in.leafCount()), (unsigned long long)r.heldValuesAdded,
+            r.maxLookupChange, r.meanLookupChange, worst, sum / double(d.size()), (unsigned long long)r.probeChecks,
+            mergeSeconds);
         for (const AdaptiveLevel& l : r.levels)
-            std::printf("  depth %d: candidates %llu, value test failed %llu, reverted by look-ups %llu, merged %llu, "
-                        "passes %d\n",
-                        l.depth, (unsigned long long)l.candidates, (unsigned long long)l.valueRejected,
-                        (unsigned long long)l.lookupReverted, (unsigned long long)l.merged, l.passes);
+            std::printf(
+                "  depth %d: candidates %llu, value test failed %llu, reverted by look-ups %llu, merged %llu, "
+                "passes %d\n",
+                l.depth, (unsigned long long)l.candidates, (unsigned long long)l.valueRejected,
+                (unsigned long long)l.lookupReverted, (unsigned long long)l.merged, l.passes);
         // Measured: 1.5x (sample asset) and 2.0x (WaterBottle) the tolerance at 1/255, 1.2x at 4/255.
         EXPECT_LE(worst, 3.0 * tol);
     }

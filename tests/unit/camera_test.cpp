@@ -31,9 +31,7 @@ Vec3 cross(const Vec3& a, const Vec3& b) {
 }
 double length(const Vec3& a) { return std::sqrt(dot(a, a)); }
 Vec3 normalize(const Vec3& a) { return scale(a, 1 / length(a)); }
-double angleBetween(const Vec3& a, const Vec3& b) {
-    return std::atan2(length(cross(a, b)), dot(a, b));
-}
+double angleBetween(const Vec3& a, const Vec3& b) { return std::atan2(length(cross(a, b)), dot(a, b)); }
 void expectNear(const Vec3& a, const Vec3& b, double tol) {
     for (int i = 0; i < 3; ++i) EXPECT_NEAR(a[i], b[i], tol) << "component " << i;
 }
@@ -52,8 +50,7 @@ Camera randomCamera(std::mt19937& rng, bool ortho) {
         c.position = randomVec(rng, 100);
         c.target = randomVec(rng, 100);
         c.up = randomVec(rng, 2);
-    } while (length(sub(c.target, c.position)) < 1 ||
-             angleBetween(sub(c.target, c.position), c.up) < 0.1 ||
+    } while (length(sub(c.target, c.position)) < 1 || angleBetween(sub(c.target, c.position), c.up) < 0.1 ||
              angleBetween(sub(c.target, c.position), c.up) > kPi - 0.1);
     c.yfovDeg = fov(rng);
     c.width = size(rng);
@@ -208,7 +205,7 @@ TEST(Camera, ProjectPointInvertsPrimaryRay) {
         EXPECT_NEAR(p->depth, along * dot(r.direction, cameraBasis(c).forward), 1e-9 * along);
     }
     Camera c;
-    EXPECT_FALSE(projectPoint(c, {0, 0, 2}).has_value());  // behind a perspective camera
+    EXPECT_FALSE(projectPoint(c, {0, 0, 2}).has_value());    // behind a perspective camera
     EXPECT_FALSE(projectPoint(c, {0.3, 0, 1}).has_value());  // in its plane
     c.orthoHeight = 2.0;
     ASSERT_TRUE(projectPoint(c, {0, 0, 2}).has_value());  // an orthographic one sees everything
@@ -445,9 +442,9 @@ void expectRefused(const std::string& text, const std::string& why) {
 
 // A valid camera object with one member replaced (or removed when value is empty).
 std::string withMember(const std::string& key, const std::string& value) {
-    std::vector<std::pair<std::string, std::string>> members{
-        {"position", "[0, 0, 5]"}, {"target", "[0, 0, 0]"}, {"up", "[0, 1, 0]"},
-        {"yfov_deg", "30"},        {"width", "64"},         {"height", "48"}};
+    std::vector<std::pair<std::string, std::string>> members{{"position", "[0, 0, 5]"}, {"target", "[0, 0, 0]"},
+                                                             {"up", "[0, 1, 0]"},       {"yfov_deg", "30"},
+                                                             {"width", "64"},           {"height", "48"}};
     bool found = false;
     for (auto& m : members)
         if (m.first == key) m.second = value, found = true;
@@ -492,8 +489,8 @@ TEST(CameraJson, RefusesEveryMalformedFileWithOneLine) {
 
     for (const char* key : {"position", "target", "up"}) {
         for (const char* v : {"\"0 0 5\"", "[0, 5]", "[0, 0, 5, 1]", "[]", "[0, \"0\", 5]", "[0, null, 5]",
-                              "[0, true, 5]", "[[0], 0, 5]", "{\"x\": 0}", "5", "null", "[0, 0, 1e400]",
-                              "[0, NaN, 1]", "[0, Infinity, 1]", "[0, -Infinity, 1]", "[0, nan, 1]"})
+                              "[0, true, 5]", "[[0], 0, 5]", "{\"x\": 0}", "5", "null", "[0, 0, 1e400]", "[0, NaN, 1]",
+                              "[0, Infinity, 1]", "[0, -Infinity, 1]", "[0, nan, 1]"})
             expectRefused(withMember(key, v), std::string(key) + " = " + v);
     }
     for (const char* key : {"width", "height"}) {
@@ -508,9 +505,10 @@ TEST(CameraJson, RefusesEveryMalformedFileWithOneLine) {
     expectRefused(withMember("up", "[0, 0, 0]"), "zero up");
     expectRefused(withMember("up", "[0, 0, -2]"), "up along the view");
     expectRefused(withMember("target", "[0, 0, 5]"), "target at the position");
-    expectRefused("{\"position\": [1.7e308, 0, 0], \"target\": [-1.7e308, 0, 0], \"up\": [0, 1, 0], "
-                  "\"yfov_deg\": 30, \"width\": 64, \"height\": 48}",
-                  "target - position overflows");
+    expectRefused(
+        "{\"position\": [1.7e308, 0, 0], \"target\": [-1.7e308, 0, 0], \"up\": [0, 1, 0], "
+        "\"yfov_deg\": 30, \"width\": 64, \"height\": 48}",
+        "target - position overflows");
 }
 
 TEST(CameraJson, ErrorMessagesNameTheKey) {

@@ -46,8 +46,8 @@ std::string triangleGltf(const std::string& uri, const std::string& extra = "",
                          const std::string& accessor = R"("bufferView":0,"count":3)") {
     return R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
            R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
-           R"("accessors":[{"componentType":5126,"type":"VEC3",)" + accessor +
-           R"(}],"bufferViews":[{"buffer":0,"byteLength":36}],"buffers":[{"uri":")" + uri +
+           R"("accessors":[{"componentType":5126,"type":"VEC3",)" +
+           accessor + R"(}],"bufferViews":[{"buffer":0,"byteLength":36}],"buffers":[{"uri":")" + uri +
            R"(","byteLength":36}])" + extra + "}";
 }
 
@@ -154,9 +154,10 @@ TEST(GltfHostile, FieldsTinyGltfReadsSilentlyAreRefused) {
     }
     // What the checks allow: another 2.x version, the two implemented extensions.
     EXPECT_TRUE(loadError(dir, "v21.gltf", with(R"("version":"2.0")", R"("version":"2.1")")).isOk());
-    EXPECT_TRUE(loadError(dir, "ext.gltf", triangleGltf("tri.bin", R"(,"extensionsRequired":)"
-                                                                   R"(["KHR_texture_transform","KHR_mesh_quantization"])"))
-                        .isOk());
+    EXPECT_TRUE(loadError(dir, "ext.gltf",
+                          triangleGltf("tri.bin", R"(,"extensionsRequired":)"
+                                                  R"(["KHR_texture_transform","KHR_mesh_quantization"])"))
+                    .isOk());
 }
 
 TEST(GltfHostile, GlbContainerVersionMustBe2) {
@@ -213,8 +214,8 @@ TEST(GltfHostile, PathsOutsideTheFolderNeedTheOption) {
     writeFile(dir.file("tri.bin"), kTriangleBytes);
     GltfLoadOptions allow;
     allow.allowOutsidePaths = true;
-    for (const std::string& uri : std::vector<std::string>{"../tri.bin", "%2e%2e/tri.bin", "sub/%2E%2E/%2e%2e/tri.bin",
-                                                           dir.file("tri.bin")}) {
+    for (const std::string& uri :
+         std::vector<std::string>{"../tri.bin", "%2e%2e/tri.bin", "sub/%2E%2E/%2e%2e/tri.bin", dir.file("tri.bin")}) {
         const std::string path = dir.file("model/m.gltf");
         writeFile(path, triangleGltf(uri));
         Result<GltfScene> refused = loadGltfScene(path);
@@ -300,8 +301,8 @@ Maps sampleMaps(const ScratchDir& dir) {
 TEST(GltfHostile, EmbeddedMapsDecodeAsTheirFiles) {
     ScratchDir dir;
     const Maps maps = sampleMaps(dir);
-    for (const auto& [file, bytes, mime] : {std::make_tuple("m.png", maps.png, "image/png"),
-                                            std::make_tuple("m.jpg", maps.jpeg, "image/jpeg")}) {
+    for (const auto& [file, bytes, mime] :
+         {std::make_tuple("m.png", maps.png, "image/png"), std::make_tuple("m.jpg", maps.jpeg, "image/jpeg")}) {
         Result<DecodedMap> fromFile = readTextureMap(dir.file(file), true);
         ASSERT_TRUE(fromFile.isOk()) << fromFile.status().message();
         // Named without an extension, as uv2oct names an embedded map.
@@ -318,7 +319,8 @@ TEST(GltfHostile, TruncatedJpegAndPngMapsAreRefused) {
     const struct {
         std::string name, bytes, message;
     } cut[] = {
-        {"half.jpg", maps.jpeg.substr(0, maps.jpeg.size() / 2), "truncated JPEG: the data ends before its end-of-image marker"},
+        {"half.jpg", maps.jpeg.substr(0, maps.jpeg.size() / 2),
+         "truncated JPEG: the data ends before its end-of-image marker"},
         {"noeoi.jpg", maps.jpeg.substr(0, maps.jpeg.size() - 2), "truncated JPEG"},
         {"half.png", maps.png.substr(0, maps.png.size() / 2), "truncated or damaged PNG"},
         {"noiend.png", maps.png.substr(0, maps.png.size() - 12), "the data ends before the IEND chunk"},

@@ -49,7 +49,7 @@ struct AnimatedModel {
     std::vector<float> times{0, 1, 2};
     int translationSampler = 0;
     int translationOutputCount = 3;
-    float translationX1 = 2;  // translation key 1's x
+    float translationX1 = 2;     // translation key 1's x
     float lastRotationSign = 1;  // -1: key 2 is the same rotation as the other quaternion sign
 
     Json json(const std::string& bin, size_t binBytes) const {
@@ -97,9 +97,9 @@ struct AnimatedModel {
         const float s = static_cast<float>(kS45);
         f.insert(f.end(), {0, 0, 0, 1, 0, 0, s, s, 0, 0, lastRotationSign, 0});
         // scale: (in, value, out) per key
-        f.insert(f.end(), {0, 0, 0, 1, 1, 1, 1, 0, 0,  //
+        f.insert(f.end(), {0, 0, 0,  1, 1, 1, 1, 0, 0,  //
                            0, 0, -1, 2, 2, 2, 0, 0, 0,  //
-                           0, 0, 0, 2, 2, 2, 0, 0, 0});
+                           0, 0, 0,  2, 2, 2, 0, 0, 0});
         std::string b(f.size() * 4, '\0');
         std::memcpy(b.data(), f.data(), b.size());
         return b;
@@ -144,7 +144,8 @@ void expectPose(const GltfScene& s, const std::vector<V3>& want, const std::stri
     ASSERT_EQ(s.primitives.size(), 1u);
     const GltfPrimitive& p = s.primitives[0];
     ASSERT_EQ(p.posedPositions.size(), 3u);
-    for (size_t i = 0; i < 3; ++i) expectNear(p.posedPositions[i], want[i], 1e-5, what + " vertex " + std::to_string(i));
+    for (size_t i = 0; i < 3; ++i)
+        expectNear(p.posedPositions[i], want[i], 1e-5, what + " vertex " + std::to_string(i));
 }
 
 TEST(GltfPose, LinearStepAndCubicSplineMatchHandComputedTransforms) {
@@ -281,10 +282,10 @@ TEST(GltfPose, MultiUvTestCameraLooksAtTheModel) {
     // Blender's default camera (node 1 at (7.48, 5.34, 6.51), its child
     // Correction_Camera turned -90° about x) looks at the cube at the origin.
     expectNear(c.position, {{7.481131553649902, 5.34366512298584, 6.5076398849487305}}, 1e-6, "position");
-    const double len = std::sqrt(c.position[0] * c.position[0] + c.position[1] * c.position[1] +
-                                 c.position[2] * c.position[2]);
-    const double toOrigin = -(c.forward[0] * c.position[0] + c.forward[1] * c.position[1] +
-                              c.forward[2] * c.position[2]) / len;
+    const double len =
+        std::sqrt(c.position[0] * c.position[0] + c.position[1] * c.position[1] + c.position[2] * c.position[2]);
+    const double toOrigin =
+        -(c.forward[0] * c.position[0] + c.forward[1] * c.position[1] + c.forward[2] * c.position[2]) / len;
     EXPECT_GT(toOrigin, 0.95);
     EXPECT_NEAR(c.forward[0] * c.up[0] + c.forward[1] * c.up[1] + c.forward[2] * c.up[2], 0.0, 1e-9);
     EXPECT_GT(c.up[1], 0.5) << "y is up";
@@ -367,9 +368,9 @@ void checkSkinnedModel(const std::string& name, double t) {
         for (const auto& n : p.posedNormals)
             EXPECT_NEAR(std::sqrt(double(n[0]) * n[0] + double(n[1]) * n[1] + double(n[2]) * n[2]), 1.0, 1e-4);
     }
-    const double diag = std::sqrt(s.bounds.extent()[0] * s.bounds.extent()[0] +
-                                  s.bounds.extent()[1] * s.bounds.extent()[1] +
-                                  s.bounds.extent()[2] * s.bounds.extent()[2]);
+    const double diag =
+        std::sqrt(s.bounds.extent()[0] * s.bounds.extent()[0] + s.bounds.extent()[1] * s.bounds.extent()[1] +
+                  s.bounds.extent()[2] * s.bounds.extent()[2]);
     EXPECT_GT(maxMove, 0.01 * diag) << name << " posed at " << t << " s moves no vertex";
     ASSERT_FALSE(s.posedBounds.empty());
     for (size_t c = 0; c < 3; ++c) {

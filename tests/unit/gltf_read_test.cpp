@@ -30,10 +30,10 @@ std::string assetPath(const std::string& name) {
     return std::string(OCTEX_SOURCE_DIR) + "/../shared/assets/" + name + "/" + name + ".gltf";
 }
 
-#define LOAD_ASSET_OR_SKIP(var, name)                                                  \
-    if (!fs::exists(assetPath(name))) GTEST_SKIP() << "no " << assetPath(name);       \
-    Result<GltfScene> var##_r = loadGltfScene(assetPath(name));                        \
-    ASSERT_TRUE(var##_r.isOk()) << var##_r.status().message();                         \
+#define LOAD_ASSET_OR_SKIP(var, name)                                           \
+    if (!fs::exists(assetPath(name))) GTEST_SKIP() << "no " << assetPath(name); \
+    Result<GltfScene> var##_r = loadGltfScene(assetPath(name));                 \
+    ASSERT_TRUE(var##_r.isOk()) << var##_r.status().message();                  \
     const GltfScene& var = var##_r.value()
 
 using octex::test_support::ScratchDir;
@@ -53,10 +53,10 @@ std::string floatBytes(const std::vector<float>& v) {
 std::string minimalGltf(const std::string& uri, int byteLength = 36, int count = 3, int mode = 4) {
     return R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
            R"("meshes":[{"primitives":[{"attributes":{"POSITION":0},"mode":)" +
-           std::to_string(mode) +
-           R"(}]}],"accessors":[{"bufferView":0,"componentType":5126,"count":)" + std::to_string(count) +
-           R"(,"type":"VEC3"}],"bufferViews":[{"buffer":0,"byteLength":)" + std::to_string(byteLength) +
-           R"(}],"buffers":[{"uri":")" + uri + R"(","byteLength":)" + std::to_string(byteLength) + "}]}";
+           std::to_string(mode) + R"(}]}],"accessors":[{"bufferView":0,"componentType":5126,"count":)" +
+           std::to_string(count) + R"(,"type":"VEC3"}],"bufferViews":[{"buffer":0,"byteLength":)" +
+           std::to_string(byteLength) + R"(}],"buffers":[{"uri":")" + uri + R"(","byteLength":)" +
+           std::to_string(byteLength) + "}]}";
 }
 
 const std::vector<float> kTriangle{0, 0, 0, 1, 0, 0, 0, 1, 0};
@@ -78,11 +78,12 @@ std::array<double, 3> faceNormal(const TriangleMesh& m, const std::array<uint32_
 }
 
 TEST(GltfRead, EveryModelLoadsWithTheTableTriangleCounts) {
-    const std::map<std::string, uint64_t> table{
-        {"BoxTextured", 12},       {"Avocado", 682},     {"FlightHelmet", 94722},
-        {"WaterBottle", 4510},     {"CesiumMan", 4672},  {"RiggedFigure", 256},
-        {"TwoSidedPlane", 2},      {"SheenCloth", 115200}, {"TextureTransformTest", 18},
-        {"MultiUVTest", 12},       {"TextureCoordinateTest", 10}, {"NegativeScaleTest", 3884}};
+    const std::map<std::string, uint64_t> table{{"BoxTextured", 12},           {"Avocado", 682},
+                                                {"FlightHelmet", 94722},       {"WaterBottle", 4510},
+                                                {"CesiumMan", 4672},           {"RiggedFigure", 256},
+                                                {"TwoSidedPlane", 2},          {"SheenCloth", 115200},
+                                                {"TextureTransformTest", 18},  {"MultiUVTest", 12},
+                                                {"TextureCoordinateTest", 10}, {"NegativeScaleTest", 3884}};
     int found = 0;
     for (const auto& [name, triangles] : table) {
         if (!fs::exists(assetPath(name))) continue;
@@ -257,11 +258,10 @@ TEST(GltfRead, GlbAndDataUriBuffers) {
     EXPECT_EQ(r->materials[0].baseColor->encodedBytes, pngMagic);
 
     // A .glb with the buffer in its BIN chunk.
-    std::string json =
-        R"({"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0,"scale":[2,2,2]}],)"
-        R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"accessors":[{"bufferView":0,)"
-        R"("componentType":5126,"count":3,"type":"VEC3"}],"bufferViews":[{"buffer":0,"byteLength":36}],)"
-        R"("buffers":[{"byteLength":36}]})";
+    std::string json = R"({"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0,"scale":[2,2,2]}],)"
+                       R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"accessors":[{"bufferView":0,)"
+                       R"("componentType":5126,"count":3,"type":"VEC3"}],"bufferViews":[{"buffer":0,"byteLength":36}],)"
+                       R"("buffers":[{"byteLength":36}]})";
     while (json.size() % 4) json += ' ';
     const std::string bin = floatBytes(kTriangle);
     auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };

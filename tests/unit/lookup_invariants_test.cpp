@@ -188,12 +188,13 @@ TEST(LookupReference, BSplineAndMaskAreTheDocumentedOnes) {
 TEST(LookupReference, LibraryEqualsTheReferenceDescent) {
     std::mt19937 rng(5);
     Model m(f32(3), RootCube{{-0.5, 1.0, 0.0}, 2.0}, 7);
-    fillDepth(m, 4,
-              [](const Point& u) {
-                  const double r = std::hypot(u[0] - 0.5, u[1] - 0.5, u[2] - 0.5);
-                  return r > 0.22 && r < 0.34;
-              },
-              [&](const CellCoord&, const Point&) { return randomColor(rng); });
+    fillDepth(
+        m, 4,
+        [](const Point& u) {
+            const double r = std::hypot(u[0] - 0.5, u[1] - 0.5, u[2] - 0.5);
+            return r > 0.22 && r < 0.34;
+        },
+        [&](const CellCoord&, const Point&) { return randomColor(rng); });
     refineRandomly(m, rng, 150, 0.1, 0.9, 3);
     const Octree tree = buildTree(m);
     const OctreeAccess access(tree);
@@ -330,8 +331,9 @@ TEST(LookupInvariants, LinearFunctionsAreReproducedAtMixedDepths) {
                      1.0 - 0.8 * u[0] + 0.6 * u[2], 0.0};
     };
     Model m(layout, root, 8);
-    fillDepth(m, 4, [](const Point&) { return true; },
-              [&](const CellCoord& c, const Point&) { return linear(root.cellCenter(c)); });
+    fillDepth(
+        m, 4, [](const Point&) { return true; },
+        [&](const CellCoord& c, const Point&) { return linear(root.cellCenter(c)); });
     // Refinement keeps the leaf's value as held value; the rule gives a linear function's
     // children its values at their centres, set here exactly.
     std::mt19937 rng(23);
@@ -385,8 +387,7 @@ struct ContinuityFigures {
 
 // Points on cell faces at random depths next to random leaves; those where the look-up's
 // stopping depth changes across the face are checked: the jump shrinks linearly with eps.
-ContinuityFigures checkContinuity(const Model& m, const Octree& tree, Filter f, std::mt19937& rng,
-                                  int candidates) {
+ContinuityFigures checkContinuity(const Model& m, const Octree& tree, Filter f, std::mt19937& rng, int candidates) {
     const OctreeAccess access(tree);
     Sampler sampler(access);
     const std::vector<CellCoord> leaves = sortedLeaves(m);
@@ -449,20 +450,22 @@ TEST(LookupInvariants, ContinuousAcrossEveryChangeOfDepth) {
     // Fully occupied volumes and a shell of leaves with empty cells on both sides, at mixed
     // depths built by refinement, colours a smooth field (or random) stored in 8-bit sRGB.
     Model full(srgb8(), RootCube{{-2.0, -2.0, -2.0}, 4.0}, 7);
-    fillDepth(full, 3, [](const Point&) { return true; },
-              [](const CellCoord&, const Point& u) { return smoothField(u); });
+    fillDepth(
+        full, 3, [](const Point&) { return true; }, [](const CellCoord&, const Point& u) { return smoothField(u); });
     refineRandomly(full, rng, 250, 0.15, 0.85, 3);
     Model fullRandom(srgb8(), RootCube{{-2.0, -2.0, -2.0}, 4.0}, 7);
-    fillDepth(fullRandom, 4, [](const Point&) { return true; },
-              [&](const CellCoord&, const Point&) { return randomColor(rng); });
+    fillDepth(
+        fullRandom, 4, [](const Point&) { return true; },
+        [&](const CellCoord&, const Point&) { return randomColor(rng); });
     refineRandomly(fullRandom, rng, 250, 0.15, 0.85, 3);
     Model shell(srgb8(), RootCube{{0.0, 0.0, 0.0}, 1.0}, 7);
-    fillDepth(shell, 4,
-              [](const Point& u) {
-                  const double r = std::hypot(u[0] - 0.5, u[1] - 0.5, u[2] - 0.5);
-                  return r > 0.22 && r < 0.34;
-              },
-              [](const CellCoord&, const Point& u) { return smoothField(u); });
+    fillDepth(
+        shell, 4,
+        [](const Point& u) {
+            const double r = std::hypot(u[0] - 0.5, u[1] - 0.5, u[2] - 0.5);
+            return r > 0.22 && r < 0.34;
+        },
+        [](const CellCoord&, const Point& u) { return smoothField(u); });
     refineRandomly(shell, rng, 250, 0.1, 0.9, 3);
     for (const Model* m : {&full, &fullRandom, &shell}) {
         const char* name = m == &full ? "full" : m == &shell ? "shell" : "full_random";
@@ -499,8 +502,8 @@ struct RefinementFigures {
 // coverage 1) nothing may change. Beside them the look-up is (N + E_c) / (D + E_a) against N / D,
 // E the children's added coverage times their colour: a convex combination of the old value
 // and the children's colours, so the change is at most the distance to the farthest child.
-RefinementFigures checkRefinement(const Model& m, Filter f, std::mt19937& rng, int trials,
-                                  double lo, double hi, bool expectFullCoverage) {
+RefinementFigures checkRefinement(const Model& m, Filter f, std::mt19937& rng, int trials, double lo, double hi,
+                                  bool expectFullCoverage) {
     const int n = order(f);
     const Octree before = buildTree(m);
     const OctreeAccess accessBefore(before);
@@ -550,8 +553,8 @@ RefinementFigures checkRefinement(const Model& m, Filter f, std::mt19937& rng, i
 TEST(LookupInvariants, RefinementChangesNoLookupAwayFromEmptyCells) {
     std::mt19937 rng(41);
     Model m(f32(3), RootCube{{1.0, 2.0, 3.0}, 0.5}, 7);
-    fillDepth(m, 4, [](const Point&) { return true; },
-              [&](const CellCoord&, const Point&) { return randomColor(rng); });
+    fillDepth(
+        m, 4, [](const Point&) { return true; }, [&](const CellCoord&, const Point&) { return randomColor(rng); });
     refineRandomly(m, rng, 300, 0.25, 0.75, 3);
     for (Filter f : {Filter::Smooth, Filter::Quartic}) {
         SCOPED_TRACE(toString(f));
@@ -570,9 +573,8 @@ TEST(LookupInvariants, RefinementBesideEmptyCellsIsBoundedAndMeasured) {
     };
     for (const bool smooth : {true, false}) {
         Model m(f32(3), RootCube{{0.0, 0.0, 0.0}, 1.0}, 7);
-        fillDepth(m, 4, inShell, [&](const CellCoord&, const Point& u) {
-            return smooth ? smoothField(u) : randomColor(rng);
-        });
+        fillDepth(m, 4, inShell,
+                  [&](const CellCoord&, const Point& u) { return smooth ? smoothField(u) : randomColor(rng); });
         refineRandomly(m, rng, 150, 0.1, 0.9, 3);
         for (Filter f : {Filter::Smooth, Filter::Quartic}) {
             SCOPED_TRACE(std::string(smooth ? "smooth field " : "random colours ") + toString(f));
@@ -590,12 +592,13 @@ TEST(LookupInvariants, RefinementBesideEmptyCellsIsBoundedAndMeasured) {
 
 Model shellModel(std::mt19937& rng) {
     Model m(srgb8(), RootCube{{-0.5, -0.5, -0.5}, 1.0}, 7);
-    fillDepth(m, 4,
-              [](const Point& u) {
-                  const double r = std::hypot(u[0] - 0.5, u[1] - 0.5, u[2] - 0.5);
-                  return r > 0.2 && r < 0.3;
-              },
-              [&](const CellCoord&, const Point&) { return randomColor(rng); });
+    fillDepth(
+        m, 4,
+        [](const Point& u) {
+            const double r = std::hypot(u[0] - 0.5, u[1] - 0.5, u[2] - 0.5);
+            return r > 0.2 && r < 0.3;
+        },
+        [&](const CellCoord&, const Point&) { return randomColor(rng); });
     refineRandomly(m, rng, 200, 0.0, 1.0, 3);
     return m;
 }
@@ -705,15 +708,14 @@ TEST(LookupInvariants, BatchEqualsSingleLookupsForAnyThreadCount) {
 TEST(LookupInvariants, PointsOutsideTheRootCubeHaveNoColour) {
     std::mt19937 rng(71);
     Model m(f32(2), RootCube{{-1.0, -1.0, -1.0}, 2.0}, 5);
-    fillDepth(m, 3, [](const Point&) { return true; },
-              [&](const CellCoord&, const Point&) { return randomColor(rng); });
+    fillDepth(
+        m, 3, [](const Point&) { return true; }, [&](const CellCoord&, const Point&) { return randomColor(rng); });
     const Octree tree = buildTree(m);
     const OctreeAccess access(tree);
     Sampler sampler(access);
     const double inf = std::numeric_limits<double>::infinity();
-    std::vector<Point> outside = {{-1.0 - 1e-9, 0, 0}, {1.0 + 1e-9, 0, 0}, {0, -1.5, 0},
-                                  {0, 0, 7.0},         {inf, 0, 0},        {0, -inf, 0},
-                                  {0, 0, kNaN},        {1e300, 1e300, 1e300}};
+    std::vector<Point> outside = {{-1.0 - 1e-9, 0, 0}, {1.0 + 1e-9, 0, 0}, {0, -1.5, 0}, {0, 0, 7.0},
+                                  {inf, 0, 0},         {0, -inf, 0},       {0, 0, kNaN}, {1e300, 1e300, 1e300}};
     // Random points beyond one face, anywhere along the others.
     for (int s = 0; s < 200; ++s) {
         Point p = randomIn(rng, m.root(), 0.0, 1.0);
@@ -752,12 +754,13 @@ private:
 TEST(LookupInvariants, UniformDepthShortcutEqualsTheGeneralDescentBitForBit) {
     std::mt19937 rng(73);
     Model m(srgb8(), RootCube{{-0.5, -0.5, -0.5}, 1.0}, 6);
-    fillDepth(m, 6,
-              [](const Point& u) {
-                  const double r = std::hypot(u[0] - 0.5, u[1] - 0.5, u[2] - 0.5);
-                  return r > 0.3 && r < 0.33;
-              },
-              [&](const CellCoord&, const Point&) { return randomColor(rng); });
+    fillDepth(
+        m, 6,
+        [](const Point& u) {
+            const double r = std::hypot(u[0] - 0.5, u[1] - 0.5, u[2] - 0.5);
+            return r > 0.3 && r < 0.33;
+        },
+        [&](const CellCoord&, const Point&) { return randomColor(rng); });
     const Octree tree = buildTree(m);
     const OctreeAccess shortcut(tree);
     ASSERT_EQ(shortcut.info().leafDepth, 6);
@@ -770,7 +773,7 @@ TEST(LookupInvariants, UniformDepthShortcutEqualsTheGeneralDescentBitForBit) {
         for (const Point& p : walk) {
             const std::vector<float> x = look(a, p, f), y = look(b, p, f);
             ASSERT_EQ(std::memcmp(x.data(), y.data(), x.size() * sizeof(float)), 0)
-                    << toString(f) << " at " << p[0] << " " << p[1] << " " << p[2];
+                << toString(f) << " at " << p[0] << " " << p[1] << " " << p[2];
             coloured += !std::isnan(x[0]);
         }
         EXPECT_GT(a.stats().levelsReused, a.stats().levelsComputed);

@@ -32,8 +32,7 @@ using Color = std::array<double, 4>;
 inline double cardinalBSpline(int order, double x) {
     if (x < 0.0 || x >= double(order)) return 0.0;
     if (order == 1) return 1.0;
-    return (x * cardinalBSpline(order - 1, x) + (order - x) * cardinalBSpline(order - 1, x - 1.0)) /
-           (order - 1);
+    return (x * cardinalBSpline(order - 1, x) + (order - x) * cardinalBSpline(order - 1, x - 1.0)) / (order - 1);
 }
 
 /// Per axis, the weights of cells c - h .. c + h (n = 2h + 1 cells) at position
@@ -56,9 +55,7 @@ inline double refinementMask(int n, int j) {
 
 /// Weight of parent P in child m (one axis), from the mask: the child's basis is
 /// B(2x - (m - h)), the parent's B(x - (P - h)).
-inline double childWeight(int n, int64_t m, int64_t parent) {
-    return refinementMask(n, int(m + n / 2 - 2 * parent));
-}
+inline double childWeight(int n, int64_t m, int64_t parent) { return refinementMask(n, int(m + n / 2 - 2 * parent)); }
 
 inline int64_t floorDiv2(int64_t m) { return m >= 0 ? m / 2 : -((-m + 1) / 2); }
 
@@ -70,7 +67,7 @@ struct CellValue {
 
 /// What a look-up gives, in double precision.
 struct Lookup {
-    Color value{};    ///< NaN where coverage is 0
+    Color value{};  ///< NaN where coverage is 0
     double coverage = 0.0;
     int depth = -1;  ///< stopping depth; -1 outside the root cube
 };

@@ -19,7 +19,7 @@ Octree randomTree(uint32_t seed, const ChannelLayout& layout, int maxDepth) {
         const int depth = a.nextDepth();
         uint8_t child = uint8_t(rng() | 1u);
         uint8_t leaf = depth + 1 >= maxDepth ? child : uint8_t(child & rng());
-        if (depth == 0) leaf &= 0x0f;  // keep some nodes below the root
+        if (depth == 0) leaf &= 0x0f;                          // keep some nodes below the root
         if (depth >= 3) leaf |= uint8_t(child & (child - 1));  // below depth 3, one path goes on
         for (auto& v : values) v = uint8_t(rng());
         const bool held = rng() % 3 == 0, mip = rng() % 2 == 0;
@@ -83,9 +83,12 @@ TEST_P(OctRoundTrip, ReadGivesTheIdenticalTreeAndWritingAgainTheIdenticalBytes) 
 INSTANTIATE_TEST_SUITE_P(Layouts, OctRoundTrip,
                          ::testing::Values(LayoutCase{{3, SampleType::U8, ColorSpace::Srgb, Role::BaseColor, false}, 6},
                                            LayoutCase{{4, SampleType::U16, ColorSpace::Srgb, Role::BaseColor, true}, 5},
-                                           LayoutCase{{1, SampleType::F16, ColorSpace::Data, Role::Occlusion, false}, 4},
-                                           LayoutCase{{2, SampleType::F32, ColorSpace::Linear, Role::Emissive, true}, 3},
-                                           LayoutCase{{3, SampleType::U8, ColorSpace::Srgb, Role::BaseColor, false}, 20}));
+                                           LayoutCase{{1, SampleType::F16, ColorSpace::Data, Role::Occlusion, false},
+                                                      4},
+                                           LayoutCase{{2, SampleType::F32, ColorSpace::Linear, Role::Emissive, true},
+                                                      3},
+                                           LayoutCase{{3, SampleType::U8, ColorSpace::Srgb, Role::BaseColor, false},
+                                                      20}));
 
 TEST(OctFile, MetadataIsCanonicalAndCarriesTheLayout) {
     const Octree tree = randomTree(3, ChannelLayout{}, 4);
@@ -224,8 +227,7 @@ TEST(OctFile, WriterRefusesWhatNoReaderWouldAccept) {
     five.channels = 5;
     EXPECT_EQ(writeOct(out, Octree(five, RootCube{}, 4), "{}").code(), Errc::InvalidArgument);
     EXPECT_EQ(writeOct(out, Octree(ChannelLayout{}, RootCube{}, 21), "{}").code(), Errc::InvalidArgument);
-    EXPECT_EQ(writeOct(out, Octree(ChannelLayout{}, RootCube{{0, 0, 0}, -1.0}, 4), "{}").code(),
-              Errc::InvalidArgument);
+    EXPECT_EQ(writeOct(out, Octree(ChannelLayout{}, RootCube{{0, 0, 0}, -1.0}, 4), "{}").code(), Errc::InvalidArgument);
     EXPECT_EQ(writeOct(out, Octree(ChannelLayout{}, RootCube{{1e308, 0, 0}, 1e308}, 4), "{}").code(),
               Errc::InvalidArgument);
     const std::string deep = std::string(100, '[') + std::string(100, ']');

@@ -22,10 +22,9 @@ namespace octex {
 namespace {
 
 // Header and index offsets of SPEC.md §3 and §6.
-constexpr size_t kOffVersionMajor = 8, kOffHeaderSize = 12, kOffNodeCount = 56, kOffLeafCount = 64,
-                 kOffHeldCount = 72, kOffMipCount = 80, kOffTileCount = 88, kOffMetadataBytes = 92,
-                 kOffIndexOffset = 96, kOffTilesOffset = 104, kOffTilesBytes = 112, kHeaderSize = 128,
-                 kEntry = 32;
+constexpr size_t kOffVersionMajor = 8, kOffHeaderSize = 12, kOffNodeCount = 56, kOffLeafCount = 64, kOffHeldCount = 72,
+                 kOffMipCount = 80, kOffTileCount = 88, kOffMetadataBytes = 92, kOffIndexOffset = 96,
+                 kOffTilesOffset = 104, kOffTilesBytes = 112, kHeaderSize = 128, kEntry = 32;
 
 uint64_t get64(const std::vector<uint8_t>& b, size_t at) {
     uint64_t v = 0;
@@ -130,9 +129,12 @@ TEST_P(OctrRoundTrip, UnpackGivesTheTreeWithItsMipValuesAtEveryTileDepth) {
 INSTANTIATE_TEST_SUITE_P(Layouts, OctrRoundTrip,
                          ::testing::Values(LayoutCase{{3, SampleType::U8, ColorSpace::Srgb, Role::BaseColor, false}, 6},
                                            LayoutCase{{4, SampleType::U16, ColorSpace::Srgb, Role::BaseColor, true}, 5},
-                                           LayoutCase{{1, SampleType::F16, ColorSpace::Data, Role::Occlusion, false}, 4},
-                                           LayoutCase{{2, SampleType::F32, ColorSpace::Linear, Role::Emissive, true}, 2},
-                                           LayoutCase{{3, SampleType::U8, ColorSpace::Srgb, Role::BaseColor, false}, 20}));
+                                           LayoutCase{{1, SampleType::F16, ColorSpace::Data, Role::Occlusion, false},
+                                                      4},
+                                           LayoutCase{{2, SampleType::F32, ColorSpace::Linear, Role::Emissive, true},
+                                                      2},
+                                           LayoutCase{{3, SampleType::U8, ColorSpace::Srgb, Role::BaseColor, false},
+                                                      20}));
 
 TEST(OctrFile, AnEmptyTextureRoundTrips) {
     Octree tree(ChannelLayout{}, RootCube{}, 3);
@@ -391,11 +393,15 @@ TEST(OctrFile, TheLeafDepthAndHeldValuePromisesAreStoredAndHeld) {
 TEST(OctrFile, AbsurdCountsFailCleanlyWithoutHugeAllocations) {
     const auto bytes = pack(randomTree(5, ChannelLayout{}, 4), 2);
     // Header fields set to all ones (the checksum fixed, so only the field lies).
-    for (const auto& [at, size] : std::vector<std::pair<size_t, int>>{{kOffNodeCount, 8}, {kOffLeafCount, 8},
-                                                                       {kOffHeldCount, 8}, {kOffMipCount, 8},
-                                                                       {kOffTileCount, 4}, {kOffMetadataBytes, 4},
-                                                                       {kOffIndexOffset, 8}, {kOffTilesOffset, 8},
-                                                                       {kOffTilesBytes, 8}}) {
+    for (const auto& [at, size] : std::vector<std::pair<size_t, int>>{{kOffNodeCount, 8},
+                                                                      {kOffLeafCount, 8},
+                                                                      {kOffHeldCount, 8},
+                                                                      {kOffMipCount, 8},
+                                                                      {kOffTileCount, 4},
+                                                                      {kOffMetadataBytes, 4},
+                                                                      {kOffIndexOffset, 8},
+                                                                      {kOffTilesOffset, 8},
+                                                                      {kOffTilesBytes, 8}}) {
         auto bad = bytes;
         put(bad, at, ~uint64_t(0), size);
         fixDirectory(bad, get64(bytes, kOffTilesOffset));

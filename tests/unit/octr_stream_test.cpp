@@ -111,8 +111,7 @@ TEST(OctrStream, AFileReadFromAStreamEqualsTheSameBytesInMemory) {
     // A truncated stream and a .oct are refused as fromBytes() refuses them.
     std::vector<uint8_t> cut(real.begin(), real.end() - 5);
     MemoryInputStream truncated(cut, "<stdin>");
-    EXPECT_EQ(OctrFile::read(truncated).status().message(),
-              OctrFile::fromBytes(cut, "<stdin>").status().message());
+    EXPECT_EQ(OctrFile::read(truncated).status().message(), OctrFile::fromBytes(cut, "<stdin>").status().message());
 }
 
 // A pipe endlessly fed with `fill` after `prefix`, as `cat /dev/zero | tool`.

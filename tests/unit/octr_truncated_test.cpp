@@ -33,8 +33,8 @@ std::string writeShell(const ScratchDir& dir) {
     o.tileDepth = 2;
     EXPECT_TRUE(writeOctr(out, tree, "{}", o));
     const std::string path = dir.file("shell.octr");
-    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(out.bytes().data()),
-                                                std::streamsize(out.bytes().size()));
+    std::ofstream(path, std::ios::binary)
+        .write(reinterpret_cast<const char*>(out.bytes().data()), std::streamsize(out.bytes().size()));
     return path;
 }
 
@@ -99,7 +99,8 @@ TEST(OctrTruncated, TilesInTheCacheStillAnswerAndRewrittenTilesFailTheirChecksum
     std::vector<float> before(points.size() * 4);
     {
         Sampler sampler(f);
-        for (size_t i = 0; i < points.size(); ++i) ASSERT_TRUE(sampler.sample(points[i], Filter::Nearest, &before[4 * i]));
+        for (size_t i = 0; i < points.size(); ++i)
+            ASSERT_TRUE(sampler.sample(points[i], Filter::Nearest, &before[4 * i]));
     }
     const uint64_t loaded = f.cacheStats().tilesLoaded;
     ASSERT_GT(loaded, 0u);

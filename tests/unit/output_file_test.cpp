@@ -1,7 +1,7 @@
 // OutputFile (formats/include/octex/output_file.h): complete or absent, links
 // followed, devices and FIFOs written in place, temporaries a signal handler removes.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
 

@@ -409,12 +409,10 @@ TEST(Rasterize, DegenerateAndNonFiniteTrianglesAreSkipped) {
 TEST(Rasterize, RejectsBadArguments) {
     const FunctionColorSource colour([](const SurfaceSample&, float* out) { out[0] = 0.5f; });
     const Tri good{{{0.1, 0.1, 0.1}, {0.4, 0.1, 0.1}, {0.1, 0.4, 0.1}}};
-    EXPECT_EQ(rasterizeSurface(unitInput({good}, 0, &colour, linearF32(1)), {}).status().code(),
-              Errc::InvalidArgument);
+    EXPECT_EQ(rasterizeSurface(unitInput({good}, 0, &colour, linearF32(1)), {}).status().code(), Errc::InvalidArgument);
     EXPECT_EQ(rasterizeSurface(unitInput({good}, 21, &colour, linearF32(1)), {}).status().code(),
               Errc::InvalidArgument);
-    EXPECT_EQ(rasterizeSurface(unitInput({good}, 3, nullptr, linearF32(1)), {}).status().code(),
-              Errc::InvalidArgument);
+    EXPECT_EQ(rasterizeSurface(unitInput({good}, 3, nullptr, linearF32(1)), {}).status().code(), Errc::InvalidArgument);
     RasterInput in = unitInput({good}, 3, &colour, linearF32(1));
     in.cornerUvs.resize(2);
     EXPECT_EQ(rasterizeSurface(in, {}).status().code(), Errc::InvalidArgument);

@@ -126,8 +126,7 @@ TEST(RenderHostile, ACameraTooFarForFloatRaysToResolveTheModelIsRefused) {
     ASSERT_FALSE(far);
     EXPECT_EQ(far.code(), Errc::InvalidArgument);
     expectOneLineNaming(far, "model's size");
-    EXPECT_EQ(unit->render(lookingAtOrigin({0, 0, 1e11}), FlatShader(), {}).status().code(),
-              Errc::InvalidArgument);
+    EXPECT_EQ(unit->render(lookingAtOrigin({0, 0, 1e11}), FlatShader(), {}).status().code(), Errc::InvalidArgument);
     // 1e5 away (floats 0.0078 apart) is fine, and so is the same distance from a larger model.
     EXPECT_TRUE(unit->checkCamera(lookingAtOrigin({0, 0, 1e5})));
     const Result<RenderScene> large = RenderScene::build({square(1e5, 0.0)});
@@ -157,7 +156,8 @@ TEST(RenderHostile, EveryCameraTheChecksAcceptRendersAndNoneAborts) {
         c.target = {wild(rng), wild(rng), wild(rng)};
         c.up = {wild(rng), wild(rng), wild(rng)};
         if (n % 5 == 0)  // up (nearly) parallel to the view
-            for (int a = 0; a < 3; ++a) c.up[size_t(a)] = (c.target[size_t(a)] - c.position[size_t(a)]) * (1 + 1e-6 * a);
+            for (int a = 0; a < 3; ++a)
+                c.up[size_t(a)] = (c.target[size_t(a)] - c.position[size_t(a)]) * (1 + 1e-6 * a);
         c.yfovDeg = n % 7 == 0 ? std::ldexp(1.0, -int(rng() % 1000)) : 180.0 * double(rng() >> 11) * 0x1p-53;
         c.width = 1 + int(rng() % 6);
         c.height = 1 + int(rng() % 6);

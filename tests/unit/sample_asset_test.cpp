@@ -386,10 +386,12 @@ TEST(SampleAsset, MapHasSharpAndSmoothContent) {
             if ((a[0] | a[1] | a[2]) == 0 || (b[0] | b[1] | b[2]) == 0) continue;
             int d = 0;
             for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(a[c]) - int(b[c])));
-            if (d >= 60) ++sharp;
-            else if (d >= 1 && d <= 3) ++smooth;
+            if (d >= 60)
+                ++sharp;
+            else if (d >= 1 && d <= 3)
+                ++smooth;
         }
-    EXPECT_GT(sharp, 1000u);   // checker edges
+    EXPECT_GT(sharp, 1000u);    // checker edges
     EXPECT_GT(smooth, 10000u);  // gradients
     EXPECT_GT(colours.size(), 5000u);
 }
@@ -399,8 +401,7 @@ TEST(SampleAsset, IsDeterministic) {
         SCOPED_TRACE(describe(o));
         const SampleAsset a = make(o), b = make(o);
         auto sameBytes = [](const auto& x, const auto& y) {
-            return x.size() == y.size() &&
-                   (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
+            return x.size() == y.size() && (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
         };
         EXPECT_TRUE(sameBytes(a.mesh.positions, b.mesh.positions));
         EXPECT_TRUE(sameBytes(a.mesh.normals, b.mesh.normals));

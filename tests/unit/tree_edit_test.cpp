@@ -51,7 +51,8 @@ Octree fullTree(int depth, uint32_t seed) {
     std::vector<LeafSample> leaves;
     for (uint32_t k = 0; k < n; ++k)
         for (uint32_t j = 0; j < n; ++j)
-            for (uint32_t i = 0; i < n; ++i) leaves.push_back(leafOf(kLinear, {depth, i, j, k}, {u(rng), u(rng), u(rng)}));
+            for (uint32_t i = 0; i < n; ++i)
+                leaves.push_back(leafOf(kLinear, {depth, i, j, k}, {u(rng), u(rng), u(rng)}));
     return build(kLinear, depth + 2, leaves);
 }
 
@@ -121,8 +122,8 @@ TEST(TreeEdit, RebuildOfOwnLeavesAndNodeValuesIsEqual) {
         Octree t = mixedTree(seed);
         computeMipValues(t);
         t.setNormalFlags(Octree::kRoot, kNormalPosX);  // not the OR of the leaves below: carried as it is
-        const Octree r = valueOf(rebuildOctree(t.layout(), t.root(), t.maxDepth(), collectLeaves(t),
-                                               collectNodeValues(t)));
+        const Octree r =
+            valueOf(rebuildOctree(t.layout(), t.root(), t.maxDepth(), collectLeaves(t), collectNodeValues(t)));
         EXPECT_EQ(r, t) << seed;
     }
 }
@@ -159,7 +160,8 @@ TEST(TreeEdit, FilterAlwaysTrueIsIdentity) {
         computeMipValues(t);
         EXPECT_EQ(valueOf(filterOctree(t, [](const CellCoord&, const uint8_t*) { return true; })), t) << seed;
         const std::vector<LeafSample> leaves = collectLeaves(t);
-        const std::vector<LeafSample> kept = filterLeaves(leaves, [](const CellCoord&, const uint8_t*) { return true; });
+        const std::vector<LeafSample> kept =
+            filterLeaves(leaves, [](const CellCoord&, const uint8_t*) { return true; });
         ASSERT_EQ(kept.size(), leaves.size());
         for (size_t n = 0; n < kept.size(); ++n) {
             EXPECT_EQ(kept[n].cell, leaves[n].cell);
@@ -281,12 +283,13 @@ TEST(TreeEdit, RefineKeepsLookupsAtAnyMixOfDepths) {
 
 TEST(TreeEdit, RefineRefusesWhatIsNotARefinableLeaf) {
     const Octree t = mixedTree(2);
-    const Octree full = fullTree(2, 1);  // max depth 4
+    const Octree full = fullTree(2, 1);                                                             // max depth 4
     EXPECT_EQ(refineLeaves(full, {CellCoord{1, 0, 0, 0}}).status().code(), Errc::InvalidArgument);  // a node
     EXPECT_EQ(refineLeaves(full, {CellCoord{3, 0, 0, 0}}).status().code(), Errc::InvalidArgument);  // inside a leaf
     EXPECT_EQ(refineLeaves(full, {CellCoord{2, 4, 0, 0}}).status().code(), Errc::InvalidArgument);  // no cell
     EXPECT_EQ(refineLeaves(full, {CellCoord{-1, 0, 0, 0}}).status().code(), Errc::InvalidArgument);
-    const Octree deep = valueOf(refineLeaves(valueOf(refineLeaves(full, {CellCoord{2, 1, 1, 1}})), {CellCoord{3, 2, 2, 2}}));
+    const Octree deep =
+        valueOf(refineLeaves(valueOf(refineLeaves(full, {CellCoord{2, 1, 1, 1}})), {CellCoord{3, 2, 2, 2}}));
     EXPECT_EQ(refineLeaves(deep, {CellCoord{4, 4, 4, 4}}).status().code(), Errc::InvalidArgument);  // max depth
     std::vector<CellCoord> none;
     EXPECT_EQ(valueOf(refineLeaves(t, none)), t);
@@ -310,8 +313,9 @@ TEST(TreeEdit, MergePrecedence) {
     // over: the same cell as one of under's leaves, a depth-1 leaf over under's
     // octant 7, and a depth-3 leaf inside under's depth-1 leaf.
     const CellCoord same{2, 1, 0, 0}, coarse{1, 1, 1, 1}, fine{3, 5, 0, 0};
-    Octree over = build(L, 4, {leafOf(L, same, {1, 0, 0}, kNormalNegX), leafOf(L, coarse, {0, 1, 0}, kNormalNegX),
-                               leafOf(L, fine, {0, 0, 1}, kNormalNegX)});
+    Octree over = build(L, 4,
+                        {leafOf(L, same, {1, 0, 0}, kNormalNegX), leafOf(L, coarse, {0, 1, 0}, kNormalNegX),
+                         leafOf(L, fine, {0, 0, 1}, kNormalNegX)});
     over.setHeldValue(over.locate(CellCoord{1, 0, 0, 0}).node, dark);
     const Octree m = valueOf(mergeOctrees(under, over));
 
@@ -365,7 +369,8 @@ TEST(TreeEdit, MergeOfDisjointHalvesIsTheWhole) {
                 return (u >> (c.depth - 1)) == 0;
             };
             const Octree a = valueOf(filterOctree(whole, low));
-            const Octree b = valueOf(filterOctree(whole, [&](const CellCoord& c, const uint8_t* v) { return !low(c, v); }));
+            const Octree b =
+                valueOf(filterOctree(whole, [&](const CellCoord& c, const uint8_t* v) { return !low(c, v); }));
             EXPECT_EQ(valueOf(mergeOctrees(a, b)), whole) << seed << " axis " << axis;
             EXPECT_EQ(valueOf(mergeOctrees(b, a)), whole) << seed << " axis " << axis;
         }

@@ -176,9 +176,9 @@ CheckResult checkAgainstMaps(const GltfScene& scene, GltfMapRole role, int depth
 
     Rng rng{0x5eed0c7e};
     for (int n = 0; n < points; ++n) {
-        const size_t pick = size_t(std::lower_bound(cumulativeArea.begin(), cumulativeArea.end(),
-                                                    rng.next() * totalArea) -
-                                   cumulativeArea.begin());
+        const size_t pick =
+            size_t(std::lower_bound(cumulativeArea.begin(), cumulativeArea.end(), rng.next() * totalArea) -
+                   cumulativeArea.begin());
         const Tri& t = tris[candidates[std::min(pick, candidates.size() - 1)]];
         const Source& src = sources[t.prim];
         // A uniform interior point (barycentric).
@@ -303,8 +303,8 @@ CheckResult checkAgainstMaps(const GltfScene& scene, GltfMapRole role, int depth
                 r.firstDisagreement += " " + std::to_string(encoded(layout, c, cell[c]) * 255.0f);
             r.firstDisagreement += ", map";
             for (int c = 0; c < layout.channels; ++c)
-                r.firstDisagreement += " [" + std::to_string(lo[size_t(c)] * 255.0f) + ", " +
-                                       std::to_string(hi[size_t(c)] * 255.0f) + "]";
+                r.firstDisagreement +=
+                    " [" + std::to_string(lo[size_t(c)] * 255.0f) + ", " + std::to_string(hi[size_t(c)] * 255.0f) + "]";
         }
     }
     return r;
@@ -320,10 +320,10 @@ void expectAgreement(const CheckResult& r, int minEligible, double share = 0.98)
               << " agree\n";
 }
 
-#define LOAD_OR_SKIP(var, name)                                                  \
+#define LOAD_OR_SKIP(var, name)                                                 \
     if (!fs::exists(assetPath(name))) GTEST_SKIP() << "no " << assetPath(name); \
-    Result<GltfScene> var##_r = loadGltfScene(assetPath(name));                  \
-    ASSERT_TRUE(var##_r.isOk()) << var##_r.status().message();                   \
+    Result<GltfScene> var##_r = loadGltfScene(assetPath(name));                 \
+    ASSERT_TRUE(var##_r.isOk()) << var##_r.status().message();                  \
     const GltfScene& var = var##_r.value()
 
 TEST(UvBakeMaps, SampleAsset) {
@@ -368,8 +368,8 @@ TEST(UvBakeMaps, MultiUvSecondSet) {
     LOAD_OR_SKIP(scene, "MultiUVTest");
     // Whichever role reads TEXCOORD_1.
     std::optional<GltfMapRole> role;
-    for (GltfMapRole candidate : {GltfMapRole::BaseColor, GltfMapRole::Emissive, GltfMapRole::MetallicRoughness,
-                                  GltfMapRole::Occlusion})
+    for (GltfMapRole candidate :
+         {GltfMapRole::BaseColor, GltfMapRole::Emissive, GltfMapRole::MetallicRoughness, GltfMapRole::Occlusion})
         for (const auto& m : scene.materials)
             if (const GltfTextureRef* ref = m.map(candidate); ref && ref->uvSet() == 1 && !role) role = candidate;
     ASSERT_TRUE(role.has_value()) << "no map on TEXCOORD_1";

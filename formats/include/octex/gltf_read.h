@@ -19,7 +19,7 @@
 namespace octex {
 
 /// glTF sampler wrap modes (the glTF / OpenGL enum values).
-inline constexpr int kGltfWrapRepeat = 10497;          ///< the glTF default
+inline constexpr int kGltfWrapRepeat = 10497;  ///< the glTF default
 inline constexpr int kGltfWrapClampToEdge = 33071;
 inline constexpr int kGltfWrapMirroredRepeat = 33648;
 
@@ -47,8 +47,8 @@ struct GltfTextureRef {
     /// mimeType says what it is. The file is not checked for existence here.
     std::string imagePath;
     std::vector<uint8_t> encodedBytes;
-    std::string mimeType;  ///< as the file says ("image/png", ...); may be empty for a file URI
-    int texCoord = 0;      ///< the TextureInfo's texCoord (see uvSet())
+    std::string mimeType;         ///< as the file says ("image/png", ...); may be empty for a file URI
+    int texCoord = 0;             ///< the TextureInfo's texCoord (see uvSet())
     int wrapS = kGltfWrapRepeat;  ///< the sampler's wrap modes (REPEAT when no sampler)
     int wrapT = kGltfWrapRepeat;
     std::optional<GltfTextureTransform> transform;  ///< KHR_texture_transform, when present
@@ -89,7 +89,7 @@ struct GltfPrimitive {
     /// uvSets[n] holds TEXCOORD_n (one entry per position, glTF convention,
     /// normalized integer UVs converted to [0, 1]); sets are consecutive from 0.
     std::vector<std::vector<std::array<float, 2>>> uvSets;
-    int material = -1;  ///< index into GltfScene::materials, -1 for none
+    int material = -1;        ///< index into GltfScene::materials, -1 for none
     int meshIndex = -1;       ///< the glTF mesh
     int primitiveIndex = -1;  ///< the primitive within that mesh
     int node = -1;            ///< the node instancing it
@@ -104,10 +104,10 @@ struct GltfPrimitive {
 /// A camera of the file, placed by the node that references it (glTF 2.0
 /// §3.10: it looks down its node's local -Z with +Y up).
 struct GltfCamera {
-    std::string name;  ///< the camera's name, else its node's name (may be empty)
-    int index = -1;    ///< the glTF camera index
-    int node = -1;     ///< the node that references it
-    bool perspective = true;  ///< false: orthographic
+    std::string name;          ///< the camera's name, else its node's name (may be empty)
+    int index = -1;            ///< the glTF camera index
+    int node = -1;             ///< the node that references it
+    bool perspective = true;   ///< false: orthographic
     double yfov = 0.0;         ///< perspective: vertical field of view, radians
     double aspectRatio = 0.0;  ///< perspective: width / height, 0 when the file has none
     double znear = 0.0;
@@ -136,7 +136,7 @@ struct GltfScene {
     /// and .glb buffers are no files. For refusing an output that would
     /// overwrite an input.
     std::vector<std::string> files;
-    Aabb bounds;                          ///< of all primitives' positions (as stored, float)
+    Aabb bounds;  ///< of all primitives' positions (as stored, float)
     /// Primitives not loaded: modes POINTS / LINES / LINE_LOOP / LINE_STRIP, or
     /// a triangle primitive with fewer than three vertices.
     uint64_t skippedPrimitives = 0;

@@ -101,7 +101,6 @@ Result<DecodedMap> readTextureMap(const std::vector<uint8_t>& encoded, const std
 /// readers that decode through another path (oct-render --uv's TextureSystem),
 /// so a bad map is refused the same way everywhere.
 Status checkTextureMap(const std::string& path);
-Status checkTextureMap(const std::vector<uint8_t>& encoded, const std::string& name,
-                       const std::string& mimeType = "");
+Status checkTextureMap(const std::vector<uint8_t>& encoded, const std::string& name, const std::string& mimeType = "");
 
 }  // namespace octex

@@ -94,7 +94,7 @@ struct OctrTileEntry {
     uint32_t storedBytes = 0;   ///< bytes in the file
     uint32_t decodedBytes = 0;  ///< bytes once decoded (= storedBytes when raw)
     OctrTileEncoding encoding = OctrTileEncoding::Raw;
-    uint64_t checksum = 0;      ///< XXH3-64 of the stored bytes
+    uint64_t checksum = 0;  ///< XXH3-64 of the stored bytes
 };
 
 /// What one tile holds, per level from its root down.
@@ -108,9 +108,9 @@ struct OctrTileInfo {
 
 /// The tile cache's counters (tiles 1..N; tile 0 is decoded at open and kept).
 struct OctrCacheStats {
-    uint64_t tilesLoaded = 0;   ///< tiles decoded into the cache
-    uint64_t hits = 0;          ///< requests the cache answered
-    uint64_t evictions = 0;     ///< tiles dropped to stay under the budget
+    uint64_t tilesLoaded = 0;  ///< tiles decoded into the cache
+    uint64_t hits = 0;         ///< requests the cache answered
+    uint64_t evictions = 0;    ///< tiles dropped to stay under the budget
     uint64_t residentTiles = 0;
     uint64_t residentBytes = 0;  ///< decoded bytes of the tiles in the cache
 };
@@ -147,8 +147,7 @@ public:
     static Result<std::unique_ptr<OctrFile>> open(const std::string& path, const OctrReadOptions& options = {});
     /// The same for a file already open (InputFile::open), named by its path;
     /// the OctrFile keeps it. A pipe or device is read whole (read()).
-    static Result<std::unique_ptr<OctrFile>> open(std::unique_ptr<InputFile> file,
-                                                  const OctrReadOptions& options = {});
+    static Result<std::unique_ptr<OctrFile>> open(std::unique_ptr<InputFile> file, const OctrReadOptions& options = {});
     /// Reads a .octr whole from a stream (stdin, a pipe), named by in.name():
     /// the header first, so a stream that is no .octr (or a bad header) is
     /// refused before anything more is read, and LimitExceeded at once when

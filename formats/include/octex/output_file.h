@@ -22,12 +22,12 @@
 // target's extension.
 #pragma once
 
+#include <sys/types.h>
 #include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
-#include <sys/types.h>
 
 #include "octex/status.h"
 #include "octex/stream.h"
@@ -106,8 +106,8 @@ private:
 
     std::FILE* m_file;  // null once closed
     const std::string m_name;
-    const std::string m_target;     // the path after following symbolic links
-    const std::string m_temporary;  // empty: written directly
+    const std::string m_target;             // the path after following symbolic links
+    const std::string m_temporary;          // empty: written directly
     pending_temporaries::Entry* m_pending;  // the temporary's entry in the signal handler's list
     const std::optional<FileIdentity> m_existing;
     uint64_t m_written = 0;

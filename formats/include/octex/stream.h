@@ -48,8 +48,7 @@ Result<size_t> readUpTo(InputStream& in, void* data, size_t n);
 class PrefixedInputStream final : public InputStream {
 public:
     /// `rest` must outlive this stream.
-    PrefixedInputStream(std::vector<uint8_t> prefix, InputStream& rest)
-        : m_prefix(std::move(prefix)), m_rest(rest) {}
+    PrefixedInputStream(std::vector<uint8_t> prefix, InputStream& rest) : m_prefix(std::move(prefix)), m_rest(rest) {}
     Result<size_t> read(void* data, size_t n) override;
     uint64_t bytesRead() const override { return m_read; }
     const std::string& name() const override { return m_rest.name(); }

@@ -25,7 +25,6 @@ namespace octex {
 ///  - InvalidData: a missing map file, one that is not a regular file, or
 ///    one that cannot be decoded (truncated, corrupt, not an image).
 ///  - Io: a map file that cannot be opened or is a directory.
-Result<std::unique_ptr<SurfaceShader>> makeUvShader(const GltfScene& scene,
-                                                    GltfMapRole role = GltfMapRole::BaseColor);
+Result<std::unique_ptr<SurfaceShader>> makeUvShader(const GltfScene& scene, GltfMapRole role = GltfMapRole::BaseColor);
 
 }  // namespace octex

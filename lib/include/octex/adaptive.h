@@ -81,7 +81,7 @@ struct AdaptiveLevel {
 
 struct AdaptiveReport {
     uint64_t leavesBefore = 0, leavesAfter = 0;
-    uint64_t heldValuesAdded = 0;  ///< held values of the result the input did not have
+    uint64_t heldValuesAdded = 0;       ///< held values of the result the input did not have
     std::vector<AdaptiveLevel> levels;  ///< deepest first, only depths with candidates
     uint64_t probes = 0;                ///< probe points inside the root cube
     uint64_t probeChecks = 0;           ///< look-ups run to test merges
@@ -102,7 +102,6 @@ Result<Octree> mergeAdaptive(const Octree& tree, const std::vector<std::array<do
 /// area-weighted centroid of the surface inside it (exact for flat pieces; on
 /// a curved one it lies within the sagitta of the surface), in depth-first
 /// order of the cells. The rasterizer's errors.
-Result<std::vector<std::array<double, 3>>> surfaceCentroids(const BakeInput& input,
-                                                            const OctreeLimits& limits = {});
+Result<std::vector<std::array<double, 3>>> surfaceCentroids(const BakeInput& input, const OctreeLimits& limits = {});
 
 }  // namespace octex

@@ -36,9 +36,7 @@ struct CellCoord {
         const int s = depth - d;
         return {d, i >> s, j >> s, k >> s};
     }
-    bool operator==(const CellCoord& o) const {
-        return depth == o.depth && i == o.i && j == o.j && k == o.k;
-    }
+    bool operator==(const CellCoord& o) const { return depth == o.depth && i == o.i && j == o.j && k == o.k; }
     bool operator!=(const CellCoord& o) const { return !(*this == o); }
 };
 
@@ -84,8 +82,7 @@ struct RootCube {
     /// the largest extent plus one cell of depth `maxDepth` of margin on every
     /// side (at maxDepth 1, where that is impossible, a depth-2 cell). A
     /// degenerate (flat or point) box still gets a positive edge.
-    static RootCube around(const std::array<double, 3>& boxMin, const std::array<double, 3>& boxMax,
-                           int maxDepth);
+    static RootCube around(const std::array<double, 3>& boxMin, const std::array<double, 3>& boxMax, int maxDepth);
 
     /// Edge of a cell at `depth`.
     double cellEdge(int depth) const;

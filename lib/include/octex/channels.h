@@ -57,15 +57,12 @@ struct ChannelLayout {
 
     size_t bytesPerValue() const { return channels * sampleBytes(type); }
     /// Whether channel `c` is decoded with the sRGB curve (colour channel of an sRGB layout).
-    bool isSrgbChannel(int c) const {
-        return space == ColorSpace::Srgb && !(hasAlpha && c == channels - 1);
-    }
+    bool isSrgbChannel(int c) const { return space == ColorSpace::Srgb && !(hasAlpha && c == channels - 1); }
     /// Checks the ranges above; InvalidArgument naming the bad field otherwise.
     Status validate() const;
 
     bool operator==(const ChannelLayout& o) const {
-        return channels == o.channels && type == o.type && space == o.space && role == o.role &&
-               hasAlpha == o.hasAlpha;
+        return channels == o.channels && type == o.type && space == o.space && role == o.role && hasAlpha == o.hasAlpha;
     }
     bool operator!=(const ChannelLayout& o) const { return !(*this == o); }
 };

@@ -36,8 +36,8 @@ struct ImageDiff {
     double psnr = 0.0;      ///< 20 log10(1 / rmse); +infinity when rmse is 0
     double maxError = 0.0;  ///< the largest absolute channel error
     double threshold = kDefaultDiffThreshold;  ///< the threshold the counts below use
-    uint64_t overThreshold = 0;  ///< compared pixels whose largest channel error exceeds `threshold`
-    double overThresholdShare = 0.0;  ///< overThreshold / compared (0 when none compared)
+    uint64_t overThreshold = 0;                ///< compared pixels whose largest channel error exceeds `threshold`
+    double overThresholdShare = 0.0;           ///< overThreshold / compared (0 when none compared)
 };
 
 /// Compares `a` and `b` pixel by pixel over the pixels either covers (alpha > 0

@@ -138,8 +138,8 @@ private:
 
 /// The cells a look-up finished with: its stencil.
 struct Stencil {
-    int size = 0;   ///< N: 3 or 5 (0 before the first look-up or for Nearest)
-    int depth = 0;  ///< the level where the descent stopped
+    int size = 0;                     ///< N: 3 or 5 (0 before the first look-up or for Nearest)
+    int depth = 0;                    ///< the level where the descent stopped
     std::array<int64_t, 3> centre{};  ///< the cell holding the point at that depth
     std::array<double, 3> local{};    ///< the point inside that cell, each in [0, 1]
     /// Per cell, x fastest: the premultiplied linear channels and the coverage.
@@ -202,8 +202,8 @@ struct BatchOptions {
 /// floats each, in the order of the points), in parallel on the oneTBB arena
 /// of the caller. The values do not depend on the number of threads or on
 /// `options`: each look-up is the same as Sampler::sample()'s.
-Status sampleBatch(const TextureAccess& texture, const double* xyz, size_t count, Filter filter,
-                   float* out, const BatchOptions& options = {});
+Status sampleBatch(const TextureAccess& texture, const double* xyz, size_t count, Filter filter, float* out,
+                   const BatchOptions& options = {});
 
 /// Re-encodes linear values (as sample() returns them) into the layout's
 /// colour space, without quantizing: sRGB colour channels get the sRGB

@@ -61,7 +61,9 @@ struct Image {
     Image() = default;
     /// A black image of the given size.
     Image(int w, int h, int c)
-        : width(w), height(h), channels(c),
+        : width(w),
+          height(h),
+          channels(c),
           pixels(static_cast<size_t>(w) * static_cast<size_t>(h) * static_cast<size_t>(c), 0) {}
 
     bool empty() const { return pixels.empty(); }

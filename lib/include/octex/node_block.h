@@ -74,9 +74,7 @@ struct NodeBlock {
         return nodes[n].hasHeld() ? heldValues + size_t(n) * bytesPerValue : nullptr;
     }
     /// The mip value of node n, or nullptr.
-    const uint8_t* mip(uint32_t n) const {
-        return nodes[n].hasMip() ? mipValues + size_t(n) * bytesPerValue : nullptr;
-    }
+    const uint8_t* mip(uint32_t n) const { return nodes[n].hasMip() ? mipValues + size_t(n) * bytesPerValue : nullptr; }
 };
 
 }  // namespace octex

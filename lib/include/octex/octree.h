@@ -64,7 +64,7 @@ struct OctreeStats {
     std::array<uint64_t, kMaxDepth + 1> nodesPerDepth{};
     std::array<uint64_t, kMaxDepth + 1> leavesPerDepth{};
     uint64_t nodes = 0, leaves = 0, heldValues = 0, mipValues = 0;
-    int deepestLeaf = -1;     ///< depth of the deepest leaf, -1 when there are none
+    int deepestLeaf = -1;      ///< depth of the deepest leaf, -1 when there are none
     uint64_t memoryBytes = 0;  ///< Octree::memoryBytes()
 };
 
@@ -80,9 +80,9 @@ public:
     struct Location {
         enum class Kind { Empty, Leaf, Node };
         Kind kind = Kind::Empty;
-        CellCoord cell;   ///< the cell found (may be shallower than asked: a leaf or empty cell above)
+        CellCoord cell;          ///< the cell found (may be shallower than asked: a leaf or empty cell above)
         NodeIndex node = kRoot;  ///< Node: the node itself; Leaf/Empty: the parent node
-        int child = -1;   ///< Leaf/Empty: the child index in the parent; -1 for Node
+        int child = -1;          ///< Leaf/Empty: the child index in the parent; -1 for Node
     };
 
     /// An empty texture: a root node with no children.
@@ -108,9 +108,7 @@ public:
     const uint8_t* heldValue(NodeIndex n) const {
         return hasHeldValue(n) ? &m_heldValues[n * m_bytesPerValue] : nullptr;
     }
-    const uint8_t* mipValue(NodeIndex n) const {
-        return hasMipValue(n) ? &m_mipValues[n * m_bytesPerValue] : nullptr;
-    }
+    const uint8_t* mipValue(NodeIndex n) const { return hasMipValue(n) ? &m_mipValues[n * m_bytesPerValue] : nullptr; }
 
     /// Sets node n's held / mip value (`bytesPerValue()` bytes), allocating the
     /// slot array on first use. Changes no cell, so node numbers stay valid.
@@ -125,13 +123,9 @@ public:
     NodeBlock nodeBlock() const;
 
     /// The node of interior child c of node n. Precondition: bit c of interiorMask(n).
-    NodeIndex childNode(NodeIndex n, int c) const {
-        return m_firstChild[n] + rankBelow(interiorMask(n), c);
-    }
+    NodeIndex childNode(NodeIndex n, int c) const { return m_firstChild[n] + rankBelow(interiorMask(n), c); }
     /// The index of leaf child c of node n. Precondition: bit c of leafMask(n).
-    uint32_t leafIndex(NodeIndex n, int c) const {
-        return m_firstLeaf[n] + rankBelow(leafMask(n), c);
-    }
+    uint32_t leafIndex(NodeIndex n, int c) const { return m_firstLeaf[n] + rankBelow(leafMask(n), c); }
     /// The stored value of a leaf, `bytesPerValue()` bytes.
     const uint8_t* leafValue(uint32_t leaf) const { return &m_leafValues[leaf * m_bytesPerValue]; }
     const uint8_t* leafValue(NodeIndex n, int c) const { return leafValue(leafIndex(n, c)); }
@@ -197,8 +191,7 @@ private:
 /// arrive and never from a count given in advance.
 class OctreeAssembler {
 public:
-    OctreeAssembler(const ChannelLayout& layout, const RootCube& root, int maxDepth,
-                    const OctreeLimits& limits = {});
+    OctreeAssembler(const ChannelLayout& layout, const RootCube& root, int maxDepth, const OctreeLimits& limits = {});
 
     /// The depth of the node the next record describes (0 for the root).
     int nextDepth() const;
@@ -209,8 +202,8 @@ public:
     /// outside the child mask, children below maxDepth, a node with no
     /// children other than the root, a record after the tree is complete,
     /// normal flags outside the six bits); LimitExceeded past the memory limit.
-    Status addNode(uint8_t childMask, uint8_t leafMask, uint8_t normalFlags, const uint8_t* held,
-                   const uint8_t* mip, const uint8_t* leafValues);
+    Status addNode(uint8_t childMask, uint8_t leafMask, uint8_t normalFlags, const uint8_t* held, const uint8_t* mip,
+                   const uint8_t* leafValues);
 
     /// Whether every node announced by a child mask has been added.
     bool complete() const { return m_started && m_pending.empty(); }
@@ -233,7 +226,7 @@ private:
 struct LeafSample {
     CellCoord cell;
     std::array<uint8_t, 16> value{};  ///< the first bytesPerValue() bytes are used
-    uint8_t normalFlags = 0;           ///< ORed into every node above the leaf
+    uint8_t normalFlags = 0;          ///< ORed into every node above the leaf
 };
 
 /// Builds the tree holding exactly these leaves (any order). Nodes get the OR

@@ -44,10 +44,10 @@ namespace octex {
 
 /// One point of the surface where the colour is asked for.
 struct SurfaceSample {
-    uint32_t triangle = 0;                 ///< index into RasterInput::triangles
-    std::array<double, 3> position{};      ///< texture space
-    std::array<double, 3> bary{};          ///< barycentric w.r.t. the triangle's corners
-    std::array<double, 2> uv{};            ///< interpolated corner UVs (0,0 when there are none)
+    uint32_t triangle = 0;             ///< index into RasterInput::triangles
+    std::array<double, 3> position{};  ///< texture space
+    std::array<double, 3> bary{};      ///< barycentric w.r.t. the triangle's corners
+    std::array<double, 2> uv{};        ///< interpolated corner UVs (0,0 when there are none)
 };
 
 /// Where the colour comes from (uv2oct: a texture sampler mapping the UV into
@@ -83,8 +83,8 @@ struct RasterInput {
     std::vector<std::array<std::array<double, 2>, 3>> cornerUvs;
     ChannelLayout layout;
     RootCube root;
-    int depth = 8;                        ///< target depth, 1..kMaxDepth; every leaf is there
-    const ColorSource* color = nullptr;   ///< required
+    int depth = 8;                       ///< target depth, 1..kMaxDepth; every leaf is there
+    const ColorSource* color = nullptr;  ///< required
 };
 
 struct RasterOptions {
@@ -109,7 +109,6 @@ struct RasterReport {
 /// InvalidArgument for a bad layout, root cube, depth, sample counts, a missing
 /// colour source or cornerUvs of the wrong size; LimitExceeded past
 /// options.limits. `report`, when given, is filled in on success.
-Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& options,
-                                RasterReport* report = nullptr);
+Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& options, RasterReport* report = nullptr);
 
 }  // namespace octex

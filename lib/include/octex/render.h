@@ -37,7 +37,7 @@ struct RenderMesh {
 /// What a ray hit.
 struct SurfaceHit {
     uint32_t mesh = 0, triangle = 0;
-    float u = 0, v = 0;  ///< barycentrics: p = (1 - u - v) p0 + u p1 + v p2
+    float u = 0, v = 0;                ///< barycentrics: p = (1 - u - v) p0 + u p1 + v p2
     std::array<double, 3> rest{};      ///< the hit's rest (texture-space) position
     std::array<float, 3> normal{};     ///< unit geometric normal of the posed triangle, facing the ray
     std::array<float, 3> direction{};  ///< the ray's unit direction
@@ -111,8 +111,8 @@ public:
     /// The same scene, camera, shader and options give the same image, whatever
     /// the number of threads. InvalidArgument for a camera checkCamera()
     /// refuses, or bad options.
-    Result<std::vector<float>> render(const Camera& camera, const SurfaceShader& shader,
-                                      const RenderOptions& options, RenderStats* stats = nullptr) const;
+    Result<std::vector<float>> render(const Camera& camera, const SurfaceShader& shader, const RenderOptions& options,
+                                      RenderStats* stats = nullptr) const;
 
 private:
     struct Impl;

@@ -67,7 +67,7 @@ inline Status internalError(std::string message) { return {Errc::Internal, std::
 template <typename T>
 class [[nodiscard]] Result {
 public:
-    Result(T value) : m_value(std::move(value)) {}  // NOLINT: implicit by design
+    Result(T value) : m_value(std::move(value)) {}       // NOLINT: implicit by design
     Result(Status error) : m_value(std::move(error)) {}  // NOLINT: implicit by design
 
     bool isOk() const { return std::holds_alternative<T>(m_value); }
@@ -92,10 +92,10 @@ private:
 }  // namespace octex
 
 /// Returns the Status of `expr` from the enclosing function when it is an error.
-#define OCTEX_RETURN_IF_ERROR(expr)                         \
-    do {                                                    \
-        ::octex::Status octex_status_ = (expr);             \
-        if (!octex_status_.isOk()) return octex_status_;    \
+#define OCTEX_RETURN_IF_ERROR(expr)                      \
+    do {                                                 \
+        ::octex::Status octex_status_ = (expr);          \
+        if (!octex_status_.isOk()) return octex_status_; \
     } while (0)
 
 #define OCTEX_CONCAT_INNER_(a, b) a##b

@@ -54,8 +54,7 @@ private:
 };
 
 /// The first `count` points of SurfaceSampler(meshes, seed).
-std::vector<SurfacePoint> sampleSurfaces(const std::vector<const TriangleMesh*>& meshes, size_t count,
-                                          uint64_t seed);
+std::vector<SurfacePoint> sampleSurfaces(const std::vector<const TriangleMesh*>& meshes, size_t count, uint64_t seed);
 
 /// The positions of sampleSurfaces({&mesh}, count, seed).
 std::vector<std::array<double, 3>> sampleSurface(const TriangleMesh& mesh, size_t count, uint64_t seed);

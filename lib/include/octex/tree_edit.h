@@ -79,8 +79,7 @@ Result<Octree> rebuildOctree(const ChannelLayout& layout, const RootCube& root, 
 /// as they were (flags of the surface dropped stay set, so they still bound
 /// the surface's normals; mip values are not recomputed); the others go.
 /// LimitExceeded past `limits`.
-Result<Octree> filterOctree(const Octree& tree, const LeafPredicate& keep,
-                            const OctreeLimits& limits = {});
+Result<Octree> filterOctree(const Octree& tree, const LeafPredicate& keep, const OctreeLimits& limits = {});
 
 /// The 3×3×3 cells around a cell at its level, as the refinement reads them:
 /// linear colour premultiplied by coverage, and coverage (1 for a value, 0
@@ -141,8 +140,7 @@ float virtualChild(const RefinementNeighbourhood& around, int child, float* out)
 /// DESIGN.md §3 measures. A cell listed twice counts once.
 /// InvalidArgument for a cell that is not a leaf of `tree` or is at
 /// maxDepth(); LimitExceeded past `limits`.
-Result<Octree> refineLeaves(const Octree& tree, const std::vector<CellCoord>& leaves,
-                            const OctreeLimits& limits = {});
+Result<Octree> refineLeaves(const Octree& tree, const std::vector<CellCoord>& leaves, const OctreeLimits& limits = {});
 
 /// `over` merged onto `under` (same layout, root cube and max depth):
 ///  - every leaf of `over` is in the result;

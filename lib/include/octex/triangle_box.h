@@ -26,8 +26,7 @@ namespace octex {
 /// triangles (a segment or a point) are handled: their zero axes never separate
 /// and the remaining axes are the complete set for a segment or a point.
 /// Precondition: finite coordinates, boxMin <= boxMax per axis.
-bool triangleBoxOverlap(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& boxMin,
-                        const Vec3d& boxMax);
+bool triangleBoxOverlap(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& boxMin, const Vec3d& boxMax);
 
 /// One vertex of a clipped polygon: its position and its barycentric
 /// coordinates w.r.t. the original triangle (a, b, c), so that
@@ -43,7 +42,7 @@ struct ClippedPolygon {
     /// A triangle clipped by 6 planes has at most 3 + 6 vertices.
     static constexpr size_t kMaxVertices = 9;
     std::array<ClipVertex, kMaxVertices> vertices{};
-    size_t count = 0;  ///< 0: the triangle misses the box
+    size_t count = 0;   ///< 0: the triangle misses the box
     double area = 0.0;  ///< 0 for a miss or a touching (degenerate) part
 
     bool empty() const { return count == 0; }

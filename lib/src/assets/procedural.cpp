@@ -32,8 +32,7 @@ std::array<float, 3> sphereShellColor(const std::array<double, 3>& p) {
     const bool dark = (int(std::floor(lon / (kPi / 8))) + int(std::floor(lat / (kPi / 8)))) & 1;
     const double scale = brightness * (dark ? 0.55 : 1.0);
     std::array<float, 3> c;
-    for (int a = 0; a < 3; ++a)
-        c[size_t(a)] = float(scale * (0.5 + 0.5 * std::cos(lon - a * 2.0 * kPi / 3.0)));
+    for (int a = 0; a < 3; ++a) c[size_t(a)] = float(scale * (0.5 + 0.5 * std::cos(lon - a * 2.0 * kPi / 3.0)));
     return c;
 }
 

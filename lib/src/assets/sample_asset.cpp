@@ -31,7 +31,9 @@ constexpr std::array<Face, kSampleAssetIslandCount> kFaces{{
     {0, -1, 2, +1, 1, +1},  // -x: z right, y up
 }};
 
-double outerHalfExtent(int axis) { return kSampleAssetInnerHalfExtents[static_cast<size_t>(axis)] + kSampleAssetRadius; }
+double outerHalfExtent(int axis) {
+    return kSampleAssetInnerHalfExtents[static_cast<size_t>(axis)] + kSampleAssetRadius;
+}
 
 /// The atlas: island rectangles and the one scale (UV units per model unit).
 struct Layout {
@@ -145,7 +147,8 @@ int locate(const Vec2& uv, int textureSize) {
     const double g = textureSize > 0 ? sampleAssetGutterTexels(textureSize) / static_cast<double>(textureSize) : 0.0;
     for (size_t f = 0; f < kFaces.size(); ++f) {
         const UvRect& r = layout().rects[f];
-        if (uv[0] >= r.u0 - g && uv[0] <= r.u1 + g && uv[1] >= r.v0 - g && uv[1] <= r.v1 + g) return static_cast<int>(f);
+        if (uv[0] >= r.u0 - g && uv[0] <= r.u1 + g && uv[1] >= r.v0 - g && uv[1] <= r.v1 + g)
+            return static_cast<int>(f);
     }
     return -1;
 }
@@ -241,7 +244,8 @@ Result<SampleAsset> makeSampleAsset(const SampleAssetOptions& options) {
                 Vec3 n{};
                 Vec3 pos = surfacePoint(p, &n);
                 Vec2 uv = uvOf(f, p);
-                mesh.positions.push_back({static_cast<float>(pos[0]), static_cast<float>(pos[1]), static_cast<float>(pos[2])});
+                mesh.positions.push_back({static_cast<float>(pos[0]), static_cast<float>(pos[1]),
+                                          static_cast<float>(pos[2])});
                 mesh.normals.push_back({static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2])});
                 mesh.uvs.push_back({static_cast<float>(uv[0]), static_cast<float>(uv[1])});
             }
@@ -263,7 +267,8 @@ Result<SampleAsset> makeSampleAsset(const SampleAssetOptions& options) {
             Vec2 uv{(x + 0.5) / size, (y + 0.5) / size};
             int f = locate(uv, size);
             if (f < 0) continue;  // stays black
-            std::array<uint8_t, 3> c = sampleAssetColor8(surfacePoint(outerPointOf(static_cast<size_t>(f), uv), nullptr));
+            std::array<uint8_t, 3> c =
+                sampleAssetColor8(surfacePoint(outerPointOf(static_cast<size_t>(f), uv), nullptr));
             uint8_t* px = asset.baseColor.texel(x, y);
             px[0] = c[0];
             px[1] = c[1];

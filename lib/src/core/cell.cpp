@@ -39,9 +39,7 @@ void mortonDecode(uint64_t code, uint32_t& i, uint32_t& j, uint32_t& k) {
     k = compactBits(code >> 2);
 }
 
-uint64_t cellKey(const CellCoord& c) {
-    return (uint64_t(1) << (3 * c.depth)) | mortonEncode(c.i, c.j, c.k);
-}
+uint64_t cellKey(const CellCoord& c) { return (uint64_t(1) << (3 * c.depth)) | mortonEncode(c.i, c.j, c.k); }
 
 CellCoord cellFromKey(uint64_t key) {
     CellCoord c;
@@ -69,8 +67,7 @@ std::optional<CellCoord> offsetCell(const CellCoord& c, int dx, int dy, int dz) 
     return CellCoord{c.depth, uint32_t(i), uint32_t(j), uint32_t(k)};
 }
 
-RootCube RootCube::around(const std::array<double, 3>& boxMin, const std::array<double, 3>& boxMax,
-                          int maxDepth) {
+RootCube RootCube::around(const std::array<double, 3>& boxMin, const std::array<double, 3>& boxMax, int maxDepth) {
     double extent = 0.0;
     for (int a = 0; a < 3; ++a) extent = std::max(extent, boxMax[a] - boxMin[a]);
     if (!(extent > 0.0)) extent = std::max(1e-6, 1e-6 * std::abs(boxMin[0]));
@@ -84,8 +81,7 @@ RootCube RootCube::around(const std::array<double, 3>& boxMin, const std::array<
 
 bool isValidRootCube(const RootCube& cube) {
     for (int a = 0; a < 3; ++a) {
-        if (!std::isfinite(cube.origin[size_t(a)]) || !std::isfinite(cube.origin[size_t(a)] + cube.edge))
-            return false;
+        if (!std::isfinite(cube.origin[size_t(a)]) || !std::isfinite(cube.origin[size_t(a)] + cube.edge)) return false;
     }
     return std::isfinite(cube.edge) && cube.edge > 0.0;
 }

@@ -21,11 +21,15 @@ uint8_t normalFlagFor(const std::array<double, 3>& n) {
 }
 
 Octree::Octree(const ChannelLayout& layout, const RootCube& root, int maxDepth)
-    : m_layout(layout), m_root(root), m_maxDepth(maxDepth), m_bytesPerValue(layout.bytesPerValue()),
-      m_nodes(1), m_firstChild(1, 1), m_firstLeaf(1, 0) {}
+    : m_layout(layout),
+      m_root(root),
+      m_maxDepth(maxDepth),
+      m_bytesPerValue(layout.bytesPerValue()),
+      m_nodes(1),
+      m_firstChild(1, 1),
+      m_firstLeaf(1, 0) {}
 
-void Octree::setNodeValue(std::vector<uint8_t>& slots, uint8_t bit, NodeIndex n,
-                          const uint8_t* value) {
+void Octree::setNodeValue(std::vector<uint8_t>& slots, uint8_t bit, NodeIndex n, const uint8_t* value) {
     if (slots.empty()) slots.resize(m_nodes.size() * m_bytesPerValue);
     std::memcpy(&slots[size_t(n) * m_bytesPerValue], value, m_bytesPerValue);
     m_nodes[n].flags |= bit;
@@ -92,15 +96,13 @@ OctreeStats Octree::stats() const {
 
 size_t Octree::memoryBytes() const {
     return m_nodes.size() * sizeof(NodeHeader) + m_firstChild.size() * sizeof(uint32_t) +
-           m_firstLeaf.size() * sizeof(uint32_t) + m_leafValues.size() + m_heldValues.size() +
-           m_mipValues.size();
+           m_firstLeaf.size() * sizeof(uint32_t) + m_leafValues.size() + m_heldValues.size() + m_mipValues.size();
 }
 
 bool Octree::operator==(const Octree& o) const {
-    return m_layout == o.m_layout && m_root == o.m_root && m_maxDepth == o.m_maxDepth &&
-           m_nodes == o.m_nodes && m_firstChild == o.m_firstChild && m_firstLeaf == o.m_firstLeaf &&
-           m_leafValues == o.m_leafValues && m_heldValues == o.m_heldValues &&
-           m_mipValues == o.m_mipValues;
+    return m_layout == o.m_layout && m_root == o.m_root && m_maxDepth == o.m_maxDepth && m_nodes == o.m_nodes &&
+           m_firstChild == o.m_firstChild && m_firstLeaf == o.m_firstLeaf && m_leafValues == o.m_leafValues &&
+           m_heldValues == o.m_heldValues && m_mipValues == o.m_mipValues;
 }
 
 }  // namespace octex

@@ -19,18 +19,15 @@ OctreeAssembler::OctreeAssembler(const ChannelLayout& layout, const RootCube& ro
 
 int OctreeAssembler::nextDepth() const { return m_pending.empty() ? 0 : m_pending.back().depth; }
 
-Status OctreeAssembler::addNode(uint8_t childMask, uint8_t leafMask, uint8_t normalFlags,
-                                const uint8_t* held, const uint8_t* mip,
-                                const uint8_t* leafValues) {
+Status OctreeAssembler::addNode(uint8_t childMask, uint8_t leafMask, uint8_t normalFlags, const uint8_t* held,
+                                const uint8_t* mip, const uint8_t* leafValues) {
     if (complete()) return invalidData("node record after the end of the tree");
     const int depth = nextDepth();
     if (leafMask & ~childMask)
-        return invalidData("leaf mask " + hexMask(leafMask) + " outside child mask " +
-                           hexMask(childMask) + " at depth " + std::to_string(depth));
-    if (normalFlags & ~kNormalAll)
-        return invalidData("normal flags " + hexMask(normalFlags) + " use undefined bits");
-    if (childMask == 0 && depth > 0)
-        return invalidData("node with no children at depth " + std::to_string(depth));
+        return invalidData("leaf mask " + hexMask(leafMask) + " outside child mask " + hexMask(childMask) +
+                           " at depth " + std::to_string(depth));
+    if (normalFlags & ~kNormalAll) return invalidData("normal flags " + hexMask(normalFlags) + " use undefined bits");
+    if (childMask == 0 && depth > 0) return invalidData("node with no children at depth " + std::to_string(depth));
     if (childMask != 0 && depth >= m_tree.m_maxDepth)
         return invalidData("children below the maximum depth " + std::to_string(m_tree.m_maxDepth));
 
@@ -41,14 +38,13 @@ Status OctreeAssembler::addNode(uint8_t childMask, uint8_t leafMask, uint8_t nor
     const size_t nodes = t.m_nodes.size();
     const bool heldStorage = !t.m_heldValues.empty() || held;
     const bool mipStorage = !t.m_mipValues.empty() || mip;
-    const size_t nodeBytes = sizeof(NodeHeader) + 2 * sizeof(uint32_t) +
-                             (heldStorage ? bpv : 0) + (mipStorage ? bpv : 0);
+    const size_t nodeBytes =
+        sizeof(NodeHeader) + 2 * sizeof(uint32_t) + (heldStorage ? bpv : 0) + (mipStorage ? bpv : 0);
     const size_t grownBytes = (heldStorage && t.m_heldValues.empty() ? nodes * bpv : 0) +
-                              (mipStorage && t.m_mipValues.empty() ? nodes * bpv : 0) +
-                              interior * nodeBytes + leaves * bpv;
+                              (mipStorage && t.m_mipValues.empty() ? nodes * bpv : 0) + interior * nodeBytes +
+                              leaves * bpv;
     if (t.memoryBytes() + grownBytes > m_limits.maxMemoryBytes)
-        return limitExceeded(
-                "tree exceeds the memory limit of " + std::to_string(m_limits.maxMemoryBytes) + " bytes");
+        return limitExceeded("tree exceeds the memory limit of " + std::to_string(m_limits.maxMemoryBytes) + " bytes");
     if (nodes + interior > std::numeric_limits<uint32_t>::max() ||
         t.leafCount() + leaves > std::numeric_limits<uint32_t>::max())
         return limitExceeded("tree exceeds 2^32 nodes or leaves");
@@ -85,8 +81,7 @@ Status OctreeAssembler::addNode(uint8_t childMask, uint8_t leafMask, uint8_t nor
 
 Result<Octree> OctreeAssembler::finish() && {
     if (!complete())
-        return invalidData("tree incomplete: " + std::to_string(m_pending.size()) +
-                           " levels still expect nodes");
+        return invalidData("tree incomplete: " + std::to_string(m_pending.size()) + " levels still expect nodes");
     return std::move(m_tree);
 }
 

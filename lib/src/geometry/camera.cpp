@@ -73,8 +73,8 @@ Status Camera::validate() const {
     if (orthoHeight && *orthoHeight < kMinCameraExtent)
         return invalidArgument("ortho_height " + shortNumber(*orthoHeight) + " is below " +
                                shortNumber(kMinCameraExtent));
-    const std::string beyond = " on an axis, beyond " + shortNumber(kMaxRenderCoordinate) +
-                               ": float rays cannot start there";
+    const std::string beyond =
+        " on an axis, beyond " + shortNumber(kMaxRenderCoordinate) + ": float rays cannot start there";
     if (largestMagnitude(position) > kMaxRenderCoordinate)
         return invalidArgument("position reaches " + shortNumber(largestMagnitude(position)) + beyond);
     if (rayOriginExtent(*this) > kMaxRenderCoordinate)
@@ -91,7 +91,8 @@ double rayOriginExtent(const Camera& camera) {
     double extent = 0;
     for (const double sx : {-half[1], half[1]})
         for (const double sy : {-half[0], half[0]})
-            extent = std::max(extent, largestMagnitude(add(camera.position, add(scale(b.right, sx), scale(b.upward, sy)))));
+            extent =
+                std::max(extent, largestMagnitude(add(camera.position, add(scale(b.right, sx), scale(b.upward, sy)))));
     return extent;
 }
 

@@ -31,8 +31,8 @@ Aabb TriangleMesh::bounds() const {
 Status validateMesh(const TriangleMesh& mesh) {
     const size_t n = mesh.positions.size();
     if (!mesh.normals.empty() && mesh.normals.size() != n)
-        return invalidArgument("mesh has " + std::to_string(mesh.normals.size()) + " normals for " +
-                               std::to_string(n) + " positions");
+        return invalidArgument("mesh has " + std::to_string(mesh.normals.size()) + " normals for " + std::to_string(n) +
+                               " positions");
     if (!mesh.uvs.empty() && mesh.uvs.size() != n)
         return invalidArgument("mesh has " + std::to_string(mesh.uvs.size()) + " UVs for " + std::to_string(n) +
                                " positions");
@@ -52,8 +52,8 @@ Status validateImage(const Image& image) {
                                " is empty");
     if (image.channels < 1 || image.channels > 4)
         return invalidArgument("image has " + std::to_string(image.channels) + " channels (1 to 4 allowed)");
-    const size_t expected = static_cast<size_t>(image.width) * static_cast<size_t>(image.height) *
-                            static_cast<size_t>(image.channels);
+    const size_t expected =
+        static_cast<size_t>(image.width) * static_cast<size_t>(image.height) * static_cast<size_t>(image.channels);
     if (image.pixels.size() != expected)
         return invalidArgument("image holds " + std::to_string(image.pixels.size()) + " bytes, " +
                                std::to_string(expected) + " expected");

@@ -19,15 +19,13 @@ namespace {
 
 // The colour of one triangle in one cell.
 struct Record {
-    uint64_t morton;   // the cell, at the target depth
+    uint64_t morton;  // the cell, at the target depth
     uint32_t triangle;
     uint8_t flags;
     double area;       // of the triangle's part inside the cell
     double colour[4];  // area > 0: ∫ colour dA over that part; area == 0: the colour at the touching part
 
-    bool operator<(const Record& o) const {
-        return morton != o.morton ? morton < o.morton : triangle < o.triangle;
-    }
+    bool operator<(const Record& o) const { return morton != o.morton ? morton < o.morton : triangle < o.triangle; }
 };
 
 // Per-thread scratch space.
@@ -83,8 +81,7 @@ private:
         SurfaceSample p;
         p.triangle = t;
         p.bary = bary;
-        for (int a = 0; a < 3; ++a)
-            p.position[a] = bary[0] * tri[0][a] + bary[1] * tri[1][a] + bary[2] * tri[2][a];
+        for (int a = 0; a < 3; ++a) p.position[a] = bary[0] * tri[0][a] + bary[1] * tri[1][a] + bary[2] * tri[2][a];
         if (!m_in.cornerUvs.empty()) {
             const auto& uv = m_in.cornerUvs[t];
             for (int a = 0; a < 2; ++a) p.uv[a] = bary[0] * uv[0][a] + bary[1] * uv[1][a] + bary[2] * uv[2][a];
@@ -195,9 +192,9 @@ Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& o
             continue;
         }
         const Vec3d e0 = sub(tri[1], tri[0]), e1 = sub(tri[2], tri[0]), e2 = sub(tri[2], tri[1]);
-        const double longest2 = std::max({e0[0] * e0[0] + e0[1] * e0[1] + e0[2] * e0[2],
-                                          e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2],
-                                          e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2]});
+        const double longest2 =
+            std::max({e0[0] * e0[0] + e0[1] * e0[1] + e0[2] * e0[2], e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2],
+                      e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2]});
         const double n = length(cross(e0, e1));
         if (!(n > 1e-14 * longest2)) {
             ++rep.skippedDegenerate;
@@ -244,8 +241,7 @@ Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& o
             area += r.area;
         }
         float value[4];
-        for (int c = 0; c < 4; ++c)
-            value[c] = float(area > 0.0 ? sum[c] / area : touch[c] / double(e - b));
+        for (int c = 0; c < 4; ++c) value[c] = float(area > 0.0 ? sum[c] / area : touch[c] / double(e - b));
         LeafSample leaf;
         uint32_t i, j, k;
         mortonDecode(records[b].morton, i, j, k);

@@ -42,9 +42,9 @@ void SurfaceSampler::next(size_t count, std::vector<SurfacePoint>& out) {
     const double total = area();
     for (size_t n = 0; n < count; ++n) {
         const double pick = unit(m_rng) * total;
-        const size_t k = std::min(
-            size_t(std::upper_bound(m_cumulative.begin(), m_cumulative.end(), pick) - m_cumulative.begin()),
-            m_triangles.size() - 1);
+        const size_t k =
+            std::min(size_t(std::upper_bound(m_cumulative.begin(), m_cumulative.end(), pick) - m_cumulative.begin()),
+                     m_triangles.size() - 1);
         double r1 = unit(m_rng), r2 = unit(m_rng);
         if (r1 + r2 > 1.0) {
             r1 = 1.0 - r1;
@@ -64,8 +64,7 @@ void SurfaceSampler::next(size_t count, std::vector<SurfacePoint>& out) {
     }
 }
 
-std::vector<SurfacePoint> sampleSurfaces(const std::vector<const TriangleMesh*>& meshes, size_t count,
-                                          uint64_t seed) {
+std::vector<SurfacePoint> sampleSurfaces(const std::vector<const TriangleMesh*>& meshes, size_t count, uint64_t seed) {
     SurfaceSampler sampler(meshes, seed);
     std::vector<SurfacePoint> out;
     sampler.next(count, out);

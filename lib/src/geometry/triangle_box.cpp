@@ -18,8 +18,7 @@ bool separates(const Vec3d& axis, const Vec3d& v0, const Vec3d& v1, const Vec3d&
 
 }  // namespace
 
-bool triangleBoxOverlap(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& boxMin,
-                        const Vec3d& boxMax) {
+bool triangleBoxOverlap(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& boxMin, const Vec3d& boxMax) {
     // Box axes first: the cheap bounding-box rejection, done on the original
     // coordinates so that it is exact (no centring rounding).
     for (int k = 0; k < 3; ++k) {
@@ -60,9 +59,7 @@ ClippedPolygon clipTriangleToBox(const Vec3d& a, const Vec3d& b, const Vec3d& c,
         const bool isMin = (plane & 1) == 0;
         const double bound = isMin ? boxMin[axis] : boxMax[axis];
         // Signed distance inside the half-space (>= 0 is kept: closed boxes).
-        auto dist = [&](const ClipVertex& v) {
-            return isMin ? v.position[axis] - bound : bound - v.position[axis];
-        };
+        auto dist = [&](const ClipVertex& v) { return isMin ? v.position[axis] - bound : bound - v.position[axis]; };
         const auto& in = buf[cur];
         auto& out = buf[cur ^ 1];
         size_t m = 0;

@@ -59,8 +59,7 @@ bool kidsHaveColour(SamplerState& s, const typename StepTable<N>::Main* mains, c
 
 // Level d + 1 without colour: only the main parents of the next step.
 template <int N>
-bool sparseStep(SamplerState& s, const StepTable<N>& table, int bits, const Level<N>& parents, Level<N>& kids,
-                int d) {
+bool sparseStep(SamplerState& s, const StepTable<N>& table, int bits, const Level<N>& parents, Level<N>& kids, int d) {
     kids.sparse = true;
     kids.anyColour = false;
     kids.anyNode = false;
@@ -109,8 +108,7 @@ void refine(const Level<N>& parents, const AxisChild& ax, const AxisChild& ay, c
 // Builds every cell of level d + 1: a node's kids are its children, other
 // kids virtual cells.
 template <int N>
-bool fullStep(SamplerState& s, const StepTable<N>& table, int bits, const Level<N>& parents, Level<N>& kids,
-              int d) {
+bool fullStep(SamplerState& s, const StepTable<N>& table, int bits, const Level<N>& parents, Level<N>& kids, int d) {
     const typename StepTable<N>::Kid* source = table.kid[bits];
     const AxisChild* ax = table.axis.child[bits & 1];
     const AxisChild* ay = table.axis.child[bits >> 1 & 1];

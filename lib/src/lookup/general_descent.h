@@ -25,7 +25,7 @@ public:
 
 private:
     std::vector<Level<N>> m_levels;
-    int m_top = -1;  // deepest level built by the last descent; -1: none
+    int m_top = -1;                // deepest level built by the last descent; -1: none
     std::array<int64_t, 3> m_q{};  // the cell of that descent's point at the texture's depth
 };
 

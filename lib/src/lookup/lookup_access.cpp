@@ -49,9 +49,7 @@ OctreeAccess::OctreeAccess(const Octree& tree)
              uniformLeafDepth(tree)},
       m_block(tree.nodeBlock()) {}
 
-std::unique_ptr<NodeSession> OctreeAccess::newSession() const {
-    return std::make_unique<OctreeSession>(m_block);
-}
+std::unique_ptr<NodeSession> OctreeAccess::newSession() const { return std::make_unique<OctreeSession>(m_block); }
 
 namespace {
 // Points in the order to visit them: by the Morton code of their cell at the
@@ -81,23 +79,21 @@ std::vector<uint32_t> coherentOrder(const TextureInfo& info, const double* xyz, 
 }
 }  // namespace
 
-Status sampleBatch(const TextureAccess& texture, const double* xyz, size_t count, Filter filter,
-                   float* out, const BatchOptions& options) {
-    if (count > std::numeric_limits<uint32_t>::max())
-        return invalidArgument("more than 2^32 points in one batch");
+Status sampleBatch(const TextureAccess& texture, const double* xyz, size_t count, Filter filter, float* out,
+                   const BatchOptions& options) {
+    if (count > std::numeric_limits<uint32_t>::max()) return invalidArgument("more than 2^32 points in one batch");
     const size_t perTask = std::max<size_t>(options.pointsPerTask, 1);
     const size_t tasks = (count + perTask - 1) / perTask;
     const size_t channels = texture.info().layout.channels;
     const std::vector<uint32_t> order =
-            options.reorder ? coherentOrder(texture.info(), xyz, count) : std::vector<uint32_t>();
+        options.reorder ? coherentOrder(texture.info(), xyz, count) : std::vector<uint32_t>();
     std::vector<Status> failures(tasks);
     tbb::parallel_for(size_t(0), tasks, [&](size_t task) {
         Sampler sampler(texture);
         const size_t end = std::min(count, (task + 1) * perTask);
         for (size_t visit = task * perTask; visit < end; ++visit) {
             const size_t n = order.empty() ? visit : order[visit];
-            Status s = sampler.sample({xyz[3 * n], xyz[3 * n + 1], xyz[3 * n + 2]}, filter,
-                                      out + n * channels);
+            Status s = sampler.sample({xyz[3 * n], xyz[3 * n + 1], xyz[3 * n + 2]}, filter, out + n * channels);
             if (!s) {  // a block that cannot be loaded: the message names it
                 failures[task] = s;
                 return;

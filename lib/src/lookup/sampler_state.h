@@ -31,9 +31,9 @@ struct SamplerState {
     TextureInfo info;
     std::unique_ptr<NodeSession> session;
     ValueDecoder decoder;
-    int depth;                       // the texture's max depth: q is in cells of this depth
-    std::array<int64_t, 3> q{};      // the point's cell at `depth`
-    std::array<double, 3> units{};   // the point in cells of `depth`
+    int depth;                                      // the texture's max depth: q is in cells of this depth
+    std::array<int64_t, 3> q{};                     // the point's cell at `depth`
+    std::array<double, 3> units{};                  // the point in cells of `depth`
     std::array<double, kMaxDepth + 1> unitScale{};  // 2^-k
     SamplerStats stats;
     Status failure;  // why interiorChild() failed
@@ -43,8 +43,7 @@ struct SamplerState {
     // Levels 0..shared hold the same cells for this point as for the one whose
     // cell at the texture's depth was `last`.
     int sharedDepth(const std::array<int64_t, 3>& last) const {
-        const uint64_t diff = uint64_t(q[0] ^ last[0]) | uint64_t(q[1] ^ last[1]) |
-                              uint64_t(q[2] ^ last[2]);
+        const uint64_t diff = uint64_t(q[0] ^ last[0]) | uint64_t(q[1] ^ last[1]) | uint64_t(q[2] ^ last[2]);
         const int bits = diff ? 64 - __builtin_clzll(diff) : 0;
         return depth - bits;
     }
@@ -57,8 +56,8 @@ struct SamplerState {
 
     // The node of interior child `child` of node `parent` at depth d, into
     // `out`; false with `failure` set when its block cannot be loaded.
-    __attribute__((always_inline)) bool interiorChild(const NodeBlock* block, uint32_t parent, int child,
-                                                      int d, PathNode& out) {
+    __attribute__((always_inline)) bool interiorChild(const NodeBlock* block, uint32_t parent, int child, int d,
+                                                      PathNode& out) {
         const uint32_t number = block->child(parent, child);
         if (__builtin_expect(block->linkDepth != d, 1)) {
             out = {block, number};

@@ -28,7 +28,7 @@ struct AxisGroup {
 
 template <int N>
 struct AxisTable {
-    AxisChild child[2][N];  // [the point's child bit][child]
+    AxisChild child[2][N];          // [the point's child bit][child]
     AxisGroup group[2][N / 2 + 1];  // [the point's child bit][main parent]
     // The kids that are main parents of the next step when the point's next
     // child bit is b: kids nextFirst[b] .. nextFirst[b] + N / 2.
@@ -100,9 +100,9 @@ struct StepTable {
         uint8_t kid, parent, child;  // a main parent of the next step, and where it comes from
     };
     AxisTable<N> axis;
-    Kid kid[8][kCells];        // [bits]
-    Main main[8][kMains];      // [bits]
-    Next next[8][8][kMains];   // [bits][the next step's bits]
+    Kid kid[8][kCells];       // [bits]
+    Main main[8][kMains];     // [bits]
+    Next next[8][8][kMains];  // [bits][the next step's bits]
 };
 
 template <int N>
@@ -111,16 +111,14 @@ StepTable<N> makeStepTable() {
     t.axis = makeAxisTable<N>();
     constexpr int G = N / 2 + 1;
     for (int bits = 0; bits < 8; ++bits) {
-        const AxisChild* a[3] = {t.axis.child[bits & 1], t.axis.child[bits >> 1 & 1],
-                                 t.axis.child[bits >> 2 & 1]};
+        const AxisChild* a[3] = {t.axis.child[bits & 1], t.axis.child[bits >> 1 & 1], t.axis.child[bits >> 2 & 1]};
         for (int k = 0; k < StepTable<N>::kCells; ++k) {
             const int x = k % N, y = k / N % N, z = k / (N * N);
             t.kid[bits][k] = {uint8_t(a[0][x].main + N * (a[1][y].main + N * a[2][z].main)),
-                              uint8_t(a[0][x].parity | a[1][y].parity << 1 | a[2][z].parity << 2),
-                              uint8_t(x), uint8_t(y), uint8_t(z)};
+                              uint8_t(a[0][x].parity | a[1][y].parity << 1 | a[2][z].parity << 2), uint8_t(x),
+                              uint8_t(y), uint8_t(z)};
         }
-        const AxisGroup* g[3] = {t.axis.group[bits & 1], t.axis.group[bits >> 1 & 1],
-                                 t.axis.group[bits >> 2 & 1]};
+        const AxisGroup* g[3] = {t.axis.group[bits & 1], t.axis.group[bits >> 1 & 1], t.axis.group[bits >> 2 & 1]};
         for (int m = 0; m < StepTable<N>::kMains; ++m) {
             const AxisGroup &gx = g[0][m % G], &gy = g[1][m / G % G], &gz = g[2][m / (G * G)];
             t.main[bits][m] = {uint8_t(gx.main + N * (gy.main + N * gz.main)),

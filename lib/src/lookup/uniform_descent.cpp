@@ -9,8 +9,8 @@ namespace octex::lookup {
 namespace {
 
 // Cell `cell` of the box below `parents`: child c of the parent in `slot`.
-__attribute__((always_inline)) inline bool boxChild(SamplerState& s, const AncestorBox& parents, int slot, int c,
-                                                    int d, PathNode& cell) {
+__attribute__((always_inline)) inline bool boxChild(SamplerState& s, const AncestorBox& parents, int slot, int c, int d,
+                                                    PathNode& cell) {
     const PathNode& parent = parents.cells[slot];
     cell.block = nullptr;
     if (!parent.block) return true;
@@ -47,8 +47,8 @@ bool boxStep(SamplerState& s, const AncestorBox& parents, AncestorBox& box, int 
 
 // The N×N×N cells at the leaf depth around `centre`, from the nodes above them.
 template <int N>
-bool leafLevel(SamplerState& s, const AncestorBox& parents, const std::array<int64_t, 3>& centre,
-               const Level<N>* last, Level<N>& level, int d) {
+bool leafLevel(SamplerState& s, const AncestorBox& parents, const std::array<int64_t, 3>& centre, const Level<N>* last,
+               Level<N>& level, int d) {
     constexpr int R = N / 2;
     level.centre = centre;
     level.sparse = false;
@@ -69,8 +69,7 @@ bool leafLevel(SamplerState& s, const AncestorBox& parents, const std::array<int
                 }
                 const NodeHeader& h = p.block->nodes[p.node];
                 if (h.interiorMask()) {
-                    s.failure = invalidData("a node at depth " + std::to_string(d + 1) +
-                                            ", the texture's leaf depth");
+                    s.failure = invalidData("a node at depth " + std::to_string(d + 1) + ", the texture's leaf depth");
                     return false;
                 }
                 parent[slot] = {h.childMask, h.leafMask,
@@ -132,9 +131,8 @@ Status UniformDescent<N>::lookup(SamplerState& s, float* out) {
     if (m_top < 0) {
         d = -1;
     } else {
-        const uint64_t diff = uint64_t(lo[0] ^ m_lo[0]) | uint64_t(lo[1] ^ m_lo[1]) |
-                              uint64_t(lo[2] ^ m_lo[2]) | uint64_t(hi[0] ^ m_hi[0]) |
-                              uint64_t(hi[1] ^ m_hi[1]) | uint64_t(hi[2] ^ m_hi[2]);
+        const uint64_t diff = uint64_t(lo[0] ^ m_lo[0]) | uint64_t(lo[1] ^ m_lo[1]) | uint64_t(lo[2] ^ m_lo[2]) |
+                              uint64_t(hi[0] ^ m_hi[0]) | uint64_t(hi[1] ^ m_hi[1]) | uint64_t(hi[2] ^ m_hi[2]);
         const int bits = diff ? 64 - __builtin_clzll(diff) : 0;
         d = std::max(std::min(top - bits, m_top), -1);  // boxes 0..d are the same
     }
@@ -152,8 +150,8 @@ Status UniformDescent<N>::lookup(SamplerState& s, float* out) {
         if (d < 0) {
             for (PathNode& c : box.cells) c.block = nullptr;
             const int64_t* l = box.lo.data();
-            if (l[0] <= 0 && l[1] <= 0 && l[2] <= 0 && l[0] + box.size[0] > 0 &&
-                l[1] + box.size[1] > 0 && l[2] + box.size[2] > 0)
+            if (l[0] <= 0 && l[1] <= 0 && l[2] <= 0 && l[0] + box.size[0] > 0 && l[1] + box.size[1] > 0 &&
+                l[2] + box.size[2] > 0)
                 box.cells[-l[0] + 3 * (-l[1] + 3 * -l[2])] = {&s.session->top(), 0};
         } else if (!boxStep(s, m_boxes[size_t(d)], box, d)) {
             return s.failure;

@@ -35,8 +35,8 @@ public:
     }
 
 private:
-    std::vector<AncestorBox> m_boxes;  // levels 0..D-1
-    int m_top = -1;                    // deepest box built for the last point; -1: none
+    std::vector<AncestorBox> m_boxes;       // levels 0..D-1
+    int m_top = -1;                         // deepest box built for the last point; -1: none
     std::array<int64_t, 3> m_lo{}, m_hi{};  // that point's nodes at depth D - 1, per axis
     bool m_haveLeafLevel = false;
     int m_current = 0;     // which of `m_leaves` is the last point's

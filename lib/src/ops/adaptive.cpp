@@ -51,9 +51,13 @@ struct Candidate {
 class Merger {
 public:
     Merger(const Octree& input, const AdaptiveOptions& options, const OctreeLimits& limits)
-        : m_input(input), m_layout(input.layout()), m_channels(input.layout().channels),
-          m_bytes(input.bytesPerValue()), m_limit(options.tolerance + kAdaptiveFloatSlack),
-          m_limits(limits), m_averages(nodeAverages(input)) {}
+        : m_input(input),
+          m_layout(input.layout()),
+          m_channels(input.layout().channels),
+          m_bytes(input.bytesPerValue()),
+          m_limit(options.tolerance + kAdaptiveFloatSlack),
+          m_limits(limits),
+          m_averages(nodeAverages(input)) {}
 
     Result<Octree> run(const std::vector<Vec3>& probes, AdaptiveReport& report);
 
@@ -89,16 +93,15 @@ private:
     const OctreeLimits m_limits;
     const std::vector<uint8_t> m_averages;  // nodeAverages(m_input)
 
-    std::vector<Vec3> m_probes;      // inside the cube, sorted
-    std::vector<uint64_t> m_probeMorton;  // their cells' Morton codes at the finest depth
-    std::vector<float> m_reference;  // the input's look-ups at m_probes, stored encoding
-    std::vector<LeafSample> m_leaves;     // the current tree's leaves, depth-first
-    NodeValues m_carried;                 // the current tree's held values, the input's mip values
+    std::vector<Vec3> m_probes;            // inside the cube, sorted
+    std::vector<uint64_t> m_probeMorton;   // their cells' Morton codes at the finest depth
+    std::vector<float> m_reference;        // the input's look-ups at m_probes, stored encoding
+    std::vector<LeafSample> m_leaves;      // the current tree's leaves, depth-first
+    NodeValues m_carried;                  // the current tree's held values, the input's mip values
     std::vector<uint8_t> m_levelAverages;  // per node of the current tree: the input's average of its cell
 };
 
-Status Merger::sampleProbes(const Octree& tree, const std::vector<size_t>& which,
-                            std::vector<float>& out) const {
+Status Merger::sampleProbes(const Octree& tree, const std::vector<size_t>& which, std::vector<float>& out) const {
     std::vector<double> xyz(which.size() * 3);
     for (size_t n = 0; n < which.size(); ++n)
         std::copy(m_probes[which[n]].begin(), m_probes[which[n]].end(), xyz.begin() + ptrdiff_t(3 * n));
@@ -140,8 +143,7 @@ std::vector<LeafSample> Merger::mergedLeaves(const std::vector<Candidate>& merge
     size_t k = 0;
     bool emitted = false;  // merged[k] is in `out`
     for (const LeafSample& leaf : m_leaves) {
-        while (k < merged.size() && depthFirstLess(merged[k].cell, leaf.cell) &&
-               !contains(merged[k].cell, leaf.cell)) {
+        while (k < merged.size() && depthFirstLess(merged[k].cell, leaf.cell) && !contains(merged[k].cell, leaf.cell)) {
             ++k;
             emitted = false;
         }
@@ -164,8 +166,7 @@ std::vector<LeafSample> Merger::mergedLeaves(const std::vector<Candidate>& merge
 // Nodes at the merged level (levelNodes: their keys and numbers, sorted),
 // beside a merged node, staying nodes, without a held value.
 std::vector<CellCoord> Merger::heldBeside(const Octree& tree, const std::vector<Candidate>& merged,
-                                          const std::vector<uint64_t>& mergedKeys,
-                                          const LevelNodes& levelNodes) const {
+                                          const std::vector<uint64_t>& mergedKeys, const LevelNodes& levelNodes) const {
     std::vector<std::vector<CellCoord>> found(merged.size());
     tbb::parallel_for(size_t(0), merged.size(), [&](size_t n) {
         for (int dz = -1; dz <= 1; ++dz)
@@ -182,8 +183,7 @@ std::vector<CellCoord> Merger::heldBeside(const Octree& tree, const std::vector<
     });
     std::vector<CellCoord> out;
     for (const auto& f : found) out.insert(out.end(), f.begin(), f.end());
-    std::sort(out.begin(), out.end(),
-              [](const CellCoord& a, const CellCoord& b) { return cellKey(a) < cellKey(b); });
+    std::sort(out.begin(), out.end(), [](const CellCoord& a, const CellCoord& b) { return cellKey(a) < cellKey(b); });
     out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;
 }
@@ -344,8 +344,7 @@ Result<Octree> Merger::run(const std::vector<Vec3>& probes, AdaptiveReport& repo
     // on the order they were given in.
     std::vector<std::pair<uint64_t, Vec3>> sorted;
     for (const Vec3& p : probes)
-        if (const auto cell = root.cellAt(p, maxDepth))
-            sorted.emplace_back(mortonEncode(cell->i, cell->j, cell->k), p);
+        if (const auto cell = root.cellAt(p, maxDepth)) sorted.emplace_back(mortonEncode(cell->i, cell->j, cell->k), p);
     std::sort(sorted.begin(), sorted.end());
     for (const auto& s : sorted) {
         m_probeMorton.push_back(s.first);
@@ -399,12 +398,10 @@ public:
 
 }  // namespace
 
-Result<Octree> mergeAdaptive(const Octree& tree, const std::vector<Vec3>& probes,
-                             const AdaptiveOptions& options, AdaptiveReport* report,
-                             const OctreeLimits& limits) {
+Result<Octree> mergeAdaptive(const Octree& tree, const std::vector<Vec3>& probes, const AdaptiveOptions& options,
+                             AdaptiveReport* report, const OctreeLimits& limits) {
     if (!std::isfinite(options.tolerance) || options.tolerance < 0.0)
-        return invalidArgument("adaptive tolerance " + std::to_string(options.tolerance) +
-                               ": must be finite and >= 0");
+        return invalidArgument("adaptive tolerance " + std::to_string(options.tolerance) + ": must be finite and >= 0");
     AdaptiveReport local;
     Merger merger(tree, options, limits);
     return merger.run(probes, report ? *report : local);

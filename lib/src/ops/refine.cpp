@@ -22,11 +22,11 @@ float virtualChild(const RefinementNeighbourhood& around, int child, float* out)
     double sum[4] = {}, coverage = 0.0;
     // Corner t of the 2×2×2 cells the child reads: per axis, bit set means toward its side.
     for (int t = 0; t < 8; ++t) {
-        const int at = RefinementNeighbourhood::slot((t & 1) ? side[0] : 0, (t & 2) ? side[1] : 0,
-                                                     (t & 4) ? side[2] : 0);
+        const int at =
+            RefinementNeighbourhood::slot((t & 1) ? side[0] : 0, (t & 2) ? side[1] : 0, (t & 4) ? side[2] : 0);
         if (around.coverage[size_t(at)] == 0.0f) continue;
-        const double w = double(kWeight[(t & 1) ? 1 : 0]) * double(kWeight[(t & 2) ? 1 : 0]) *
-                         double(kWeight[(t & 4) ? 1 : 0]);
+        const double w =
+            double(kWeight[(t & 1) ? 1 : 0]) * double(kWeight[(t & 2) ? 1 : 0]) * double(kWeight[(t & 4) ? 1 : 0]);
         for (int ch = 0; ch < around.channels; ++ch) sum[ch] += w * double(around.linear[size_t(at)][size_t(ch)]);
         coverage += w * double(around.coverage[size_t(at)]);
     }
@@ -49,7 +49,8 @@ public:
         for (int dz = -1; dz <= 1; ++dz)
             for (int dy = -1; dy <= 1; ++dy)
                 for (int dx = -1; dx <= 1; ++dx)
-                    if (const auto at = offsetCell(cell, dx, dy, dz)) read(*at, out, RefinementNeighbourhood::slot(dx, dy, dz));
+                    if (const auto at = offsetCell(cell, dx, dy, dz))
+                        read(*at, out, RefinementNeighbourhood::slot(dx, dy, dz));
         return out;
     }
 
@@ -101,8 +102,7 @@ RefinementNeighbourhood refinementNeighbourhood(const Octree& tree, const CellCo
     return CellReader(tree, rule).around(cell);
 }
 
-Result<Octree> refineLeaves(const Octree& tree, const std::vector<CellCoord>& leaves,
-                            const OctreeLimits& limits) {
+Result<Octree> refineLeaves(const Octree& tree, const std::vector<CellCoord>& leaves, const OctreeLimits& limits) {
     const size_t bytes = tree.bytesPerValue();
     std::unordered_set<uint64_t> refined;
     std::vector<LeafSample> children;

@@ -85,8 +85,7 @@ NodeValues collectNodeValues(const Octree& tree) {
 }
 
 Result<Octree> rebuildOctree(const ChannelLayout& layout, const RootCube& root, int maxDepth,
-                             std::vector<LeafSample> leaves, const NodeValues& carried,
-                             const OctreeLimits& limits) {
+                             std::vector<LeafSample> leaves, const NodeValues& carried, const OctreeLimits& limits) {
     OCTEX_RETURN_IF_ERROR(checkKeys(carried.held, "held value"));
     OCTEX_RETURN_IF_ERROR(checkKeys(carried.mip, "mip value"));
     OCTEX_RETURN_IF_ERROR(checkKeys(carried.normalFlags, "normal flags"));

@@ -47,8 +47,7 @@ double medianTexelSize(const BakeInput& input) {
         for (const auto& t : p.mesh->triangles) {
             const double area = triangleArea(corner(*p.mesh, t[0]), corner(*p.mesh, t[1]), corner(*p.mesh, t[2]));
             const auto a = uvOf(p, t[0]), b = uvOf(p, t[1]), c = uvOf(p, t[2]);
-            const double uvArea =
-                0.5 * std::abs((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]));
+            const double uvArea = 0.5 * std::abs((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]));
             const double texels = uvArea * map->width * map->height;
             if (!(area > 0.0) || !(texels > 0.0) || !std::isfinite(area / texels)) continue;
             sizeAndWeight.emplace_back(std::sqrt(area / texels), area);
@@ -95,7 +94,8 @@ Result<Octree> bakeUvMaps(const BakeInput& input, RasterReport* report,
         if (map) finestMap = std::max({finestMap, map->width, map->height});
         for (const auto& t : p.mesh->triangles) {
             raster.triangles.push_back({corner(*p.mesh, t[0]), corner(*p.mesh, t[1]), corner(*p.mesh, t[2])});
-            raster.cornerUvs.push_back(map ? std::array<std::array<double, 2>, 3>{uvOf(p, t[0]), uvOf(p, t[1]), uvOf(p, t[2])}
+            raster.cornerUvs.push_back(map ? std::array<std::array<double, 2>, 3>{uvOf(p, t[0]), uvOf(p, t[1]),
+                                                                                  uvOf(p, t[2])}
                                            : std::array<std::array<double, 2>, 3>{});
             triangleMaterial.push_back(uint32_t(p.material));
         }

@@ -79,9 +79,9 @@ Result<RenderScene> RenderScene::build(std::vector<RenderMesh> meshes) {
         for (size_t v = 0; v < mesh.posed.size(); ++v) {
             const auto& p = mesh.posed[v];
             if (const char* fault = positionFault(p))
-                return invalidData(name + ": vertex " + std::to_string(v) + ": posed position (" +
-                                   shortNumber(p[0]) + ", " + shortNumber(p[1]) + ", " + shortNumber(p[2]) + ") " +
-                                   fault + " (at most " + shortNumber(kMaxRenderCoordinate) + " on each axis)");
+                return invalidData(name + ": vertex " + std::to_string(v) + ": posed position (" + shortNumber(p[0]) +
+                                   ", " + shortNumber(p[1]) + ", " + shortNumber(p[2]) + ") " + fault + " (at most " +
+                                   shortNumber(kMaxRenderCoordinate) + " on each axis)");
             impl->bounds.extend({p[0], p[1], p[2]});
         }
         for (const auto& t : mesh.triangles)
@@ -99,10 +99,11 @@ Result<RenderScene> RenderScene::build(std::vector<RenderMesh> meshes) {
     rtcSetSceneBuildQuality(impl->scene, RTC_BUILD_QUALITY_HIGH);
     for (const RenderMesh& mesh : meshes) {
         RTCGeometry g = rtcNewGeometry(impl->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-        auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-                g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), std::max<size_t>(mesh.posed.size(), 1)));
-        auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
-                g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), mesh.triangles.size()));
+        auto* vertices =
+            static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                        3 * sizeof(float), std::max<size_t>(mesh.posed.size(), 1)));
+        auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                       3 * sizeof(uint32_t), mesh.triangles.size()));
         if (!vertices || (!indices && !mesh.triangles.empty())) {
             rtcReleaseGeometry(g);
             return internalError("Embree: cannot allocate a geometry buffer");
@@ -190,11 +191,12 @@ Result<std::vector<float>> RenderScene::render(const Camera& camera, const Surfa
                     hit.v = rh.hit.v;
                     const double w0 = 1.0 - double(hit.u) - double(hit.v);
                     for (int a = 0; a < 3; ++a)
-                        hit.rest[size_t(a)] = w0 * mesh.rest[tri[0]][size_t(a)] + double(hit.u) * mesh.rest[tri[1]][size_t(a)] +
+                        hit.rest[size_t(a)] = w0 * mesh.rest[tri[0]][size_t(a)] +
+                                              double(hit.u) * mesh.rest[tri[1]][size_t(a)] +
                                               double(hit.v) * mesh.rest[tri[2]][size_t(a)];
                     const Vec3d corner0 = toDouble(mesh.posed[tri[0]]);
-                    const Vec3d ng = cross(sub(toDouble(mesh.posed[tri[1]]), corner0),
-                                           sub(toDouble(mesh.posed[tri[2]]), corner0));
+                    const Vec3d ng =
+                        cross(sub(toDouble(mesh.posed[tri[1]]), corner0), sub(toDouble(mesh.posed[tri[2]]), corner0));
                     const double len = length(ng);
                     const double facing = dot(ng, ray.direction);
                     const double sign = (facing > 0.0 ? -1.0 : 1.0) / (len > 0.0 ? len : 1.0);
@@ -215,7 +217,8 @@ Result<std::vector<float>> RenderScene::render(const Camera& camera, const Surfa
                     }
                     double light = 1.0;
                     if (options.shading == Shading::Lambert)
-                        light = std::abs(double(hit.normal[0]) * ray.direction[0] + double(hit.normal[1]) * ray.direction[1] +
+                        light = std::abs(double(hit.normal[0]) * ray.direction[0] +
+                                         double(hit.normal[1]) * ray.direction[1] +
                                          double(hit.normal[2]) * ray.direction[2]);
                     for (int c = 0; c < 3; ++c) sum[c] += double(rgb[c]) * light;
                     ++hits;
@@ -243,7 +246,8 @@ Result<std::vector<float>> RenderScene::render(const Camera& camera, const Surfa
 namespace {
 class OctreeShadingContext final : public ShadingContext {
 public:
-    explicit OctreeShadingContext(const TextureAccess& texture) : m_sampler(texture), m_channels(texture.info().layout.channels) {}
+    explicit OctreeShadingContext(const TextureAccess& texture)
+        : m_sampler(texture), m_channels(texture.info().layout.channels) {}
     Result<bool> shade(const SurfaceHit& hit, float* rgb) override {
         float v[4];
         OCTEX_RETURN_IF_ERROR(m_sampler.sample(hit.rest, Filter::Smooth, v));

@@ -17,7 +17,7 @@ namespace octex::cli {
 namespace detail {
 class InputFiles;
 class StderrLine;
-}
+}  // namespace detail
 
 /// How much a tool says on stderr. Errors are always printed.
 enum class Verbosity {

@@ -23,11 +23,9 @@ void printJsonReport(const Context& ctx, const Report& report);
 /// an array of scalars is one line of space-separated values; an array of
 /// objects gives one line per element, `key.INDEX: k1 v1 k2 v2`; a member
 /// named in `jsonValued` is printed as one line of compact JSON.
-void printKeyValueReport(const Context& ctx, const Report& report,
-                         const std::vector<std::string>& jsonValued = {});
+void printKeyValueReport(const Context& ctx, const Report& report, const std::vector<std::string>& jsonValued = {});
 
 /// printJsonReport with --json, printKeyValueReport otherwise.
-void printReport(const Context& ctx, const Report& report,
-                 const std::vector<std::string>& jsonValued = {});
+void printReport(const Context& ctx, const Report& report, const std::vector<std::string>& jsonValued = {});
 
 }  // namespace octex::cli

@@ -53,8 +53,8 @@ private:
     const uint64_t m_total;
     std::atomic<uint64_t> m_done{0};
     std::atomic<int64_t> m_nextDrawNs;  // steady-clock time of the next allowed redraw
-    std::mutex m_drawMutex;                // orders redraws against finish()
-    bool m_finished = false;               // guarded by m_drawMutex
+    std::mutex m_drawMutex;             // orders redraws against finish()
+    bool m_finished = false;            // guarded by m_drawMutex
 };
 
 }  // namespace octex::cli
