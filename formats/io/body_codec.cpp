@@ -77,23 +77,27 @@ BodyReader::BodyReader(HashingReader& in, bool zstd) : m_in(in) {
 
 BodyReader::~BodyReader() { ZSTD_freeDCtx(m_zstd); }
 
+Result<size_t> BodyReader::decodeSome() {
+    OCTEX_ASSIGN_OR_RETURN(const HashingReader::Span span, m_in.available());
+    if (span.size == 0)
+        return invalidData("truncated: the stream ends in the compressed body at byte " +
+                           std::to_string(m_in.offset()));
+    ZSTD_inBuffer in{span.data, span.size, 0};
+    ZSTD_outBuffer out{m_decoded.data(), m_decoded.size(), 0};
+    const size_t r = ZSTD_decompressStream(m_zstd, &out, &in);
+    m_in.consume(in.pos);
+    if (ZSTD_isError(r))
+        return invalidData(std::string("corrupt compressed body at byte ") + std::to_string(m_in.offset()) + ": " +
+                           ZSTD_getErrorName(r));
+    m_frameDone = r == 0;
+    return out.pos;
+}
+
 Status BodyReader::refill() {
     m_pos = m_end = 0;
     while (m_end == 0) {
         if (m_frameDone) return invalidData("the compressed body ends inside the tree");
-        OCTEX_ASSIGN_OR_RETURN(const HashingReader::Span span, m_in.available());
-        if (span.size == 0)
-            return invalidData("truncated: the stream ends in the compressed body at byte " +
-                               std::to_string(m_in.offset()));
-        ZSTD_inBuffer in{span.data, span.size, 0};
-        ZSTD_outBuffer out{m_decoded.data(), m_decoded.size(), 0};
-        const size_t r = ZSTD_decompressStream(m_zstd, &out, &in);
-        m_in.consume(in.pos);
-        if (ZSTD_isError(r))
-            return invalidData(std::string("corrupt compressed body at byte ") + std::to_string(m_in.offset()) + ": " +
-                               ZSTD_getErrorName(r));
-        m_frameDone = r == 0;
-        m_end = out.pos;
+        OCTEX_ASSIGN_OR_RETURN(m_end, decodeSome());
     }
     return Status::ok();
 }
@@ -117,17 +121,8 @@ Status BodyReader::finish() {
     if (m_pos != m_end) return invalidData("data after the end of the tree in the compressed body");
     // Drive the decoder to the end of its frame: it must yield no more bytes.
     while (!m_frameDone) {
-        OCTEX_ASSIGN_OR_RETURN(const HashingReader::Span span, m_in.available());
-        if (span.size == 0)
-            return invalidData("truncated: the stream ends in the compressed body at byte " +
-                               std::to_string(m_in.offset()));
-        ZSTD_inBuffer in{span.data, span.size, 0};
-        ZSTD_outBuffer out{m_decoded.data(), m_decoded.size(), 0};
-        const size_t r = ZSTD_decompressStream(m_zstd, &out, &in);
-        m_in.consume(in.pos);
-        if (ZSTD_isError(r)) return invalidData(std::string("corrupt compressed body: ") + ZSTD_getErrorName(r));
-        if (out.pos > 0) return invalidData("data after the end of the tree in the compressed body");
-        m_frameDone = r == 0;
+        OCTEX_ASSIGN_OR_RETURN(const size_t decoded, decodeSome());
+        if (decoded > 0) return invalidData("data after the end of the tree in the compressed body");
     }
     return Status::ok();
 }

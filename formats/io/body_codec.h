@@ -47,6 +47,10 @@ public:
 
 private:
     Status refill();
+    /// Feeds the decoder what the stream has next, decoding into m_decoded
+    /// from its start; returns the bytes decoded (m_frameDone set at the
+    /// frame's end). InvalidData when the stream ends or the frame is corrupt.
+    Result<size_t> decodeSome();
     HashingReader& m_in;
     ZSTD_DCtx* m_zstd = nullptr;
     bool m_frameDone = false;

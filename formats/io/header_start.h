@@ -62,6 +62,18 @@ struct HeaderStart {
     RootCube root;
 };
 
+/// Copies the shared fields into a format's header struct (OctHeader,
+/// OctrHeader), whose members of the same names hold them.
+template <typename FormatHeader>
+void copyHeaderStart(const HeaderStart& start, FormatHeader& header) {
+    header.versionMajor = start.versionMajor;
+    header.versionMinor = start.versionMinor;
+    header.headerSize = start.headerSize;
+    header.layout = start.layout;
+    header.root = start.root;
+    header.maxDepth = start.maxDepth;
+}
+
 /// Writes the shared fields of `format`'s header (its magic, version and
 /// header size; then `layout`, `maxDepth`, `root`) into `header`, which holds
 /// format.headerSize bytes zeroed by the caller, who writes the rest.

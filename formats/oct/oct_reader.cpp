@@ -50,12 +50,7 @@ Result<OctHeader> readHeader(HashingReader& r) {
             return invalidData("header: reserved fields are not zero");
         return Status::ok();
     }));
-    hd.versionMajor = start.versionMajor;
-    hd.versionMinor = start.versionMinor;
-    hd.headerSize = start.headerSize;
-    hd.layout = start.layout;
-    hd.root = start.root;
-    hd.maxDepth = start.maxDepth;
+    container::copyHeaderStart(start, hd);
     const uint8_t* h = bytes.data();
     hd.nodeCount = le::get<uint64_t>(h + kOffNodeCount);
     hd.leafCount = le::get<uint64_t>(h + kOffLeafCount);

@@ -52,12 +52,7 @@ Status parseOctrHeader(const uint8_t* d, uint64_t available, const OctrReadOptio
         if (le::get<uint64_t>(h + kOffReserved1) != 0) return invalidData("header: reserved fields are not zero");
         return Status::ok();
     }));
-    hd.versionMajor = start.versionMajor;
-    hd.versionMinor = start.versionMinor;
-    hd.headerSize = start.headerSize;
-    hd.layout = start.layout;
-    hd.root = start.root;
-    hd.maxDepth = start.maxDepth;
+    container::copyHeaderStart(start, hd);
     hd.nodeCount = le::get<uint64_t>(d + kOffNodeCount);
     hd.leafCount = le::get<uint64_t>(d + kOffLeafCount);
     hd.heldCount = le::get<uint64_t>(d + kOffHeldCount);
