@@ -1,4 +1,5 @@
-// computeMipValues, nodeAverages: surface-weighted averages of each node's children, bottom-up.
+// computeMipValues, nodeAverages: surface-weighted averages of each node's children, bottom-up;
+// orNormalFlagsUp: the normal flags ORed up the tree.
 #include "octex/mip.h"
 
 #include <algorithm>
@@ -84,6 +85,23 @@ std::vector<uint8_t> nodeAverages(const Octree& tree) {
         std::copy(value, value + bytes, out.begin() + ptrdiff_t(n * bytes));
     });
     return out;
+}
+
+size_t orNormalFlagsUp(Octree& tree) {
+    // Children have larger numbers than their parent (averageBottomUp), so
+    // one pass down the numbers sets every child before its parent.
+    size_t changed = 0;
+    for (size_t m = tree.nodeCount(); m-- > 0;) {
+        const auto n = Octree::NodeIndex(m);
+        uint8_t flags = tree.leafMask(n) ? tree.normalFlags(n) : uint8_t(0);
+        const uint8_t interior = tree.interiorMask(n);
+        for (int c = 0; c < 8; ++c)
+            if (interior >> c & 1u) flags |= tree.normalFlags(tree.childNode(n, c));
+        if (flags == tree.normalFlags(n)) continue;
+        tree.setNormalFlags(n, flags);
+        ++changed;
+    }
+    return changed;
 }
 
 }  // namespace octex
