@@ -3,7 +3,8 @@
 #  1. write the sample asset: a UV-mapped rounded box with a checker-and-gradient map, as glTF;
 #  2. convert its map into an octree texture with uv2oct (through a pipe, checked end to end),
 #     and size it against the 2D map;
-#  3. pack it into the tiled render file (.octr) and look it up at a few surface points;
+#  3. give every node its mip value with oct-mip (the normal flags ORed up the tree), pack it
+#     into the tiled render file (.octr) and look it up at a few surface points;
 #  4. render it with the octree texture and with its own 2D map (--uv), and compare the two;
 #  5. write a procedural octree texture (a coloured sphere shell) and print its oct-info report.
 # Usage: pipeline_examples/demo.sh BIN_DIR [OUT_DIR]   (OUT_DIR defaults to build/demo)
@@ -22,9 +23,15 @@ echo "converted: $out/sample.oct"
 "$bin/oct-info" "$out/sample.oct" --compare-2d "$out/sample.gltf" | grep -E '^(max_depth|leaves|compare_2d\.(maps_2d|octree|ratio)\.)'
 echo
 
+# Mip values (every node's average of the surface below it) and normal flags ORed up the tree;
+# point look-ups do not change, and oct-pack would compute the same values itself.
+"$bin/oct-mip" "$out/sample.oct" -o "$out/sample.mip.oct"
+echo "mip values: $out/sample.mip.oct"
+"$bin/oct-info" "$out/sample.mip.oct" | grep -E '^(nodes|mip_values):'
+
 # The render file: breadth-first tiles loaded on demand; every tile verified by --check.
-"$bin/oct-pack" "$out/sample.oct" -o "$out/sample.octr"
-echo "packed: $out/sample.octr"
+"$bin/uv2oct" "$out/sample.gltf" -o - | "$bin/oct-mip" - -o - | "$bin/oct-pack" - -o "$out/sample.octr"
+echo "packed: $out/sample.octr (uv2oct | oct-mip | oct-pack)"
 "$bin/oct-info" --check "$out/sample.octr" | grep -E '^(format|tile_depth|tiles\.count|bytes_per_leaf\.on_disk):'
 # Look-ups at the centre of each face of the box (texture space is the model's rest pose).
 printf '%s\n' '# x y z: the box is 2 x 1.4 x 1.6' '1 0 0' '-1 0 0' '0 0.7 0' '0 -0.7 0' '0 0 0.8' '0 0 -0.8' >"$out/points.txt"

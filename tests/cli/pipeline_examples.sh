@@ -5,7 +5,7 @@ bin=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 DEMO_DEPTH=6 DEMO_RENDER_SIZE=128 bash pipeline_examples/demo.sh "$bin" "$tmp" >"$tmp/report"
-for f in sample.gltf sample.bin sample_baseColor.png sample.oct sample.octr render_octree.png render_uv.png sphere.oct; do
+for f in sample.gltf sample.bin sample_baseColor.png sample.oct sample.mip.oct sample.octr render_octree.png render_uv.png sphere.oct; do
   [ -s "$tmp/$f" ] || { echo "FAIL: demo left no $f" >&2; exit 1; }
 done
 # Six look-ups at the box's face centres, each three finite values in [0,1].

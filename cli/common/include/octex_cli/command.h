@@ -3,7 +3,7 @@
 // message on stderr and one of the exit codes of exit_codes.h.
 //
 //     int main(int argc, char** argv) {
-//         octex::cli::Command cmd("oct-mip", "Compute node averages and normal flags");
+//         octex::cli::Command cmd("oct-blur", "Blur the leaves of a texture");  // a sketch
 //         cmd.setFormats({octex::TextureFormat::Oct});
 //         std::string input, output;
 //         octex::cli::TextureInputOptions in;    // texture_input.h
@@ -24,6 +24,9 @@
 //             return octex::cli::writeOctTexture(*sink, file.tree, metadata.dump(), out).status();
 //         });
 //     }
+//
+// cli/oct-mip/main.cpp is a real one of this shape; it appends no history
+// entry, because it only adds values derived from the texture (DESIGN.md §4).
 #pragma once
 
 #include <CLI/CLI.hpp>
