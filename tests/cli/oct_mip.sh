@@ -76,6 +76,16 @@ PY
   cmp -s "$tmp/j1.oct" "$tmp/z1.oct" || fail "$tex: -j1 differs from the default"
 done
 
+# An adaptive texture (nodes beside merged leaves, held values): its flags are ORed up
+# already, and oct-pack gives the same .octr with or without oct-mip.
+"$bin/uv2oct" -q "$tmp/s.gltf" --depth 6 --adaptive -o "$tmp/ad.oct"
+mip "$tmp/ad.oct" -o "$tmp/ad.mip.oct" --json >"$tmp/ad.json"
+python3 -c 'import json,sys; r = json.load(open(sys.argv[1])); assert r["normal_flags_changed"] == 0 and r["mip_values"] == r["nodes"], r' \
+  "$tmp/ad.json" || fail "adaptive: $(cat "$tmp/ad.json")"
+"$bin/oct-pack" "$tmp/ad.oct" -o "$tmp/a.octr"
+"$bin/oct-pack" "$tmp/ad.mip.oct" -o "$tmp/b.octr"
+cmp -s "$tmp/a.octr" "$tmp/b.octr" || fail "adaptive: oct-pack of the mipped and un-mipped texture differ"
+
 # No point look-up changes.
 printf '%s\n' '1 0 0' '-1 0 0' '0 0.7 0' '0 -0.7 0' '0 0 0.8' '0 0 -0.8' '0.3 0.2 0.1' >"$tmp/points.txt"
 for f in nearest smooth quartic; do
