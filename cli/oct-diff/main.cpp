@@ -175,6 +175,7 @@ octex::Result<Report> diffTextureFiles(octex::cli::Context& ctx, const std::stri
 
 int main(int argc, char** argv) {
     octex::cli::Command cmd("oct-diff", "Compare two images, or two octree textures over a model's surface");
+    cmd.setFormats({octex::TextureFormat::Oct, octex::TextureFormat::Octr});
     cmd.addThreads();
     cmd.addJson();
     std::string a, b, mesh;

@@ -17,7 +17,7 @@ BodyWriter::BodyWriter(HashingWriter& out, int zstdLevel) : m_out(out) {
         m_zstd = ZSTD_createCCtx();
         ZSTD_CCtx_setParameter(m_zstd, ZSTD_c_compressionLevel, zstdLevel);
         ZSTD_CCtx_setParameter(m_zstd, ZSTD_c_checksumFlag, 0);  // the trailer checksums all
-        m_out_buffer.resize(ZSTD_CStreamOutSize());
+        m_encoded.resize(ZSTD_CStreamOutSize());
     }
     m_in.reserve(kChunk);
 }
@@ -44,10 +44,10 @@ Status BodyWriter::flushBuffer() {
     }
     ZSTD_inBuffer in{m_in.data(), m_in.size(), 0};
     while (in.pos < in.size) {
-        ZSTD_outBuffer out{m_out_buffer.data(), m_out_buffer.size(), 0};
+        ZSTD_outBuffer out{m_encoded.data(), m_encoded.size(), 0};
         const size_t r = ZSTD_compressStream2(m_zstd, &out, &in, ZSTD_e_continue);
         if (ZSTD_isError(r)) return internalError(std::string("zstd: ") + ZSTD_getErrorName(r));
-        OCTEX_RETURN_IF_ERROR(m_out.write(m_out_buffer.data(), out.pos));
+        OCTEX_RETURN_IF_ERROR(m_out.write(m_encoded.data(), out.pos));
     }
     m_in.clear();
     return Status::ok();
@@ -59,10 +59,10 @@ Status BodyWriter::finish() {
     ZSTD_inBuffer in{nullptr, 0, 0};
     size_t remaining;
     do {
-        ZSTD_outBuffer out{m_out_buffer.data(), m_out_buffer.size(), 0};
+        ZSTD_outBuffer out{m_encoded.data(), m_encoded.size(), 0};
         remaining = ZSTD_compressStream2(m_zstd, &out, &in, ZSTD_e_end);
         if (ZSTD_isError(remaining)) return internalError(std::string("zstd: ") + ZSTD_getErrorName(remaining));
-        OCTEX_RETURN_IF_ERROR(m_out.write(m_out_buffer.data(), out.pos));
+        OCTEX_RETURN_IF_ERROR(m_out.write(m_encoded.data(), out.pos));
     } while (remaining != 0);
     return Status::ok();
 }

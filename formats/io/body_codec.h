@@ -29,7 +29,7 @@ private:
     Status flushBuffer();
     HashingWriter& m_out;
     ZSTD_CCtx* m_zstd = nullptr;
-    std::vector<uint8_t> m_in, m_out_buffer;
+    std::vector<uint8_t> m_in, m_encoded;
 };
 
 class BodyReader {
