@@ -20,6 +20,12 @@ foreach(script ${OCTEX_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli.${name} COMMAND bash ${script} ${PROJECT_BINARY_DIR}/bin
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  # Sanitizer builds start each tool slowly: the rejection loops need the headroom.
-  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 1200)
+  # Sanitizer builds start each tool slowly: the rejection loops need the headroom, and a
+  # Debug ASan build runs the work itself 10-20x slower (cli.same_bytes' three adaptive
+  # merges took over 1200 s there, 55 s in Release).
+  if(OCTEX_SANITIZE)
+    set_tests_properties(cli.${name} PROPERTIES TIMEOUT 3600)
+  else()
+    set_tests_properties(cli.${name} PROPERTIES TIMEOUT 1200)
+  endif()
 endforeach()
