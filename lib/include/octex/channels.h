@@ -75,6 +75,12 @@ float linearToSrgb(float v);
 /// integers scaled to [0,1], sRGB colour channels decoded.
 void decodeValue(const ChannelLayout& layout, const uint8_t* stored, float* out);
 
+/// Decodes one stored value into `out[0..channels)` in its stored encoding
+/// scaled to [0,1] (DESIGN.md §12.1: integers over their maximum, sRGB colour
+/// channels sRGB-encoded), the units of every colour tolerance: decodeValue()
+/// followed by the sRGB curve on the sRGB channels, as toStoredSpace() does.
+void decodeStoredScaled(const ChannelLayout& layout, const uint8_t* stored, float* out);
+
 /// Encodes linear floats `in[0..channels)` into the stored form (the inverse
 /// of decodeValue): sRGB colour channels encoded, integers rounded to nearest
 /// and clamped. Deterministic bit for bit.

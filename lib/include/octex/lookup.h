@@ -43,6 +43,30 @@
 // Values are filtered in linear light (sRGB channels decoded first) and
 // returned linear; toStoredSpace() re-encodes them for reports.
 //
+// Minification (paper §3.5, DESIGN.md §4). sample(p, width, filter, out)
+// looks up the texture averaged over a footprint `width` texture-space units
+// across. Its level is the continuous depth L = log2(root edge / width), where
+// a cell's edge equals the width (clamped to 0 above the root). The value at
+// an integer level l is found down the point's path:
+//  - the first node at depth >= l that is valid for minification (it has a
+//    mip value and the rule of mip.h allows it): its mip value, the
+//    surface-weighted average of the leaves in its cube. A node that is not
+//    valid is passed, so the look-up continues to its child holding the
+//    point, and colours of a side facing away never mix in (paper Fig. 5);
+//  - a leaf met below l (every node above it was passed): its value;
+//  - the point look-up with `filter`, where the path ends in a leaf at depth
+//    <= l (the texture is no finer there than the footprint) or in an empty
+//    cell (nothing of the point's own to average).
+// The result blends the values of floor(L) and floor(L) + 1 linearly in L,
+// so it changes continuously with the width (no popping as a camera moves);
+// where one of them has no colour the other is used. At L >= maxDepth, and
+// for width 0, it is the point look-up, bit for bit. Within a level the value
+// is the node's (a box over the aligned cube holding the point, not a cube
+// centred on it): interpolating between neighbouring nodes would mix
+// neighbouring surfaces, which is the bleeding normal flags exist to stop.
+// A look-up at level l reads nodes down to depth l + 1 only (deeper where
+// nodes are not valid), so from a .octr a wide look-up loads no deep tile.
+//
 // Coherence. A Sampler keeps the neighbourhood of every level of its last
 // descent. The neighbourhood of a level depends only on the cell holding the
 // point at that level, so the next look-up restarts from the deepest level
@@ -62,6 +86,7 @@
 
 #include "octex/cell.h"
 #include "octex/channels.h"
+#include "octex/mip.h"
 #include "octex/node_block.h"
 #include "octex/status.h"
 
@@ -124,15 +149,21 @@ public:
 };
 
 /// An in-memory Octree as a TextureAccess (one block, no links). The tree
-/// must outlive it and stay unchanged.
+/// must outlive it and stay unchanged. Minification reads the mip values the
+/// tree has, where minifiableNodes(tree, bleedTolerance) allows (mip.h); a
+/// tree without mip values minifies nowhere (every wide look-up goes down to
+/// the leaves), so callers that filter give it computeMipValues() first.
+/// (A NodeBlock's mip bit means "valid for minification": the access keeps
+/// its own copy of the node records when the rule clears some.)
 class OctreeAccess final : public TextureAccess {
 public:
-    explicit OctreeAccess(const Octree& tree);
+    explicit OctreeAccess(const Octree& tree, double bleedTolerance = kDefaultBleedTolerance);
     const TextureInfo& info() const override { return m_info; }
     std::unique_ptr<NodeSession> newSession() const override;
 
 private:
     TextureInfo m_info;
+    std::vector<NodeHeader> m_nodes;  // the tree's records with the rule applied, or empty: the tree's own
     NodeBlock m_block;
 };
 
@@ -172,6 +203,12 @@ public:
     /// when the texture's storage fails (a tile that cannot be loaded).
     Status sample(const std::array<double, 3>& p, Filter filter, float* out);
 
+    /// Looks up point p averaged over a footprint `width` texture-space units
+    /// across (see Minification at the top of this file); width 0 is
+    /// sample(p, filter, out) bit for bit. InvalidArgument for a width that is
+    /// negative or NaN.
+    Status sample(const std::array<double, 3>& p, double width, Filter filter, float* out);
+
     /// The stencil of the last Smooth or Quartic look-up that had a neighbourhood.
     const Stencil& lastStencil() const;
 
@@ -196,6 +233,8 @@ struct BatchOptions {
     /// values are the same either way; leave it on unless the points already
     /// come in a coherent order.
     bool reorder = true;
+    /// The footprint of every point (Sampler::sample with a width); 0: point look-ups.
+    double width = 0.0;
 };
 
 /// Looks up `count` points (x y z each, consecutive) into out (channels

@@ -18,13 +18,25 @@
 // only record of those leaves' surface. orNormalFlagsUp() makes every node's
 // flags the OR of what lies below it, from those deepest records up.
 //
+// Validity for minification (paper §3.5.2, Fig. 5). A node whose flags hold
+// both directions of an axis holds surface facing opposite ways (the two sides
+// of a thin sheet): its average mixes colours that are never seen together,
+// so minification must not use it and continues to its children instead,
+// unless every leaf below it lies within a bleed tolerance of its mip value
+// (then the average shows no colour that is not there). minifiableNodes()
+// applies the rule; OctreeAccess (lookup.h) and oct-pack, which stores the
+// result in a .octr, both call it.
+//
 // Thread safety: the functions change or read only the tree passed in (no
 // other thread may use a tree being changed).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
+
+#include "octex/cell.h"
 
 #include "octex/octree.h"
 
@@ -54,5 +66,34 @@ std::vector<uint8_t> nodeAverages(const Octree& tree);
 /// does not say which leaves it came from. Returns how many nodes' flags
 /// changed. Changes no cell or value, so no look-up.
 size_t orNormalFlagsUp(Octree& tree);
+
+/// The default bleed tolerance: one 8-bit code value, per channel, in the
+/// stored encoding scaled to [0,1] (DESIGN.md §12.1).
+inline constexpr double kDefaultBleedTolerance = 1.0 / 255.0;
+/// Added to every bleed comparison: the single-precision rounding of decoding.
+inline constexpr double kBleedFloatSlack = 1e-6;
+
+/// Whether normal flags hold both directions of some axis (paper Fig. 5).
+inline bool hasOpposingNormals(uint8_t flags) {
+    return (flags & 0x03u) == 0x03u || (flags & 0x0cu) == 0x0cu || (flags & 0x30u) == 0x30u;
+}
+
+/// Which nodes minification may stop at.
+struct Minifiability {
+    /// Per node: it has a mip value, and either hasOpposingNormals() is false
+    /// for its flags or every leaf below it is within the tolerance of that
+    /// value on every channel.
+    std::vector<bool> valid;
+    /// Nodes that are not valid, by depth (the root at 0), and in all.
+    std::array<uint64_t, kMaxDepth + 1> invalidPerDepth{};
+    uint64_t invalid = 0;
+};
+
+/// Applies the rule above with `bleedTolerance` (stored encoding scaled to
+/// [0,1], plus kBleedFloatSlack): 0 exempts only nodes whose leaves all equal
+/// their mip value, infinity every node that has a mip value (validity
+/// switched off). A leaf channel that is NaN is never within it. A tolerance
+/// that is NaN or negative counts as 0.
+Minifiability minifiableNodes(const Octree& tree, double bleedTolerance);
 
 }  // namespace octex

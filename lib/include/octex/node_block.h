@@ -22,7 +22,10 @@ namespace octex {
 /// The masks and flags of one node: 3 bytes.
 struct NodeHeader {
     /// Bits of `flags`: six normal flags (NormalFlag, octree.h), then whether
-    /// the node has a held value and whether it has a mip value.
+    /// the node has a held value and whether it has a mip value. In the blocks
+    /// a look-up reads, the mip bit says more: that minification may use the
+    /// value (mip.h, minifiableNodes); a .octr stores every node's mip value
+    /// in its slot whether the bit is set or not.
     static constexpr uint8_t kHeldBit = 1u << 6;
     static constexpr uint8_t kMipBit = 1u << 7;
 

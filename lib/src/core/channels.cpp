@@ -107,6 +107,12 @@ uint32_t quantize(float v, float maxCode) {
 }
 }  // namespace
 
+void decodeStoredScaled(const ChannelLayout& layout, const uint8_t* stored, float* out) {
+    decodeValue(layout, stored, out);
+    for (int c = 0; c < layout.channels; ++c)
+        if (layout.isSrgbChannel(c) && !std::isnan(out[c])) out[c] = linearToSrgb(out[c]);
+}
+
 void encodeValue(const ChannelLayout& layout, const float* in, uint8_t* stored) {
     for (int c = 0; c < layout.channels; ++c) {
         const float v = layout.isSrgbChannel(c) ? linearToSrgb(std::clamp(in[c], 0.0f, 1.0f)) : in[c];

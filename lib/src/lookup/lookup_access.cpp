@@ -44,10 +44,18 @@ int uniformLeafDepth(const Octree& tree) {
 }
 }  // namespace
 
-OctreeAccess::OctreeAccess(const Octree& tree)
+OctreeAccess::OctreeAccess(const Octree& tree, double bleedTolerance)
     : m_info{tree.layout(), tree.root(), tree.maxDepth(), tree.nodeBlock().heldValues != nullptr,
              uniformLeafDepth(tree)},
-      m_block(tree.nodeBlock()) {}
+      m_block(tree.nodeBlock()) {
+    if (!m_block.mipValues) return;
+    const Minifiability rule = minifiableNodes(tree, bleedTolerance);
+    if (rule.invalid == 0) return;
+    m_nodes.assign(m_block.nodes, m_block.nodes + m_block.nodeCount);
+    for (size_t n = 0; n < m_nodes.size(); ++n)
+        if (!rule.valid[n]) m_nodes[n].flags &= uint8_t(~NodeHeader::kMipBit);
+    m_block.nodes = m_nodes.data();
+}
 
 std::unique_ptr<NodeSession> OctreeAccess::newSession() const { return std::make_unique<OctreeSession>(m_block); }
 
@@ -93,7 +101,8 @@ Status sampleBatch(const TextureAccess& texture, const double* xyz, size_t count
         const size_t end = std::min(count, (task + 1) * perTask);
         for (size_t visit = task * perTask; visit < end; ++visit) {
             const size_t n = order.empty() ? visit : order[visit];
-            Status s = sampler.sample({xyz[3 * n], xyz[3 * n + 1], xyz[3 * n + 2]}, filter, out + n * channels);
+            Status s =
+                sampler.sample({xyz[3 * n], xyz[3 * n + 1], xyz[3 * n + 2]}, options.width, filter, out + n * channels);
             if (!s) {  // a block that cannot be loaded: the message names it
                 failures[task] = s;
                 return;

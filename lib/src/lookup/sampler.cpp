@@ -2,8 +2,10 @@
 #include "octex/lookup.h"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
+#include "filtered_descent.h"
 #include "general_descent.h"
 #include "nearest_descent.h"
 #include "sampler_state.h"
@@ -24,6 +26,7 @@ struct Sampler::Impl {
     lookup::UniformDescent<3> uniformSmooth;
     lookup::UniformDescent<5> uniformQuartic;
     lookup::NearestDescent nearest;
+    lookup::FilteredDescent filtered;
     Stencil stencil;  // what lastStencil() reports, built on demand
 
     void forget() {
@@ -32,12 +35,14 @@ struct Sampler::Impl {
         uniformSmooth.forget();
         uniformQuartic.forget();
         nearest.forget();
+        filtered.forget();
         state.stencil.cells = nullptr;
         state.stencil.size = 0;
         state.stencilStale = true;
     }
 
-    Status sample(const std::array<double, 3>& p, Filter filter, float* out) {
+    // Sets the point's cell; false (out set to no colour) outside the cube.
+    bool locate(const std::array<double, 3>& p, float* out) {
         lookup::SamplerState& s = state;
         ++s.stats.lookups;
         if (s.session->heldBlocks() > kMaxHeldBlocks) {
@@ -49,11 +54,17 @@ struct Sampler::Impl {
             const double u = s.info.root.cellUnits(p[size_t(a)], a, s.depth);
             if (!(u >= 0.0 && u <= cells)) {  // outside the cube, or NaN
                 s.noColour(out);
-                return Status::ok();
+                return false;
             }
             s.units[size_t(a)] = u;
             s.q[size_t(a)] = std::min(int64_t(u), int64_t(cells) - 1);  // closed at the far faces
         }
+        return true;
+    }
+
+    // The point look-up of the located point.
+    Status pointLookup(Filter filter, float* out) {
+        lookup::SamplerState& s = state;
         Status result;
         switch (filter) {
             case Filter::Nearest: result = nearest.lookup(s, out); break;
@@ -63,6 +74,55 @@ struct Sampler::Impl {
         }
         if (!result) forget();
         return result;
+    }
+
+    Status sample(const std::array<double, 3>& p, Filter filter, float* out) {
+        if (!locate(p, out)) return Status::ok();
+        return pointLookup(filter, out);
+    }
+
+    // The filtered look-up (lookup.h, Minification).
+    Status sample(const std::array<double, 3>& p, double width, Filter filter, float* out) {
+        if (!(width >= 0.0)) return invalidArgument("footprint width " + std::to_string(width) + " is not >= 0");
+        if (width == 0.0) return sample(p, filter, out);
+        if (!locate(p, out)) return Status::ok();
+        lookup::SamplerState& s = state;
+        const double level = std::max(std::log2(s.info.root.edge / width), 0.0);
+        if (level >= double(s.depth)) return pointLookup(filter, out);
+        const int coarse = int(level);
+        const double t = level - double(coarse);
+        const int channels = s.decoder.channels();
+        float values[2][4];
+        bool usePoint[2] = {false, false};
+        const int levels = t > 0.0 ? 2 : 1;
+        for (int k = 0; k < levels; ++k) {
+            if (coarse + k >= s.depth) {
+                usePoint[k] = true;
+                continue;
+            }
+            Status status = filtered.levelValue(s, coarse + k, values[k], &usePoint[k]);
+            if (!status) {
+                forget();
+                return status;
+            }
+        }
+        if (usePoint[0] || (levels == 2 && usePoint[1])) {
+            float point[4];
+            OCTEX_RETURN_IF_ERROR(pointLookup(filter, point));
+            for (int k = 0; k < levels; ++k)
+                if (usePoint[k]) std::copy(point, point + channels, values[k]);
+        }
+        if (levels == 1 || std::isnan(values[1][0])) {
+            std::copy(values[0], values[0] + channels, out);
+            return Status::ok();
+        }
+        if (std::isnan(values[0][0])) {
+            std::copy(values[1], values[1] + channels, out);
+            return Status::ok();
+        }
+        for (int ch = 0; ch < channels; ++ch)
+            out[ch] = float((1.0 - t) * double(values[0][ch]) + t * double(values[1][ch]));
+        return Status::ok();
     }
 
     const Stencil& buildStencil() {
@@ -92,6 +152,10 @@ const TextureInfo& Sampler::info() const { return m_impl->state.info; }
 
 Status Sampler::sample(const std::array<double, 3>& p, Filter filter, float* out) {
     return m_impl->sample(p, filter, out);
+}
+
+Status Sampler::sample(const std::array<double, 3>& p, double width, Filter filter, float* out) {
+    return m_impl->sample(p, width, filter, out);
 }
 
 const Stencil& Sampler::lastStencil() const { return m_impl->buildStencil(); }

@@ -22,12 +22,6 @@ namespace {
 
 using Vec3 = std::array<double, 3>;
 
-// The channels of a stored value in its stored encoding scaled to [0,1].
-void storedScaled(const ChannelLayout& layout, const uint8_t* stored, float* out) {
-    decodeValue(layout, stored, out);
-    toStoredSpace(layout, out);
-}
-
 // Largest channel difference; infinite where exactly one of them has no colour.
 double difference(int channels, const float* a, const float* b) {
     double d = 0.0;
@@ -128,7 +122,7 @@ bool Merger::valuesReproduced(const Octree& tree, const Candidate& cand) const {
         float rebuilt[4], stored[4];
         virtualChild(around, c, rebuilt);
         toStoredSpace(m_layout, rebuilt);
-        storedScaled(m_layout, tree.leafValue(cand.node, c), stored);
+        decodeStoredScaled(m_layout, tree.leafValue(cand.node, c), stored);
         if (difference(m_channels, rebuilt, stored) > m_limit) return false;
     }
     return true;

@@ -1,16 +1,31 @@
 // computeMipValues, nodeAverages: surface-weighted averages of each node's children, bottom-up;
-// orNormalFlagsUp: the normal flags ORed up the tree.
+// orNormalFlagsUp: the normal flags ORed up the tree; minifiableNodes: validity for minification.
 #include "octex/mip.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 namespace octex {
 
 namespace {
+
+// The depth of every node. Interior children have larger numbers than their
+// parent (each node's children are allocated when it is added), so one pass
+// down the numbers sees every parent before its children, and one pass up
+// every child before its parent.
+std::vector<int> nodeDepths(const Octree& tree) {
+    std::vector<int> depth(tree.nodeCount(), 0);
+    for (Octree::NodeIndex n = 0; n < tree.nodeCount(); ++n) {
+        const uint8_t interior = tree.interiorMask(n);
+        for (int c = 0; c < 8; ++c)
+            if (interior >> c & 1u) depth[tree.childNode(n, c)] = depth[n] + 1;
+    }
+    return depth;
+}
 
 // Calls store(node, encoded average) for every node, children before parents.
 // With keepMipValues, a node that has a mip value stands for it in its
@@ -21,15 +36,7 @@ void averageBottomUp(const Octree& tree, bool keepMipValues, Store&& store) {
     const ChannelLayout& layout = tree.layout();
     const int channels = layout.channels;
 
-    // Interior children have larger numbers than their parent (each node's
-    // children are allocated when it is added), so one pass down the numbers
-    // sees every child before its parent.
-    std::vector<int> depth(nodes, 0);
-    for (Octree::NodeIndex n = 0; n < nodes; ++n) {
-        const uint8_t interior = tree.interiorMask(n);
-        for (int c = 0; c < 8; ++c)
-            if (interior >> c & 1u) depth[tree.childNode(n, c)] = depth[n] + 1;
-    }
+    const std::vector<int> depth = nodeDepths(tree);
 
     std::vector<double> weight(nodes, 0.0);
     std::vector<std::array<double, 4>> average(nodes);
@@ -88,8 +95,7 @@ std::vector<uint8_t> nodeAverages(const Octree& tree) {
 }
 
 size_t orNormalFlagsUp(Octree& tree) {
-    // Children have larger numbers than their parent (averageBottomUp), so
-    // one pass down the numbers sets every child before its parent.
+    // One pass up the node numbers sets every child before its parent (nodeDepths).
     size_t changed = 0;
     for (size_t m = tree.nodeCount(); m-- > 0;) {
         const auto n = Octree::NodeIndex(m);
@@ -102,6 +108,64 @@ size_t orNormalFlagsUp(Octree& tree) {
         ++changed;
     }
     return changed;
+}
+
+Minifiability minifiableNodes(const Octree& tree, double bleedTolerance) {
+    const size_t nodes = tree.nodeCount();
+    const ChannelLayout& layout = tree.layout();
+    const int channels = layout.channels;
+    const double limit = (bleedTolerance > 0.0 ? bleedTolerance : 0.0) + kBleedFloatSlack;  // NaN fails the test
+    Minifiability result;
+    result.valid.assign(nodes, false);
+    const std::vector<int> depth = nodeDepths(tree);
+
+    // The range of the leaf values below each node, per channel (stored
+    // encoding scaled to [0,1]); a NaN channel makes the range infinite.
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    std::vector<std::array<float, 4>> low(nodes), high(nodes);
+    float value[4];
+    for (size_t m = nodes; m-- > 0;) {
+        const auto n = Octree::NodeIndex(m);
+        std::array<float, 4> lo, hi;
+        lo.fill(kInf);
+        hi.fill(-kInf);
+        const uint8_t mask = tree.childMask(n), leaves = tree.leafMask(n);
+        for (int c = 0; c < 8; ++c) {
+            if (!(mask >> c & 1u)) continue;
+            if (leaves >> c & 1u) {
+                decodeStoredScaled(layout, tree.leafValue(n, c), value);
+                for (int ch = 0; ch < channels; ++ch) {
+                    const bool nan = std::isnan(value[ch]);
+                    lo[ch] = std::min(lo[ch], nan ? -kInf : value[ch]);
+                    hi[ch] = std::max(hi[ch], nan ? kInf : value[ch]);
+                }
+            } else {
+                const Octree::NodeIndex child = tree.childNode(n, c);
+                for (int ch = 0; ch < channels; ++ch) {
+                    lo[ch] = std::min(lo[ch], low[child][ch]);
+                    hi[ch] = std::max(hi[ch], high[child][ch]);
+                }
+            }
+        }
+        low[n] = lo;
+        high[n] = hi;
+
+        bool valid = false;
+        if (const uint8_t* mip = tree.mipValue(n)) {
+            valid = true;
+            if (hasOpposingNormals(tree.normalFlags(n))) {
+                decodeStoredScaled(layout, mip, value);
+                for (int ch = 0; ch < channels && valid; ++ch)
+                    valid = double(hi[ch]) - double(value[ch]) <= limit && double(value[ch]) - double(lo[ch]) <= limit;
+            }
+        }
+        result.valid[n] = valid;
+        if (!valid) {
+            ++result.invalidPerDepth[size_t(depth[n])];
+            ++result.invalid;
+        }
+    }
+    return result;
 }
 
 }  // namespace octex
