@@ -399,8 +399,9 @@ void convertUv2oct(benchmark::State& state) {
     tbb::global_control oneThread(tbb::global_control::max_allowed_parallelism, 1);
     double seconds = 0.0;
     for (auto _ : state) {
+        octex::GltfScene scene = s.scene;  // prepareUvBake may move parts: a copy each time, not timed
         const double t0 = cpuSeconds(CLOCK_PROCESS_CPUTIME_ID);
-        auto job = octex::prepareUvBake(s.scene, octex::GltfMapRole::BaseColor, 0);
+        auto job = octex::prepareUvBake(scene, octex::GltfMapRole::BaseColor, 0);
         if (!job) return state.SkipWithError(job.status().message().c_str());
         auto tree = octex::bakeUvMaps((*job)->input);
         if (!tree) return state.SkipWithError(tree.status().message().c_str());

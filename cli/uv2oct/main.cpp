@@ -1,10 +1,14 @@
 // uv2oct: converts a UV-textured glTF model's 2D map into an octree texture (paper §5).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "octex/adaptive.h"
 #include "octex/gltf_bake.h"
@@ -14,6 +18,57 @@
 #include "octex_cli/json_report.h"
 #include "octex_cli/number_check.h"
 #include "octex_cli/texture_output.h"
+
+namespace {
+
+struct PartConflict {
+    std::string part;
+    double share = 0.0;  // of the part's surface area
+};
+
+struct PartConflicts {
+    std::vector<PartConflict> worst;  // the parts with conflicts, largest share first, at most five
+    octex::cli::Report json = octex::cli::Report::array();
+};
+
+// The conflict report: per part, the share of its surface in cells that must
+// show two colours (RasterReport::conflictArea), summed over its surfaces.
+PartConflicts partConflicts(const octex::UvBakeJob& job, const octex::RasterReport& raster) {
+    std::vector<std::string> order;
+    std::map<std::string, std::pair<double, double>> byPart;  // area, conflict area
+    for (size_t s = 0; s < job.surfaceParts.size() && s < raster.surfaceArea.size(); ++s) {
+        const std::string& part = job.surfaceParts[s];
+        if (!byPart.count(part)) order.push_back(part);
+        byPart[part].first += raster.surfaceArea[s];
+        byPart[part].second += raster.conflictArea[s];
+    }
+    PartConflicts out;
+    std::vector<PartConflict> all;
+    for (const std::string& part : order) {
+        const auto [area, conflict] = byPart[part];
+        const double share = area > 0.0 ? conflict / area : 0.0;
+        const octex::TexturePart* placed = nullptr;
+        for (const octex::TexturePart& p : job.parts.parts)
+            if (p.name == part) placed = &p;
+        octex::cli::Report entry = {{"name", part}, {"area", area}, {"conflict_share", share}};
+        if (placed) entry["translation"] = placed->translation;
+        out.json.push_back(entry);
+        if (share > 0.0) all.push_back({part, share});
+    }
+    std::stable_sort(all.begin(), all.end(),
+                     [](const PartConflict& a, const PartConflict& b) { return a.share > b.share; });
+    if (all.size() > 5) all.resize(5);
+    out.worst = all;
+    return out;
+}
+
+std::string shareText(double share) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.2f%%", share * 100.0);
+    return text;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     octex::cli::Command cmd("uv2oct", "Convert a UV-textured glTF model's 2D map into an octree texture");
@@ -41,14 +96,20 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"baseColor", "emissive", "metallicRoughness", "occlusion"}))
         ->capture_default_str();
     textureOutput.addCompressOption(app);
-    auto* adaptiveFlag = app.add_flag(
+    app.add_flag(
         "--adaptive", adaptive,
         "merge children that their parent reconstructs within --tolerance: coarse leaves where the map is flat");
     app.add_option("--tolerance", tolerance,
-                   "largest change --adaptive may make to a stored value or a look-up on the surface, per "
-                   "channel, in the stored encoding scaled to [0,1] (default 1/255: one 8-bit code value)")
-        ->needs(adaptiveFlag)
+                   "largest change --adaptive may make to a stored value or a look-up on the surface, and the "
+                   "colour difference the conflict report counts, per channel, in the stored encoding scaled to "
+                   "[0,1] (default 1/255: one 8-bit code value)")
         ->check(octex::cli::finiteNumber(0.0));
+    std::string partsName = "material";
+    app.add_option("--parts", partsName,
+                   "group the triangles into parts moved apart in texture space, by material, glTF mesh or node "
+                   "name (none: texture space is the rest pose)")
+        ->check(CLI::IsMember({"material", "mesh", "node", "none"}))
+        ->capture_default_str();
 
     bool allowOutsidePaths = false;
     app.add_flag("--allow-outside-paths", allowOutsidePaths,
@@ -58,10 +119,12 @@ int main(int argc, char** argv) {
         const auto start = std::chrono::steady_clock::now();
         octex::GltfLoadOptions loadOptions;
         loadOptions.allowOutsidePaths = allowOutsidePaths;
-        OCTEX_ASSIGN_OR_RETURN(const octex::GltfScene scene, octex::loadGltfScene(model, loadOptions));
+        OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadGltfScene(model, loadOptions));
         for (const std::string& file : scene.files) ctx.noteInput(file);  // the model, its buffers and maps
         const octex::GltfMapRole role = roles.at(mapName);
-        OCTEX_ASSIGN_OR_RETURN(const auto job, octex::prepareUvBake(scene, role, depth));
+        OCTEX_ASSIGN_OR_RETURN(const octex::PartGrouping grouping, octex::parsePartGrouping(partsName));
+        OCTEX_ASSIGN_OR_RETURN(auto job, octex::prepareUvBake(scene, role, depth, grouping));
+        job->input.conflictTolerance = tolerance;
         // Opened once the model's files are known, before the work: an output
         // that would replace one of them is refused at once.
         OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, true));
@@ -92,6 +155,15 @@ int main(int argc, char** argv) {
                                        {"maps", job->mapNames}};
         if (adaptive) settings["adaptive"] = {{"tolerance", tolerance}, {"probes", "surface centroids"}};
         octex::cli::Report metadata = {{"source", {{"asset", asset}, {"mesh_fingerprint", scene.meshFingerprint}}}};
+        settings["parts"] = partsName;
+        if (grouping != octex::PartGrouping::None)
+            metadata["parts"] = octex::cli::Report::parse(octex::partsToJson(job->parts));
+        const PartConflicts conflicts = partConflicts(*job, raster);
+        for (const PartConflict& c : conflicts.worst)
+            ctx.info("conflict: " + (c.part.empty() ? std::string("the model") : "part '" + c.part + "'") + ": " +
+                     shareText(c.share) +
+                     " of its surface shares cells with surface facing the other way or of another colour" +
+                     (grouping == octex::PartGrouping::None ? " (try --parts material)" : ""));
         OCTEX_RETURN_IF_ERROR(octex::cli::appendHistory(ctx, metadata, settings));
         OCTEX_ASSIGN_OR_RETURN(const uint64_t bytes,
                                octex::cli::writeOctTexture(*out, tree, metadata.dump(), textureOutput));
@@ -120,6 +192,7 @@ int main(int argc, char** argv) {
                   {"non_finite", raster.skippedNonFinite},
                   {"primitives", scene.skippedPrimitives}}},
                 {"levels", levels},
+                {"parts", conflicts.json},
                 {"nodes", s.nodes},
                 {"leaves", s.leaves},
                 {"bytes", bytes},

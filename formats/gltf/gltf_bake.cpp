@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <utility>
+
+#include "octex/parts.h"
 
 namespace octex {
 
@@ -58,7 +61,40 @@ void setFactors(const GltfMaterial& m, GltfMapRole role, BakeMaterial& b) {
 
 }  // namespace
 
-Result<std::unique_ptr<UvBakeJob>> prepareUvBake(const GltfScene& scene, GltfMapRole role, int depth) {
+namespace {
+
+double largestExtent(const Aabb& box) {
+    const std::array<double, 3> e = box.extent();
+    return std::max({e[0], e[1], e[2]});
+}
+
+// The bounds of the scene's positions once moved by `parts` (in double: an
+// estimate of what applyParts gives, for choosing the depth and the gap).
+Aabb laidOutBounds(const GltfScene& scene, const TextureParts& parts) {
+    std::map<std::string, std::array<double, 3>> translation;
+    for (const TexturePart& p : parts.parts) translation[p.name] = p.translation;
+    const std::vector<std::string> names = partNames(scene, parts.by);
+    Aabb box;
+    for (size_t n = 0; n < names.size(); ++n) {
+        const std::array<double, 3>& t = translation[names[n]];
+        for (const auto& v : scene.primitives[n].mesh.positions) box.extend({v[0] + t[0], v[1] + t[1], v[2] + t[2]});
+    }
+    return box;
+}
+
+// The depth: `depth`, or the one matching the texels for a model of that bounds.
+int chosenDepth(int depth, double texelSize, const Aabb& bounds) {
+    return depth > 0 ? depth : depthMatchingTexels(texelSize, largestExtent(bounds));
+}
+
+// kPartGapCells cells of `depth` with the root cube around `bounds`.
+double partGap(const Aabb& bounds, int depth) {
+    return kPartGapCells * RootCube::around(bounds.min, bounds.max, depth).cellEdge(depth);
+}
+
+}  // namespace
+
+Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, GltfMapRole role, int depth, PartGrouping parts) {
     if (depth < 0 || depth > kMaxDepth)
         return invalidArgument("depth " + std::to_string(depth) + " is not 1.." + std::to_string(kMaxDepth));
     auto job = std::make_unique<UvBakeJob>();
@@ -111,11 +147,17 @@ Result<std::unique_ptr<UvBakeJob>> prepareUvBake(const GltfScene& scene, GltfMap
     in.materials.push_back(BakeMaterial{});
     const int defaultMaterial = int(in.materials.size()) - 1;
 
+    const std::vector<std::string> names = partNames(scene, parts);
+    std::map<std::pair<std::string, int>, uint32_t> surfaces;  // (part, material) → surface number
     for (size_t pi = 0; pi < scene.primitives.size(); ++pi) {
         const GltfPrimitive& p = scene.primitives[pi];
         BakePrimitive b;
         b.mesh = &p.mesh;
         b.material = p.material >= 0 ? p.material : defaultMaterial;
+        const auto [surface, added] =
+            surfaces.emplace(std::make_pair(names[pi], b.material), uint32_t(surfaces.size()));
+        if (added) job->surfaceParts.push_back(names[pi]);
+        b.surface = surface->second;
         if (p.material >= 0) {
             if (const GltfTextureRef* ref = scene.materials[size_t(p.material)].map(role)) {
                 const int set = ref->uvSet();
@@ -141,12 +183,27 @@ Result<std::unique_ptr<UvBakeJob>> prepareUvBake(const GltfScene& scene, GltfMap
         case GltfMapRole::Occlusion: in.layout = {1, type, ColorSpace::Data, Role::Occlusion, false}; break;
     }
 
-    const Aabb& box = scene.bounds;
-    const std::array<double, 3> extent = box.extent();
+    // Moving parts changes no length on the surface, so the texel size holds
+    // for any layout. The layout's size sets the depth and the depth the gap:
+    // settle the two together (each round lays out with the gap the last
+    // round's bounds ask for, until the layout needs no wider one).
     job->texelSize = medianTexelSize(in);
-    job->matchedDepth = depthMatchingTexels(job->texelSize, std::max({extent[0], extent[1], extent[2]}));
+    int chosen = chosenDepth(depth, job->texelSize, scene.bounds);
+    if (parts != PartGrouping::None) {
+        double gap = partGap(scene.bounds, chosen);
+        for (int round = 0; round < 8; ++round) {
+            job->parts = planParts(scene, parts, gap, kPartGapCells);
+            const Aabb laid = laidOutBounds(scene, job->parts);
+            chosen = chosenDepth(depth, job->texelSize, laid);
+            const double needed = partGap(laid, chosen);
+            if (needed <= gap) break;
+            gap = needed * 1.01;
+        }
+        OCTEX_RETURN_IF_ERROR(applyParts(scene, job->parts));
+    }
+    job->matchedDepth = depthMatchingTexels(job->texelSize, largestExtent(scene.bounds));
     in.depth = depth > 0 ? depth : job->matchedDepth;
-    in.root = RootCube::around(box.min, box.max, in.depth);
+    in.root = RootCube::around(scene.bounds.min, scene.bounds.max, in.depth);
     return job;
 }
 

@@ -197,6 +197,9 @@ public:
         out.meshIndex = meshIndex;
         out.primitiveIndex = primIndex;
         out.node = nodeIndex;
+        out.meshName = mesh.name;
+        if (nodeIndex >= 0 && size_t(nodeIndex) < m_model.nodes.size())
+            out.nodeName = m_model.nodes[size_t(nodeIndex)].name;
         out.material = prim.material;
         if (prim.material >= static_cast<int>(m_scene.materials.size()))
             return invalidData(ctx + ": material " + std::to_string(prim.material) + " does not exist");

@@ -93,8 +93,7 @@ struct CheckResult {
 
 // Bakes `scene`'s map of `role` at `depth` and compares cells with the map at
 // `points` random surface points (area-weighted over the textured triangles).
-CheckResult checkAgainstMaps(const GltfScene& scene, GltfMapRole role, int depth, int points,
-                             bool includeUntextured = false) {
+CheckResult checkAgainstMaps(GltfScene scene, GltfMapRole role, int depth, int points, bool includeUntextured = false) {
     CheckResult r;
     Result<std::unique_ptr<UvBakeJob>> jobR = prepareUvBake(scene, role, depth);
     EXPECT_TRUE(jobR.isOk()) << jobR.status().message();

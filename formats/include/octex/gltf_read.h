@@ -93,6 +93,8 @@ struct GltfPrimitive {
     int meshIndex = -1;       ///< the glTF mesh
     int primitiveIndex = -1;  ///< the primitive within that mesh
     int node = -1;            ///< the node instancing it
+    std::string meshName;     ///< the glTF mesh's name (may be empty)
+    std::string nodeName;     ///< the instancing node's name (may be empty)
     /// Only when loaded with GltfLoadOptions::poseSeconds: the scene posed at
     /// that time, one per vertex in mesh.positions' order (mesh.triangles index
     /// them too); posedNormals unit length, empty when the file has no normals.

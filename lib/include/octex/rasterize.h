@@ -85,12 +85,18 @@ struct RasterInput {
     RootCube root;
     int depth = 8;                       ///< target depth, 1..kMaxDepth; every leaf is there
     const ColorSource* color = nullptr;  ///< required
+    /// Empty, or one entry per triangle: the surface it belongs to (uv2oct: its
+    /// part and material), for the conflict count of RasterReport.
+    std::vector<uint32_t> surfaces;
 };
 
 struct RasterOptions {
     int samplesPerEdge = 4;      ///< n of the centroid rule per fan sub-triangle (>= 1)
     double uvSpacing = 0.0;      ///< > 0: at most this UV distance between samples (e.g. 0.5 / map width)
     int maxSamplesPerEdge = 16;  ///< cap on n (>= samplesPerEdge): bounds the cost where a map is minified (tiling)
+    /// Conflicts (RasterReport): colours of two surfaces in one cell further
+    /// apart than this on some channel, in the stored encoding scaled to [0,1].
+    double conflictTolerance = 1.0 / 255.0;
     OctreeLimits limits;
     /// Called as triangles are done, from worker threads (so it must be
     /// thread-safe), with the triangles done so far and the total; may be empty.
@@ -103,6 +109,12 @@ struct RasterReport {
     uint64_t skippedNonFinite = 0;   ///< a NaN or infinite position or UV
     uint64_t cells = 0;              ///< leaves of the result
     uint64_t pairs = 0;              ///< (cell, triangle) overlaps found
+    /// With RasterInput::surfaces, per surface number: the area of its
+    /// triangles, and the part of it in cells it shares with surface facing
+    /// the other way (the cell's normal flags hold both directions of an
+    /// axis) or with another surface whose colour there differs by more than
+    /// RasterOptions::conflictTolerance: where one cell must show two colours.
+    std::vector<double> surfaceArea, conflictArea;
 };
 
 /// Rasterizes the triangles into an octree whose leaves are all at input.depth.

@@ -46,6 +46,9 @@ struct BakePrimitive {
     const std::vector<std::array<float, 2>>* uvs = nullptr;  ///< the map's UV set; null without a map
     UvAffine uvTransform;
     int material = 0;  ///< index into BakeInput::materials
+    /// Its surface for the conflict count (RasterReport::conflictArea): uv2oct
+    /// numbers each distinct part and material.
+    uint32_t surface = 0;
 };
 
 struct BakeInput {
@@ -54,6 +57,7 @@ struct BakeInput {
     ChannelLayout layout;  ///< stores the first `channels` of RGBA (1: R, 3: RGB, 4: RGBA)
     RootCube root;
     int depth = 10;
+    double conflictTolerance = 1.0 / 255.0;  ///< RasterOptions::conflictTolerance
 };
 
 /// The area-weighted median edge of a texel on the surface: per triangle with

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <string>
 
+#include "octex/mip.h"
 #include "octex/triangle_box.h"
 #include "octex/vec3.h"
 
@@ -169,7 +170,34 @@ Status validate(const RasterInput& in, const RasterOptions& opt) {
         return invalidArgument("rasterize: maxSamplesPerEdge must be >= samplesPerEdge");
     if (!(opt.uvSpacing >= 0.0) || !std::isfinite(opt.uvSpacing))
         return invalidArgument("rasterize: uvSpacing must be finite and >= 0");
+    if (!in.surfaces.empty() && in.surfaces.size() != in.triangles.size())
+        return invalidArgument("rasterize: " + std::to_string(in.surfaces.size()) + " surface numbers for " +
+                               std::to_string(in.triangles.size()) + " triangles");
+    if (!(opt.conflictTolerance >= 0.0)) return invalidArgument("rasterize: conflictTolerance must be >= 0");
     return Status::ok();
+}
+
+// The surfaces of one cell: their area and colour there.
+struct CellSurface {
+    uint32_t surface;
+    double area;
+    double colour[4];  // ∫ colour dA
+};
+
+// Whether a cell must show two colours (RasterReport::conflictArea): its
+// flags face both ways on an axis, or two of its surfaces differ in colour.
+bool cellConflicts(const std::vector<CellSurface>& surfaces, uint8_t flags, const ChannelLayout& layout,
+                   double tolerance) {
+    if (hasOpposingNormals(flags)) return true;
+    const auto stored = [&](const CellSurface& s, int c) {
+        const double v = s.colour[c] / s.area;
+        return layout.isSrgbChannel(c) ? double(linearToSrgb(float(std::clamp(v, 0.0, 1.0)))) : v;
+    };
+    for (size_t a = 0; a < surfaces.size(); ++a)
+        for (size_t b = a + 1; b < surfaces.size(); ++b)
+            for (int c = 0; c < layout.channels; ++c)
+                if (std::abs(stored(surfaces[a], c) - stored(surfaces[b], c)) > tolerance + 1e-6) return true;
+    return false;
 }
 
 }  // namespace
@@ -228,6 +256,11 @@ Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& o
     rep.pairs = records.size();
 
     std::vector<LeafSample> leaves;
+    uint32_t surfaceCount = 0;
+    for (uint32_t surface : input.surfaces) surfaceCount = std::max(surfaceCount, surface + 1);
+    rep.surfaceArea.assign(surfaceCount, 0.0);
+    rep.conflictArea.assign(surfaceCount, 0.0);
+    std::vector<CellSurface> cellSurfaces;
     for (size_t b = 0; b < records.size();) {
         size_t e = b;
         double area = 0.0;
@@ -239,6 +272,23 @@ Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& o
             flags |= r.flags;
             for (int c = 0; c < 4; ++c) (r.area > 0.0 ? sum : touch)[c] += r.colour[c];
             area += r.area;
+        }
+        if (surfaceCount > 0) {
+            cellSurfaces.clear();
+            for (size_t r = b; r < e; ++r) {
+                const Record& rec = records[r];
+                if (!(rec.area > 0.0)) continue;
+                const uint32_t surface = input.surfaces[rec.triangle];
+                rep.surfaceArea[surface] += rec.area;
+                auto it = std::find_if(cellSurfaces.begin(), cellSurfaces.end(),
+                                       [&](const CellSurface& cs) { return cs.surface == surface; });
+                if (it == cellSurfaces.end())
+                    it = cellSurfaces.insert(cellSurfaces.end(), {surface, 0.0, {0, 0, 0, 0}});
+                it->area += rec.area;
+                for (int c = 0; c < 4; ++c) it->colour[c] += rec.colour[c];
+            }
+            if (cellConflicts(cellSurfaces, flags, input.layout, options.conflictTolerance))
+                for (const CellSurface& cs : cellSurfaces) rep.conflictArea[cs.surface] += cs.area;
         }
         float value[4];
         for (int c = 0; c < 4; ++c) value[c] = float(area > 0.0 ? sum[c] / area : touch[c] / double(e - b));

@@ -98,11 +98,13 @@ Result<Octree> bakeUvMaps(const BakeInput& input, RasterReport* report,
                                                                                   uvOf(p, t[2])}
                                            : std::array<std::array<double, 2>, 3>{});
             triangleMaterial.push_back(uint32_t(p.material));
+            raster.surfaces.push_back(p.surface);
         }
     }
     const MaterialColorSource color(input.materials, std::move(triangleMaterial));
     raster.color = &color;
     RasterOptions options;
+    options.conflictTolerance = input.conflictTolerance;
     if (finestMap > 0) options.uvSpacing = 0.5 / finestMap;
     options.progress = std::move(progress);
     return rasterizeSurface(raster, options, report);
