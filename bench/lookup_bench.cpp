@@ -11,16 +11,27 @@
 //    traffic and 8 taps, no sRGB decode), over the leaves' bounding box rather
 //    than the whole root cube (WaterBottle at depth 10: 562 MB instead of 3.2 GB);
 //    skipped over 4 GB;
+//  - filtered look-ups (minification, Sampler::sample with a width) from the
+//    same .octr at footprints of 1, 4, 16 and 64 finest cells across (width =
+//    k * root.cellEdge(maxDepth); Smooth where it falls back to the point
+//    look-up), beside OpenImageIO TextureSystem trilinear-MIP look-ups
+//    (bilinear within a level) on the same .tx (maketx makes its MIP levels)
+//    with the matching UV footprint: the width times the point's triangle's
+//    sqrt(UV area / surface area), isotropic (dsdx = dtdy, dtdx = dsdy = 0);
 //  - uv2oct against maketx on that map (one iteration each, one thread, process
 //    CPU seconds: decoding the PNG, converting, writing the .tx file / the .oct
 //    to memory).
 // Counters: ns_per_lookup (in the thread's CPU time, as the machine may be shared)
 // for every look-up row; vs_oiio = octex / OpenImageIO ns per look-up in the same
-// order (issue 4's goals: coherent <= 1.0, random <= 1.5); no_colour = the fraction
+// order (issue 4's goals: coherent <= 1.0, random <= 1.5; for the filtered rows,
+// octex filtered / OpenImageIO trilinear at the same width and order, issue 11's
+// goal <= 1.0 at each width); no_colour = the fraction
 // of look-ups that found no colour; levels_reused = the Sampler's neighbourhood
 // levels taken from the previous look-up; diff_vs_octex (OpenImageIO rows) = mean
 // |OpenImageIO - octex smooth| in the stored encoding, beside diff_t_flipped with
-// t = 1 - v: the UV convention check.
+// t = 1 - v: the UV convention check; on the trilinear rows diff_vs_octex is
+// against octex filtered at the same width (points with colour), beside
+// mip_levels (of the .tx) and footprint_texels (the mean UV footprint in texels).
 // Every row is skipped with a message when ../shared/assets/WaterBottle is absent.
 #include <benchmark/benchmark.h>
 #include <stdlib.h>
@@ -56,6 +67,8 @@ constexpr uint64_t kPointSeed = 20020721;  // SIGGRAPH 2002
 constexpr uint64_t kOrderSeed = 7;
 constexpr int kScanlineResolution = 1024;
 constexpr size_t kMaxDenseBytes = size_t(4) << 30;
+/// The filtered rows' footprints, in finest cells of the texture across.
+constexpr int kFootprintCells[] = {1, 4, 16, 64};
 
 std::string modelPath() { return std::string(OCTEX_SOURCE_DIR) + "/../shared/assets/WaterBottle/WaterBottle.gltf"; }
 
@@ -279,6 +292,109 @@ void octexBatch(benchmark::State& state, bool coherent) {
     if (oiio != measured().end()) state.counters["vs_oiio"] = state.counters["ns_per_lookup"] / oiio->second;
 }
 
+/// The filtered rows' footprint: `cells` finest cells of the texture across.
+double footprintWidth(const Setup& s, int cells) {
+    const octex::TextureInfo& info = s.octr->info();
+    return double(cells) * info.root.cellEdge(info.maxDepth);
+}
+
+std::string widthName(int cells) { return "w" + std::to_string(cells); }
+
+/// OpenImageIO trilinear-MIP look-ups at the points' UVs with the footprint of
+/// the octex filtered rows: `width` texture-space units across the surface is
+/// width * uvPerUnit in UV (the point's triangle's scale), isotropic (dsdx =
+/// dtdy, dtdx = dsdy = 0).
+void oiioTrilinear(benchmark::State& state, int cells, bool coherent) {
+    const Setup& s = setup();
+    if (!s.skip.empty()) return state.SkipWithError(s.skip.c_str());
+    OIIO::TextureSystem* ts = OIIO::TextureSystem::create(false);
+    ts->attribute("max_memory_MB", 1024.0f);
+    OIIO::TextureSystem::Perthread* thread = ts->get_perthread_info();
+    OIIO::TextureSystem::TextureHandle* handle = ts->get_texture_handle(OIIO::ustring(s.tx.string()), thread);
+    int mipLevels = 0, resolution[2] = {0, 0};
+    ts->get_texture_info(handle, thread, 0, OIIO::ustring("miplevels"), OIIO::TypeInt, &mipLevels);
+    ts->get_texture_info(handle, thread, 0, OIIO::ustring("resolution"), OIIO::TypeDesc(OIIO::TypeDesc::INT, 2),
+                         resolution);
+    if (mipLevels <= 1) {
+        OIIO::TextureSystem::destroy(ts);
+        return state.SkipWithError("the .tx map has no MIP levels: trilinear look-ups would not filter");
+    }
+    OIIO::TextureOpt opt;
+    opt.interpmode = OIIO::TextureOpt::InterpBilinear;
+    opt.mipmode = OIIO::TextureOpt::MipModeTrilinear;
+    opt.swrap = opt.twrap = OIIO::TextureOpt::WrapPeriodic;  // glTF's default sampler
+    const auto& pts = pointsIn(s, coherent);
+    const double width = footprintWidth(s, cells);
+    std::vector<float> d(pts.size());  // ds = dt of each point, computed before the timing
+    double texels = 0.0;
+    for (size_t i = 0; i < pts.size(); ++i) {
+        d[i] = float(width * double(pts.uvPerUnit[i]));
+        texels += double(d[i]) * double(resolution[0]) / double(pts.size());
+    }
+    bool failed = false;
+    timeLookups(state, "oiio-trilinear-" + widthName(cells) + "/" + orderName(coherent), pts.size(), [&] {
+        int64_t none = 0;
+        float rgb[3];
+        for (size_t i = 0; i < pts.size(); ++i) {
+            failed |= !ts->texture(handle, thread, opt, pts.uv[i][0], pts.uv[i][1], d[i], 0, 0, d[i], 3, rgb);
+            none += std::isnan(rgb[0]);
+            benchmark::DoNotOptimize(rgb);
+        }
+        return none;
+    });
+    if (failed) state.SkipWithError(("OpenImageIO texture lookup failed: " + ts->geterror()).c_str());
+    // Both average about the same footprint: OpenImageIO's value beside octex's
+    // filtered one in the stored (sRGB) encoding, mean |difference| over the first
+    // points (the octex rows' counterpart of diff_vs_octex above).
+    octex::Sampler sampler(*s.octr);
+    double diff = 0.0;
+    size_t compared = 0;
+    const size_t n = std::min<size_t>(pts.size(), 16384);
+    for (size_t i = 0; i < n; ++i) {
+        float a[3], c[4];
+        ts->texture(handle, thread, opt, pts.uv[i][0], pts.uv[i][1], d[i], 0, 0, d[i], 3, a);
+        if (!sampler.sample(pts.xyz[i], width, octex::Filter::Smooth, c)) break;
+        if (std::isnan(c[0])) continue;
+        octex::toStoredSpace(s.tree->layout(), c);
+        for (int ch = 0; ch < 3; ++ch) diff += std::abs(a[ch] - c[ch]) / 3.0;
+        ++compared;
+    }
+    state.counters["diff_vs_octex"] = compared ? diff / double(compared) : 0.0;
+    state.counters["mip_levels"] = mipLevels;
+    state.counters["footprint_texels"] = texels;
+    OIIO::TextureSystem::destroy(ts);
+}
+
+/// octex filtered look-ups (Sampler::sample with a width, Smooth where it falls
+/// back to the point look-up) from the .octr, `cells` finest cells across.
+void octexFiltered(benchmark::State& state, int cells, bool coherent) {
+    const Setup& s = setup();
+    if (!s.skip.empty()) return state.SkipWithError(s.skip.c_str());
+    const auto& pts = pointsIn(s, coherent);
+    const double width = footprintWidth(s, cells);
+    octex::Status status;
+    octex::SamplerStats stats;
+    timeLookups(state, "filtered-" + widthName(cells) + "/" + orderName(coherent), pts.size(), [&] {
+        octex::Sampler sampler(*s.octr);
+        int64_t none = 0;
+        float rgb[4];
+        for (const auto& p : pts.xyz) {
+            const octex::Status st = sampler.sample(p, width, octex::Filter::Smooth, rgb);
+            if (!st) status = st;
+            none += std::isnan(rgb[0]);
+            benchmark::DoNotOptimize(rgb);
+        }
+        stats = sampler.stats();
+        return none;
+    });
+    if (!status) return state.SkipWithError(status.message().c_str());
+    const auto oiio = measured().find("oiio-trilinear-" + widthName(cells) + "/" + orderName(coherent));
+    if (oiio != measured().end()) state.counters["vs_oiio"] = state.counters["ns_per_lookup"] / oiio->second;
+    if (stats.levelsComputed + stats.levelsReused > 0)
+        state.counters["levels_reused"] =
+            double(stats.levelsReused) / double(stats.levelsComputed + stats.levelsReused);
+}
+
 /// The texture's leaves as a dense RGB8 array over their bounding box at the leaf depth.
 struct DenseGrid {
     octex::RootCube root;
@@ -435,6 +551,15 @@ const bool registered = [] {
         reg("octex_quartic_octr/" + order,
             [coherent](benchmark::State& st) { octexLookups(st, octex::Filter::Quartic, coherent, true); });
         reg("dense_trilinear/" + order, [coherent](benchmark::State& st) { denseTrilinear(st, coherent); });
+    }
+    for (const bool coherent : {false, true}) {
+        const std::string order = orderName(coherent);
+        for (const int cells : kFootprintCells) {
+            reg("oiio_trilinear_" + widthName(cells) + "/" + order,
+                [cells, coherent](benchmark::State& st) { oiioTrilinear(st, cells, coherent); });
+            reg("octex_filtered_octr_" + widthName(cells) + "/" + order,
+                [cells, coherent](benchmark::State& st) { octexFiltered(st, cells, coherent); });
+        }
     }
     return true;
 }();

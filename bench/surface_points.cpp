@@ -29,9 +29,11 @@ SurfacePoints SurfacePoints::permuted(const std::vector<uint32_t>& order) const 
     SurfacePoints out;
     out.xyz.reserve(order.size());
     out.uv.reserve(order.size());
+    out.uvPerUnit.reserve(order.size());
     for (const uint32_t i : order) {
         out.xyz.push_back(xyz[i]);
         out.uv.push_back(uv[i]);
+        out.uvPerUnit.push_back(uvPerUnit[i]);
     }
     return out;
 }
@@ -53,16 +55,30 @@ SurfacePoints sampleSurface(const GltfScene& scene, size_t count, uint64_t seed)
     const std::vector<SurfacePoint> samples = sampleSurfaces(meshes, count, seed);
     out.xyz.reserve(samples.size());
     out.uv.reserve(samples.size());
+    out.uvPerUnit.reserve(samples.size());
     for (const SurfacePoint& s : samples) {
-        const auto& tri = meshes[s.mesh]->triangles[s.triangle];
+        const TriangleMesh& mesh = *meshes[s.mesh];
+        const auto& tri = mesh.triangles[s.triangle];
         std::array<double, 2> uv{0, 0};
+        std::array<std::array<double, 2>, 3> corner{};  // the UVs the map reads at the corners
+        Vec3 pos[3];
         for (size_t v = 0; v < 3; ++v) {
             const auto& tc = (*uvs[s.mesh])[tri[v]];
             for (size_t a = 0; a < 2; ++a) uv[a] += s.weights[v] * tc[a];
+            corner[v] = {double(tc[0]), double(tc[1])};
+            if (transforms[s.mesh]) corner[v] = transforms[s.mesh]->apply(corner[v]);
+            for (size_t a = 0; a < 3; ++a) pos[v][a] = double(mesh.positions[tri[v]][a]);
         }
         if (transforms[s.mesh]) uv = transforms[s.mesh]->apply(uv);
+        const Vec3 e1{pos[1][0] - pos[0][0], pos[1][1] - pos[0][1], pos[1][2] - pos[0][2]};
+        const Vec3 e2{pos[2][0] - pos[0][0], pos[2][1] - pos[0][1], pos[2][2] - pos[0][2]};
+        const Vec3 n = cross(e1, e2);
+        const double area = 0.5 * std::sqrt(dot(n, n));  // > 0: sampleSurfaces skips degenerate triangles
+        const double uvArea = 0.5 * std::abs((corner[1][0] - corner[0][0]) * (corner[2][1] - corner[0][1]) -
+                                             (corner[2][0] - corner[0][0]) * (corner[1][1] - corner[0][1]));
         out.xyz.push_back(s.position);
         out.uv.push_back({float(uv[0]), float(uv[1])});
+        out.uvPerUnit.push_back(area > 0.0 ? float(std::sqrt(uvArea / area)) : 0.0f);
     }
     return out;
 }
