@@ -62,6 +62,18 @@ PartConflicts partConflicts(const octex::UvBakeJob& job, const octex::RasterRepo
     return out;
 }
 
+std::string shortNumber(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", v);
+    return text;
+}
+
+std::string megabytes(double bytes) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f MB", bytes / 1e6);
+    return text;
+}
+
 std::string shareText(double share) {
     char text[32];
     std::snprintf(text, sizeof text, "%.2f%%", share * 100.0);
@@ -104,6 +116,17 @@ int main(int argc, char** argv) {
                    "colour difference the conflict report counts, per channel, in the stored encoding scaled to "
                    "[0,1] (default 1/255: one 8-bit code value)")
         ->check(octex::cli::finiteNumber(0.0));
+    int maxDepth = octex::kMaxDepth;
+    app.add_option("--max-depth", maxDepth, "the automatic depth at most this")
+        ->check(CLI::Range(1, octex::kMaxDepth))
+        ->excludes(depthOption);
+    double maxRatio2d = octex::kDefaultMaxRatio2d;
+    app.add_option("--max-ratio-2d", maxRatio2d,
+                   "the automatic depth makes a texture at most this many times the raw size of the maps it reads "
+                   "(estimated before baking; 0: no budget)")
+        ->check(octex::cli::finiteNumber(0.0))
+        ->excludes(depthOption)
+        ->capture_default_str();
     std::string partsName = "material";
     app.add_option("--parts", partsName,
                    "group the triangles into parts moved apart in texture space, by material, glTF mesh or node "
@@ -123,7 +146,18 @@ int main(int argc, char** argv) {
         for (const std::string& file : scene.files) ctx.noteInput(file);  // the model, its buffers and maps
         const octex::GltfMapRole role = roles.at(mapName);
         OCTEX_ASSIGN_OR_RETURN(const octex::PartGrouping grouping, octex::parsePartGrouping(partsName));
-        OCTEX_ASSIGN_OR_RETURN(auto job, octex::prepareUvBake(scene, role, depth, grouping));
+        octex::UvBakePlan plan;
+        plan.parts = grouping;
+        plan.maxDepth = maxDepth;
+        plan.maxRatio2d = maxRatio2d;
+        OCTEX_ASSIGN_OR_RETURN(auto job, octex::prepareUvBake(scene, role, depth, plan));
+        const octex::DepthBudget& budget = job->budget;
+        if (budget.capped())
+            ctx.warn(model + ": the size budget (--max-ratio-2d " + shortNumber(maxRatio2d) + ") caps the depth at " +
+                     std::to_string(budget.chosenDepth) + ": depth " + std::to_string(budget.wantedDepth) +
+                     " would take about " + megabytes(budget.wantedBytes) + ", against " + megabytes(budget.mapBytes) +
+                     " of maps (about " + megabytes(budget.estimatedBytes) +
+                     " now; --depth or --max-ratio-2d 0 to go deeper)");
         job->input.conflictTolerance = tolerance;
         // Opened once the model's files are known, before the work: an output
         // that would replace one of them is refused at once.
@@ -151,7 +185,10 @@ int main(int argc, char** argv) {
         const std::string asset = std::filesystem::path(model).filename().string();
         octex::cli::Report settings = {{"map", mapName},
                                        {"depth", tree.maxDepth()},
-                                       {"depth_from", depth ? "--depth" : "texels"},
+                                       {"depth_from", depth                                    ? "--depth"
+                                                      : budget.capped()                        ? "--max-ratio-2d"
+                                                      : budget.wantedDepth < job->matchedDepth ? "--max-depth"
+                                                                                               : "texels"},
                                        {"maps", job->mapNames}};
         if (adaptive) settings["adaptive"] = {{"tolerance", tolerance}, {"probes", "surface centroids"}};
         octex::cli::Report metadata = {{"source", {{"asset", asset}, {"mesh_fingerprint", scene.meshFingerprint}}}};
@@ -185,6 +222,14 @@ int main(int argc, char** argv) {
                 {"map", mapName},
                 {"depth", tree.maxDepth()},
                 {"matched_depth", job->matchedDepth},
+                {"budget",
+                 {{"max_ratio_2d", maxRatio2d},
+                  {"wanted_depth", budget.wantedDepth},
+                  {"chosen_depth", budget.chosenDepth},
+                  {"capped", budget.capped()},
+                  {"map_bytes", budget.mapBytes},
+                  {"estimated_bytes", budget.estimatedBytes},
+                  {"wanted_bytes", budget.wantedBytes}}},
                 {"median_texel", job->texelSize},
                 {"triangles", raster.triangles},
                 {"skipped",

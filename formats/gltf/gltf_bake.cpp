@@ -82,9 +82,23 @@ Aabb laidOutBounds(const GltfScene& scene, const TextureParts& parts) {
     return box;
 }
 
-// The depth: `depth`, or the one matching the texels for a model of that bounds.
-int chosenDepth(int depth, double texelSize, const Aabb& bounds) {
-    return depth > 0 ? depth : depthMatchingTexels(texelSize, largestExtent(bounds));
+// The automatic depth for a model of that bounds: the one matching the
+// texels, capped by the plan (its maxDepth and size budget).
+DepthBudget automaticDepth(const BakeInput& in, double texelSize, const Aabb& bounds, const UvBakePlan& plan,
+                           double mapBytes) {
+    DepthBudget b;
+    b.mapBytes = mapBytes;
+    b.wantedDepth = std::min(depthMatchingTexels(texelSize, largestExtent(bounds)), std::max(plan.maxDepth, 1));
+    const double perLeaf = double(in.layout.bytesPerValue()) + 1.0;
+    const auto bytesAt = [&](int d) {
+        return estimateLeaves(in, RootCube::around(bounds.min, bounds.max, d), d) * perLeaf;
+    };
+    b.chosenDepth = b.wantedDepth;
+    b.wantedBytes = b.estimatedBytes = bytesAt(b.chosenDepth);
+    if (plan.maxRatio2d > 0.0)
+        while (b.chosenDepth > 1 && b.estimatedBytes > plan.maxRatio2d * mapBytes)
+            b.estimatedBytes = bytesAt(--b.chosenDepth);
+    return b;
 }
 
 // kPartGapCells cells of `depth` with the root cube around `bounds`.
@@ -94,7 +108,9 @@ double partGap(const Aabb& bounds, int depth) {
 
 }  // namespace
 
-Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, GltfMapRole role, int depth, PartGrouping parts) {
+Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, GltfMapRole role, int depth,
+                                                 const UvBakePlan& plan) {
+    const PartGrouping parts = plan.parts;
     if (depth < 0 || depth > kMaxDepth)
         return invalidArgument("depth " + std::to_string(depth) + " is not 1.." + std::to_string(kMaxDepth));
     auto job = std::make_unique<UvBakeJob>();
@@ -188,13 +204,19 @@ Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, GltfMapRole r
     // settle the two together (each round lays out with the gap the last
     // round's bounds ask for, until the layout needs no wider one).
     job->texelSize = medianTexelSize(in);
-    int chosen = chosenDepth(depth, job->texelSize, scene.bounds);
+    double mapBytes = 0.0;
+    for (const auto& m : job->maps)
+        mapBytes += double(m->map.width) * double(m->map.height) * m->channels * (m->bitsPerChannel / 8.0);
+    const auto chosenDepth = [&](const Aabb& bounds) {
+        return depth > 0 ? depth : automaticDepth(in, job->texelSize, bounds, plan, mapBytes).chosenDepth;
+    };
+    int chosen = chosenDepth(scene.bounds);
     if (parts != PartGrouping::None) {
         double gap = partGap(scene.bounds, chosen);
         for (int round = 0; round < 8; ++round) {
             job->parts = planParts(scene, parts, gap, kPartGapCells);
             const Aabb laid = laidOutBounds(scene, job->parts);
-            chosen = chosenDepth(depth, job->texelSize, laid);
+            chosen = chosenDepth(laid);
             const double needed = partGap(laid, chosen);
             if (needed <= gap) break;
             gap = needed * 1.01;
@@ -202,7 +224,12 @@ Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, GltfMapRole r
         OCTEX_RETURN_IF_ERROR(applyParts(scene, job->parts));
     }
     job->matchedDepth = depthMatchingTexels(job->texelSize, largestExtent(scene.bounds));
-    in.depth = depth > 0 ? depth : job->matchedDepth;
+    if (depth > 0) {
+        in.depth = depth;
+    } else {
+        job->budget = automaticDepth(in, job->texelSize, scene.bounds, plan, mapBytes);
+        in.depth = job->budget.chosenDepth;
+    }
     in.root = RootCube::around(scene.bounds.min, scene.bounds.max, in.depth);
     return job;
 }

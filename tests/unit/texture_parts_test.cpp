@@ -138,7 +138,9 @@ struct Baked {
     std::unique_ptr<UvBakeJob> job;
 };
 Baked bake(GltfScene& scene, PartGrouping by) {
-    Result<std::unique_ptr<UvBakeJob>> job = prepareUvBake(scene, GltfMapRole::BaseColor, 6, by);
+    UvBakePlan plan;
+    plan.parts = by;
+    Result<std::unique_ptr<UvBakeJob>> job = prepareUvBake(scene, GltfMapRole::BaseColor, 6, plan);
     EXPECT_TRUE(job) << job.status().message();
     RasterReport raster;
     Result<Octree> tree = bakeUvMaps((*job)->input, &raster);

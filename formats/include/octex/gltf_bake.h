@@ -16,6 +16,33 @@ namespace octex {
 
 const char* toString(GltfMapRole role);
 
+/// The automatic depth's size budget: a texture at most this many times the
+/// raw size of the maps it reads (`uv2oct --max-ratio-2d`).
+inline constexpr double kDefaultMaxRatio2d = 2.0;
+
+/// How prepareUvBake chooses the texture space and the depth.
+struct UvBakePlan {
+    PartGrouping parts = PartGrouping::None;
+    /// The automatic depth (depth 0) at most this (`--max-depth`).
+    int maxDepth = kMaxDepth;
+    /// The automatic depth is the deepest, up to the one matching the texels,
+    /// whose estimated raw .oct size (estimateLeaves() × (bytes per value + 1):
+    /// a value and about a third of a 3-byte node record per leaf) is at most
+    /// this times the maps' raw size (width × height × channels × bytes per
+    /// sample, each distinct map once). 0: no budget.
+    double maxRatio2d = kDefaultMaxRatio2d;
+};
+
+/// What the budget did to the automatic depth.
+struct DepthBudget {
+    int wantedDepth = 0;          ///< the depth the texels ask for (after maxDepth)
+    int chosenDepth = 0;          ///< the depth taken
+    double estimatedBytes = 0.0;  ///< the estimate at the chosen depth
+    double wantedBytes = 0.0;     ///< the estimate at the wanted depth
+    double mapBytes = 0.0;        ///< the maps' raw size
+    bool capped() const { return chosenDepth < wantedDepth; }
+};
+
 /// A bake ready to run. It points into the GltfScene it was made from, which
 /// must outlive it.
 struct UvBakeJob {
@@ -25,6 +52,7 @@ struct UvBakeJob {
     double texelSize = 0.0;                         ///< medianTexelSize() of the input
     int matchedDepth = 0;                           ///< depthMatchingTexels() of it
     TextureParts parts;                             ///< the parts the scene was moved by
+    DepthBudget budget;                             ///< for the automatic depth (zeros for a given depth)
     /// The part of each surface number (BakePrimitive::surface: one per
     /// distinct part and material), "" without parts.
     std::vector<std::string> surfaceParts;
@@ -36,7 +64,8 @@ struct UvBakeJob {
 /// (alpha when a map has alpha or a factor's alpha is below 1), emissive RGB
 /// sRGB, metallicRoughness RGB data, occlusion one data channel; u8 samples,
 /// u16 when a map has 16-bit samples, f16 when one is float. `depth` 0 means
-/// the depth matching the maps' texels (DESIGN.md §12). With `parts` other
+/// the depth matching the maps' texels (DESIGN.md §12), capped by the plan's
+/// maxDepth and size budget. With the plan's `parts` other
 /// than None, the primitives are grouped into parts, laid out kPartGapCells
 /// finest cells apart (planParts) and the scene is moved into that texture
 /// space (applyParts: positions and bounds change; the job's meshes point into
@@ -45,6 +74,6 @@ struct UvBakeJob {
 /// cannot be decoded (named with its material); a primitive lacks the UV set
 /// its map needs. InvalidArgument: depth out of 0..kMaxDepth.
 Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, GltfMapRole role, int depth,
-                                                 PartGrouping parts = PartGrouping::None);
+                                                 const UvBakePlan& plan = {});
 
 }  // namespace octex

@@ -70,6 +70,14 @@ double medianTexelSize(const BakeInput& input);
 /// RootCube::around at that depth; clamped to 1..kMaxDepth.
 int depthMatchingTexels(double texelSize, double extent);
 
+/// An estimate, made before any cell is allocated, of the leaves a bake of
+/// `input`'s triangles at `depth` in `root` makes: the cells a surface
+/// crosses, Σ over triangles of (|nx| + |ny| + |nz|) · area / cell², n the
+/// triangle's unit normal (as cells shrink, a plane crosses that many cells
+/// per unit of its area). Surface that folds within a cell (detail smaller
+/// than a cell) makes the true count lower; the estimate errs large.
+double estimateLeaves(const BakeInput& input, const RootCube& root, int depth);
+
 /// Bakes the input. InvalidArgument for an inconsistent input (a material
 /// index out of range, UVs missing or of the wrong count); the rasterizer's
 /// errors otherwise. `report` receives the rasterizer's counts; `progress` is

@@ -65,6 +65,22 @@ double medianTexelSize(const BakeInput& input) {
     return sizeAndWeight.back().first;
 }
 
+double estimateLeaves(const BakeInput& input, const RootCube& root, int depth) {
+    double crossings = 0.0;  // Σ (|nx| + |ny| + |nz|) · area
+    for (const BakePrimitive& p : input.primitives) {
+        if (!p.mesh) continue;
+        for (const auto& t : p.mesh->triangles) {
+            const Vec3d a = corner(*p.mesh, t[0]);
+            const Vec3d n =
+                cross(sub(corner(*p.mesh, t[1]), a), sub(corner(*p.mesh, t[2]), a));  // 2 · area · unit normal
+            const double sum = std::abs(n[0]) + std::abs(n[1]) + std::abs(n[2]);
+            if (std::isfinite(sum)) crossings += 0.5 * sum;
+        }
+    }
+    const double cell = root.cellEdge(depth);
+    return crossings / (cell * cell);
+}
+
 int depthMatchingTexels(double texelSize, double extent) {
     if (!(texelSize > 0.0) || !(extent > 0.0)) return 1;
     // The root edge depends on the depth through its margin: settle the two together.
