@@ -6,6 +6,7 @@ find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(TinyGLTF CONFIG REQUIRED)
 find_package(embree 3 CONFIG REQUIRED)  # target `embree` (no namespace)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # header-only: lib's fitted values (uv_fit.cpp)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 

@@ -26,4 +26,6 @@ target_include_directories(octex_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(octex_core PRIVATE Imath::Imath TBB::tbb embree $<BUILD_INTERFACE:octex_warnings>)
+# Eigen is header-only and used inside lib/src only: a build-time dependency, not an installed one.
+target_link_libraries(octex_core PRIVATE Imath::Imath TBB::tbb embree $<BUILD_INTERFACE:Eigen3::Eigen>
+  $<BUILD_INTERFACE:octex_warnings>)

@@ -9,6 +9,7 @@ packages=(
   libtinygltf-dev libstb-dev nlohmann-json3-dev
   libosd-dev libembree-dev libtbb-dev
   libcli11-dev libzstd-dev libxxhash-dev libimath-dev
+  libeigen3-dev
   libgtest-dev libbenchmark-dev
   clang-format
 )

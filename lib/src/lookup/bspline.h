@@ -27,27 +27,36 @@ inline void basis(double t, float* w) {
     }
 }
 
+// The weight of each of the N×N×N cells (x fastest) in the B-spline at
+// `local` in the centre cell: the products of the per-axis bases, in single
+// precision. The one place the finish's weights are made: evaluateBspline()
+// and smoothStencilAt() (lookup.h, the fit of uv_fit.h) both use it.
+template <int N>
+inline void stencilWeights(const std::array<double, 3>& local, float* k) {
+    float w[3][N];
+    for (int a = 0; a < 3; ++a) basis<N>(local[size_t(a)], w[a]);
+    for (int iz = 0; iz < N; ++iz) {
+        for (int iy = 0; iy < N; ++iy) {
+            const float wyz = w[1][iy] * w[2][iz];
+            for (int ix = 0; ix < N; ++ix) *k++ = wyz * w[0][ix];
+        }
+    }
+}
+
 // The B-spline whose coefficients are the N×N×N cells (x fastest) at `local`
 // in the centre cell: `channels` values into out, NaN in each where the
 // coverage there is 0.
 template <int N>
 inline void evaluateBspline(const Cell* cells, const std::array<double, 3>& local, int channels, float* out) {
-    float w[3][N];
-    for (int a = 0; a < 3; ++a) basis<N>(local[size_t(a)], w[a]);
+    float k[N * N * N];
+    stencilWeights<N>(local, k);
     // Four channels side by side (one vector operation), then the coverage;
     // an empty cell adds zeros.
     Float4 v = {0.0f, 0.0f, 0.0f, 0.0f};
     float cov = 0.0f;
-    const Cell* c = cells;
-    for (int iz = 0; iz < N; ++iz) {
-        for (int iy = 0; iy < N; ++iy) {
-            const float wyz = w[1][iy] * w[2][iz];
-            for (int ix = 0; ix < N; ++ix, ++c) {
-                const float k = wyz * w[0][ix];
-                v += k * c->v;
-                cov += k * c->w;
-            }
-        }
+    for (int n = 0; n < N * N * N; ++n) {
+        v += k[n] * cells[n].v;
+        cov += k[n] * cells[n].w;
     }
     for (int ch = 0; ch < channels; ++ch) out[ch] = cov > 0.0f ? v[ch] / cov : kNaN;
 }

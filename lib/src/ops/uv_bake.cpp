@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bake_triangles.h"
 #include "octex/vec3.h"
 
 namespace octex {
@@ -16,26 +17,6 @@ std::array<double, 2> uvOf(const BakePrimitive& p, uint32_t vertex) {
     const auto& uv = (*p.uvs)[vertex];
     return p.uvTransform.apply({uv[0], uv[1]});
 }
-
-// Looks up the material of each triangle and samples it.
-class MaterialColorSource final : public ColorSource {
-public:
-    MaterialColorSource(const std::vector<BakeMaterial>& materials, std::vector<uint32_t> triangleMaterial)
-        : m_materials(materials), m_triangleMaterial(std::move(triangleMaterial)) {}
-
-    void sample(const SurfaceSample* samples, size_t count, float* out) const override {
-        for (size_t i = 0; i < count; ++i) {
-            const BakeMaterial& m = m_materials[m_triangleMaterial[samples[i].triangle]];
-            float texel[4] = {1, 1, 1, 1};
-            if (m.map) m.map->sampleBilinear(samples[i].uv[0], samples[i].uv[1], m.wrapS, m.wrapT, texel);
-            for (int c = 0; c < 4; ++c) out[4 * i + size_t(c)] = m.offset[size_t(c)] + m.scale[size_t(c)] * texel[c];
-        }
-    }
-
-private:
-    const std::vector<BakeMaterial>& m_materials;
-    std::vector<uint32_t> m_triangleMaterial;
-};
 
 }  // namespace
 
@@ -92,14 +73,19 @@ int depthMatchingTexels(double texelSize, double extent) {
     return depth;
 }
 
-Result<Octree> bakeUvMaps(const BakeInput& input, RasterReport* report,
-                          std::function<void(uint64_t done, uint64_t total)> progress) {
-    RasterInput raster;
-    raster.layout = input.layout;
-    raster.root = input.root;
-    raster.depth = input.depth;
-    std::vector<uint32_t> triangleMaterial;
-    int finestMap = 0;
+namespace detail {
+
+void MaterialColorSource::sample(const SurfaceSample* samples, size_t count, float* out) const {
+    for (size_t i = 0; i < count; ++i) {
+        const BakeMaterial& m = m_materials[m_triangleMaterial[samples[i].triangle]];
+        float texel[4] = {1, 1, 1, 1};
+        if (m.map) m.map->sampleBilinear(samples[i].uv[0], samples[i].uv[1], m.wrapS, m.wrapT, texel);
+        for (int c = 0; c < 4; ++c) out[4 * i + size_t(c)] = m.offset[size_t(c)] + m.scale[size_t(c)] * texel[c];
+    }
+}
+
+Result<BakeTriangles> bakeTriangles(const BakeInput& input) {
+    BakeTriangles out;
     for (size_t pi = 0; pi < input.primitives.size(); ++pi) {
         const BakePrimitive& p = input.primitives[pi];
         if (!p.mesh || p.material < 0 || size_t(p.material) >= input.materials.size())
@@ -107,21 +93,36 @@ Result<Octree> bakeUvMaps(const BakeInput& input, RasterReport* report,
         const TextureMap* map = input.materials[size_t(p.material)].map;
         if (map && (!p.uvs || p.uvs->size() != p.mesh->positions.size()))
             return invalidArgument("primitive " + std::to_string(pi) + ": its map needs one UV per vertex");
-        if (map) finestMap = std::max({finestMap, map->width, map->height});
+        if (map) out.finestMap = std::max({out.finestMap, map->width, map->height});
         for (const auto& t : p.mesh->triangles) {
-            raster.triangles.push_back({corner(*p.mesh, t[0]), corner(*p.mesh, t[1]), corner(*p.mesh, t[2])});
-            raster.cornerUvs.push_back(map ? std::array<std::array<double, 2>, 3>{uvOf(p, t[0]), uvOf(p, t[1]),
-                                                                                  uvOf(p, t[2])}
-                                           : std::array<std::array<double, 2>, 3>{});
-            triangleMaterial.push_back(uint32_t(p.material));
-            raster.surfaces.push_back(p.surface);
+            out.triangles.push_back({corner(*p.mesh, t[0]), corner(*p.mesh, t[1]), corner(*p.mesh, t[2])});
+            out.cornerUvs.push_back(map ? std::array<std::array<double, 2>, 3>{uvOf(p, t[0]), uvOf(p, t[1]),
+                                                                               uvOf(p, t[2])}
+                                        : std::array<std::array<double, 2>, 3>{});
+            out.material.push_back(uint32_t(p.material));
+            out.surfaces.push_back(p.surface);
         }
     }
-    const MaterialColorSource color(input.materials, std::move(triangleMaterial));
+    return out;
+}
+
+}  // namespace detail
+
+Result<Octree> bakeUvMaps(const BakeInput& input, RasterReport* report,
+                          std::function<void(uint64_t done, uint64_t total)> progress) {
+    OCTEX_ASSIGN_OR_RETURN(detail::BakeTriangles flat, detail::bakeTriangles(input));
+    RasterInput raster;
+    raster.layout = input.layout;
+    raster.root = input.root;
+    raster.depth = input.depth;
+    raster.triangles = std::move(flat.triangles);
+    raster.cornerUvs = std::move(flat.cornerUvs);
+    raster.surfaces = std::move(flat.surfaces);
+    const detail::MaterialColorSource color(input.materials, flat.material);
     raster.color = &color;
     RasterOptions options;
     options.conflictTolerance = input.conflictTolerance;
-    if (finestMap > 0) options.uvSpacing = 0.5 / finestMap;
+    if (flat.finestMap > 0) options.uvSpacing = 0.5 / flat.finestMap;
     options.progress = std::move(progress);
     return rasterizeSurface(raster, options, report);
 }
