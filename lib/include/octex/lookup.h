@@ -178,6 +178,28 @@ struct Stencil {
     std::vector<float> coverage;
 };
 
+/// The Smooth stencil of a point on a texture whose leaves all lie at one
+/// depth and whose nodes hold no values (a bake straight from bakeUvMaps):
+/// the 3×3×3 cells around the cell holding the point at that depth, and each
+/// one's B-spline weight. The Smooth look-up there is
+/// Σ weights[n]·coverage[n]·value[n] / Σ weights[n]·coverage[n] over the
+/// cells (coverage 1 for a leaf, 0 for an empty cell), which is linear in the
+/// leaves' values: what fitted values (uv_fit.h) solve for.
+struct SmoothStencil {
+    std::array<int64_t, 3> centre{};  ///< the cell holding the point (closed at the cube's far faces)
+    /// Per cell, x fastest, cell centre + (x − 1, y − 1, z − 1): the weights
+    /// the look-up gives it (the same single-precision numbers as the look-up's
+    /// finish), summing to 1 up to rounding.
+    std::array<float, 27> weights{};
+};
+
+/// The stencil of point p (texture space) in `root` at `depth`, computed by
+/// the look-up's own code: for a texture as described at SmoothStencil, its
+/// centre and weights are those of the Smooth look-up at p (Sampler::
+/// lastStencil()'s centre and local). False (out unchanged) when p is
+/// outside the cube or not finite. Thread-safe (a pure function).
+bool smoothStencilAt(const RootCube& root, int depth, const std::array<double, 3>& p, SmoothStencil& out);
+
 /// Counts of the work done, for benchmarks and tests.
 struct SamplerStats {
     uint64_t lookups = 0;

@@ -167,4 +167,21 @@ void Sampler::reset() {
 
 const SamplerStats& Sampler::stats() const { return m_impl->state.stats; }
 
+bool smoothStencilAt(const RootCube& root, int depth, const std::array<double, 3>& p, SmoothStencil& out) {
+    // As Impl::locate() and SamplerState::finish() do for a texture of this depth.
+    const double cells = std::ldexp(1.0, depth);
+    std::array<double, 3> units, local;
+    std::array<int64_t, 3> centre;
+    for (int a = 0; a < 3; ++a) {
+        const double u = root.cellUnits(p[size_t(a)], a, depth);
+        if (!(u >= 0.0 && u <= cells)) return false;
+        units[size_t(a)] = u;
+        centre[size_t(a)] = std::min(int64_t(u), int64_t(cells) - 1);
+        local[size_t(a)] = units[size_t(a)] - double(centre[size_t(a)]);
+    }
+    out.centre = centre;
+    lookup::stencilWeights<3>(local, out.weights.data());
+    return true;
+}
+
 }  // namespace octex

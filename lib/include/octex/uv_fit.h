@@ -1,0 +1,93 @@
+// Fitted values (`uv2oct --fit`, DESIGN.md §7): leaf values whose Smooth
+// look-up best reproduces the maps over the surface, instead of each cell's
+// average.
+//
+// Why. A baked leaf holds the area-weighted average of the map over its cell
+// (uv_bake.h), and the Smooth look-up is the tri-quadratic B-spline over those
+// values (lookup.h): a B-spline whose coefficients are local averages is
+// softer than the map, so hard edges blur. The fit chooses the coefficients
+// instead.
+//
+// The objective. Surface samples s (a lattice of centroids over each
+// triangle, about `samplesPerCell` per cell² of surface, each weighted by its
+// share of the triangle's area in cell² units, α_s) each carry the colour g_s
+// the bake reads there (the same material and map sampling as bakeUvMaps) and
+// see the 27 cells of their Smooth stencil with the look-up's own weights
+// (smoothStencilAt, lookup.h). Coverage is fixed: a leaf has coverage 1, an
+// empty cell 0, so the look-up at s is Σ φ_si v_i with φ_si the weights of the
+// present leaves normalised to sum 1, linear in the values v. Per channel, in
+// linear light, the fit minimises
+//     Σ_s α_s (Σ_i φ_si v_i − g_s)² + λ Σ_i (v_i − a_i)²
+// with a_i the bake's average: the regularisation keeps a leaf that few
+// samples see (a corner the surface grazes) at its average instead of letting
+// it swing to whatever its neighbours want, and damps the overshoot a
+// least-squares spline makes beside a hard edge.
+//
+// The solver. The normal equations (AᵀWA + λI) v = AᵀWg + λa are assembled row
+// by row (a leaf's row has the leaves within two cells of it) and solved by
+// conjugate gradients (Eigen's, Jacobi preconditioner), started from the
+// averages, to a relative residual of `tolerance` or `maxIterations`. The
+// values are clamped to the sample type's range ([0, 1] for integers, ±65504
+// for f16) and encoded with encodeValue(). The leaves, the tree's shape and
+// its normal flags do not change.
+//
+// The tree. Every leaf must lie at the tree's maximum depth and no node may
+// hold a value (a bake straight from bakeUvMaps): InvalidArgument otherwise.
+// Mixed-depth trees (local depths, --adaptive's output) are not fitted yet:
+// fit the uniform bake, then merge (uv2oct --fit --adaptive does).
+//
+// Cost. Memory, released on return: the leaves' neighbour table (112 bytes
+// per leaf), the samples (136 bytes each, about samplesPerCell per leaf), the
+// normal matrix (12 bytes per entry, up to 125 per row, about 60 on a surface)
+// built from per-chunk rows (so twice that while it is built), and a few
+// vectors per channel: measured peak about 1.3 kB per leaf over the bake's
+// (TextureTransformTest, 157 k leaves: 154 → 355 MB). Time: measured in
+// DESIGN.md §7.
+//
+// Determinism: the result depends only on the tree, the input and the
+// options, bit for bit, for any thread count: parallel work writes fixed
+// slots, every sum runs in a fixed order, and each channel's solve is serial.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "octex/octree.h"
+#include "octex/status.h"
+#include "octex/uv_bake.h"
+
+namespace octex {
+
+struct FitOptions {
+    /// λ, relative to the weight of a cell crossed by one cell² of surface.
+    double lambda = 0.02;
+    /// Samples per cell² of surface (each triangle gets at least one).
+    double samplesPerCell = 4.0;
+    /// Conjugate-gradient stop: relative residual ‖r‖ / ‖b‖ per channel.
+    double tolerance = 1e-5;
+    int maxIterations = 200;
+};
+
+struct FitReport {
+    uint64_t leaves = 0;
+    uint64_t samples = 0;  ///< surface samples used
+    uint64_t droppedSamples =
+        0;                  ///< samples whose own cell is not a leaf (on a cell face the bake gave the other side)
+    int iterations = 0;     ///< the most any channel took
+    double residual = 0.0;  ///< the largest relative residual at the end
+    uint64_t clamped = 0;   ///< channel values clamped to the sample type's range
+    /// The objective's data term, Σ α (look-up − g)² / Σ α, summed over the
+    /// channels, in linear light: with the averages, and with the fitted values
+    /// as stored (after clamping and encoding).
+    double errorBefore = 0.0, errorAfter = 0.0;
+};
+
+/// `baked` with its leaf values fitted to `input`'s maps (see the top of this
+/// file); `baked` must be bakeUvMaps(input)'s result (same layout, cube and
+/// depth). InvalidArgument for a tree that is not one-depth without held
+/// values, an input that does not match it, or bad options; the errors of
+/// bakeTriangles' checks (uv_bake.h's) otherwise.
+Result<Octree> fitUvMaps(const Octree& baked, const BakeInput& input, const FitOptions& options = {},
+                         FitReport* report = nullptr);
+
+}  // namespace octex

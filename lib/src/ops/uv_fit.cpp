@@ -1,0 +1,409 @@
+// fitUvMaps: surface samples, their Smooth stencils, the normal equations row by row, conjugate gradients per channel.
+#include "octex/uv_fit.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "bake_triangles.h"
+#include "octex/lookup.h"
+#include "octex/tree_edit.h"
+#include "octex/vec3.h"
+
+namespace octex {
+
+namespace {
+
+constexpr uint32_t kNone = UINT32_MAX;
+constexpr size_t kRowsPerChunk = 1024;
+constexpr size_t kSamplesPerChunk = 16384;
+
+// One surface sample: its own cell's leaf (kNone: dropped), which of that
+// leaf's 27 stencil cells are leaves, and their normalised weights.
+struct Sample {
+    uint32_t leaf;
+    uint32_t present;  // bit n: stencil cell n is a leaf
+    float alpha;       // area in cell² units
+    float colour[4];   // linear RGBA
+    float phi[27];     // weights of the present cells, summing to 1; 0 elsewhere
+};
+
+// The leaves, numbered in Morton order, and the 27 cells around each.
+class LeafIndex {
+public:
+    LeafIndex(const std::vector<LeafSample>& leaves, int depth) : m_cells(int64_t(1) << depth) {
+        std::vector<std::pair<uint64_t, uint32_t>> order(leaves.size());
+        for (size_t l = 0; l < leaves.size(); ++l)
+            order[l] = {mortonEncode(leaves[l].cell.i, leaves[l].cell.j, leaves[l].cell.k), uint32_t(l)};
+        std::sort(order.begin(), order.end());
+        m_morton.resize(order.size());
+        m_collected.resize(order.size());
+        for (size_t u = 0; u < order.size(); ++u) {
+            m_morton[u] = order[u].first;
+            m_collected[u] = order[u].second;
+        }
+        m_neighbours.resize(27 * order.size());
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, order.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t u = r.begin(); u != r.end(); ++u) {
+                uint32_t i, j, k;
+                mortonDecode(m_morton[u], i, j, k);
+                for (int n = 0; n < 27; ++n)
+                    m_neighbours[27 * u + size_t(n)] =
+                        find({int64_t(i) + n % 3 - 1, int64_t(j) + n / 3 % 3 - 1, int64_t(k) + n / 9 - 1});
+            }
+        });
+    }
+
+    size_t size() const { return m_morton.size(); }
+    // The leaf of cell c, or kNone.
+    uint32_t find(const std::array<int64_t, 3>& c) const {
+        for (int64_t v : c)
+            if (v < 0 || v >= m_cells) return kNone;
+        const uint64_t code = mortonEncode(uint32_t(c[0]), uint32_t(c[1]), uint32_t(c[2]));
+        const auto it = std::lower_bound(m_morton.begin(), m_morton.end(), code);
+        return it != m_morton.end() && *it == code ? uint32_t(it - m_morton.begin()) : kNone;
+    }
+    // Stencil cell n (x fastest, offsets −1..1) around leaf u: a leaf or kNone.
+    uint32_t neighbour(uint32_t u, int n) const { return m_neighbours[27 * size_t(u) + size_t(n)]; }
+    // Where leaf u is in collectLeaves() order.
+    uint32_t collected(uint32_t u) const { return m_collected[u]; }
+
+private:
+    int64_t m_cells;
+    std::vector<uint64_t> m_morton;
+    std::vector<uint32_t> m_collected;
+    std::vector<uint32_t> m_neighbours;
+};
+
+Status checkTree(const Octree& tree, const BakeInput& input) {
+    if (tree.layout() != input.layout || tree.maxDepth() != input.depth || tree.root() != input.root)
+        return invalidArgument("fit: the tree is not the bake of this input (layout, root cube or depth differ)");
+    const OctreeStats stats = tree.stats();
+    for (int d = 0; d < tree.maxDepth(); ++d)
+        if (stats.leavesPerDepth[size_t(d)] > 0)
+            return invalidArgument("fit: leaves at depth " + std::to_string(d) + " above the tree's depth " +
+                                   std::to_string(tree.maxDepth()) +
+                                   ": only one-depth trees are fitted (fit the bake, then merge)");
+    for (Octree::NodeIndex n = 0; n < Octree::NodeIndex(tree.nodeCount()); ++n)
+        if (tree.hasHeldValue(n))
+            return invalidArgument("fit: the tree has held values: only a bake straight from bakeUvMaps is fitted");
+    return Status::ok();
+}
+
+// The samples of one triangle: n × n centroids of congruent sub-triangles (as
+// the rasterizer integrates), written from `first` on.
+class SampleMaker {
+public:
+    SampleMaker(const detail::BakeTriangles& tris, const BakeInput& input, const LeafIndex& leaves,
+                const detail::MaterialColorSource& colour)
+        : m_tris(tris), m_input(input), m_leaves(leaves), m_colour(colour) {}
+
+    // Row i of triangle t's lattice (n per edge): 2(n − i) − 1 samples.
+    void row(uint32_t t, int n, int i, double alpha, Sample* out, std::vector<SurfaceSample>& scratch,
+             std::vector<float>& colours) const {
+        const RasterTriangle& tri = m_tris.triangles[t];
+        const auto& uv = m_tris.cornerUvs[t];
+        scratch.clear();
+        const double inv = 1.0 / double(n);
+        auto add = [&](double ps, double pt) {
+            SurfaceSample s;
+            s.triangle = t;
+            s.bary = {1.0 - ps - pt, ps, pt};
+            for (int a = 0; a < 3; ++a)
+                s.position[size_t(a)] =
+                    s.bary[0] * tri[0][size_t(a)] + s.bary[1] * tri[1][size_t(a)] + s.bary[2] * tri[2][size_t(a)];
+            for (int a = 0; a < 2; ++a)
+                s.uv[size_t(a)] =
+                    s.bary[0] * uv[0][size_t(a)] + s.bary[1] * uv[1][size_t(a)] + s.bary[2] * uv[2][size_t(a)];
+            scratch.push_back(s);
+        };
+        for (int j = 0; i + j < n; ++j) {
+            add((i + 1.0 / 3.0) * inv, (j + 1.0 / 3.0) * inv);
+            if (i + j <= n - 2) add((i + 2.0 / 3.0) * inv, (j + 2.0 / 3.0) * inv);
+        }
+        colours.assign(4 * scratch.size(), 0.0f);
+        m_colour.sample(scratch.data(), scratch.size(), colours.data());
+        for (size_t q = 0; q < scratch.size(); ++q) {
+            Sample& s = out[q];
+            s = Sample{};
+            s.leaf = kNone;
+            s.alpha = float(alpha);
+            for (int c = 0; c < 4; ++c) s.colour[c] = colours[4 * q + size_t(c)];
+            SmoothStencil stencil;
+            if (!smoothStencilAt(m_input.root, m_input.depth, scratch[q].position, stencil)) continue;
+            const uint32_t leaf = m_leaves.find(stencil.centre);
+            if (leaf == kNone) continue;
+            s.leaf = leaf;
+            double sum = 0.0;
+            for (int c = 0; c < 27; ++c)
+                if (m_leaves.neighbour(leaf, c) != kNone) {
+                    s.present |= 1u << c;
+                    sum += double(stencil.weights[size_t(c)]);
+                }
+            for (int c = 0; c < 27; ++c)
+                if (s.present >> c & 1u) s.phi[c] = float(double(stencil.weights[size_t(c)]) / sum);
+        }
+    }
+
+private:
+    const detail::BakeTriangles& m_tris;
+    const BakeInput& m_input;
+    const LeafIndex& m_leaves;
+    const detail::MaterialColorSource& m_colour;
+};
+
+// Σ α (Σ φ v − g)² / Σ α over the channels, for values v (leaf-major, `channels` each).
+double dataError(const std::vector<Sample>& samples, const std::vector<double>& values, int channels,
+                 const LeafIndex& leaves) {
+    const size_t chunks = (samples.size() + kSamplesPerChunk - 1) / kSamplesPerChunk;
+    std::vector<double> error(chunks, 0.0), weight(chunks, 0.0);
+    tbb::parallel_for(size_t(0), chunks, [&](size_t chunk) {
+        const size_t end = std::min(samples.size(), (chunk + 1) * kSamplesPerChunk);
+        for (size_t q = chunk * kSamplesPerChunk; q < end; ++q) {
+            const Sample& s = samples[q];
+            if (s.leaf == kNone) continue;
+            for (int c = 0; c < channels; ++c) {
+                double v = 0.0;
+                for (int n = 0; n < 27; ++n)
+                    if (s.present >> n & 1u)
+                        v += double(s.phi[n]) * values[size_t(channels) * leaves.neighbour(s.leaf, n) + size_t(c)];
+                const double e = v - double(s.colour[c]);
+                error[chunk] += double(s.alpha) * e * e;
+            }
+            weight[chunk] += double(s.alpha);
+        }
+    });
+    double e = 0.0, w = 0.0;
+    for (size_t chunk = 0; chunk < chunks; ++chunk) {
+        e += error[chunk];
+        w += weight[chunk];
+    }
+    return w > 0.0 ? e / w : 0.0;
+}
+
+// One chunk of rows of the normal matrix, in CSR pieces.
+struct RowChunk {
+    std::vector<int> columns;
+    std::vector<double> values;
+    std::vector<int> rowEntries;
+};
+
+}  // namespace
+
+Result<Octree> fitUvMaps(const Octree& baked, const BakeInput& input, const FitOptions& options, FitReport* report) {
+    if (!(options.lambda > 0.0) || !std::isfinite(options.lambda))
+        return invalidArgument("fit: lambda must be finite and > 0");
+    if (!(options.samplesPerCell > 0.0) || !(options.samplesPerCell <= 1024.0))
+        return invalidArgument("fit: samplesPerCell must be in (0, 1024]");
+    if (!(options.tolerance > 0.0) || options.maxIterations < 1)
+        return invalidArgument("fit: tolerance must be > 0 and maxIterations >= 1");
+    OCTEX_RETURN_IF_ERROR(checkTree(baked, input));
+    OCTEX_ASSIGN_OR_RETURN(const detail::BakeTriangles tris, detail::bakeTriangles(input));
+    const ChannelLayout& layout = baked.layout();
+    const int channels = layout.channels;
+
+    std::vector<LeafSample> collected = collectLeaves(baked);
+    if (collected.size() >= size_t(INT_MAX) / 125)
+        return limitExceeded("fit: " + std::to_string(collected.size()) + " leaves are more than the fit handles");
+    const LeafIndex leaves(collected, input.depth);
+    const size_t leafCount = leaves.size();
+
+    // Samples: n per edge of each triangle, n² ≈ samplesPerCell · area / cell².
+    const double cell = input.root.cellEdge(input.depth);
+    std::vector<int> perEdge(tris.triangles.size(), 0);
+    std::vector<uint64_t> first(tris.triangles.size() + 1, 0);
+    for (size_t t = 0; t < tris.triangles.size(); ++t) {
+        const RasterTriangle& tri = tris.triangles[t];
+        bool finite = isFinite(tri[0]) && isFinite(tri[1]) && isFinite(tri[2]);
+        for (const auto& uv : tris.cornerUvs[t]) finite = finite && std::isfinite(uv[0]) && std::isfinite(uv[1]);
+        const double area = finite ? triangleArea(tri[0], tri[1], tri[2]) : 0.0;
+        if (area > 0.0 && std::isfinite(area))
+            perEdge[t] = int(std::clamp(std::ceil(std::sqrt(options.samplesPerCell * area) / cell), 1.0, 32768.0));
+        first[t + 1] = first[t] + uint64_t(perEdge[t]) * uint64_t(perEdge[t]);
+    }
+    const uint64_t sampleCount = first.back();
+    if (sampleCount >= uint64_t(UINT32_MAX) || sampleCount * sizeof(Sample) > OctreeLimits{}.maxMemoryBytes)
+        return limitExceeded("fit: " + std::to_string(sampleCount) + " surface samples are more than the fit handles");
+    std::vector<Sample> samples(sampleCount);
+    {
+        const detail::MaterialColorSource colour(input.materials, tris.material);
+        const SampleMaker maker(tris, input, leaves, colour);
+        tbb::parallel_for(size_t(0), tris.triangles.size(), [&](size_t t) {
+            const int n = perEdge[t];
+            if (n == 0) return;
+            const RasterTriangle& tri = tris.triangles[t];
+            const double alpha = triangleArea(tri[0], tri[1], tri[2]) / (double(n) * double(n) * cell * cell);
+            tbb::parallel_for(tbb::blocked_range<int>(0, n, 16), [&](const tbb::blocked_range<int>& rows) {
+                std::vector<SurfaceSample> scratch;
+                std::vector<float> colours;
+                for (int i = rows.begin(); i != rows.end(); ++i)
+                    maker.row(uint32_t(t), n, i, alpha,
+                              samples.data() + first[t] + uint64_t(2 * n * i) - uint64_t(i) * uint64_t(i), scratch,
+                              colours);
+            });
+        });
+    }
+
+    // The samples of each leaf (their own cell's), in sample order: a counting sort.
+    std::vector<uint32_t> leafFirst(leafCount + 1, 0), byLeaf;
+    uint64_t dropped = 0;
+    for (const Sample& s : samples) {
+        if (s.leaf == kNone)
+            ++dropped;
+        else
+            ++leafFirst[s.leaf + 1];
+    }
+    for (size_t u = 0; u < leafCount; ++u) leafFirst[u + 1] += leafFirst[u];
+    byLeaf.resize(leafFirst.back());
+    {
+        std::vector<uint32_t> next(leafFirst.begin(), leafFirst.end() - 1);
+        for (size_t q = 0; q < samples.size(); ++q)
+            if (samples[q].leaf != kNone) byLeaf[next[samples[q].leaf]++] = uint32_t(q);
+    }
+
+    // Today's averages: the start and the regularisation's target.
+    std::vector<double> average(leafCount * size_t(channels));
+    for (uint32_t u = 0; u < leafCount; ++u) {
+        float v[4];
+        decodeValue(layout, collected[leaves.collected(u)].value.data(), v);
+        for (int c = 0; c < channels; ++c) average[size_t(channels) * u + size_t(c)] = double(v[c]);
+    }
+
+    // The normal equations, row by row: row u gathers the samples of the
+    // leaves around it (those whose stencil holds u); its columns are the
+    // leaves within two cells, accumulated in a 5×5×5 block in sample order.
+    const size_t rowChunks = (leafCount + kRowsPerChunk - 1) / kRowsPerChunk;
+    std::vector<RowChunk> chunks(rowChunks);
+    std::vector<double> rhs(leafCount * size_t(channels));
+    tbb::parallel_for(size_t(0), rowChunks, [&](size_t chunk) {
+        RowChunk& out = chunks[chunk];
+        double acc[125];
+        uint32_t column[125];
+        std::pair<uint32_t, double> entries[125];
+        const size_t end = std::min(leafCount, (chunk + 1) * kRowsPerChunk);
+        for (size_t row = chunk * kRowsPerChunk; row < end; ++row) {
+            const uint32_t u = uint32_t(row);
+            std::fill(acc, acc + 125, 0.0);
+            std::fill(column, column + 125, kNone);
+            double b[4] = {0, 0, 0, 0};
+            for (int n = 0; n < 27; ++n) {
+                const uint32_t c = leaves.neighbour(u, n);
+                if (c == kNone) continue;
+                const int dx = n % 3 - 1, dy = n / 3 % 3 - 1, dz = n / 9 - 1;
+                const int self = 26 - n;  // u in c's stencil
+                for (uint32_t q = leafFirst[c]; q < leafFirst[c + 1]; ++q) {
+                    const Sample& s = samples[byLeaf[q]];
+                    const double w = double(s.alpha) * double(s.phi[self]);
+                    for (int ch = 0; ch < channels; ++ch) b[ch] += w * double(s.colour[ch]);
+                    for (int m = 0; m < 27; ++m) {
+                        if (!(s.present >> m & 1u)) continue;
+                        const int slot = (dx + m % 3 + 1) + 5 * (dy + m / 3 % 3 + 1) + 25 * (dz + m / 9 + 1);
+                        acc[slot] += w * double(s.phi[m]);
+                        column[slot] = leaves.neighbour(c, m);
+                    }
+                }
+            }
+            acc[62] += options.lambda;
+            column[62] = u;
+            for (int ch = 0; ch < channels; ++ch)
+                rhs[size_t(channels) * u + size_t(ch)] =
+                    b[ch] + options.lambda * average[size_t(channels) * u + size_t(ch)];
+            int count = 0;
+            for (int slot = 0; slot < 125; ++slot)
+                if (column[slot] != kNone) entries[count++] = {column[slot], acc[slot]};
+            std::sort(entries, entries + count);
+            for (int e = 0; e < count; ++e) {
+                out.columns.push_back(int(entries[e].first));
+                out.values.push_back(entries[e].second);
+            }
+            out.rowEntries.push_back(count);
+        }
+    });
+    std::vector<uint32_t>().swap(byLeaf);
+    std::vector<uint32_t>().swap(leafFirst);
+
+    using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
+    const Eigen::Index size = Eigen::Index(leafCount);
+    Matrix normal(size, size);
+    {
+        size_t nonZeros = 0;
+        for (const RowChunk& c : chunks) nonZeros += c.values.size();
+        if (nonZeros >= size_t(INT_MAX))
+            return limitExceeded("fit: the normal matrix has too many entries (" + std::to_string(nonZeros) + ")");
+        normal.resizeNonZeros(Eigen::Index(nonZeros));
+        int* outer = normal.outerIndexPtr();
+        size_t at = 0, row = 0;
+        outer[0] = 0;
+        for (RowChunk& c : chunks) {
+            std::copy(c.columns.begin(), c.columns.end(), normal.innerIndexPtr() + at);
+            std::copy(c.values.begin(), c.values.end(), normal.valuePtr() + at);
+            at += c.values.size();
+            for (int entries : c.rowEntries) {
+                outer[row + 1] = outer[row] + entries;
+                ++row;
+            }
+            std::vector<int>().swap(c.columns);
+            std::vector<double>().swap(c.values);
+        }
+    }
+
+    // One conjugate-gradient solve per channel, started from the averages.
+    std::vector<double> fitted(average.size());
+    std::vector<int> iterations(size_t(channels), 0);
+    std::vector<double> residual(size_t(channels), 0.0);
+    tbb::parallel_for(0, channels, [&](int ch) {
+        Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper> cg;
+        cg.setTolerance(options.tolerance);
+        cg.setMaxIterations(options.maxIterations);
+        cg.compute(normal);
+        Eigen::VectorXd b(size), guess(size);
+        for (size_t u = 0; u < leafCount; ++u) {
+            b[Eigen::Index(u)] = rhs[size_t(channels) * u + size_t(ch)];
+            guess[Eigen::Index(u)] = average[size_t(channels) * u + size_t(ch)];
+        }
+        const Eigen::VectorXd x = cg.solveWithGuess(b, guess);
+        iterations[size_t(ch)] = int(cg.iterations());
+        residual[size_t(ch)] = cg.error();
+        for (size_t u = 0; u < leafCount; ++u) fitted[size_t(channels) * u + size_t(ch)] = x[Eigen::Index(u)];
+    });
+
+    // Clamp, encode, and the error of the values as stored.
+    const double lo = layout.type == SampleType::U8 || layout.type == SampleType::U16 ? 0.0 : -65504.0;
+    const double hi = layout.type == SampleType::U8 || layout.type == SampleType::U16 ? 1.0 : 65504.0;
+    uint64_t clamped = 0;
+    std::vector<double> stored(fitted.size());
+    for (uint32_t u = 0; u < leafCount; ++u) {
+        float v[4];
+        for (int c = 0; c < channels; ++c) {
+            const double x = fitted[size_t(channels) * u + size_t(c)];
+            const double y = std::isfinite(x) ? std::clamp(x, lo, hi) : average[size_t(channels) * u + size_t(c)];
+            if (y != x) ++clamped;
+            v[c] = float(y);
+        }
+        LeafSample& leaf = collected[leaves.collected(u)];
+        encodeValue(layout, v, leaf.value.data());
+        decodeValue(layout, leaf.value.data(), v);
+        for (int c = 0; c < channels; ++c) stored[size_t(channels) * u + size_t(c)] = double(v[c]);
+    }
+    if (report) {
+        report->leaves = leafCount;
+        report->samples = sampleCount - dropped;
+        report->droppedSamples = dropped;
+        report->iterations = *std::max_element(iterations.begin(), iterations.end());
+        report->residual = *std::max_element(residual.begin(), residual.end());
+        report->clamped = clamped;
+        report->errorBefore = dataError(samples, average, channels, leaves);
+        report->errorAfter = dataError(samples, stored, channels, leaves);
+    }
+    std::vector<Sample>().swap(samples);
+    return rebuildOctree(layout, baked.root(), baked.maxDepth(), std::move(collected), collectNodeValues(baked));
+}
+
+}  // namespace octex

@@ -1,0 +1,228 @@
+// fitUvMaps (uv_fit.h): the fit lowers the error of the Smooth look-up against the map on generated
+// textures with hard edges and on the sample asset, keeps the leaves, is the same bytes for any thread
+// count, refuses trees it cannot fit; smoothStencilAt is the look-up's stencil.
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "octex/lookup.h"
+#include "octex/sample_asset.h"
+#include "octex/surface_sampling.h"
+#include "octex/tree_edit.h"
+#include "octex/uv_fit.h"
+
+using namespace octex;
+
+namespace {
+
+// A map of `squares`×`squares` black and white squares, rotated by a few
+// degrees in UV so that no edge lies along a cell.
+TextureMap checker(int size, int squares) {
+    TextureMap m;
+    m.width = m.height = size;
+    m.texels.resize(size_t(size) * size_t(size) * 4);
+    const double c = std::cos(0.1), s = std::sin(0.1);
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            const double u = (x + 0.5) / size, v = (y + 0.5) / size;
+            const double ru = c * u - s * v, rv = s * u + c * v;
+            const bool white = (int(std::floor(ru * squares)) + int(std::floor(rv * squares))) % 2 == 0;
+            float* t = &m.texels[(size_t(y) * size_t(size) + size_t(x)) * 4];
+            t[0] = white ? 0.9f : 0.05f;
+            t[1] = white ? 0.8f : 0.1f;
+            t[2] = white ? 0.2f : 0.6f;
+            t[3] = 1.0f;
+        }
+    return m;
+}
+
+TextureMap fromImage(const Image& image) {
+    TextureMap m;
+    m.width = image.width, m.height = image.height;
+    m.texels.resize(size_t(m.width) * size_t(m.height) * 4);
+    for (size_t p = 0; p < size_t(m.width) * size_t(m.height); ++p) {
+        for (int c = 0; c < 3; ++c)
+            m.texels[4 * p + size_t(c)] = srgbToLinear(image.pixels[p * size_t(image.channels) + size_t(c)] / 255.0f);
+        m.texels[4 * p + 3] = 1.0f;
+    }
+    return m;
+}
+
+// One mesh, one map, RGB sRGB u8, at `depth` (0: matching the texels).
+struct Job {
+    TriangleMesh mesh;
+    TextureMap map;
+    BakeInput input;
+    Job(TriangleMesh m, TextureMap t, int depth) : mesh(std::move(m)), map(std::move(t)) {
+        BakeMaterial material;
+        material.map = &map;
+        input.materials.push_back(material);
+        input.primitives.push_back({&mesh, &mesh.uvs, {}, 0});
+        input.layout = ChannelLayout{};
+        input.layout.space = ColorSpace::Srgb;
+        const Aabb box = mesh.bounds();
+        double extent = 0.0;
+        for (int a = 0; a < 3; ++a) extent = std::max(extent, box.max[size_t(a)] - box.min[size_t(a)]);
+        input.depth = depth > 0 ? depth : depthMatchingTexels(medianTexelSize(input), extent);
+        input.root = RootCube::around(box.min, box.max, input.depth);
+    }
+};
+
+TriangleMesh quad() {
+    TriangleMesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0.2f}, {1, 1, 0.3f}, {0, 1, 0.1f}};  // a little tilted
+    m.triangles = {{0, 1, 2}, {0, 2, 3}};
+    m.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    return m;
+}
+
+// Mean squared error, in linear light over the RGB channels, of the Smooth
+// look-up of `tree` against the map at random surface points (not the fit's samples).
+double lookupError(const Octree& tree, const Job& job, size_t count = 20000) {
+    const std::vector<SurfacePoint> points = sampleSurfaces({&job.mesh}, count, 7);
+    const OctreeAccess access(tree);
+    Sampler sampler(access);
+    double sum = 0.0;
+    size_t n = 0;
+    for (const SurfacePoint& p : points) {
+        const auto& t = job.mesh.triangles[p.triangle];
+        double u = 0.0, v = 0.0;
+        for (int c = 0; c < 3; ++c) {
+            u += p.weights[size_t(c)] * double(job.mesh.uvs[t[size_t(c)]][0]);
+            v += p.weights[size_t(c)] * double(job.mesh.uvs[t[size_t(c)]][1]);
+        }
+        float want[4], got[4];
+        job.map.sampleBilinear(u, v, WrapMode::Repeat, WrapMode::Repeat, want);
+        EXPECT_TRUE(sampler.sample(p.position, Filter::Smooth, got).isOk());
+        if (std::isnan(got[0])) continue;
+        for (int c = 0; c < 3; ++c) sum += double(got[c] - want[c]) * double(got[c] - want[c]);
+        n += 3;
+    }
+    return n ? sum / double(n) : 0.0;
+}
+
+double psnr(double mse) { return 10.0 * std::log10(1.0 / mse); }
+
+std::vector<CellCoord> cellsOf(const Octree& tree) {
+    std::vector<CellCoord> cells;
+    for (const LeafSample& l : collectLeaves(tree)) cells.push_back(l.cell);
+    return cells;
+}
+
+}  // namespace
+
+TEST(UvFit, StencilIsTheLookupsOwn) {
+    const Job job(quad(), checker(64, 4), 6);
+    Result<Octree> baked = bakeUvMaps(job.input);
+    ASSERT_TRUE(baked.isOk()) << baked.status().message();
+    const Octree& tree = baked.value();
+    const OctreeAccess access(tree);
+    Sampler sampler(access);
+    const int depth = tree.maxDepth();
+    for (const SurfacePoint& p : sampleSurfaces({&job.mesh}, 2000, 3)) {
+        SmoothStencil stencil;
+        ASSERT_TRUE(smoothStencilAt(tree.root(), depth, p.position, stencil));
+        double v[3] = {0, 0, 0}, w = 0.0;
+        for (int n = 0; n < 27; ++n) {
+            const int64_t c[3] = {stencil.centre[0] + n % 3 - 1, stencil.centre[1] + n / 3 % 3 - 1,
+                                  stencil.centre[2] + n / 9 - 1};
+            const int64_t cells = int64_t(1) << depth;
+            if (std::min({c[0], c[1], c[2]}) < 0 || std::max({c[0], c[1], c[2]}) >= cells) continue;
+            const Octree::Location at = tree.locate(CellCoord{depth, uint32_t(c[0]), uint32_t(c[1]), uint32_t(c[2])});
+            if (at.kind != Octree::Location::Kind::Leaf) continue;
+            float value[4];
+            decodeValue(tree.layout(), tree.leafValue(at.node, at.child), value);
+            for (int ch = 0; ch < 3; ++ch) v[ch] += double(stencil.weights[size_t(n)]) * double(value[ch]);
+            w += double(stencil.weights[size_t(n)]);
+        }
+        float got[4];
+        ASSERT_TRUE(sampler.sample(p.position, Filter::Smooth, got).isOk());
+        const Stencil& last = sampler.lastStencil();
+        ASSERT_EQ(last.depth, depth);
+        EXPECT_EQ(last.centre, stencil.centre);
+        for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(v[ch] / w, double(got[ch]), 2e-6);
+    }
+}
+
+TEST(UvFit, LowersTheErrorOfAHardEdgedMapAndKeepsTheLeaves) {
+    const Job job(quad(), checker(256, 6), 6);
+    Result<Octree> baked = bakeUvMaps(job.input);
+    ASSERT_TRUE(baked.isOk()) << baked.status().message();
+    FitReport report;
+    Result<Octree> fitted = fitUvMaps(baked.value(), job.input, {}, &report);
+    ASSERT_TRUE(fitted.isOk()) << fitted.status().message();
+    EXPECT_EQ(cellsOf(fitted.value()), cellsOf(baked.value()));
+    EXPECT_NE(fitted.value(), baked.value());
+    // The objective's data term at the fit's own samples...
+    EXPECT_LT(report.errorAfter, 0.8 * report.errorBefore) << report.errorBefore << " → " << report.errorAfter;
+    // ...and the real look-up at other points of the surface.
+    const double before = lookupError(baked.value(), job), after = lookupError(fitted.value(), job);
+    std::printf("checker: %llu leaves, %llu samples, %d iterations; look-up PSNR %.2f → %.2f dB\n",
+                (unsigned long long)report.leaves, (unsigned long long)report.samples, report.iterations, psnr(before),
+                psnr(after));
+    EXPECT_GT(psnr(after), psnr(before) + 1.0);
+}
+
+TEST(UvFit, SameBytesForAnyThreadCount) {
+    const Job job(quad(), checker(128, 5), 6);
+    Result<Octree> baked = bakeUvMaps(job.input);
+    ASSERT_TRUE(baked.isOk()) << baked.status().message();
+    std::vector<Octree> trees;
+    for (int threads : {1, 2, 5}) {
+        tbb::task_arena arena(threads);
+        arena.execute([&] {
+            Result<Octree> fitted = fitUvMaps(baked.value(), job.input);
+            ASSERT_TRUE(fitted.isOk()) << fitted.status().message();
+            trees.push_back(std::move(fitted).value());
+        });
+    }
+    ASSERT_EQ(trees.size(), 3u);
+    EXPECT_EQ(trees[0], trees[1]);
+    EXPECT_EQ(trees[0], trees[2]);
+}
+
+TEST(UvFit, SampleAssetGains) {
+    Result<SampleAsset> asset = makeSampleAsset({256, 3});
+    ASSERT_TRUE(asset.isOk()) << asset.status().message();
+    const Job job(asset.value().mesh, fromImage(asset.value().baseColor), 0);
+    Result<Octree> baked = bakeUvMaps(job.input);
+    ASSERT_TRUE(baked.isOk()) << baked.status().message();
+    FitReport report;
+    Result<Octree> fitted = fitUvMaps(baked.value(), job.input, {}, &report);
+    ASSERT_TRUE(fitted.isOk()) << fitted.status().message();
+    const double before = lookupError(baked.value(), job), after = lookupError(fitted.value(), job);
+    std::printf("sample asset: depth %d, %llu leaves, %d iterations; look-up PSNR %.2f → %.2f dB\n", job.input.depth,
+                (unsigned long long)report.leaves, report.iterations, psnr(before), psnr(after));
+    EXPECT_LT(report.errorAfter, report.errorBefore);
+    EXPECT_GT(psnr(after), psnr(before) + 0.5);
+}
+
+TEST(UvFit, RefusesTreesItCannotFit) {
+    const Job job(quad(), checker(64, 4), 6);
+    Result<Octree> baked = bakeUvMaps(job.input);
+    ASSERT_TRUE(baked.isOk()) << baked.status().message();
+    // A leaf one level up: mixed depths.
+    std::vector<LeafSample> leaves = collectLeaves(baked.value());
+    std::vector<LeafSample> mixed;
+    const CellCoord merged = leaves[0].cell.parent();
+    for (const LeafSample& l : leaves)
+        if (l.cell.parent() != merged) mixed.push_back(l);
+    LeafSample up = leaves[0];
+    up.cell = merged;
+    mixed.push_back(up);
+    Result<Octree> tree = buildOctree(baked.value().layout(), baked.value().root(), 6, mixed);
+    ASSERT_TRUE(tree.isOk()) << tree.status().message();
+    Result<Octree> fitted = fitUvMaps(tree.value(), job.input);
+    ASSERT_FALSE(fitted.isOk());
+    EXPECT_EQ(fitted.status().code(), Errc::InvalidArgument);
+    EXPECT_NE(fitted.status().message().find("one-depth"), std::string::npos) << fitted.status().message();
+    // Another input's depth.
+    Job other(quad(), checker(64, 4), 5);
+    EXPECT_FALSE(fitUvMaps(baked.value(), other.input).isOk());
+    FitOptions bad;
+    bad.lambda = 0.0;
+    EXPECT_FALSE(fitUvMaps(baked.value(), job.input, bad).isOk());
+}
