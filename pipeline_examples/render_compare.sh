@@ -3,7 +3,8 @@
 # render the model with the octree texture and with its own map (--uv) from the same camera,
 # and print the PSNR between the two renders (oct-diff): how faithful the conversion is.
 # Usage: pipeline_examples/render_compare.sh BIN_DIR OUT_DIR MODEL.gltf...
-# Environment: SIZE (default 1024), SPP (default 16), VIEW (default iso), FRAME (pose, seconds).
+# Environment: SIZE (default 1024), SPP (default 16), VIEW (default iso), FRAME (pose, seconds),
+# UV2OCT_ARGS (more uv2oct options, split on spaces: e.g. '--fit --parts none').
 set -euo pipefail
 bin=${1:?usage: render_compare.sh BIN_DIR OUT_DIR MODEL.gltf...}
 out=${2:?usage: render_compare.sh BIN_DIR OUT_DIR MODEL.gltf...}
@@ -12,13 +13,14 @@ size=${SIZE:-1024}
 spp=${SPP:-16}
 view=${VIEW:-iso}
 pose=()
+read -r -a uv2oct_args <<<"${UV2OCT_ARGS:-}"
 [ -n "${FRAME:-}" ] && pose=(--frame "$FRAME")
 mkdir -p "$out"
 printf '%-24s %6s %10s %8s\n' model depth leaves psnr_dB
 for model in "$@"; do
   name=$(basename "$model" .gltf)
   # A model uv2oct cannot convert (no baseColor map, ...) gets its reason as its row.
-  if ! "$bin/uv2oct" "$model" --match-texels -q -o "$out/$name.oct" 2>"$out/$name.err"; then
+  if ! "$bin/uv2oct" "$model" --match-texels "${uv2oct_args[@]}" -q -o "$out/$name.oct" 2>"$out/$name.err"; then
     printf '%-24s %s\n' "$name" "skipped: $(head -1 "$out/$name.err")"
     continue
   fi

@@ -13,6 +13,7 @@
 #include "octex/adaptive.h"
 #include "octex/gltf_bake.h"
 #include "octex/oct_file.h"
+#include "octex/uv_fit.h"
 #include "octex_cli/command.h"
 #include "octex_cli/history.h"
 #include "octex_cli/json_report.h"
@@ -134,6 +135,11 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"material", "mesh", "node", "none"}))
         ->capture_default_str();
 
+    bool fit = false;
+    app.add_flag("--fit,!--no-fit", fit,
+                 "fit the leaf values so the smooth look-up reproduces the map over the surface (least squares, "
+                 "a sharper texture at the same leaves) instead of each cell's average (off by default)");
+
     bool allowOutsidePaths = false;
     app.add_flag("--allow-outside-paths", allowOutsidePaths,
                  "read buffers and maps the model names outside its folder (absolute or ../ URIs; refused by default)");
@@ -174,6 +180,10 @@ int main(int argc, char** argv) {
         if (raster.skippedDegenerate + raster.skippedNonFinite > 0)
             ctx.warn(model + ": skipped " + std::to_string(raster.skippedDegenerate) + " degenerate and " +
                      std::to_string(raster.skippedNonFinite) + " non-finite triangles");
+        octex::FitReport fitted;
+        if (fit) {
+            OCTEX_ASSIGN_OR_RETURN(tree, octex::fitUvMaps(tree, job->input, {}, &fitted));
+        }
         octex::AdaptiveReport merged;
         if (adaptive) {
             OCTEX_ASSIGN_OR_RETURN(const auto probes, octex::surfaceCentroids(job->input));
@@ -190,6 +200,7 @@ int main(int argc, char** argv) {
                                                       : budget.wantedDepth < job->matchedDepth ? "--max-depth"
                                                                                                : "texels"},
                                        {"maps", job->mapNames}};
+        settings["values"] = fit ? "fitted" : "averages";
         if (adaptive) settings["adaptive"] = {{"tolerance", tolerance}, {"probes", "surface centroids"}};
         octex::cli::Report metadata = {{"source", {{"asset", asset}, {"mesh_fingerprint", scene.meshFingerprint}}}};
         settings["parts"] = partsName;
@@ -208,6 +219,10 @@ int main(int argc, char** argv) {
         const octex::OctreeStats s = tree.stats();
         ctx.info("wrote " + out->name() + ": depth " + std::to_string(tree.maxDepth()) + ", " +
                  std::to_string(s.leaves) + " leaves, " + std::to_string(bytes) + " bytes");
+        if (fit)
+            ctx.info("fit: " + std::to_string(fitted.samples) + " surface samples, " +
+                     std::to_string(fitted.iterations) + " iterations; mean squared error at the samples " +
+                     shortNumber(fitted.errorBefore) + " with averages, " + shortNumber(fitted.errorAfter) + " fitted");
         if (adaptive)
             ctx.info("adaptive: " + std::to_string(merged.leavesBefore) + " leaves before, " +
                      std::to_string(merged.leavesAfter) + " after; largest look-up change at the " +
@@ -242,6 +257,11 @@ int main(int argc, char** argv) {
                 {"leaves", s.leaves},
                 {"bytes", bytes},
                 {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
+            if (fit)
+                report["fit"] = {{"samples", fitted.samples},       {"dropped_samples", fitted.droppedSamples},
+                                 {"iterations", fitted.iterations}, {"residual", fitted.residual},
+                                 {"clamped", fitted.clamped},       {"error_before", fitted.errorBefore},
+                                 {"error_after", fitted.errorAfter}};
             if (adaptive) {
                 octex::cli::Report merges = octex::cli::Report::array();
                 for (const octex::AdaptiveLevel& l : merged.levels)

@@ -2,7 +2,7 @@
 # uv2oct: the generated sample asset converts and checks, the output is the same
 # bytes for any --threads (also to stdout), the --json report, bad input (one
 # line on stderr naming the file, exit 1, no output left), exit codes 2 and 3,
-# --adaptive, and every model of ../shared/assets (when present) at --depth 8 and --match-texels.
+# --adaptive, --fit, and every model of ../shared/assets (when present) at --depth 8 and --match-texels.
 set -euo pipefail
 bin=$1
 tmp=$(mktemp -d)
@@ -169,6 +169,34 @@ code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --tolerance 0.01
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --adaptive --tolerance -0.001
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --adaptive --tolerance nan
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --adaptive --tolerance inf
+
+# --fit: the same leaves as --no-fit, other values, a lower error at the
+# samples, the same bytes for any --threads, recorded in the history; and
+# with --adaptive (fit first, then merge).
+uv "$tmp/s.gltf" -o "$tmp/f1.oct" --depth 7 --fit --threads 1 --json >"$tmp/f.json" 2>"$tmp/err" ||
+    fail "--fit: $(cat "$tmp/err")"
+uv "$tmp/s.gltf" -o "$tmp/f2.oct" --depth 7 --fit --threads 2 2>/dev/null || fail "--fit --threads 2"
+cmp -s "$tmp/f1.oct" "$tmp/f2.oct" || fail "--fit: --threads 1 and 2 differ"
+uv "$tmp/s.gltf" -o "$tmp/nf.oct" --depth 7 --no-fit --json >"$tmp/nf.json" 2>/dev/null || fail "--no-fit"
+cmp -s "$tmp/f1.oct" "$tmp/nf.oct" && fail "--fit and --no-fit give the same bytes"
+"$bin/oct-info" "$tmp/f1.oct" --check --json >"$tmp/finfo.json" 2>"$tmp/err" || fail "--fit --check: $(cat "$tmp/err")"
+uv "$tmp/s.gltf" -o "$tmp/fa.oct" --depth 7 --fit --adaptive --json >"$tmp/fa.json" 2>"$tmp/err" ||
+    fail "--fit --adaptive: $(cat "$tmp/err")"
+"$bin/oct-info" "$tmp/fa.oct" --check >/dev/null 2>"$tmp/err" || fail "--fit --adaptive --check: $(cat "$tmp/err")"
+python3 - "$tmp/f.json" "$tmp/nf.json" "$tmp/finfo.json" "$tmp/fa.json" <<'PY' || fail "--fit report: $(cat "$tmp/f.json")"
+import json, sys
+f, nf, info, fa = (json.load(open(p)) for p in sys.argv[1:5])
+assert f["leaves"] == nf["leaves"] and f["nodes"] == nf["nodes"], (f["leaves"], nf["leaves"])
+r = f["fit"]
+assert "fit" not in nf, nf
+assert r["samples"] > f["leaves"] and r["iterations"] >= 1, r
+assert r["error_after"] < r["error_before"], r
+meta = info["metadata"] if isinstance(info["metadata"], dict) else json.loads(info["metadata"])
+assert meta["history"][-1]["settings"]["values"] == "fitted", meta["history"][-1]
+assert fa["adaptive"]["leaves_before"] == f["leaves"] and fa["leaves"] < f["leaves"], fa["adaptive"]
+print(f"fit --depth 7: {f['leaves']} leaves, {r['samples']} samples, {r['iterations']} iterations, "
+      f"error {r['error_before']:.3g} -> {r['error_after']:.3g}")
+PY
 
 # Every model of ../shared/assets: --depth 8 and --match-texels. Models that
 # take too long for the suite (Release, 2 cores: SheenCloth ~100 s at depth 8
