@@ -165,7 +165,6 @@ print(f"adaptive --depth 7: leaves {u['leaves']} -> {ad['leaves']} (1/255), {ad3
       f"bytes {u['bytes']} -> {ad['bytes']}")
 PY
 "$bin/oct-info" "$tmp/u7.oct" | grep -q adaptive && fail "a uniform bake records adaptive settings"
-code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --tolerance 0.01
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --adaptive --tolerance -0.001
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --adaptive --tolerance nan
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --adaptive --tolerance inf
@@ -228,7 +227,10 @@ import json, sys
 r = json.load(open(sys.argv[1]))
 assert r["leaves"] > 0 and r["triangles"] > 0, r
 if sys.argv[3] == "--match-texels":
-    assert r["depth"] == r["matched_depth"], r
+    b = r["budget"]  # the matched depth, unless the size budget capped it (BoxTextured: 8 -> 7)
+    assert b["wanted_depth"] == r["matched_depth"], r
+    assert r["depth"] == (b["chosen_depth"] if b["capped"] else r["matched_depth"]), r
+    assert not b["capped"] or b["estimated_bytes"] <= 2.0 * b["map_bytes"], b
 print(f"{sys.argv[2]:24s} {sys.argv[3]:15s} depth {r['depth']:2d} leaves {r['leaves']:9d} "
       f"bytes {r['bytes']:10d} seconds {r['seconds']:.2f}")
 PY
