@@ -79,8 +79,9 @@ TriangleMesh quad() {
     return m;
 }
 
-// Mean squared error, in linear light over the RGB channels, of the Smooth
-// look-up of `tree` against the map at random surface points (not the fit's samples).
+// Mean squared error, over the RGB channels in the stored sRGB encoding scaled
+// to [0,1] (the units of a render's PSNR), of the Smooth look-up of `tree`
+// against the map at random surface points (not the fit's samples).
 double lookupError(const Octree& tree, const Job& job, size_t count = 20000) {
     const std::vector<SurfacePoint> points = sampleSurfaces({&job.mesh}, count, 7);
     const OctreeAccess access(tree);
@@ -98,7 +99,11 @@ double lookupError(const Octree& tree, const Job& job, size_t count = 20000) {
         job.map.sampleBilinear(u, v, WrapMode::Repeat, WrapMode::Repeat, want);
         EXPECT_TRUE(sampler.sample(p.position, Filter::Smooth, got).isOk());
         if (std::isnan(got[0])) continue;
-        for (int c = 0; c < 3; ++c) sum += double(got[c] - want[c]) * double(got[c] - want[c]);
+        for (int c = 0; c < 3; ++c) {
+            const double e = double(linearToSrgb(std::clamp(got[c], 0.0f, 1.0f))) -
+                             double(linearToSrgb(std::clamp(want[c], 0.0f, 1.0f)));
+            sum += e * e;
+        }
         n += 3;
     }
     return n ? sum / double(n) : 0.0;

@@ -15,10 +15,18 @@
 // see the 27 cells of their Smooth stencil with the look-up's own weights
 // (smoothStencilAt, lookup.h). Coverage is fixed: a leaf has coverage 1, an
 // empty cell 0, so the look-up at s is Σ φ_si v_i with φ_si the weights of the
-// present leaves normalised to sum 1, linear in the values v. Per channel, in
-// linear light, the fit minimises
-//     Σ_s α_s (Σ_i φ_si v_i − g_s)² + λ Σ_i (v_i − a_i)²
-// with a_i the bake's average: the regularisation keeps a leaf that few
+// present leaves normalised to sum 1, linear in the values v. Per channel the
+// fit minimises
+//     Σ_s α_s w_s (Σ_i φ_si v_i − g_s)² + λ Σ_i (v_i − a_i)²
+// over the linear-light values v_i, with a_i the bake's average. w_s weighs
+// the residual as the stored encoding sees it: on an sRGB colour channel the
+// square of the sRGB curve's slope at g_s (12.92² near black, about 0.19 at
+// white), so the fit minimises, to first order, the error in the 8-bit code
+// values a render shows; 1 on alpha, on linear layouts, and with
+// `encodedError` off. (Unweighted, the fit spends its freedom on the bright
+// side of an edge, where linear error is large but invisible, and rings on
+// the dark side: -0.1 to +0.3 dB on the charts against +2.5 to +5.4 dB weighted, see
+// DESIGN.md §7.) The regularisation keeps a leaf that few
 // samples see (a corner the surface grazes) at its average instead of letting
 // it swing to whatever its neighbours want, and damps the overshoot a
 // least-squares spline makes beside a hard edge.
@@ -26,7 +34,8 @@
 // The solver. The normal equations (AᵀWA + λI) v = AᵀWg + λa are assembled row
 // by row (a leaf's row has the leaves within two cells of it) and solved by
 // conjugate gradients (Eigen's, Jacobi preconditioner), started from the
-// averages, to a relative residual of `tolerance` or `maxIterations`. The
+// averages, to a relative residual of `tolerance` or `maxIterations`. With
+// the weights, each sRGB channel has its own matrix (one shared otherwise). The
 // values are clamped to the sample type's range ([0, 1] for integers, ±65504
 // for f16) and encoded with encodeValue(). The leaves, the tree's shape and
 // its normal flags do not change.
@@ -38,11 +47,12 @@
 //
 // Cost. Memory, released on return: the leaves' neighbour table (112 bytes
 // per leaf), the samples (136 bytes each, about samplesPerCell per leaf), the
-// normal matrix (12 bytes per entry, up to 125 per row, about 60 on a surface)
-// built from per-chunk rows (so twice that while it is built), and a few
-// vectors per channel: measured peak about 1.3 kB per leaf over the bake's
-// (TextureTransformTest, 157 k leaves: 154 → 355 MB). Time: measured in
-// DESIGN.md §7.
+// normal matrices (12 bytes per entry, up to 125 per row, about 60 on a
+// surface; one per channel with the weights, each entry's value 8 bytes more
+// per further channel) built from per-chunk rows (so about twice that while
+// they are built), and a few vectors per channel: the peak was measured at
+// about 1.3 kB per leaf over the bake's with one matrix (TextureTransformTest,
+// 157 k leaves: 154 → 355 MB), not yet with three. Time: DESIGN.md §7.
 //
 // Determinism: the result depends only on the tree, the input and the
 // options, bit for bit, for any thread count: parallel work writes fixed
@@ -61,6 +71,12 @@ namespace octex {
 struct FitOptions {
     /// λ, relative to the weight of a cell crossed by one cell² of surface.
     double lambda = 0.02;
+    /// Minimise the error in the stored encoding rather than in linear light:
+    /// on an sRGB layout each colour channel's residual is weighted by the
+    /// square of the sRGB curve's slope at the sample's colour (so a dark
+    /// sample counts as much as its 8-bit code values do). Alpha and linear
+    /// layouts are unweighted.
+    bool encodedError = true;
     /// Samples per cell² of surface (each triangle gets at least one).
     double samplesPerCell = 4.0;
     /// Conjugate-gradient stop: relative residual ‖r‖ / ‖b‖ per channel.
@@ -76,8 +92,9 @@ struct FitReport {
     int iterations = 0;     ///< the most any channel took
     double residual = 0.0;  ///< the largest relative residual at the end
     uint64_t clamped = 0;   ///< channel values clamped to the sample type's range
-    /// The objective's data term, Σ α (look-up − g)² / Σ α, summed over the
-    /// channels, in linear light: with the averages, and with the fitted values
+    /// The objective's data term, Σ α w (look-up − g)² / Σ α, summed over the
+    /// channels (w as above: in the stored encoding's units with encodedError,
+    /// in linear light without): with the averages, and with the fitted values
     /// as stored (after clamping and encoding).
     double errorBefore = 0.0, errorAfter = 0.0;
 };

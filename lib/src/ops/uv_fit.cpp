@@ -159,9 +159,20 @@ private:
     const detail::MaterialColorSource& m_colour;
 };
 
-// Σ α (Σ φ v − g)² / Σ α over the channels, for values v (leaf-major, `channels` each).
-double dataError(const std::vector<Sample>& samples, const std::vector<double>& values, int channels,
-                 const LeafIndex& leaves) {
+// The weight of a residual on channel c of a sample whose colour is g: 1 in
+// linear light, or the square of the sRGB curve's slope at g for an sRGB
+// channel when the fit minimises the error in the stored encoding.
+double residualWeight(const ChannelLayout& layout, bool encoded, int c, float g) {
+    if (!encoded || !layout.isSrgbChannel(c)) return 1.0;
+    const double x = std::clamp(double(g), 0.0, 1.0);
+    const double slope = x <= 0.0031308 ? 12.92 : 1.055 / 2.4 * std::pow(x, 1.0 / 2.4 - 1.0);
+    return slope * slope;
+}
+
+// Σ α w (Σ φ v − g)² / Σ α over the channels (w: residualWeight), for values v (leaf-major, `channels` each).
+double dataError(const std::vector<Sample>& samples, const std::vector<double>& values, const ChannelLayout& layout,
+                 bool encoded, const LeafIndex& leaves) {
+    const int channels = layout.channels;
     const size_t chunks = (samples.size() + kSamplesPerChunk - 1) / kSamplesPerChunk;
     std::vector<double> error(chunks, 0.0), weight(chunks, 0.0);
     tbb::parallel_for(size_t(0), chunks, [&](size_t chunk) {
@@ -175,7 +186,7 @@ double dataError(const std::vector<Sample>& samples, const std::vector<double>& 
                     if (s.present >> n & 1u)
                         v += double(s.phi[n]) * values[size_t(channels) * leaves.neighbour(s.leaf, n) + size_t(c)];
                 const double e = v - double(s.colour[c]);
-                error[chunk] += double(s.alpha) * e * e;
+                error[chunk] += double(s.alpha) * residualWeight(layout, encoded, c, s.colour[c]) * e * e;
             }
             weight[chunk] += double(s.alpha);
         }
@@ -188,10 +199,11 @@ double dataError(const std::vector<Sample>& samples, const std::vector<double>& 
     return w > 0.0 ? e / w : 0.0;
 }
 
-// One chunk of rows of the normal matrix, in CSR pieces.
+// One chunk of rows of the normal matrices (one per weighting, see
+// residualWeight), in CSR pieces: the same columns, values per matrix.
 struct RowChunk {
     std::vector<int> columns;
-    std::vector<double> values;
+    std::vector<double> values[4];
     std::vector<int> rowEntries;
 };
 
@@ -279,18 +291,22 @@ Result<Octree> fitUvMaps(const Octree& baked, const BakeInput& input, const FitO
     // The normal equations, row by row: row u gathers the samples of the
     // leaves around it (those whose stencil holds u); its columns are the
     // leaves within two cells, accumulated in a 5×5×5 block in sample order.
+    // With the error in the stored encoding, each sRGB channel has its own
+    // weights, so its own matrix; otherwise one matrix serves every channel.
+    const bool encoded = options.encodedError && layout.space == ColorSpace::Srgb;
+    const int matrices = encoded ? channels : 1;
     const size_t rowChunks = (leafCount + kRowsPerChunk - 1) / kRowsPerChunk;
     std::vector<RowChunk> chunks(rowChunks);
     std::vector<double> rhs(leafCount * size_t(channels));
     tbb::parallel_for(size_t(0), rowChunks, [&](size_t chunk) {
         RowChunk& out = chunks[chunk];
-        double acc[125];
+        double acc[4][125];
         uint32_t column[125];
-        std::pair<uint32_t, double> entries[125];
+        std::pair<uint32_t, int> entries[125];
         const size_t end = std::min(leafCount, (chunk + 1) * kRowsPerChunk);
         for (size_t row = chunk * kRowsPerChunk; row < end; ++row) {
             const uint32_t u = uint32_t(row);
-            std::fill(acc, acc + 125, 0.0);
+            for (int mat = 0; mat < matrices; ++mat) std::fill(acc[mat], acc[mat] + 125, 0.0);
             std::fill(column, column + 125, kNone);
             double b[4] = {0, 0, 0, 0};
             for (int n = 0; n < 27; ++n) {
@@ -301,27 +317,31 @@ Result<Octree> fitUvMaps(const Octree& baked, const BakeInput& input, const FitO
                 for (uint32_t q = leafFirst[c]; q < leafFirst[c + 1]; ++q) {
                     const Sample& s = samples[byLeaf[q]];
                     const double w = double(s.alpha) * double(s.phi[self]);
-                    for (int ch = 0; ch < channels; ++ch) b[ch] += w * double(s.colour[ch]);
+                    double wc[4] = {0, 0, 0, 0};
+                    for (int ch = 0; ch < channels; ++ch) {
+                        wc[ch] = w * residualWeight(layout, encoded, ch, s.colour[ch]);
+                        b[ch] += wc[ch] * double(s.colour[ch]);
+                    }
                     for (int m = 0; m < 27; ++m) {
                         if (!(s.present >> m & 1u)) continue;
                         const int slot = (dx + m % 3 + 1) + 5 * (dy + m / 3 % 3 + 1) + 25 * (dz + m / 9 + 1);
-                        acc[slot] += w * double(s.phi[m]);
+                        for (int mat = 0; mat < matrices; ++mat) acc[mat][slot] += wc[mat] * double(s.phi[m]);
                         column[slot] = leaves.neighbour(c, m);
                     }
                 }
             }
-            acc[62] += options.lambda;
+            for (int mat = 0; mat < matrices; ++mat) acc[mat][62] += options.lambda;
             column[62] = u;
             for (int ch = 0; ch < channels; ++ch)
                 rhs[size_t(channels) * u + size_t(ch)] =
                     b[ch] + options.lambda * average[size_t(channels) * u + size_t(ch)];
             int count = 0;
             for (int slot = 0; slot < 125; ++slot)
-                if (column[slot] != kNone) entries[count++] = {column[slot], acc[slot]};
+                if (column[slot] != kNone) entries[count++] = {column[slot], slot};
             std::sort(entries, entries + count);
             for (int e = 0; e < count; ++e) {
                 out.columns.push_back(int(entries[e].first));
-                out.values.push_back(entries[e].second);
+                for (int mat = 0; mat < matrices; ++mat) out.values[mat].push_back(acc[mat][entries[e].second]);
             }
             out.rowEntries.push_back(count);
         }
@@ -331,27 +351,30 @@ Result<Octree> fitUvMaps(const Octree& baked, const BakeInput& input, const FitO
 
     using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
     const Eigen::Index size = Eigen::Index(leafCount);
-    Matrix normal(size, size);
+    std::vector<Matrix> normal;
     {
         size_t nonZeros = 0;
-        for (const RowChunk& c : chunks) nonZeros += c.values.size();
+        for (const RowChunk& c : chunks) nonZeros += c.columns.size();
         if (nonZeros >= size_t(INT_MAX))
             return limitExceeded("fit: the normal matrix has too many entries (" + std::to_string(nonZeros) + ")");
-        normal.resizeNonZeros(Eigen::Index(nonZeros));
-        int* outer = normal.outerIndexPtr();
-        size_t at = 0, row = 0;
-        outer[0] = 0;
-        for (RowChunk& c : chunks) {
-            std::copy(c.columns.begin(), c.columns.end(), normal.innerIndexPtr() + at);
-            std::copy(c.values.begin(), c.values.end(), normal.valuePtr() + at);
-            at += c.values.size();
-            for (int entries : c.rowEntries) {
-                outer[row + 1] = outer[row] + entries;
-                ++row;
+        for (int mat = 0; mat < matrices; ++mat) {
+            Matrix& m = normal.emplace_back(size, size);
+            m.resizeNonZeros(Eigen::Index(nonZeros));
+            int* outer = m.outerIndexPtr();
+            size_t at = 0, row = 0;
+            outer[0] = 0;
+            for (RowChunk& c : chunks) {
+                std::copy(c.columns.begin(), c.columns.end(), m.innerIndexPtr() + at);
+                std::copy(c.values[mat].begin(), c.values[mat].end(), m.valuePtr() + at);
+                at += c.columns.size();
+                for (int entries : c.rowEntries) {
+                    outer[row + 1] = outer[row] + entries;
+                    ++row;
+                }
+                std::vector<double>().swap(c.values[mat]);
             }
-            std::vector<int>().swap(c.columns);
-            std::vector<double>().swap(c.values);
         }
+        std::vector<RowChunk>().swap(chunks);
     }
 
     // One conjugate-gradient solve per channel, started from the averages.
@@ -362,7 +385,7 @@ Result<Octree> fitUvMaps(const Octree& baked, const BakeInput& input, const FitO
         Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper> cg;
         cg.setTolerance(options.tolerance);
         cg.setMaxIterations(options.maxIterations);
-        cg.compute(normal);
+        cg.compute(normal[size_t(matrices > 1 ? ch : 0)]);
         Eigen::VectorXd b(size), guess(size);
         for (size_t u = 0; u < leafCount; ++u) {
             b[Eigen::Index(u)] = rhs[size_t(channels) * u + size_t(ch)];
@@ -399,8 +422,8 @@ Result<Octree> fitUvMaps(const Octree& baked, const BakeInput& input, const FitO
         report->iterations = *std::max_element(iterations.begin(), iterations.end());
         report->residual = *std::max_element(residual.begin(), residual.end());
         report->clamped = clamped;
-        report->errorBefore = dataError(samples, average, channels, leaves);
-        report->errorAfter = dataError(samples, stored, channels, leaves);
+        report->errorBefore = dataError(samples, average, layout, encoded, leaves);
+        report->errorAfter = dataError(samples, stored, layout, encoded, leaves);
     }
     std::vector<Sample>().swap(samples);
     return rebuildOctree(layout, baked.root(), baked.maxDepth(), std::move(collected), collectNodeValues(baked));
