@@ -13,6 +13,21 @@
 // The image is premultiplied linear RGBA, rows top to bottom: alpha is the
 // share of samples that hit the model (coverage), colour the average of the
 // hits' shaded colours times that share.
+//
+// Footprints (paper §3.5, DESIGN.md §4). Every hit carries the width, in
+// texture (rest) space, of the piece of surface its sample stands for, from
+// the cone of its pixel (no ray differentials are traced):
+//  - the pixel's width on the surface across the ray: t · 2·tan(yfov/2) /
+//    height for a perspective camera (t the distance along the ray),
+//    ortho_height / height for an orthographic one;
+//  - divided by the strata per axis, ceil(sqrt(samplesPerPixel)): each sample
+//    covers 1/strata of the pixel each way;
+//  - divided by max(|cos θ|, kMinFootprintCosine), θ the angle between the ray
+//    and the surface normal: the footprint stretches along the surface as the
+//    view grazes it (its long axis; the floor bounds the blur at silhouettes);
+//  - times sqrt(rest area / posed area) of the hit triangle: from posed to
+//    texture space (1 where the posed triangle has no area).
+// makeOctreeShader(texture, OctreeShaderFilter::Mip) looks up with it.
 #pragma once
 
 #include <array>
@@ -41,7 +56,21 @@ struct SurfaceHit {
     std::array<double, 3> rest{};      ///< the hit's rest (texture-space) position
     std::array<float, 3> normal{};     ///< unit geometric normal of the posed triangle, facing the ray
     std::array<float, 3> direction{};  ///< the ray's unit direction
+    /// The texture-space width of the sample's footprint (see Footprints at
+    /// the top of this file); >= 0 (0 where it is not a number: a rest position
+    /// that is not finite).
+    double footprint = 0.0;
 };
+
+/// The floor of |cos θ| in the footprint: at most 4× stretch at grazing angles.
+inline constexpr double kMinFootprintCosine = 0.25;
+
+/// The texture-space footprint of a hit (Footprints at the top of this file):
+/// `pixelWidth` the pixel's width across the ray at the hit (posed space),
+/// `strata` the strata per axis, `cosine` the cosine of the angle between the
+/// ray and the normal, `restArea` and `posedArea` the hit triangle's areas.
+/// The renderer sets SurfaceHit::footprint with it. NaN comes back as 0.
+double footprintWidth(double pixelWidth, int strata, double cosine, double restArea, double posedArea);
 
 /// The colour of hits for one thread: a shader makes one per tile of pixels.
 class ShadingContext {
@@ -120,9 +149,22 @@ private:
     std::unique_ptr<Impl> m_impl;
 };
 
+/// How makeOctreeShader() looks a hit up.
+enum class OctreeShaderFilter : uint8_t {
+    Point = 0,  ///< Sampler::sample(rest, Filter::Smooth): the point look-up
+    Mip = 1,    ///< Sampler::sample(rest, hit.footprint, Filter::Smooth): minified (lookup.h)
+};
+
+/// "point", "mip".
+const char* toString(OctreeShaderFilter f);
+
 /// Shades hits with an octree texture's Smooth look-up at their rest position
-/// (one Sampler per context). Colour channels: RGB as stored (decoded to
-/// linear), a one- or two-channel texture as grey; alpha is not applied.
-std::unique_ptr<SurfaceShader> makeOctreeShader(const TextureAccess& texture);
+/// (one Sampler per context), a point look-up or one filtered over the hit's
+/// footprint. Colour channels: RGB as stored (decoded to linear), a one- or
+/// two-channel texture as grey; alpha is not applied. For Mip the texture
+/// should have mip values (an OctreeAccess of a tree without them minifies
+/// nowhere: the image is then the point look-up's).
+std::unique_ptr<SurfaceShader> makeOctreeShader(const TextureAccess& texture,
+                                                OctreeShaderFilter filter = OctreeShaderFilter::Point);
 
 }  // namespace octex

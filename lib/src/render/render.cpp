@@ -47,6 +47,13 @@ const char* positionFault(const std::array<float, 3>& p) {
 
 }  // namespace
 
+double footprintWidth(double pixelWidth, int strata, double cosine, double restArea, double posedArea) {
+    const double stretch = 1.0 / std::max(std::abs(cosine), kMinFootprintCosine);
+    const double toRest = posedArea > 0.0 ? std::sqrt(restArea / posedArea) : 1.0;
+    const double width = pixelWidth / double(std::max(strata, 1)) * stretch * toRest;
+    return width >= 0.0 ? width : 0.0;  // NaN (a rest position that is not finite): a point look-up
+}
+
 struct RenderScene::Impl {
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
@@ -145,6 +152,10 @@ Result<std::vector<float>> RenderScene::render(const Camera& camera, const Surfa
     const int width = camera.width, height = camera.height, spp = options.samplesPerPixel;
     const int strata = int(std::ceil(std::sqrt(double(spp))));
     const int tilesX = (width + kTile - 1) / kTile, tilesY = (height + kTile - 1) / kTile;
+    // A pixel's width across the ray: per unit of distance (perspective) or fixed (orthographic).
+    const double pixelSpread =
+        camera.orthographic() ? 0.0 : 2.0 * std::tan(camera.yfovDeg * (3.14159265358979323846 / 360.0)) / height;
+    const double pixelFixed = camera.orthographic() ? *camera.orthoHeight / height : 0.0;
     std::vector<float> image(size_t(width) * size_t(height) * 4, 0.0f);
     struct TileResult {
         Status status;
@@ -204,6 +215,11 @@ Result<std::vector<float>> RenderScene::render(const Camera& camera, const Surfa
                         hit.normal[size_t(a)] = float(ng[size_t(a)] * sign);
                         hit.direction[size_t(a)] = float(ray.direction[size_t(a)]);
                     }
+                    const Vec3d rest0 = toDouble(mesh.rest[tri[0]]);
+                    const double restLen =
+                        length(cross(sub(toDouble(mesh.rest[tri[1]]), rest0), sub(toDouble(mesh.rest[tri[2]]), rest0)));
+                    const double pixelWidth = pixelFixed + pixelSpread * double(rh.ray.tfar);
+                    hit.footprint = footprintWidth(pixelWidth, strata, len > 0.0 ? facing / len : 1.0, restLen, len);
 
                     float rgb[3];
                     Result<bool> coloured = context->shade(hit, rgb);
@@ -246,11 +262,15 @@ Result<std::vector<float>> RenderScene::render(const Camera& camera, const Surfa
 namespace {
 class OctreeShadingContext final : public ShadingContext {
 public:
-    explicit OctreeShadingContext(const TextureAccess& texture)
-        : m_sampler(texture), m_channels(texture.info().layout.channels) {}
+    OctreeShadingContext(const TextureAccess& texture, OctreeShaderFilter filter)
+        : m_sampler(texture), m_channels(texture.info().layout.channels), m_filter(filter) {}
     Result<bool> shade(const SurfaceHit& hit, float* rgb) override {
         float v[4];
-        OCTEX_RETURN_IF_ERROR(m_sampler.sample(hit.rest, Filter::Smooth, v));
+        if (m_filter == OctreeShaderFilter::Mip) {
+            OCTEX_RETURN_IF_ERROR(m_sampler.sample(hit.rest, hit.footprint, Filter::Smooth, v));
+        } else {
+            OCTEX_RETURN_IF_ERROR(m_sampler.sample(hit.rest, Filter::Smooth, v));
+        }
         if (std::isnan(v[0])) return false;
         if (m_channels >= 3) {
             for (int c = 0; c < 3; ++c) rgb[c] = v[c];
@@ -263,22 +283,26 @@ public:
 private:
     Sampler m_sampler;
     int m_channels;
+    OctreeShaderFilter m_filter;
 };
 
 class OctreeShader final : public SurfaceShader {
 public:
-    explicit OctreeShader(const TextureAccess& texture) : m_texture(texture) {}
+    OctreeShader(const TextureAccess& texture, OctreeShaderFilter filter) : m_texture(texture), m_filter(filter) {}
     std::unique_ptr<ShadingContext> newContext() const override {
-        return std::make_unique<OctreeShadingContext>(m_texture);
+        return std::make_unique<OctreeShadingContext>(m_texture, m_filter);
     }
 
 private:
     const TextureAccess& m_texture;
+    OctreeShaderFilter m_filter;
 };
 }  // namespace
 
-std::unique_ptr<SurfaceShader> makeOctreeShader(const TextureAccess& texture) {
-    return std::make_unique<OctreeShader>(texture);
+const char* toString(OctreeShaderFilter f) { return f == OctreeShaderFilter::Mip ? "mip" : "point"; }
+
+std::unique_ptr<SurfaceShader> makeOctreeShader(const TextureAccess& texture, OctreeShaderFilter filter) {
+    return std::make_unique<OctreeShader>(texture, filter);
 }
 
 }  // namespace octex
