@@ -1,10 +1,13 @@
 // oct-render: a glTF model rendered with its octree texture (or, with --uv, its
 // own 2D maps) from a camera, to PNG (8-bit sRGB) or EXR (half, linear); alpha
 // is coverage. Rest pose unless --frame poses it through its animations.
+// --filter mip (the default) minifies over each sample's footprint (render.h),
+// --filter point looks up the hit's point.
 #include <algorithm>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -103,7 +106,8 @@ int main(int argc, char** argv) {
     cmd.setFormats({octex::TextureFormat::Oct, octex::TextureFormat::Octr});
     cmd.addThreads();
     cmd.addJson();
-    std::string model, texture, output, cameraPath, cameraOut, viewName = "iso", size, shadingName = "unlit";
+    std::string model, texture, output, cameraPath, cameraOut, viewName = "iso", size, shadingName = "unlit",
+                                                               filterName = "mip";
     bool uv = false;
     int spp = 16, turntable = 0;
     double frame = 0.0;
@@ -142,6 +146,11 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 10000));
     app.add_option("--size", size, "image size WxH (overrides the camera's; default 1024x1024)");
     app.add_option("--spp", spp, "stratified samples per pixel")->check(CLI::Range(1, 1024))->capture_default_str();
+    CLI::Option* filterOpt =
+        app.add_option("--filter", filterName,
+                       "texture look-up: mip (averaged over each sample's footprint, read from the mip values; a .oct "
+                       "gets them computed in memory), or point (the Smooth look-up at the hit)")
+            ->capture_default_str();
     app.add_option("--shading", shadingName, "unlit, or lambert (a light at the camera)")
         ->check(CLI::IsMember({"unlit", "lambert"}))
         ->capture_default_str();
@@ -158,6 +167,12 @@ int main(int argc, char** argv) {
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         if (texture.empty() && !uv) return octex::cli::usageError("give --texture TEX or --uv");
+        if (filterName != "mip" && filterName != "point")
+            return octex::cli::usageError("--filter " + filterName + ": expected mip or point");
+        if (uv && filterOpt->count())
+            return octex::cli::usageError("--filter applies to --texture (--uv filters through OpenImageIO)");
+        const octex::OctreeShaderFilter filter =
+            filterName == "point" ? octex::OctreeShaderFilter::Point : octex::OctreeShaderFilter::Mip;
         OCTEX_ASSIGN_OR_RETURN(const octex::View view, octex::parseView(viewName));  // checked by --view
         int width = 1024, height = 1024;
         if (!size.empty()) OCTEX_RETURN_IF_ERROR(parseSize(size, width, height));
@@ -177,15 +192,23 @@ int main(int argc, char** argv) {
 
         std::unique_ptr<octex::TextureAccess> access;
         std::unique_ptr<octex::SurfaceShader> shader;
+        std::optional<octex::cli::FilteredTexture> filtered;  // what --filter mip did to the texture (no access)
         if (uv) {
             OCTEX_ASSIGN_OR_RETURN(shader, octex::makeUvShader(scene));
         } else {
-            OCTEX_ASSIGN_OR_RETURN(access, octex::cli::openTexture(ctx, texture, textureInput.openOptions()));
+            if (filter == octex::OctreeShaderFilter::Mip) {
+                OCTEX_ASSIGN_OR_RETURN(octex::cli::FilteredTexture opened,
+                                       octex::cli::openFilteredTexture(ctx, texture, textureInput.openOptions()));
+                access = std::move(opened.access);
+                filtered = std::move(opened);
+            } else {
+                OCTEX_ASSIGN_OR_RETURN(access, octex::cli::openTexture(ctx, texture, textureInput.openOptions()));
+            }
             const double outside = shareOutside(scene, access->info());
             if (outside > 0.0)
                 ctx.warn(texture + ": " + std::to_string(outside * 100.0) +
                          "% of the model's vertices lie outside the texture's root cube (a texture of another model?)");
-            shader = octex::makeOctreeShader(*access);
+            shader = octex::makeOctreeShader(*access, filter);
         }
 
         octex::Camera camera;
@@ -271,7 +294,11 @@ int main(int argc, char** argv) {
         octex::cli::Report report;
         report["model"] = model;
         report["shading_source"] = uv ? "uv" : "texture";
-        if (!uv) report["texture"] = texture;
+        if (!uv) {
+            report["texture"] = texture;
+            report["filter"] = octex::toString(filter);
+            if (filtered) filtered->report(report);
+        }
         report["width"] = cameras.front().width;
         report["height"] = cameras.front().height;
         report["spp"] = spp;

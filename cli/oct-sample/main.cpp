@@ -6,6 +6,10 @@
 // little-endian channels. Values are in the texture's stored colour space
 // (toStoredSpace) unless --linear; u8/u16 textures give [0,1], f16/f32 are unclamped.
 //
+// --width W looks every point up averaged over a footprint W texture-space units
+// across (Sampler::sample with a width, lookup.h); a .oct gets its mip values
+// computed in memory first. One width for all points: a fourth column is an error.
+//
 // Points stream through in chunks: a chunk is read and checked whole, looked up in
 // parallel (sampleBatch: the same values for any --threads), formatted in parallel
 // and written in point order. A bad point line stops the run before its chunk is
@@ -26,6 +30,8 @@
 #include "octex/lookup.h"
 #include "octex/texture_file.h"
 #include "octex_cli/command.h"
+#include "octex_cli/json_report.h"
+#include "octex_cli/number_check.h"
 #include "octex_cli/texture_input.h"
 
 namespace {
@@ -198,7 +204,9 @@ int main(int argc, char** argv) {
     octex::cli::Command cmd("oct-sample", "Look up an octree texture at points read as 'x y z' lines");
     cmd.setFormats({octex::TextureFormat::Oct, octex::TextureFormat::Octr});
     cmd.addThreads();
+    cmd.addJson();
     std::string texture, points = "-", output = "-", filterName = "smooth";
+    double width = 0.0;
     bool linear = false, binary = false;
     octex::cli::TextureInputOptions textureInput;
     CLI::App& app = cmd.app();
@@ -211,6 +219,11 @@ int main(int argc, char** argv) {
                    "nearest (the leaf), smooth (3x3x3, tri-quadratic B-spline), quartic (5x5x5)")
         ->check(CLI::IsMember({"nearest", "smooth", "quartic"}))
         ->capture_default_str();
+    app.add_option("--width", width,
+                   "footprint in texture-space units: each value is averaged over a cube about this wide, read "
+                   "from the mip values (a .oct gets them computed in memory); 0 = point look-ups")
+        ->check(octex::cli::finiteNumber(0.0))
+        ->capture_default_str();
     textureInput.addCacheOption(app);
     textureInput.addMaxMemoryOption(app);
     app.add_flag("--linear", linear, "print linear values, not the texture's stored colour space");
@@ -220,17 +233,27 @@ int main(int argc, char** argv) {
         "Values: one line per point, channels (alpha too) as %.6g separated by single spaces,\n"
         "'nan' in every channel where the texture has no colour. A bad line stops the run\n"
         "before the values of its chunk of 65536 points are written (with -o FILE, before\n"
-        "anything is: the file appears only when every point was looked up).\n\n" +
+        "anything is: the file appears only when every point was looked up).\n"
+        "--width applies to every point (a per-point width column is not supported: a line of\n"
+        "four numbers is malformed). --filter is the look-up where minification reaches the leaves.\n\n" +
         app.get_footer());
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         if (texture == "-" && points == "-")
             return octex::cli::usageError(
                 "the texture and the points cannot both come from stdin: give the points with --points FILE");
+        if (!(width >= 0.0)) return octex::cli::usageError("--width: must be a finite number >= 0");  // checked above
         const octex::Filter filter = filterName == "nearest"   ? octex::Filter::Nearest
                                      : filterName == "quartic" ? octex::Filter::Quartic
                                                                : octex::Filter::Smooth;
-        OCTEX_ASSIGN_OR_RETURN(const auto tex, octex::cli::openTexture(ctx, texture, textureInput.openOptions()));
+        std::unique_ptr<octex::TextureAccess> tex;
+        octex::cli::FilteredTexture filtered;  // what --width did to the texture (its access moved to tex)
+        if (width > 0.0) {
+            OCTEX_ASSIGN_OR_RETURN(filtered, octex::cli::openFilteredTexture(ctx, texture, textureInput.openOptions()));
+            tex = std::move(filtered.access);
+        } else {
+            OCTEX_ASSIGN_OR_RETURN(tex, octex::cli::openTexture(ctx, texture, textureInput.openOptions()));
+        }
         OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(points, binary));
         OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, binary));
         const octex::TextureAccess& access = *tex;
@@ -249,7 +272,9 @@ int main(int argc, char** argv) {
             const size_t count = xyz.size() / 3;
             if (count == 0) break;
             values.resize(count * channels);
-            OCTEX_RETURN_IF_ERROR(octex::sampleBatch(access, xyz.data(), count, filter, values.data()));
+            octex::BatchOptions batch;
+            batch.width = width;
+            OCTEX_RETURN_IF_ERROR(octex::sampleBatch(access, xyz.data(), count, filter, values.data(), batch));
             const size_t pieces = (count + kFormatPoints - 1) / kFormatPoints;
             tbb::parallel_for(size_t(0), pieces, [&](size_t piece) {
                 const size_t first = piece * kFormatPoints, n = std::min(kFormatPoints, count - first);
@@ -272,8 +297,21 @@ int main(int argc, char** argv) {
         }
         OCTEX_RETURN_IF_ERROR(out->commit());
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        ctx.info(std::to_string(total) + " points (" + octex::toString(filter) + ") in " + std::to_string(seconds) +
-                 " s: " + std::to_string(seconds > 0 ? uint64_t(total / seconds) : 0) + " points/s");
+        if (ctx.json()) {
+            octex::cli::Report report;
+            report["texture"] = texture;
+            report["points"] = total;
+            report["filter"] = octex::toString(filter);
+            report["width"] = width;
+            if (width > 0.0) filtered.report(report);
+            report["seconds"] = seconds;
+            octex::cli::printReport(ctx, report);
+        } else {
+            ctx.info(std::to_string(total) + " points (" + octex::toString(filter) +
+                     (width > 0.0 ? ", width " + std::to_string(width) : std::string()) + ") in " +
+                     std::to_string(seconds) + " s: " + std::to_string(seconds > 0 ? uint64_t(total / seconds) : 0) +
+                     " points/s");
+        }
         return octex::Status::ok();
     });
 }
