@@ -39,10 +39,17 @@ for filter in nearest smooth quartic; do
   "$bin/oct-sample" adaptive.oct --points points.txt --filter "$filter" --linear -o "sample_adaptive_$filter.txt"
 done
 
-"$bin/oct-render" -q sample.gltf --texture plain.octr -o render_octree.png --view iso --size 96x80 --spp 4
-"$bin/oct-render" -q -j1 sample.gltf --texture plain.octr -o render_octree_j1.png --view iso --size 96x80 --spp 4
+"$bin/oct-render" -q sample.gltf --texture plain.octr -o render_octree.png --view iso --size 96x80 --spp 4 \
+  --filter point
+"$bin/oct-render" -q -j1 sample.gltf --texture plain.octr -o render_octree_j1.png --view iso --size 96x80 --spp 4 \
+  --filter point
 cmp render_octree.png render_octree_j1.png
-"$bin/oct-render" -q sample.gltf --texture adaptive.oct -o render_adaptive.png --view front --size 64x64 --spp 2
+"$bin/oct-render" -q sample.gltf --texture adaptive.oct -o render_adaptive.png --view front --size 64x64 --spp 2 \
+  --filter point
+# The default filter, mip: from a .oct (mip values computed in memory) as from its .octr.
+"$bin/oct-render" -q -j2 sample.gltf --texture plain.oct -o render_mip.png --view iso --size 48x40 --spp 1
+"$bin/oct-render" -q -j1 sample.gltf --texture plain.octr -o render_mip_octr_j1.png --view iso --size 48x40 --spp 1
+cmp render_mip.png render_mip_octr_j1.png
 "$bin/oct-render" -q sample.gltf --uv -o render_uv.png --view iso --size 96x80 --spp 4
 "$bin/oct-diff" render_octree.png render_uv.png >diff_renders.txt || true
 
@@ -54,7 +61,7 @@ outputs=(sample.gltf sample.bin sample_baseColor.png plain.oct depth7_zstd.oct a
   adaptive_t02.oct plain.octr adaptive_zstd.octr unpacked.oct sphere.oct sphere_zstd.oct
   sample_nearest.txt sample_smooth.txt sample_quartic.txt sample_adaptive_nearest.txt
   sample_adaptive_smooth.txt sample_adaptive_quartic.txt render_octree.png render_adaptive.png
-  render_uv.png diff_renders.txt info_plain.json info_adaptive_octr.json info_sphere.json)
+  render_mip.png render_uv.png diff_renders.txt info_plain.json info_adaptive_octr.json info_sphere.json)
 
 if [ "${OCTEX_RECORD_SAME_BYTES:-0}" = 1 ]; then
   sha256sum "${outputs[@]}" >"$sums"
