@@ -39,10 +39,11 @@ echo "oct-sample (smooth) at the centre of each face, sRGB:"
 "$bin/oct-sample" "$out/sample.octr" --points "$out/points.txt"
 echo
 
-# Seen: the octree texture beside the 2D map it came from, from the same camera.
+# Seen: the octree texture beside the 2D map it came from, from the same camera
+# (--filter point: --uv looks its map up at points too, so the two compare look-ups).
 size=${DEMO_RENDER_SIZE:-512}
 "$bin/oct-render" "$out/sample.gltf" --texture "$out/sample.octr" -o "$out/render_octree.png" \
-  --view iso --size "${size}x${size}" --spp 16
+  --view iso --size "${size}x${size}" --spp 16 --filter point
 "$bin/oct-render" "$out/sample.gltf" --uv -o "$out/render_uv.png" --view iso --size "${size}x${size}" --spp 16
 echo "renders: $out/render_octree.png (octree texture) and $out/render_uv.png (2D map, --uv)"
 "$bin/oct-diff" "$out/render_octree.png" "$out/render_uv.png" | grep -E '^(rmse|psnr):'

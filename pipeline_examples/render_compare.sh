@@ -23,8 +23,9 @@ for model in "$@"; do
     continue
   fi
   "$bin/oct-pack" "$out/$name.oct" -o "$out/$name.octr"
+  # --filter point: --uv looks its maps up at points too, so the PSNR compares look-ups.
   "$bin/oct-render" "$model" --texture "$out/$name.octr" -o "$out/$name.octree.png" \
-    --view "$view" --size "${size}x${size}" --spp "$spp" --shading unlit "${pose[@]}"
+    --view "$view" --size "${size}x${size}" --spp "$spp" --shading unlit --filter point "${pose[@]}"
   "$bin/oct-render" "$model" --uv -o "$out/$name.uv.png" \
     --view "$view" --size "${size}x${size}" --spp "$spp" --shading unlit "${pose[@]}"
   psnr=$("$bin/oct-diff" "$out/$name.octree.png" "$out/$name.uv.png" | sed -n 's/^psnr: //p')

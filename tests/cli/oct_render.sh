@@ -60,7 +60,9 @@ set -e
 cesium=../shared/assets/CesiumMan/CesiumMan.gltf
 if [ -f "$cesium" ]; then
   "$bin/uv2oct" "$cesium" --match-texels -q -o "$tmp/cm.oct"
-  render "$cesium" --texture "$tmp/cm.oct" --frame 1.0 -o "$tmp/cm_oct.png" --size 256x256 --spp 4 --view iso
+  # --filter point: --uv looks its maps up at points too (no derivatives), so the two compare look-ups.
+  render "$cesium" --texture "$tmp/cm.oct" --frame 1.0 -o "$tmp/cm_oct.png" --size 256x256 --spp 4 --view iso \
+    --filter point
   render "$cesium" --uv --frame 1.0 -o "$tmp/cm_uv.png" --size 256x256 --spp 4 --view iso
   render "$cesium" --uv -o "$tmp/cm_rest.png" --size 256x256 --spp 4 --view iso
   cmp -s "$tmp/cm_uv.png" "$tmp/cm_rest.png" && fail "--frame 1.0 renders the rest pose"
@@ -70,6 +72,28 @@ if [ -f "$cesium" ]; then
   render "$cesium" --uv --frame 99 -o "$tmp/cm_late.png" --size 16x16 --spp 1 2>"$tmp/err" || fail "--frame 99"
   grep -q "clamped" "$tmp/err" || fail "a frame past the animation's end: no warning"
 fi
+# --filter: mip (the default) and point differ, mip gives the same bytes for any
+# --threads and from the .oct (mip values computed in memory) as from the .octr; a
+# bad filter name, or --filter with --uv, is a usage error; --json names the filter.
+render "$tmp/s.gltf" --texture "$tmp/s.oct" -o "$tmp/f_mip.png" --size 64x64 --spp 1 --filter mip -j1 --json \
+  >"$tmp/f.json" || fail "--filter mip"
+grep -q '"filter": "mip"' "$tmp/f.json" || fail "--json lacks the filter: $(cat "$tmp/f.json")"
+grep -q '"mip_values_computed": [1-9]' "$tmp/f.json" || fail "--json: no mip values computed for a .oct"
+render "$tmp/s.gltf" --texture "$tmp/s.octr" -o "$tmp/f_mip2.png" --size 64x64 --spp 1 -j2 || fail "default filter"
+cmp -s "$tmp/f_mip.png" "$tmp/f_mip2.png" || fail "mip: .oct -j1 and .octr -j2 (the default) differ"
+render "$tmp/s.gltf" --texture "$tmp/s.oct" -o "$tmp/f_point.png" --size 64x64 --spp 1 --filter point ||
+  fail "--filter point"
+cmp -s "$tmp/f_mip.png" "$tmp/f_point.png" && fail "--filter mip and point give the same far image"
+for bad in "--filter box" "--filter Mip"; do
+  rc=0
+  render "$tmp/s.gltf" --texture "$tmp/s.oct" -o "$tmp/f_bad.png" $bad 2>"$tmp/err" || rc=$?
+  [ "$rc" = 2 ] || fail "$bad: exit $rc, wanted 2"
+  grep -q 'filter' "$tmp/err" || fail "$bad: message lacks the flag: $(cat "$tmp/err")"
+  [ -e "$tmp/f_bad.png" ] && fail "$bad left an image"
+done
+rc=0
+render "$tmp/s.gltf" --uv --filter point -o "$tmp/f_bad.png" 2>"$tmp/err" || rc=$?
+[ "$rc" = 2 ] || fail "--uv --filter: exit $rc, wanted 2"
 multi=../shared/assets/MultiUVTest/MultiUVTest.gltf
 if [ -f "$multi" ]; then  # the model's own camera, by index and by name
   render "$multi" --uv --gltf-camera 0 -o "$tmp/g0.png" --size 32x32 --spp 1 || fail "--gltf-camera 0"

@@ -213,4 +213,28 @@ cp "$tmp/s6.2.octr" "$tmp/tile.octr"
 size=$(stat -c %s "$tmp/tile.octr")
 printf '\x55' | dd of="$tmp/tile.octr" bs=1 seek=$((size * 3 / 4)) conv=notrunc status=none
 expect 1 'tile.octr: tile [0-9]+' "$tmp/tile.octr" --points "$tmp/near.txt"
+# --width: minification over a footprint. Width 0 is the point look-up, a .oct gets
+# its mip values in memory (the same values as its .octr's), any width is the same
+# for any --threads, a point on the sphere's surface keeps a colour, and a bad width
+# is a usage error. --json reports the filter and the width.
+printf '%s\n' '0.5 0.5 0.98' '0.02 0.5 0.5' '0.5 0.11 0.7' >"$tmp/wide.txt"
+sample "$tmp/s6.oct" --points "$tmp/wide.txt" -o "$tmp/w0.txt"
+sample "$tmp/s6.oct" --points "$tmp/wide.txt" --width 0 -o "$tmp/w00.txt"
+cmp -s "$tmp/w0.txt" "$tmp/w00.txt" || fail "--width 0 differs from a point look-up"
+"$bin/oct-pack" -q "$tmp/s6.oct" -o "$tmp/s6w.octr"
+for w in 0.01 0.1 1; do
+  sample "$tmp/s6.oct" --points "$tmp/wide.txt" --width "$w" -j1 -o "$tmp/w_oct.txt"
+  sample "$tmp/s6w.octr" --points "$tmp/wide.txt" --width "$w" -j2 -o "$tmp/w_octr.txt"
+  cmp -s "$tmp/w_oct.txt" "$tmp/w_octr.txt" || fail "--width $w: .oct (mip in memory, -j1) and .octr (-j2) differ"
+done
+cmp -s "$tmp/w0.txt" "$tmp/w_oct.txt" && fail "--width 1 gives the point look-ups"
+sample "$tmp/s6.oct" --points "$tmp/wide.txt" --width 0.25 --json -o "$tmp/w.txt" >"$tmp/w.json"
+grep -q '"width": 0.25' "$tmp/w.json" || fail "--json lacks the width: $(cat "$tmp/w.json")"
+grep -q '"filter": "smooth"' "$tmp/w.json" || fail "--json lacks the filter"
+grep -q '"mip_values_computed": [1-9]' "$tmp/w.json" || fail "--json: no mip values computed for a .oct"
+expect 2 'width' "$tmp/s6.oct" --points "$tmp/wide.txt" --width -1
+expect 2 'width' "$tmp/s6.oct" --points "$tmp/wide.txt" --width nan
+expect 2 'width' "$tmp/s6.oct" --points "$tmp/wide.txt" --width inf
+printf '0.5 0.5 0.98 0.1\n' >"$tmp/four.txt"
+expect 1 'line 1' "$tmp/s6.oct" --points "$tmp/four.txt" --width 0.1
 echo "oct_sample: ok"
