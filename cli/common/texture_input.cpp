@@ -2,100 +2,26 @@
 #include "octex_cli/texture_input.h"
 
 #include <cmath>
-#include <cstring>
-#include <limits>
-#include <nlohmann/json.hpp>
 
 namespace octex::cli {
 
-namespace {
-
-/// A .oct made ready for minification in memory, kept with the access that walks it.
-class MinifiableOctTexture final : public TextureAccess {
-public:
-    MinifiableOctTexture(OctFile file, double bleedTolerance)
-        : m_file(std::move(file)), m_access(m_file.tree, bleedTolerance) {}
-    const TextureInfo& info() const override { return m_access.info(); }
-    std::unique_ptr<NodeSession> newSession() const override { return m_access.newSession(); }
-
-private:
-    OctFile m_file;
-    OctreeAccess m_access;
-};
-
-/// The .octr magic number (formats/octr/SPEC.md; oct-info tells the files apart the same way).
-bool isOctrMagic(const uint8_t* bytes, size_t size) {
-    static const uint8_t kMagic[8] = {0x89, 'O', 'C', 'T', 'R', '\r', '\n', 0x1A};
-    return size >= 8 && std::memcmp(bytes, kMagic, 8) == 0;
+Status moveIntoTextureSpace(const TextureFile& texture, const std::string& textureName, GltfScene& scene,
+                            const std::string& modelName) {
+    Result<TextureParts> parts = partsFromMetadata(texture.metadata());
+    if (!parts) return parts.status().withContext(textureName);
+    const Status moved = applyParts(scene, *parts);
+    return moved ? moved : moved.withContext(modelName + " (with " + textureName + ")");
 }
 
-/// The metadata's "bleed_tolerance", or the default.
-Result<double> bleedToleranceOf(const OctFile& file, const std::string& name) {
-    const nlohmann::json metadata = nlohmann::json::parse(file.metadata, nullptr, false);
-    if (!metadata.is_object() || !metadata.contains("bleed_tolerance")) return kDefaultBleedTolerance;
-    const nlohmann::json& t = metadata["bleed_tolerance"];
-    if (t.is_number() && t.get<double>() >= 0.0) return t.get<double>();
-    if (t.is_string() && t.get<std::string>() == "inf") return std::numeric_limits<double>::infinity();
-    return invalidData(name + ": metadata \"bleed_tolerance\" is " + t.dump() + ": expected a number >= 0 or \"inf\"");
-}
-
-/// A .oct from `in` made ready for minification.
-Result<FilteredTexture> minifiableOct(InputStream& in, const TextureOpenOptions& options) {
-    auto read = readOct(in, options.oct);
-    if (!read) return read.status().code() == Errc::Io ? read.status() : read.status().withContext(in.name());
-    OctFile file = std::move(read).value();
-    FilteredTexture texture;
-    OCTEX_ASSIGN_OR_RETURN(texture.bleedTolerance, bleedToleranceOf(file, in.name()));
-    texture.flagsChanged = orNormalFlagsUp(file.tree);
-    texture.mipValuesComputed = computeMipValues(file.tree);
-    texture.access = std::make_unique<MinifiableOctTexture>(std::move(file), texture.bleedTolerance);
-    return texture;
-}
-
-/// A stream (stdin, a pipe) told apart by its first 8 bytes.
-Result<FilteredTexture> filteredFromStream(InputStream& in, const TextureOpenOptions& options) {
-    uint8_t magic[8];
-    OCTEX_ASSIGN_OR_RETURN(const size_t got, readUpTo(in, magic, sizeof magic));
-    PrefixedInputStream stream(std::vector<uint8_t>(magic, magic + got), in);
-    if (isOctrMagic(magic, got)) {
-        FilteredTexture texture;
-        texture.format = TextureFormat::Octr;
-        OCTEX_ASSIGN_OR_RETURN(texture.access, readTextureStream(stream, options));
-        return texture;
-    }
-    return minifiableOct(stream, options);
-}
-
-}  // namespace
-
-void FilteredTexture::report(Report& report) const {
-    if (format != TextureFormat::Oct) return;
-    report["flags_changed"] = flagsChanged;
-    report["mip_values_computed"] = mipValuesComputed;
-    if (std::isinf(bleedTolerance))
+void reportMinification(const TextureFile& texture, Report& report) {
+    const OctMinification* m = texture.minification();
+    if (!m) return;
+    report["flags_changed"] = m->flagsChanged;
+    report["mip_values_computed"] = m->mipValuesComputed;
+    if (std::isinf(m->bleedTolerance))
         report["bleed_tolerance"] = "inf";
     else
-        report["bleed_tolerance"] = bleedTolerance;
-}
-
-Result<FilteredTexture> openFilteredTexture(Context& ctx, const std::string& path, const TextureOpenOptions& options) {
-    if (path == "-") {
-        OCTEX_ASSIGN_OR_RETURN(const std::unique_ptr<InputStream> in, ctx.openInput(path));
-        return filteredFromStream(*in, options);
-    }
-    ctx.noteInput(path);
-    OCTEX_ASSIGN_OR_RETURN(std::unique_ptr<InputFile> file, InputFile::open(path));
-    if (!file->isRegular()) return filteredFromStream(*file, options);
-    uint8_t magic[8];
-    const auto got = file->readAt(0, magic, sizeof magic);
-    if (!got) return ioError(file->name() + ": read failed: " + got.status().message());
-    if (isOctrMagic(magic, *got)) {
-        FilteredTexture texture;
-        texture.format = TextureFormat::Octr;
-        OCTEX_ASSIGN_OR_RETURN(texture.access, openTextureFile(std::move(file), options));
-        return texture;
-    }
-    return minifiableOct(*file, options);  // the reader names what it is when it is neither
+        report["bleed_tolerance"] = m->bleedTolerance;
 }
 
 void TextureInputOptions::addMaxMemoryOption(CLI::App& app) {
@@ -119,8 +45,8 @@ TextureOpenOptions TextureInputOptions::openOptions() const {
     return options;
 }
 
-Result<std::unique_ptr<TextureAccess>> openTexture(Context& ctx, const std::string& path,
-                                                   const TextureOpenOptions& options) {
+Result<std::unique_ptr<TextureFile>> openTexture(Context& ctx, const std::string& path,
+                                                 const TextureOpenOptions& options) {
     if (path == "-") {
         OCTEX_ASSIGN_OR_RETURN(const std::unique_ptr<InputStream> in, ctx.openInput(path));
         return readTextureStream(*in, options);

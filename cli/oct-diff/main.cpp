@@ -93,6 +93,22 @@ bool storedRgb(const octex::ChannelLayout& layout, float* v, float* rgb) {
     return true;
 }
 
+// The surface points in a texture's space: their barycentric weights on the
+// same triangles of the scene moved into it (moveIntoTextureSpace).
+void placeSamples(const octex::GltfScene& space, const std::vector<octex::SurfacePoint>& samples,
+                  std::vector<double>& xyz) {
+    xyz.resize(3 * samples.size());
+    for (size_t i = 0; i < samples.size(); ++i) {
+        const octex::TriangleMesh& mesh = space.primitives[samples[i].mesh].mesh;
+        const auto& tri = mesh.triangles[samples[i].triangle];
+        for (size_t k = 0; k < 3; ++k) {
+            double x = 0.0;
+            for (size_t v = 0; v < 3; ++v) x += samples[i].weights[v] * double(mesh.positions[tri[v]][k]);
+            xyz[3 * i + k] = x;
+        }
+    }
+}
+
 octex::Result<Report> diffTextureFiles(octex::cli::Context& ctx, const std::string& a, const std::string& b,
                                        const std::string& meshPath, uint64_t points, uint64_t seed, double threshold,
                                        bool allowOutsidePaths) {
@@ -109,6 +125,11 @@ octex::Result<Report> diffTextureFiles(octex::cli::Context& ctx, const std::stri
     octex::GltfLoadOptions loadOptions;
     loadOptions.allowOutsidePaths = allowOutsidePaths;
     OCTEX_ASSIGN_OR_RETURN(const octex::GltfScene scene, octex::loadGltfScene(meshPath, loadOptions));
+    // The points are spread over the rest surface and placed in each texture's
+    // own space (its parts): the same surface points, whatever the layouts.
+    octex::GltfScene inA = scene, inB = scene;
+    OCTEX_RETURN_IF_ERROR(octex::cli::moveIntoTextureSpace(*ta, a, inA, meshPath));
+    OCTEX_RETURN_IF_ERROR(octex::cli::moveIntoTextureSpace(*tb, b, inB, meshPath));
     std::vector<const octex::TriangleMesh*> meshes;
     for (const octex::GltfPrimitive& prim : scene.primitives) meshes.push_back(&prim.mesh);
     octex::SurfaceSampler sampler(meshes, seed);
@@ -124,12 +145,11 @@ octex::Result<Report> diffTextureFiles(octex::cli::Context& ctx, const std::stri
     for (uint64_t done = 0; done < points;) {
         const size_t n = size_t(std::min<uint64_t>(kChunkPoints, points - done));
         sampler.next(n, samples);
-        xyz.resize(3 * n);
-        for (size_t i = 0; i < n; ++i)
-            for (size_t k = 0; k < 3; ++k) xyz[3 * i + k] = samples[i].position[k];
         va.resize(n * channels);
         vb.resize(n * channels);
+        placeSamples(inA, samples, xyz);
         OCTEX_RETURN_IF_ERROR(octex::sampleBatch(*ta, xyz.data(), n, octex::Filter::Smooth, va.data()));
+        placeSamples(inB, samples, xyz);
         OCTEX_RETURN_IF_ERROR(octex::sampleBatch(*tb, xyz.data(), n, octex::Filter::Smooth, vb.data()));
         for (size_t i = 0; i < n; ++i) {
             float ra[3], rb[3];

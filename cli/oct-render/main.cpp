@@ -180,36 +180,31 @@ int main(int argc, char** argv) {
         octex::GltfLoadOptions loadOptions;
         if (frameOpt->count()) loadOptions.poseSeconds = frame;
         loadOptions.allowOutsidePaths = allowOutsidePaths;
-        OCTEX_ASSIGN_OR_RETURN(const octex::GltfScene scene, octex::loadGltfScene(model, loadOptions));
+        OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadGltfScene(model, loadOptions));
         for (const std::string& file : scene.files) ctx.noteInput(file);  // the model, its buffers and maps
         if (frameOpt->count() && scene.poseClamped)
             ctx.warn(model + ": --frame " + std::to_string(frame) + " s is outside the animation (0.." +
                      std::to_string(scene.animationSeconds) + " s): clamped");
         if (scene.triangleCount() == 0) return octex::invalidData(model + ": the model has no triangles");
-        auto built = octex::RenderScene::build(renderMeshes(scene));
-        if (!built) return built.status().withContext(model);
-        const octex::RenderScene renderScene = std::move(built).value();
 
-        std::unique_ptr<octex::TextureAccess> access;
+        std::unique_ptr<octex::TextureFile> access;
         std::unique_ptr<octex::SurfaceShader> shader;
-        std::optional<octex::cli::FilteredTexture> filtered;  // what --filter mip did to the texture (no access)
         if (uv) {
             OCTEX_ASSIGN_OR_RETURN(shader, octex::makeUvShader(scene));
         } else {
-            if (filter == octex::OctreeShaderFilter::Mip) {
-                OCTEX_ASSIGN_OR_RETURN(octex::cli::FilteredTexture opened,
-                                       octex::cli::openFilteredTexture(ctx, texture, textureInput.openOptions()));
-                access = std::move(opened.access);
-                filtered = std::move(opened);
-            } else {
-                OCTEX_ASSIGN_OR_RETURN(access, octex::cli::openTexture(ctx, texture, textureInput.openOptions()));
-            }
+            octex::TextureOpenOptions open = textureInput.openOptions();
+            open.minify = filter == octex::OctreeShaderFilter::Mip;
+            OCTEX_ASSIGN_OR_RETURN(access, octex::cli::openTexture(ctx, texture, open));
+            OCTEX_RETURN_IF_ERROR(octex::cli::moveIntoTextureSpace(*access, texture, scene, model));
             const double outside = shareOutside(scene, access->info());
             if (outside > 0.0)
                 ctx.warn(texture + ": " + std::to_string(outside * 100.0) +
                          "% of the model's vertices lie outside the texture's root cube (a texture of another model?)");
             shader = octex::makeOctreeShader(*access, filter);
         }
+        auto built = octex::RenderScene::build(renderMeshes(scene));
+        if (!built) return built.status().withContext(model);
+        const octex::RenderScene renderScene = std::move(built).value();
 
         octex::Camera camera;
         if (!cameraPath.empty()) {
@@ -297,7 +292,7 @@ int main(int argc, char** argv) {
         if (!uv) {
             report["texture"] = texture;
             report["filter"] = octex::toString(filter);
-            if (filtered) filtered->report(report);
+            if (access) octex::cli::reportMinification(*access, report);
         }
         report["width"] = cameras.front().width;
         report["height"] = cameras.front().height;

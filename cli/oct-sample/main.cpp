@@ -246,14 +246,10 @@ int main(int argc, char** argv) {
         const octex::Filter filter = filterName == "nearest"   ? octex::Filter::Nearest
                                      : filterName == "quartic" ? octex::Filter::Quartic
                                                                : octex::Filter::Smooth;
-        std::unique_ptr<octex::TextureAccess> tex;
-        octex::cli::FilteredTexture filtered;  // what --width did to the texture (its access moved to tex)
-        if (width > 0.0) {
-            OCTEX_ASSIGN_OR_RETURN(filtered, octex::cli::openFilteredTexture(ctx, texture, textureInput.openOptions()));
-            tex = std::move(filtered.access);
-        } else {
-            OCTEX_ASSIGN_OR_RETURN(tex, octex::cli::openTexture(ctx, texture, textureInput.openOptions()));
-        }
+        octex::TextureOpenOptions open = textureInput.openOptions();
+        open.minify = width > 0.0;
+        OCTEX_ASSIGN_OR_RETURN(const std::unique_ptr<octex::TextureFile> tex,
+                               octex::cli::openTexture(ctx, texture, open));
         OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(points, binary));
         OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, binary));
         const octex::TextureAccess& access = *tex;
@@ -303,7 +299,7 @@ int main(int argc, char** argv) {
             report["points"] = total;
             report["filter"] = octex::toString(filter);
             report["width"] = width;
-            if (width > 0.0) filtered.report(report);
+            octex::cli::reportMinification(*tex, report);
             report["seconds"] = seconds;
             octex::cli::printReport(ctx, report);
         } else {

@@ -1,24 +1,46 @@
-// openTextureFile, readTextureStream: a .oct or .octr by its magic, as a TextureAccess.
+// openTextureFile, readTextureStream: a .oct or .octr by its magic, as a TextureFile.
 #include "octex/texture_file.h"
 
+#include <nlohmann/json.hpp>
+
 #include <cstring>
+#include <limits>
 
 #include "../io/header_start.h"
 
 namespace octex {
 
+Result<double> bleedToleranceOf(const std::string& metadataJson) {
+    const nlohmann::json metadata = nlohmann::json::parse(metadataJson, nullptr, false);
+    if (!metadata.is_object()) return invalidData("metadata: not a JSON object");
+    const auto t = metadata.find("bleed_tolerance");
+    if (t == metadata.end()) return kDefaultBleedTolerance;
+    if (t->is_number() && t->get<double>() >= 0.0) return t->get<double>();
+    if (t->is_string() && t->get<std::string>() == "inf") return std::numeric_limits<double>::infinity();
+    return invalidData("metadata: \"bleed_tolerance\" is " + t->dump() + ": expected a number >= 0 or \"inf\"");
+}
+
 namespace {
 
 /// A .oct texture read whole, kept with the access that walks it.
-class OctTexture final : public TextureAccess {
+class OctTexture final : public TextureFile {
 public:
-    explicit OctTexture(OctFile file) : m_file(std::move(file)), m_access(m_file.tree) {}
+    OctTexture(OctFile file, const OctMinification* minification)
+        : m_file(std::move(file)),
+          m_minification(minification ? *minification : OctMinification{}),
+          m_minified(minification != nullptr),
+          m_access(m_file.tree, m_minification.bleedTolerance) {}
     const TextureInfo& info() const override { return m_access.info(); }
     std::unique_ptr<NodeSession> newSession() const override { return m_access.newSession(); }
+    TextureFormat format() const override { return TextureFormat::Oct; }
+    const std::string& metadata() const override { return m_file.metadata; }
+    const OctMinification* minification() const override { return m_minified ? &m_minification : nullptr; }
 
 private:
     OctFile m_file;
-    OctreeAccess m_access;
+    OctMinification m_minification;
+    bool m_minified;
+    OctreeAccess m_access;  // after m_file, whose tree it walks
 };
 
 bool hasMagic(const uint8_t* bytes, size_t size, const uint8_t (&magic)[8]) {
@@ -26,52 +48,54 @@ bool hasMagic(const uint8_t* bytes, size_t size, const uint8_t (&magic)[8]) {
 }
 
 /// A .oct read from `in` (from its start), its errors named by the file (a read error already names it).
-Result<std::unique_ptr<TextureAccess>> readOctTexture(InputStream& in, const std::string& name,
-                                                      const OctReadOptions& options) {
-    auto file = readOct(in, options);
-    if (!file) return file.status().code() == Errc::Io ? file.status() : file.status().withContext(name);
-    return std::unique_ptr<TextureAccess>(new OctTexture(std::move(file).value()));
+Result<std::unique_ptr<TextureFile>> readOctTexture(InputStream& in, const std::string& name,
+                                                    const TextureOpenOptions& options) {
+    auto read = readOct(in, options.oct);
+    if (!read) return read.status().code() == Errc::Io ? read.status() : read.status().withContext(name);
+    OctFile file = std::move(read).value();
+    if (!options.minify) return std::unique_ptr<TextureFile>(new OctTexture(std::move(file), nullptr));
+    OctMinification m;
+    Result<double> tolerance = bleedToleranceOf(file.metadata);
+    if (!tolerance) return tolerance.status().withContext(name);
+    m.bleedTolerance = *tolerance;
+    m.flagsChanged = orNormalFlagsUp(file.tree);
+    m.mipValuesComputed = computeMipValues(file.tree);
+    return std::unique_ptr<TextureFile>(new OctTexture(std::move(file), &m));
 }
 
 }  // namespace
 
-Result<std::unique_ptr<TextureAccess>> readTextureStream(InputStream& in, const TextureOpenOptions& options,
-                                                         TextureFormat* format) {
+Result<std::unique_ptr<TextureFile>> readTextureStream(InputStream& in, const TextureOpenOptions& options) {
     // Its magic number first, refused at once when it is neither format.
     uint8_t magic[8];
     OCTEX_ASSIGN_OR_RETURN(const size_t got, readUpTo(in, magic, sizeof magic));
     PrefixedInputStream stream(std::vector<uint8_t>(magic, magic + got), in);
     if (hasMagic(magic, got, container::kOctrMagic)) {
-        if (format) *format = TextureFormat::Octr;
         OCTEX_ASSIGN_OR_RETURN(std::unique_ptr<OctrFile> f, OctrFile::read(stream, options.octr));
-        return std::unique_ptr<TextureAccess>(std::move(f));
+        return std::unique_ptr<TextureFile>(std::move(f));
     }
     if (!hasMagic(magic, got, container::kOctMagic))
         return invalidData(in.name() + ": neither an .oct nor an .octr file (bad magic number)");
-    if (format) *format = TextureFormat::Oct;
-    return readOctTexture(stream, in.name(), options.oct);
+    return readOctTexture(stream, in.name(), options);
 }
 
-Result<std::unique_ptr<TextureAccess>> openTextureFile(std::unique_ptr<InputFile> file,
-                                                       const TextureOpenOptions& options, TextureFormat* format) {
-    if (!file->isRegular()) return readTextureStream(*file, options, format);  // a pipe or a device
+Result<std::unique_ptr<TextureFile>> openTextureFile(std::unique_ptr<InputFile> file,
+                                                     const TextureOpenOptions& options) {
+    if (!file->isRegular()) return readTextureStream(*file, options);  // a pipe or a device
     uint8_t magic[8];
     const auto got = file->readAt(0, magic, sizeof magic);
     if (!got) return ioError(file->name() + ": read failed: " + got.status().message());
     if (hasMagic(magic, *got, container::kOctrMagic)) {
-        if (format) *format = TextureFormat::Octr;
         OCTEX_ASSIGN_OR_RETURN(std::unique_ptr<OctrFile> f, OctrFile::open(std::move(file), options.octr));
-        return std::unique_ptr<TextureAccess>(std::move(f));
+        return std::unique_ptr<TextureFile>(std::move(f));
     }
     // Anything else is read as a .oct, whose reader names what it is instead.
-    if (format) *format = TextureFormat::Oct;
-    return readOctTexture(*file, file->name(), options.oct);
+    return readOctTexture(*file, file->name(), options);
 }
 
-Result<std::unique_ptr<TextureAccess>> openTextureFile(const std::string& path, const TextureOpenOptions& options,
-                                                       TextureFormat* format) {
+Result<std::unique_ptr<TextureFile>> openTextureFile(const std::string& path, const TextureOpenOptions& options) {
     OCTEX_ASSIGN_OR_RETURN(std::unique_ptr<InputFile> file, InputFile::open(path));
-    return openTextureFile(std::move(file), options, format);
+    return openTextureFile(std::move(file), options);
 }
 
 }  // namespace octex

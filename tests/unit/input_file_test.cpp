@@ -92,10 +92,9 @@ TEST(TextureStream, ReadsEitherFormatFromAStreamNamedByIt) {
     for (const bool render : {false, true}) {
         const std::vector<uint8_t> bytes = shell(render);
         MemoryInputStream in(bytes, "<stdin>");
-        TextureFormat format{};
-        auto texture = readTextureStream(in, {}, &format);
+        auto texture = readTextureStream(in);
         ASSERT_TRUE(texture) << texture.status().message();
-        EXPECT_EQ(format, render ? TextureFormat::Octr : TextureFormat::Oct);
+        EXPECT_EQ((*texture)->format(), render ? TextureFormat::Octr : TextureFormat::Oct);
         EXPECT_EQ((*texture)->info().maxDepth, 4);
     }
     const std::vector<uint8_t> text = {'h', 'e', 'l', 'l', 'o', ' ', 'w', 'o', 'r', 'l', 'd'};
@@ -111,10 +110,9 @@ TEST(TextureFile, OpensAnInputFileAndKnowsNoDash) {
     writeBytes(dir.file("a.octr"), shell(true));
     auto file = InputFile::open(dir.file("a.octr"));
     ASSERT_TRUE(file);
-    TextureFormat format{};
-    auto texture = openTextureFile(std::move(file).value(), {}, &format);
+    auto texture = openTextureFile(std::move(file).value());
     ASSERT_TRUE(texture) << texture.status().message();
-    EXPECT_EQ(format, TextureFormat::Octr);
+    EXPECT_EQ((*texture)->format(), TextureFormat::Octr);
 
     // "-" is a file name like any other here: the tools read stdin for it.
     const std::string cwd = std::filesystem::current_path().string();

@@ -583,13 +583,12 @@ TEST(TextureFile, OpensEitherFormatByItsMagic) {
         std::fwrite(octr.data(), 1, octr.size(), f);
         std::fclose(f);
     }
-    TextureFormat format;
-    auto a = openTextureFile(dir.file("a.oct"), {}, &format);
+    auto a = openTextureFile(dir.file("a.oct"));
     ASSERT_TRUE(a) << a.status().message();
-    EXPECT_EQ(format, TextureFormat::Oct);
-    auto b = openTextureFile(dir.file("a.octr"), {}, &format);
+    EXPECT_EQ((*a)->format(), TextureFormat::Oct);
+    auto b = openTextureFile(dir.file("a.octr"));
     ASSERT_TRUE(b) << b.status().message();
-    EXPECT_EQ(format, TextureFormat::Octr);
+    EXPECT_EQ((*b)->format(), TextureFormat::Octr);
     const auto points = shellPoints(500, 4);
     EXPECT_EQ(*lookups(**a, points, Filter::Smooth), *lookups(**b, points, Filter::Smooth));
     auto missing = openTextureFile(dir.file("none.octr"));

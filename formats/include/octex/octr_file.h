@@ -29,6 +29,7 @@
 #include "octex/octree.h"
 #include "octex/status.h"
 #include "octex/stream.h"
+#include "octex/texture_file_access.h"
 
 namespace octex {
 
@@ -134,7 +135,7 @@ struct OctrReadOptions {
 /// An open .octr file. Thread-safe: sessions, look-ups, tile loads and the
 /// const members may be used from any number of threads. It must outlive the
 /// sessions made from it.
-class OctrFile final : public TextureAccess {
+class OctrFile final : public TextureFile {
 public:
     /// Opens the file at `path` and verifies its directory (header, metadata,
     /// index, trailer) and tile 0; the file stays open and tiles are read from
@@ -175,7 +176,8 @@ public:
     const std::string& name() const;
     const OctrHeader& header() const;
     /// The metadata object as stored (canonical JSON).
-    const std::string& metadata() const;
+    const std::string& metadata() const override;
+    TextureFormat format() const override { return TextureFormat::Octr; }
     const std::vector<OctrTileEntry>& tiles() const;
     uint64_t fileBytes() const;
     /// The trailer's XXH3-64 of the directory, verified.

@@ -15,13 +15,20 @@
 
 #include "octex/input_file.h"
 #include "octex/lookup.h"
+#include "octex/mip.h"
 #include "octex/oct_file.h"
 #include "octex/octr_file.h"
 #include "octex/status.h"
 #include "octex/stream.h"
+#include "octex/texture_file_access.h"
 #include "octex/versions.h"
 
 namespace octex {
+
+/// The bleed tolerance a texture's metadata records ("bleed_tolerance": a
+/// number >= 0, or the string "inf"), else kDefaultBleedTolerance.
+/// InvalidData for any other value, or metadata that is not a JSON object.
+Result<double> bleedToleranceOf(const std::string& metadataJson);
 
 struct TextureOpenOptions {
     /// Limits for a .oct file (its whole tree is read into memory:
@@ -30,23 +37,27 @@ struct TextureOpenOptions {
     /// Limits and cache budget for a .octr file (octr.maxStreamBytes bounds
     /// one read whole from a stream).
     OctrReadOptions octr;
+    /// Make a .oct ready for minification (lookup.h, DESIGN.md §4) in memory,
+    /// as oct-mip would: orNormalFlagsUp(), then computeMipValues() (a tree
+    /// octex wrote keeps its flags, and its mip values when it has them), and
+    /// look it up through OctreeAccess with the metadata's bleed tolerance. A
+    /// .octr carries its mip values and validity already.
+    bool minify = false;
 };
 
 /// Opens the file `path` names as a .oct or a .octr, decided by its magic
-/// number, and says which in `*format` when given. A regular file's .octr is
+/// number (TextureFile::format() says which). A regular file's .octr is
 /// read by tiles (OctrFile::open); a pipe or a device is read as a stream
 /// (readTextureStream). Io naming the path when it cannot be opened or read
 /// (or is a directory); otherwise the errors of readTextureStream(). `path`
 /// is a file's name only: "-" for stdin is the tools' convention, and they
 /// call readTextureStream() for it.
-Result<std::unique_ptr<TextureAccess>> openTextureFile(const std::string& path, const TextureOpenOptions& options = {},
-                                                       TextureFormat* format = nullptr);
+Result<std::unique_ptr<TextureFile>> openTextureFile(const std::string& path, const TextureOpenOptions& options = {});
 
 /// The same for a file already open (InputFile::open), which the texture keeps
 /// when it is a .octr read by tiles.
-Result<std::unique_ptr<TextureAccess>> openTextureFile(std::unique_ptr<InputFile> file,
-                                                       const TextureOpenOptions& options = {},
-                                                       TextureFormat* format = nullptr);
+Result<std::unique_ptr<TextureFile>> openTextureFile(std::unique_ptr<InputFile> file,
+                                                     const TextureOpenOptions& options = {});
 
 /// Reads a texture from a stream (stdin, a pipe), which cannot seek, named by
 /// in.name(): InvalidData right after its first 8 bytes when they are neither
@@ -55,7 +66,6 @@ Result<std::unique_ptr<TextureAccess>> openTextureFile(std::unique_ptr<InputFile
 /// Unsupported for a newer major version; LimitExceeded past the options'
 /// limits; the stream's error (Io) when a read fails. Every message starts
 /// with the stream's name.
-Result<std::unique_ptr<TextureAccess>> readTextureStream(InputStream& in, const TextureOpenOptions& options = {},
-                                                         TextureFormat* format = nullptr);
+Result<std::unique_ptr<TextureFile>> readTextureStream(InputStream& in, const TextureOpenOptions& options = {});
 
 }  // namespace octex

@@ -16,12 +16,11 @@
 #include <memory>
 #include <string>
 
-#include "octex/lookup.h"
-#include "octex/mip.h"
 #include "octex/oct_file.h"
 #include "octex/octr_file.h"
 #include "octex/status.h"
 #include "octex/texture_file.h"
+#include "octex/texture_parts.h"
 #include "octex_cli/context.h"
 #include "octex_cli/json_report.h"
 
@@ -45,35 +44,20 @@ struct TextureInputOptions {
 /// Opens the texture `path` names for look-ups, .oct or .octr by its magic
 /// (openTextureFile); "-" reads it from stdin (readTextureStream). The errors
 /// of Context::openInput (a terminal on stdin, stdin twice) and of those.
-Result<std::unique_ptr<TextureAccess>> openTexture(Context& ctx, const std::string& path,
-                                                   const TextureOpenOptions& options = {});
+Result<std::unique_ptr<TextureFile>> openTexture(Context& ctx, const std::string& path,
+                                                 const TextureOpenOptions& options = {});
 
-/// A texture opened for filtered look-ups (openFilteredTexture).
-struct FilteredTexture {
-    std::unique_ptr<TextureAccess> access;
-    TextureFormat format = TextureFormat::Oct;
-    /// A .oct's: nodes whose normal flags orNormalFlagsUp() changed, and mip
-    /// values computeMipValues() added, in memory (0 for a .octr, whose mip
-    /// values and validity are stored).
-    uint64_t flagsChanged = 0, mipValuesComputed = 0;
-    /// The bleed tolerance the validity rule applied to a .oct: its metadata's
-    /// "bleed_tolerance" (a number >= 0, or "inf"), else kDefaultBleedTolerance.
-    double bleedTolerance = kDefaultBleedTolerance;
+/// Moves a model loaded from `modelName` into the space of the texture
+/// opened from `textureName`: applyParts() with the parts its metadata
+/// records (texture_parts.h; none: the rest pose). InvalidData naming the
+/// texture for malformed parts, naming the model for a part the texture lacks.
+Status moveIntoTextureSpace(const TextureFile& texture, const std::string& textureName, GltfScene& scene,
+                            const std::string& modelName);
 
-    /// Adds, for a .oct, "flags_changed", "mip_values_computed" and
-    /// "bleed_tolerance" (a number, or "inf") to a tool's report.
-    void report(Report& report) const;
-};
-
-/// Opens the texture `path` names ("-" = stdin) for minification (lookup.h,
-/// DESIGN.md §4): a .octr as openTexture() does (it carries its mip values);
-/// a .oct read whole, then, in memory, orNormalFlagsUp() and computeMipValues()
-/// as oct-mip does (a tree octex wrote keeps its flags, and its mip values
-/// when it has them), looked up through OctreeAccess with the bleed tolerance
-/// above. The errors of openTexture(); InvalidData naming the file for a
-/// "bleed_tolerance" that is neither.
-Result<FilteredTexture> openFilteredTexture(Context& ctx, const std::string& path,
-                                            const TextureOpenOptions& options = {});
+/// Adds, for a .oct opened with TextureOpenOptions::minify, what was done to
+/// it in memory to a tool's report: "flags_changed", "mip_values_computed" and
+/// "bleed_tolerance" (a number, or "inf").
+void reportMinification(const TextureFile& texture, Report& report);
 
 /// Reads a .oct whole from `in` (from Context::openInput: a path or "-"), for
 /// a tool that edits its tree, under --max-memory-mb: the errors of readOct,
