@@ -1,11 +1,14 @@
 // Mip values and normal flags (mip.h): orNormalFlagsUp leaves a built tree as
 // it is, makes every node's flags the OR of what lies below it in a tree whose
 // flags are wrong (as a file may hold them), is idempotent and changes no
-// value; computeMipValues keeps the mip values already present.
+// value; computeMipValues keeps the mip values already present; an infinite
+// bleed tolerance makes every node with a mip value valid for minification.
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -182,6 +185,23 @@ TEST(MipValues, ValuesPresentAreKept) {
     ASSERT_GT(last, 1u);
     const std::vector<uint8_t> averages = nodeAverages(t);
     for (size_t ch = 0; ch < 3; ++ch) EXPECT_EQ(t.mipValue(last)[ch], averages[last * 3 + ch]);
+}
+
+// An infinite tolerance switches the rule off (mip.h): every node with a mip
+// value is valid, one whose mip value is NaN (a NaN leaf averaged in) included.
+TEST(Minifiability, AnInfiniteToleranceMakesEveryNodeWithAMipValueValid) {
+    const ChannelLayout f32{1, SampleType::F32, ColorSpace::Data, Role::Other, false};
+    OctreeAssembler a(f32, RootCube{}, 2);
+    const float leaves[4] = {0.0f, std::nanf(""), 1.0f, 0.5f};
+    ASSERT_TRUE(a.addNode(0x0f, 0x0f, uint8_t(kNormalPosX | kNormalNegX), nullptr, nullptr,
+                          reinterpret_cast<const uint8_t*>(leaves)));
+    Octree tree = std::move(a).finish().value();
+    EXPECT_EQ(minifiableNodes(tree, std::numeric_limits<double>::infinity()).invalid, 1u);  // no mip value
+    computeMipValues(tree);
+    EXPECT_EQ(minifiableNodes(tree, 1.0).invalid, 1u);
+    const Minifiability off = minifiableNodes(tree, std::numeric_limits<double>::infinity());
+    EXPECT_EQ(off.invalid, 0u);
+    EXPECT_TRUE(off.valid[0]);
 }
 
 }  // namespace

@@ -115,6 +115,7 @@ Minifiability minifiableNodes(const Octree& tree, double bleedTolerance) {
     const ChannelLayout& layout = tree.layout();
     const int channels = layout.channels;
     const double limit = (bleedTolerance > 0.0 ? bleedTolerance : 0.0) + kBleedFloatSlack;  // NaN fails the test
+    constexpr double kInfinity = std::numeric_limits<double>::infinity();
     Minifiability result;
     result.valid.assign(nodes, false);
     const std::vector<int> depth = nodeDepths(tree);
@@ -153,7 +154,8 @@ Minifiability minifiableNodes(const Octree& tree, double bleedTolerance) {
         bool valid = false;
         if (const uint8_t* mip = tree.mipValue(n)) {
             valid = true;
-            if (hasOpposingNormals(tree.normalFlags(n))) {
+            // An infinite tolerance switches the rule off, a NaN mip value included.
+            if (hasOpposingNormals(tree.normalFlags(n)) && limit < kInfinity) {
                 decodeStoredScaled(layout, mip, value);
                 for (int ch = 0; ch < channels && valid; ++ch)
                     valid = double(hi[ch]) - double(value[ch]) <= limit && double(value[ch]) - double(lo[ch]) <= limit;
