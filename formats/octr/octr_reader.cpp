@@ -36,6 +36,7 @@ octr::TileShape OctrFile::Impl::shape(uint32_t tile) const {
     s.links = header.tileCount - 1;
     s.leafDepth = header.leafDepth;
     s.heldValues = header.heldCount > 0;
+    s.derivesValidity = header.versionMajor == 1;
     s.maxTileBytes = options.maxTileBytes;
     return s;
 }

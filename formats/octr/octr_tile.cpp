@@ -8,6 +8,7 @@
 #include <string>
 
 #include "../io/little_endian.h"
+#include "octex/mip.h"
 #include "octr_wire.h"
 
 namespace octex::octr {
@@ -30,8 +31,8 @@ std::string str(uint64_t v) { return std::to_string(v); }
 
 }  // namespace
 
-std::vector<uint8_t> encodeTile(const Octree& tree, Octree::NodeIndex root, int rootDepth, int levelLimit,
-                                std::vector<Octree::NodeIndex>* linkRoots) {
+std::vector<uint8_t> encodeTile(const Octree& tree, const std::vector<bool>& valid, Octree::NodeIndex root,
+                                int rootDepth, int levelLimit, std::vector<Octree::NodeIndex>* linkRoots) {
     // Breadth-first order: each level is the interior children of the one above, in order.
     std::vector<Octree::NodeIndex> order{root};
     std::vector<uint32_t> perLevel;
@@ -76,7 +77,8 @@ std::vector<uint8_t> encodeTile(const Octree& tree, Octree::NodeIndex root, int 
     for (const Octree::NodeIndex n : order) {
         *p++ = tree.childMask(n);
         *p++ = tree.leafMask(n);
-        *p++ = uint8_t(tree.normalFlags(n) | (tree.hasHeldValue(n) ? NodeHeader::kHeldBit : 0) | NodeHeader::kMipBit);
+        *p++ = uint8_t(tree.normalFlags(n) | (tree.hasHeldValue(n) ? NodeHeader::kHeldBit : 0) |
+                       (valid[n] ? NodeHeader::kMipBit : 0));
     }
     uint32_t interiorBefore = 0, leavesBefore = 0, heldBefore = 0;
     for (size_t i = 0; i < order.size(); ++i) {
@@ -189,7 +191,7 @@ Status buildTile(const TileShape& s, DecodedTile& t) {
     const uint8_t* records = perLevel + 4 * size_t(levels);
     t.headers.resize(nodes);
     std::memcpy(t.headers.data(), records, 3 * nodes);
-    const NodeHeader* headers = t.headers.data();
+    NodeHeader* headers = t.headers.data();
     const uint8_t* prefix = records + 3 * nodes;
     const uint8_t* mips = prefix + 4 * kPrefixFields * prefixBlocks(nodes);
     const uint8_t* heldValues = mips + bpv * nodes;
@@ -211,9 +213,9 @@ Status buildTile(const TileShape& s, DecodedTile& t) {
         if (levelSum > nodes) return invalidData("its levels hold more nodes than its node count");
         const int depth = rootDepth + level;
         const bool links = s.top && depth == s.tileDepth - 1;
-        uint64_t children = 0, levelLeaves = 0, levelHeld = 0;
+        uint64_t children = 0, levelLeaves = 0, levelHeld = 0, levelInvalid = 0;
         for (const uint64_t end = n + count; n < end; ++n) {
-            const NodeHeader& h = headers[n];
+            NodeHeader& h = headers[n];
             // SPEC §9.4 T9: the prefix counts (SPEC §7.4); T10-T13, T17, T18: the node's record (SPEC §7.3).
             if (n % kPrefixBlock == 0) {
                 const uint8_t* q = prefix + 4 * kPrefixFields * (n / kPrefixBlock);
@@ -223,7 +225,11 @@ Status buildTile(const TileShape& s, DecodedTile& t) {
             }
             if (h.leafMask & ~h.childMask) return invalidData("node " + str(n) + ": leaf mask outside its child mask");
             if (h.childMask == 0 && !(s.top && n == 0)) return invalidData("node " + str(n) + " has no children");
-            if (!h.hasMip()) return invalidData("node " + str(n) + " has no mip value");
+            if (s.derivesValidity) {
+                // SPEC §7.3: a 1.x file sets bit 7 on every node (T12); valid unless the flags oppose.
+                if (!h.hasMip()) return invalidData("node " + str(n) + " has no mip value");
+                if (hasOpposingNormals(h.flags)) h.flags &= uint8_t(~NodeHeader::kMipBit);
+            }
             if (h.hasHeld() && !s.heldValues)
                 return invalidData("node " + str(n) + " has a held value, the header says none has");
             if (h.leafMask && s.leafDepth && depth + 1 != s.leafDepth)
@@ -238,6 +244,7 @@ Status buildTile(const TileShape& s, DecodedTile& t) {
             children += interior;
             levelLeaves += uint32_t(__builtin_popcount(h.leafMask));
             levelHeld += h.hasHeld() ? 1 : 0;
+            levelInvalid += h.hasMip() ? 0 : 1;
             interiorBefore += interior;
             leavesBefore += uint32_t(__builtin_popcount(h.leafMask));
             heldBefore += h.hasHeld() ? 1 : 0;
@@ -245,6 +252,7 @@ Status buildTile(const TileShape& s, DecodedTile& t) {
         t.info.nodesPerLevel.push_back(uint32_t(count));
         t.info.leavesPerLevel.push_back(uint32_t(levelLeaves));
         t.info.heldPerLevel.push_back(uint32_t(levelHeld));
+        t.info.invalidPerLevel.push_back(uint32_t(levelInvalid));
         const bool lastLevel = level + 1 == levels;
         const uint64_t wanted = lastLevel ? 0 : le::get<uint32_t>(perLevel + 4 * size_t(level + 1));
         // SPEC §9.4 T14, T15: each level's interior children are the next level (SPEC §7.5: or the links).

@@ -16,9 +16,10 @@ namespace octex::octr {
 /// The decoded bytes of the subtree of `root` (at `rootDepth`), breadth-first,
 /// at most `levelLimit` levels of nodes. The interior children of the last
 /// level allowed (tile 0's links) are appended to `linkRoots` when given.
-/// Precondition: every node has a mip value.
-std::vector<uint8_t> encodeTile(const Octree& tree, Octree::NodeIndex root, int rootDepth, int levelLimit,
-                                std::vector<Octree::NodeIndex>* linkRoots);
+/// A node's flags bit 7 is set where `valid` (one entry per node of the tree)
+/// says so (SPEC.md §7.3). Precondition: every node has a mip value.
+std::vector<uint8_t> encodeTile(const Octree& tree, const std::vector<bool>& valid, Octree::NodeIndex root,
+                                int rootDepth, int levelLimit, std::vector<Octree::NodeIndex>* linkRoots);
 
 /// Stores decoded tile bytes: an index entry (offset left 0) and the stored bytes.
 /// InvalidArgument when the tile exceeds 2^32 - 1 bytes; Internal when zstd fails.
@@ -35,6 +36,9 @@ struct TileShape {
     uint32_t links = 0;      ///< tile 0: the number of other tiles
     int leafDepth = 0;       ///< the depth of every leaf, or 0: any
     bool heldValues = true;  ///< whether nodes may have held values
+    /// A 1.x file: flags bit 7 must be set (T12), and validity is derived
+    /// from the normal flags (SPEC.md §7.3).
+    bool derivesValidity = false;
     uint32_t maxTileBytes = 0;
 };
 

@@ -31,8 +31,9 @@ struct Rebuild {
     Status node(const NodeBlock& b, uint32_t n) {
         const NodeHeader& h = b.nodes[n];
         const uint8_t* values = b.leafValues + size_t(b.firstLeaf[n]) * b.bytesPerValue;
-        OCTEX_RETURN_IF_ERROR(assembler.addNode(h.childMask, h.leafMask, h.flags & kNormalAll, b.held(n), b.mip(n),
-                                                values));
+        // SPEC §7.3: every node's slot holds its mip value, whatever bit 7 (validity) says.
+        const uint8_t* mip = b.mipValues + size_t(n) * b.bytesPerValue;
+        OCTEX_RETURN_IF_ERROR(assembler.addNode(h.childMask, h.leafMask, h.flags & kNormalAll, b.held(n), mip, values));
         for (int c = 0; c < 8; ++c) {
             if (!(h.interiorMask() >> c & 1u)) continue;
             if (b.linkDepth >= 0 && n >= linkLevelStart) {

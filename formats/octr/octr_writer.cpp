@@ -78,6 +78,13 @@ Status writeOctr(OutputStream& out, const Octree& tree, const std::string& metad
         if (!tree.hasMipValue(Octree::NodeIndex(n)))
             return invalidArgument("node " + std::to_string(n) +
                                    " has no mip value: a render file needs one on every node (compute them first)");
+    if (options.validity && options.validity->valid.size() != tree.nodeCount())
+        return invalidArgument("validity for " + std::to_string(options.validity->valid.size()) +
+                               " nodes, the tree has " + std::to_string(tree.nodeCount()));
+    // SPEC §7.3: flags bit 7 is the validity for minification.
+    Minifiability computed;
+    if (!options.validity) computed = minifiableNodes(tree, kDefaultBleedTolerance);
+    const std::vector<bool>& valid = (options.validity ? *options.validity : computed).valid;
     OCTEX_ASSIGN_OR_RETURN(const std::string canonical, canonicalOctMetadata(metadata, tree.layout()));
     if (canonical.size() > kMaxMetadataBytes)
         return invalidArgument("metadata of " + std::to_string(canonical.size()) + " bytes exceeds " +
@@ -86,7 +93,7 @@ Status writeOctr(OutputStream& out, const Octree& tree, const std::string& metad
 
     // Tile 0 (the top) names the roots of the other tiles, in breadth-first order.
     std::vector<Octree::NodeIndex> roots;
-    std::vector<uint8_t> top = octr::encodeTile(tree, Octree::kRoot, 0, tileDepth, &roots);
+    std::vector<uint8_t> top = octr::encodeTile(tree, valid, Octree::kRoot, 0, tileDepth, &roots);
     if (roots.size() >= UINT32_MAX) return invalidArgument("too many tiles; choose a shallower tile depth");
     const size_t tileCount = 1 + roots.size();
     std::vector<OctrTileEntry> entries(tileCount);
@@ -94,7 +101,7 @@ Status writeOctr(OutputStream& out, const Octree& tree, const std::string& metad
     std::vector<Status> status(tileCount);
     tbb::parallel_for(size_t(0), tileCount, [&](size_t t) {
         std::vector<uint8_t> bytes =
-            t == 0 ? std::move(top) : octr::encodeTile(tree, roots[t - 1], tileDepth, kMaxDepth, nullptr);
+            t == 0 ? std::move(top) : octr::encodeTile(tree, valid, roots[t - 1], tileDepth, kMaxDepth, nullptr);
         status[t] = octr::storeTile(std::move(bytes), options.compress, options.zstdLevel, entries[t], stored[t]);
     });
     for (const Status& s : status) OCTEX_RETURN_IF_ERROR(s);

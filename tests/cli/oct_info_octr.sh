@@ -56,12 +56,12 @@ assert abs(r["bytes_per_leaf"]["on_disk"] - r["bytes"]["on_disk"] / r["leaves"])
 PY
 
 # Bad magic, a newer major version, empty input.
-for patch in "1:58" "8:02"; do
+for patch in "1:58" "8:03"; do
   cp "$tmp/d4.octr" "$tmp/bad.octr"
   printf "\\x${patch#*:}" | dd of="$tmp/bad.octr" bs=1 seek="${patch%:*}" conv=notrunc status=none
   expect "$tmp/bad.octr" 1
 done
-grep -q 'version 2.0' "$tmp/err" || fail "newer version not named: $(cat "$tmp/err")"
+grep -q 'version 3.0' "$tmp/err" || fail "newer version not named: $(cat "$tmp/err")"
 : >"$tmp/empty.octr"
 expect "$tmp/empty.octr" 1
 

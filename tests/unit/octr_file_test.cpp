@@ -199,13 +199,13 @@ TEST(OctrFile, ReadsANewerMinorVersionWithALargerHeaderAndRefusesANewerMajor) {
     const Octree tree = randomTree(2, ChannelLayout{}, 4);
     const auto bytes = pack(tree, 2);
     auto newer = bytes;
-    newer[kOffVersionMajor] = 2;
+    newer[kOffVersionMajor] = kOctrVersionMajor + 1;
     fixDirectory(newer);
     auto r = open(newer);
     EXPECT_EQ(r.status().code(), Errc::Unsupported);
-    EXPECT_NE(r.status().message().find("2.0"), std::string::npos);
+    EXPECT_NE(r.status().message().find(std::to_string(kOctrVersionMajor + 1) + ".0"), std::string::npos);
 
-    // A 1.1 file whose header grew by 16 bytes: every later offset moves by 16.
+    // A 2.1 file whose header grew by 16 bytes: every later offset moves by 16.
     std::vector<uint8_t> grown(bytes.begin(), bytes.begin() + kHeaderSize);
     grown.insert(grown.end(), 16, 0xab);
     grown.insert(grown.end(), bytes.begin() + kHeaderSize, bytes.end());

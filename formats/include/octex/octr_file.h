@@ -6,8 +6,10 @@
 // stored breadth-first and cut at the tile depth T: tile 0 holds depths
 // 0..T-1, and every interior node at depth T roots one more tile holding its
 // whole subtree. Every interior node has a mip value, so the first levels
-// alone are a valid coarser texture. Each tile carries its own XXH3-64 in the
-// index, verified (with the tile's structure) when the tile is loaded.
+// alone are a valid coarser texture, and (format 2.0) its flags bit 7 says
+// whether minification may use it (mip.h, minifiableNodes). Each tile carries
+// its own XXH3-64 in the index, verified (with the tile's structure) when the
+// tile is loaded.
 //
 // The reader verifies the directory and decodes tile 0 when it opens; tiles
 // 1..N are read (pread, into a buffer of their own: the file is never mapped)
@@ -25,6 +27,7 @@
 
 #include "octex/input_file.h"
 #include "octex/lookup.h"
+#include "octex/mip.h"
 #include "octex/oct_file.h"
 #include "octex/octree.h"
 #include "octex/status.h"
@@ -33,8 +36,10 @@
 namespace octex {
 
 /// The format version this library writes; it reads 1.0 up to this version
-/// (and later minor versions, whose additions are skippable by design).
-inline constexpr uint16_t kOctrVersionMajor = 1;
+/// (and later minor versions, whose additions are skippable by design). A 1.x
+/// file's validity for minification is derived from its normal flags when a
+/// tile is decoded (SPEC.md §7.3).
+inline constexpr uint16_t kOctrVersionMajor = 2;
 inline constexpr uint16_t kOctrVersionMinor = 0;
 
 /// How one tile is stored.
@@ -53,6 +58,12 @@ struct OctrWriteOptions {
     /// Store every tile as a zstd frame (each tile on its own).
     bool compress = false;
     int zstdLevel = 9;  ///< 1..19 when compress
+    /// The nodes the file marks valid for minification (flags bit 7, SPEC.md
+    /// §7.3): minifiableNodes(tree, tolerance) of the tree being written, for
+    /// the caller's bleed tolerance (the caller keeps it alive during the
+    /// call). nullptr: minifiableNodes(tree, kDefaultBleedTolerance), computed
+    /// by writeOctr.
+    const Minifiability* validity = nullptr;
 };
 
 /// The automatic tile depth (SPEC.md §5.1): the shallowest T in 1..maxDepth
@@ -67,7 +78,8 @@ int chooseOctrTileDepth(const Octree& tree);
 /// seeks (all tiles are built in memory first, in parallel on the caller's
 /// oneTBB arena). Same tree, metadata and options, same bytes, whatever the
 /// number of threads. InvalidArgument when an interior node has no mip value
-/// (run computeMipValues() first), the tile depth is not 0..maxDepth, the
+/// (run computeMipValues() first), options.validity does not hold one entry
+/// per node, the tile depth is not 0..maxDepth, the
 /// metadata is not a JSON object, or the layout, depth or root cube is
 /// invalid; the stream's error when a write fails.
 Status writeOctr(OutputStream& out, const Octree& tree, const std::string& metadata,
@@ -103,6 +115,9 @@ struct OctrTileInfo {
     std::vector<uint32_t> nodesPerLevel;   ///< [0] is the root's level
     std::vector<uint32_t> heldPerLevel;    ///< held values of each level's nodes
     std::vector<uint32_t> leavesPerLevel;  ///< leaves one level below each node level
+    /// Nodes of each level not valid for minification: flags bit 7 clear as
+    /// decoded (a 1.x file's derived from its normal flags, SPEC.md §7.3).
+    std::vector<uint32_t> invalidPerLevel;
     uint64_t nodes = 0, leaves = 0, held = 0;
 };
 
@@ -187,7 +202,9 @@ public:
     /// together hold the header's counts. The first fault names its tile.
     Status verifyAllTiles() const;
     /// The whole tree, rebuilt in depth-first order (the canonical Octree),
-    /// with its mip and held values. Verifies every tile as verifyAllTiles().
+    /// with its held values and the mip value of every node, whatever its
+    /// flags bit 7 (validity) says: the Octree's mip bit means "has a mip
+    /// value" again. Verifies every tile as verifyAllTiles().
     Result<Octree> toOctree(const OctreeLimits& limits = {}) const;
 
     OctrCacheStats cacheStats() const;
