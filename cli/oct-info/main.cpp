@@ -2,6 +2,9 @@
 // stable `key: value` text or JSON; --check verifies it and exits 1 on any fault;
 // --compare-2d sizes it against the 2D maps of a glTF model (exit 4 over --max-ratio).
 // A render file (.octr, told by its magic) also reports its tiles and bytes per level.
+// Both report the nodes not valid for minification, per depth (DESIGN.md §4):
+// a .oct's by minifiableNodes with its metadata's "bleed_tolerance", a .octr's
+// as its tiles store them (flags bit 7).
 #include <algorithm>
 #include <cinttypes>
 #include <cstdint>
@@ -15,9 +18,11 @@
 
 #include "octex/gltf_read.h"
 #include "octex/image_probe.h"
+#include "octex/mip.h"
 #include "octex/oct_file.h"
 #include "octex/octr_file.h"
 #include "octex/versions.h"
+#include "octex_cli/bleed_tolerance.h"
 #include "octex_cli/command.h"
 #include "octex_cli/json_report.h"
 #include "octex_cli/number_check.h"
@@ -34,7 +39,15 @@ std::string hex64(uint64_t v) {
 
 double ratio(uint64_t a, uint64_t b) { return b ? double(a) / double(b) : 0.0; }
 
-Report describe(const std::string& name, const octex::OctFile& f) {
+/// The "minification" member: the nodes not valid for minification, in all
+/// and per depth 0..`deepest`.
+Report minificationReport(uint64_t invalid, const uint64_t* invalidPerDepth, int deepest) {
+    Report perDepth = Report::array();
+    for (int d = 0; d <= std::max(deepest, 0); ++d) perDepth.push_back(invalidPerDepth[d]);
+    return {{"invalid_nodes", invalid}, {"invalid_per_depth", perDepth}};
+}
+
+octex::Result<Report> describe(const std::string& name, const octex::OctFile& f) {
     const octex::OctHeader& h = f.header;
     const octex::OctreeStats s = f.tree.stats();
     Report r;
@@ -63,6 +76,14 @@ Report describe(const std::string& name, const octex::OctFile& f) {
     r["bytes_per_leaf"] = {{"on_disk", ratio(f.fileBytes, s.leaves)}, {"in_memory", ratio(s.memoryBytes, s.leaves)}};
     r["nodes_per_leaf"] = ratio(s.nodes, s.leaves);
     r["checksum"] = "xxh3-64:" + hex64(f.checksum);
+    if (s.mipValues == 0) {
+        r["minification"] = "no mip values";
+    } else {
+        OCTEX_ASSIGN_OR_RETURN(const double tolerance, octex::cli::metadataBleedTolerance(f.metadata, name));
+        const octex::Minifiability m = octex::minifiableNodes(f.tree, tolerance);
+        r["minification"] = minificationReport(m.invalid, m.invalidPerDepth.data(), s.deepestLeaf);
+        r["minification"]["bleed_tolerance"] = octex::cli::bleedToleranceValue(tolerance);
+    }
     r["metadata"] = Report::parse(f.metadata, nullptr, false);
     return r;
 }
@@ -95,6 +116,8 @@ octex::Result<Report> describeOctr(const octex::OctrFile& f) {
     struct Level {
         uint64_t nodes = 0, leaves = 0, held = 0;
     };
+    std::vector<uint64_t> invalidPerDepth(size_t(h.maxDepth) + 1);
+    uint64_t invalid = 0;
     std::vector<Level> levels(size_t(h.maxDepth) + 1);
     uint64_t minStored = UINT64_MAX, maxStored = 0, storedTotal = 0, decodedTotal = 0, zstdTiles = 0;
     for (uint32_t t = 0; t < h.tileCount; ++t) {
@@ -103,6 +126,8 @@ octex::Result<Report> describeOctr(const octex::OctrFile& f) {
             const size_t d = size_t(info.rootDepth) + l;
             levels[d].nodes += info.nodesPerLevel[l];
             levels[d].held += info.heldPerLevel[l];
+            invalidPerDepth[d] += info.invalidPerLevel[l];
+            invalid += info.invalidPerLevel[l];
             levels[d + 1].leaves += info.leavesPerLevel[l];
         }
         const octex::OctrTileEntry& e = f.tiles()[t];
@@ -154,6 +179,9 @@ octex::Result<Report> describeOctr(const octex::OctrFile& f) {
                            {"decoded", ratio(decodedTotal, h.leafCount)}};
     r["nodes_per_leaf"] = ratio(h.nodeCount, h.leafCount);
     r["checksum"] = "xxh3-64:" + hex64(f.checksum());
+    r["minification"] = minificationReport(invalid, invalidPerDepth.data(), deepest);
+    // octr SPEC §7.3: a 1.x file stores no validity; the reader derives it from the normal flags.
+    r["minification"]["validity"] = h.versionMajor == 1 ? "derived from the normal flags" : "stored";
     r["metadata"] = Report::parse(f.metadata(), nullptr, false);
     return r;
 }
@@ -297,7 +325,7 @@ int main(int argc, char** argv) {
         options.limits.maxMemoryBytes = size_t(maxMemoryMb) << 20;
         auto file = octex::readOct(stream, options);
         if (!file) return file.status().withContext(in->name());
-        Report report = describe(in->name(), *file);
+        OCTEX_ASSIGN_OR_RETURN(Report report, describe(in->name(), *file));
         if (check) report["check"] = "ok";
         if (!model.empty()) {
             std::string role = mapRole;

@@ -4,11 +4,15 @@
 // value it adds is derived from the input, no point look-up changes, and it
 // appends no history entry (formats/oct/SPEC.md §4.4): its output packs into
 // the same .octr as its input, and a second run gives the same bytes.
+// --bleed-tolerance T records T in the metadata ("bleed_tolerance"), the
+// tolerance a later oct-pack marks validity for minification with; also no
+// history entry, since it changes no value.
 #include <chrono>
 #include <string>
 
 #include "octex/mip.h"
 #include "octex/oct_file.h"
+#include "octex_cli/bleed_tolerance.h"
 #include "octex_cli/command.h"
 #include "octex_cli/json_report.h"
 #include "octex_cli/texture_input.h"
@@ -29,6 +33,11 @@ int main(int argc, char** argv) {
     app.add_option("-o,--output", output, "texture to write (.oct, '-' = stdout)")->required();
     textureOutput.addCompressOption(app);
     textureInput.addMaxMemoryOption(app);
+    double bleedTolerance = 0.0;
+    CLI::Option* bleedOpt = octex::cli::addBleedToleranceOption(
+        app, bleedTolerance,
+        "record T as the metadata's \"bleed_tolerance\", which oct-pack marks validity for minification with "
+        "(default: the metadata is left as it is)");
     app.footer(
         "Mip values: every interior node without one gets the average, in linear light, of\n"
         "the surface below it (a leaf at depth d weighs 4^(max_depth - d)); mip values\n"
@@ -38,7 +47,8 @@ int main(int argc, char** argv) {
         "change. The metadata is carried unchanged (no history entry), so oct-pack gives the\n"
         "same .octr for the output as for the input when the input's flags were already ORed\n"
         "up (as every octex tool writes them), and oct-mip of its own output gives the same\n"
-        "bytes. No look-up reads mip values yet.\n\n" +
+        "bytes. --bleed-tolerance T sets the metadata's \"bleed_tolerance\" to T (a number, or\n"
+        "\"inf\"), and changes nothing else: still no history entry, since no value changes.\n\n" +
         app.get_footer());
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
@@ -50,13 +60,20 @@ int main(int argc, char** argv) {
         const size_t flagsChanged = octex::orNormalFlagsUp(tree);
         const size_t kept = tree.stats().mipValues;
         const size_t computed = octex::computeMipValues(tree);
+        if (*bleedOpt) {
+            OCTEX_ASSIGN_OR_RETURN(file.metadata,
+                                   octex::cli::withBleedTolerance(file.metadata, bleedTolerance, in->name()));
+        } else {
+            OCTEX_ASSIGN_OR_RETURN(bleedTolerance, octex::cli::metadataBleedTolerance(file.metadata, in->name()));
+        }
+        const octex::Minifiability validity = octex::minifiableNodes(tree, bleedTolerance);
         OCTEX_ASSIGN_OR_RETURN(const uint64_t bytes,
                                octex::cli::writeOctTexture(*out, tree, file.metadata, textureOutput));
 
         const octex::OctreeStats s = tree.stats();
         ctx.info("wrote " + out->name() + ": " + std::to_string(computed) + " mip values computed, " +
                  std::to_string(kept) + " kept; normal flags changed on " + std::to_string(flagsChanged) + " nodes; " +
-                 std::to_string(bytes) + " bytes");
+                 std::to_string(validity.invalid) + " not valid for minification; " + std::to_string(bytes) + " bytes");
         if (ctx.json()) {
             const octex::cli::Report report = {
                 {"input", in->name()},
@@ -68,6 +85,8 @@ int main(int argc, char** argv) {
                 {"mip_values_computed", computed},
                 {"mip_values_kept", kept},
                 {"normal_flags_changed", flagsChanged},
+                {"bleed_tolerance", octex::cli::bleedToleranceValue(bleedTolerance)},
+                {"invalid_nodes", validity.invalid},
                 {"bytes", bytes},
                 {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
             octex::cli::printJsonReport(ctx, report);

@@ -1,6 +1,7 @@
 // oct-pack: the editing file (.oct) to the tiled render file (.octr), computing
-// the mip values the input lacks, and back with --unpack. Lossless both ways;
-// the metadata is carried unchanged.
+// the mip values the input lacks and marking the nodes valid for minification
+// (minifiableNodes, with --bleed-tolerance or the metadata's), and back with
+// --unpack. Lossless both ways; the metadata is carried unchanged.
 #include <chrono>
 #include <string>
 #include <vector>
@@ -8,6 +9,7 @@
 #include "octex/mip.h"
 #include "octex/oct_file.h"
 #include "octex/octr_file.h"
+#include "octex_cli/bleed_tolerance.h"
 #include "octex_cli/command.h"
 #include "octex_cli/json_report.h"
 #include "octex_cli/texture_input.h"
@@ -32,6 +34,13 @@ int main(int argc, char** argv) {
                    "about 16384 leaves per tile)")
         ->check(CLI::Range(1, octex::kMaxDepth))
         ->excludes(unpackOpt);
+    double bleedTolerance = 0.0;
+    CLI::Option* bleedOpt =
+        octex::cli::addBleedToleranceOption(app, bleedTolerance,
+                                            "mark a node whose normals oppose valid for minification only when every "
+                                            "leaf below is within T of its mip value; 'inf': every node valid "
+                                            "(default: the metadata's \"bleed_tolerance\", else 1/255)")
+            ->excludes(unpackOpt);
     textureOutput.addCompressOption(app, "store each tile (or, with --unpack, the .oct body) as a zstd frame");
     textureInput.addMaxMemoryOption(app);
 
@@ -62,7 +71,12 @@ int main(int argc, char** argv) {
                 return octex::cli::usageError("--tile-depth " + std::to_string(tileDepth) + " is over " + in->name() +
                                               "'s maximum depth " + std::to_string(tree.maxDepth()));
             const size_t computed = octex::computeMipValues(tree);
+            if (!*bleedOpt) {
+                OCTEX_ASSIGN_OR_RETURN(bleedTolerance, octex::cli::metadataBleedTolerance(file.metadata, in->name()));
+            }
+            const octex::Minifiability validity = octex::minifiableNodes(tree, bleedTolerance);
             octex::OctrWriteOptions options;
+            options.validity = &validity;
             options.tileDepth = tileDepth > 0 ? tileDepth : octex::chooseOctrTileDepth(tree);
             options.compress = textureOutput.compress;
             OCTEX_RETURN_IF_ERROR(octex::writeOctr(*out, tree, file.metadata, options).withContext(out->name()));
@@ -76,6 +90,8 @@ int main(int argc, char** argv) {
                       {"tile_depth_from", tileDepth > 0 ? "--tile-depth" : "auto"},
                       {"tiles", 1 + s.nodesPerDepth[size_t(options.tileDepth)]},
                       {"mip_values_computed", computed},
+                      {"bleed_tolerance", octex::cli::bleedToleranceValue(bleedTolerance)},
+                      {"invalid_nodes", validity.invalid},
                       {"nodes", s.nodes},
                       {"leaves", s.leaves},
                       {"bytes", bytes},

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# oct-info on .octr files: the report (format, tiles, levels, bytes per level), pipes,
+# oct-info on .octr files: the report (format, tiles, levels, bytes per level, nodes not
+# valid for minification per depth, a 1.0 file's derived), pipes,
 # --check, and a clean one-line error with exit 1 for bad magic, a newer version,
 # truncations and flipped bytes (every header, index and trailer byte of a small
 # file and every 7th byte between; the library is tested at every byte in
@@ -53,7 +54,30 @@ assert r["tiles"]["count"] == 1 + r["levels"][2]["nodes"], r["tiles"]
 assert r["bytes"]["on_disk"] == int(sys.argv[3]) == r["bytes"]["directory"] + r["bytes"]["tiles"] + 16, r["bytes"]
 assert r["mip_values"] == r["nodes"] and r["metadata"] == o["metadata"], r
 assert abs(r["bytes_per_leaf"]["on_disk"] - r["bytes"]["on_disk"] / r["leaves"]) < 1e-9, r
+# Nodes not valid for minification, per depth: the sphere's root alone (it holds every normal
+# direction and colours far from its mip value); a .oct without mip values says so.
+m = r["minification"]
+assert m == {"invalid_nodes": 1, "invalid_per_depth": [1, 0, 0, 0, 0], "validity": "stored"}, m
+assert r["version"] == "2.0" and o["minification"] == "no mip values", (r["version"], o["minification"])
 PY
+"$bin/oct-info" "$tmp/d4.octr" | grep -qx 'minification.invalid_per_depth: 1 0 0 0 0' ||
+  fail "text report lacks invalid nodes per depth: $("$bin/oct-info" "$tmp/d4.octr")"
+"$bin/oct-info" "$tmp/d4.oct" | grep -qx 'minification: no mip values' || fail ".oct without mip values"
+"$bin/oct-pack" --unpack "$tmp/d4.octr" -o "$tmp/d4.mip.oct"
+"$bin/oct-info" --json "$tmp/d4.mip.oct" >"$tmp/mj.json"
+python3 - "$tmp/mj.json" <<'PY' || fail ".oct with mip values: $(cat "$tmp/mj.json")"
+import json, sys
+m = json.load(open(sys.argv[1]))["minification"]
+assert m == {"invalid_nodes": 1, "invalid_per_depth": [1, 0, 0, 0, 0], "bleed_tolerance": 1 / 255}, m
+PY
+
+# A 1.0 file (written by the 1.0 writer, tests/data/octr-1.0): read, with validity derived
+# from the normal flags (formats/octr/SPEC.md §7.3).
+expect tests/data/octr-1.0/sphere-d5.octr 0
+for line in '^version: 1.0$' '^minification.invalid_nodes: 1$' '^minification.invalid_per_depth: 1 0 0 0 0 0$' \
+            '^minification.validity: derived from the normal flags$'; do
+  grep -q "$line" "$tmp/out" || fail "1.0 file: report lacks $line: $(cat "$tmp/out")"
+done
 
 # Bad magic, a newer major version, empty input.
 for patch in "1:58" "8:03"; do

@@ -5,7 +5,8 @@
 # (tiles, metadata, index), and unpack to oct-mip's output; a pack -> unpack round trip
 # of the mipped texture gives the same bytes; oct-mip of its output gives the same bytes;
 # no point look-up changes and the metadata is carried unchanged (no history entry); the
-# same bytes for --threads 1 and 2 and file or stdout; the --json report; bad input (a
+# same bytes for --threads 1 and 2 and file or stdout; --bleed-tolerance recorded in the
+# metadata and used by oct-pack; the --json report; bad input (a
 # truncated .oct, a .octr, a directory, a missing file, stdin at a terminal) and outputs
 # that are inputs: the documented exit code, one line, no output left.
 set -euo pipefail
@@ -28,7 +29,7 @@ cmp -s "$tmp/t.octr" "$tmp/u.octr" || fail "oct-pack of the mipped and the un-mi
 "$bin/oct-info" --check "$tmp/t.octr" >/dev/null || fail "oct-info --check of the piped .octr"
 
 for tex in s p; do
-  mip "$tmp/$tex.oct" -o "$tmp/$tex.mip.oct" || fail "oct-mip $tex.oct"
+  mip "$tmp/$tex.oct" -o "$tmp/$tex.mip.oct" --json >"$tmp/$tex.mip.json" || fail "oct-mip $tex.oct"
   # Every node has its mip value; the cells, counts and metadata are the input's.
   info_json "$tmp/$tex.oct" >"$tmp/a.json"
   info_json "$tmp/$tex.mip.oct" >"$tmp/b.json"
@@ -86,6 +87,38 @@ python3 -c 'import json,sys; r = json.load(open(sys.argv[1])); assert r["normal_
 "$bin/oct-pack" "$tmp/ad.mip.oct" -o "$tmp/b.octr"
 cmp -s "$tmp/a.octr" "$tmp/b.octr" || fail "adaptive: oct-pack of the mipped and un-mipped texture differ"
 
+# --bleed-tolerance T records T in the metadata ("bleed_tolerance", formats/oct/SPEC.md §4.4)
+# and nothing else: no history entry, the same tree; a later oct-pack marks validity with it.
+# --json reports the nodes not valid for minification with the tolerance in force (the
+# sphere's root alone at the default, none at inf).
+mip "$tmp/p.oct" -o "$tmp/pt.oct" --bleed-tolerance 0.25 --json >"$tmp/pt.json"
+mip "$tmp/p.oct" -o "$tmp/pi.oct" --bleed-tolerance inf --json >"$tmp/pi.json"
+mip "$tmp/pi.oct" -o "$tmp/pi2.oct" --json >"$tmp/pi2.json"
+info_json "$tmp/p.mip.oct" >"$tmp/a.json"
+info_json "$tmp/pt.oct" >"$tmp/b.json"
+info_json "$tmp/pi.oct" >"$tmp/c.json"
+python3 - "$tmp/p.mip.json" "$tmp/pt.json" "$tmp/pi.json" "$tmp/pi2.json" "$tmp/a.json" "$tmp/b.json" "$tmp/c.json" <<'PY' ||
+import json, sys
+default, quarter, inf, inf2, a, b, c = (json.load(open(p)) for p in sys.argv[1:])
+assert default["bleed_tolerance"] == 1 / 255 and default["invalid_nodes"] == 1, default
+assert quarter["bleed_tolerance"] == 0.25 and inf["bleed_tolerance"] == "inf" and inf["invalid_nodes"] == 0, (quarter, inf)
+assert inf2["bleed_tolerance"] == "inf" and inf2["invalid_nodes"] == 0, inf2  # read back from the metadata
+assert "bleed_tolerance" not in a["metadata"], a["metadata"]
+assert b["metadata"]["bleed_tolerance"] == 0.25 and c["metadata"]["bleed_tolerance"] == "inf", (b, c)
+for k in ("nodes", "leaves", "mip_values", "levels"):
+    assert a[k] == b[k] == c[k], k
+for m in (b, c):
+    mm = dict(m["metadata"]); del mm["bleed_tolerance"]
+    assert mm == a["metadata"], "more than bleed_tolerance changed (a history entry?)"
+assert a["minification"]["invalid_per_depth"] == [1, 0, 0, 0, 0, 0], a["minification"]
+assert c["minification"] == {"invalid_nodes": 0, "invalid_per_depth": [0] * 6, "bleed_tolerance": "inf"}, c
+PY
+  fail "--bleed-tolerance: $(cat "$tmp/pt.json" "$tmp/c.json")"
+cmp -s "$tmp/pi.oct" "$tmp/pi2.oct" || fail "oct-mip of a texture with bleed_tolerance changed the bytes"
+"$bin/oct-pack" "$tmp/pi.oct" -o "$tmp/pi.octr"
+"$bin/oct-info" "$tmp/pi.octr" | grep -qx 'minification.invalid_per_depth: 0 0 0 0 0 0' ||
+  fail "oct-pack did not take the metadata's bleed_tolerance: $("$bin/oct-info" "$tmp/pi.octr" | grep minif)"
+
 # No point look-up changes.
 printf '%s\n' '1 0 0' '-1 0 0' '0 0.7 0' '0 -0.7 0' '0 0 0.8' '0 0 -0.8' '0.3 0.2 0.1' >"$tmp/points.txt"
 for f in nearest smooth quartic; do
@@ -119,7 +152,8 @@ grep -q '^oct-mip: wrote .*mip values computed' "$tmp/err" || fail "-v: $(cat "$
 mip --help >"$tmp/help" || fail "--help"
 grep -q -- '--compress' "$tmp/help" && grep -q -- '--max-memory-mb' "$tmp/help" && grep -q -- '--json' "$tmp/help" ||
   fail "--help misses an option: $(cat "$tmp/help")"
-grep -q -- '--bleed-tolerance\|--recompute\|--width' "$tmp/help" && fail "--help names an option that does not exist"
+grep -q -- '--bleed-tolerance' "$tmp/help" || fail "--help misses --bleed-tolerance"
+grep -q -- '--recompute\|--width' "$tmp/help" && fail "--help names an option that does not exist"
 release=$("$bin/uv2oct" --version | sed -n 's/^uv2oct \([^ ]*\) .*/\1/p')
 mip --version | grep -qx "oct-mip $release (liboctex $release) formats: oct 1.0" || fail "--version: $(mip --version)"
 
@@ -134,7 +168,11 @@ usage() {
 }
 usage "$tmp/s.oct"
 usage "$tmp/s.oct" -o "$tmp/u.oct" --bogus
-usage "$tmp/s.oct" -o "$tmp/u.oct" --bleed-tolerance 0.01
+for t in nan -1 -inf 1e999 INF '' abc; do
+  usage "$tmp/s.oct" -o "$tmp/u.oct" --bleed-tolerance "$t"
+  grep -q "bleed-tolerance: must be a finite number >= 0 or 'inf', not '$t'" "$tmp/err" ||
+    fail "--bleed-tolerance '$t': $(cat "$tmp/err")"
+done
 usage "$tmp/s.oct" -o "$tmp/u.oct" --max-memory-mb 0
 usage "$tmp/s.oct" -o ''
 # The output is the input: refused before any work, the input untouched.

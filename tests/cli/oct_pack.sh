@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # oct-pack: .oct -> .octr -> .oct round trips give identical bytes (byte for byte
 # once the mip values are in), at several tile depths, raw and compressed, through
-# pipes and for any --threads; the --json report; bad flags (exit 2), a missing file
+# pipes and for any --threads; the --json report; validity for minification and
+# --bleed-tolerance; bad flags (exit 2), a missing file
 # (exit 3), and a corrupt, truncated or wrong-kind input (exit 1, one line, no output left).
 set -euo pipefail
 bin=$1
@@ -56,6 +57,48 @@ pack "$tmp/a.oct" -o - --json 2>"$tmp/j2.json" >/dev/null
 python3 -c 'import json,sys; assert json.load(open(sys.argv[1]))["output"] == "<stdout>"' "$tmp/j2.json" ||
   fail "--json with -o - not on stderr"
 
+# Validity for minification (formats/octr/SPEC.md §7.3, flags bit 7). The sphere's root holds
+# every normal direction and colours far from its mip value: at the default tolerance it alone
+# is invalid; at 1 (the whole range) or inf none is. The metadata's "bleed_tolerance" (set by
+# oct-mip) is the default, --bleed-tolerance overrides it, and unpacking restores every mip value.
+valid() {  # FILE.octr INVALID_NODES: oct-info's per-depth count
+  "$bin/oct-info" "$1" | grep -qx "minification.invalid_per_depth: $2" ||
+    fail "$1: wanted invalid nodes per depth '$2': $("$bin/oct-info" "$1" | grep minification)"
+}
+invalidNodes() {  # JSON INVALID TOLERANCE
+  python3 - "$@" <<'PY' || fail "--json report of validity: $(cat "$1")"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["invalid_nodes"] == int(sys.argv[2]), r
+assert str(r["bleed_tolerance"]) == sys.argv[3], r
+PY
+}
+pack "$tmp/b.oct" -o "$tmp/v.octr" --json >"$tmp/v.json"
+invalidNodes "$tmp/v.json" 1 0.00392156862745098
+valid "$tmp/v.octr" "1 0 0 0 0 0"
+"$bin/oct-info" "$tmp/v.octr" | grep -qx 'minification.validity: stored' || fail "validity not reported as stored"
+pack "$tmp/b.oct" -o "$tmp/v1.octr" --bleed-tolerance 0.00392156862745098
+cmp -s "$tmp/v.octr" "$tmp/v1.octr" || fail "--bleed-tolerance 1/255 differs from the default"
+pack "$tmp/b.oct" -o "$tmp/vinf.octr" --bleed-tolerance inf --json >"$tmp/vinf.json"
+invalidNodes "$tmp/vinf.json" 0 inf
+valid "$tmp/vinf.octr" "0 0 0 0 0 0"
+pack "$tmp/b.oct" -o "$tmp/vone.octr" --bleed-tolerance 1 --json >"$tmp/vone.json"
+invalidNodes "$tmp/vone.json" 0 1.0
+cmp -s "$tmp/vinf.octr" "$tmp/vone.octr" || fail "tolerance 1 and inf mark different nodes on a u8 texture"
+cmp -s "$tmp/v.octr" "$tmp/vinf.octr" && fail "--bleed-tolerance inf changed no byte"
+for f in v vinf; do
+  pack --unpack "$tmp/$f.octr" -o "$tmp/$f.oct" || fail "unpack $f.octr"
+  cmp -s "$tmp/$f.oct" "$tmp/b.oct" || fail "unpacking $f.octr lost mip values or changed bytes"
+done
+"$bin/oct-mip" "$tmp/b.oct" -o "$tmp/m.oct" --bleed-tolerance inf
+pack "$tmp/m.oct" -o "$tmp/m.octr" --json >"$tmp/m.json"
+invalidNodes "$tmp/m.json" 0 inf
+valid "$tmp/m.octr" "0 0 0 0 0 0"
+pack "$tmp/m.oct" -o "$tmp/m0.octr" --bleed-tolerance 0 --json >"$tmp/m0.json"
+invalidNodes "$tmp/m0.json" 1 0.0
+pack --unpack "$tmp/m.octr" -o "$tmp/m2.oct"
+cmp -s "$tmp/m.oct" "$tmp/m2.oct" || fail "the metadata's bleed_tolerance did not round-trip"
+
 # Usage errors: exit 2, one line naming the problem, no output file.
 usage() {
   local rc=0
@@ -70,6 +113,12 @@ usage "$tmp/a.oct" -o "$tmp/u.octr" --tile-depth 6
 grep -q 'maximum depth 5' "$tmp/err" || fail "--tile-depth over the depth: $(cat "$tmp/err")"
 usage --unpack "$tmp/a.octr" -o "$tmp/u.octr" --tile-depth 2
 usage "$tmp/a.oct" -o "$tmp/u.octr" --bogus
+for t in nan -1 -inf 1e999 INF '' abc 0x; do
+  usage "$tmp/a.oct" -o "$tmp/u.octr" --bleed-tolerance "$t"
+  grep -q "bleed-tolerance: must be a finite number >= 0 or 'inf', not '$t'" "$tmp/err" ||
+    fail "--bleed-tolerance '$t': $(cat "$tmp/err")"
+done
+usage --unpack "$tmp/a.octr" -o "$tmp/u.octr" --bleed-tolerance 1
 usage "$tmp/a.oct"
 
 # Invalid inputs: exit 1, one line naming the file, no output left, an existing output untouched.
