@@ -1,7 +1,7 @@
 // A tool's texture input: '-' or a path, by the conventions of every input.
 #include "octex_cli/texture_input.h"
 
-#include <cmath>
+#include "octex_cli/bleed_tolerance.h"
 
 namespace octex::cli {
 
@@ -18,10 +18,7 @@ void reportMinification(const TextureFile& texture, Report& report) {
     if (!m) return;
     report["flags_changed"] = m->flagsChanged;
     report["mip_values_computed"] = m->mipValuesComputed;
-    if (std::isinf(m->bleedTolerance))
-        report["bleed_tolerance"] = "inf";
-    else
-        report["bleed_tolerance"] = m->bleedTolerance;
+    report["bleed_tolerance"] = bleedToleranceValue(m->bleedTolerance);
 }
 
 void TextureInputOptions::addMaxMemoryOption(CLI::App& app) {

@@ -10,14 +10,14 @@
 
 namespace octex {
 
-Result<double> bleedToleranceOf(const std::string& metadataJson) {
+Result<double> bleedToleranceOf(const std::string& metadataJson, const std::string& name) {
     const nlohmann::json metadata = nlohmann::json::parse(metadataJson, nullptr, false);
-    if (!metadata.is_object()) return invalidData("metadata: not a JSON object");
+    if (!metadata.is_object()) return invalidData(name + ": metadata is not a JSON object");
     const auto t = metadata.find("bleed_tolerance");
     if (t == metadata.end()) return kDefaultBleedTolerance;
     if (t->is_number() && t->get<double>() >= 0.0) return t->get<double>();
     if (t->is_string() && t->get<std::string>() == "inf") return std::numeric_limits<double>::infinity();
-    return invalidData("metadata: \"bleed_tolerance\" is " + t->dump() + ": expected a number >= 0 or \"inf\"");
+    return invalidData(name + ": metadata \"bleed_tolerance\" is " + t->dump() + ", not a number >= 0 or \"inf\"");
 }
 
 namespace {
@@ -55,9 +55,7 @@ Result<std::unique_ptr<TextureFile>> readOctTexture(InputStream& in, const std::
     OctFile file = std::move(read).value();
     if (!options.minify) return std::unique_ptr<TextureFile>(new OctTexture(std::move(file), nullptr));
     OctMinification m;
-    Result<double> tolerance = bleedToleranceOf(file.metadata);
-    if (!tolerance) return tolerance.status().withContext(name);
-    m.bleedTolerance = *tolerance;
+    OCTEX_ASSIGN_OR_RETURN(m.bleedTolerance, bleedToleranceOf(file.metadata, name));
     m.flagsChanged = orNormalFlagsUp(file.tree);
     m.mipValuesComputed = computeMipValues(file.tree);
     return std::unique_ptr<TextureFile>(new OctTexture(std::move(file), &m));

@@ -26,9 +26,10 @@
 namespace octex {
 
 /// The bleed tolerance a texture's metadata records ("bleed_tolerance": a
-/// number >= 0, or the string "inf"), else kDefaultBleedTolerance.
-/// InvalidData for any other value, or metadata that is not a JSON object.
-Result<double> bleedToleranceOf(const std::string& metadataJson);
+/// number >= 0, or the string "inf"; .oct SPEC §4.4), else
+/// kDefaultBleedTolerance. InvalidData naming `name` (the file) for any other
+/// value, or metadata that is not a JSON object.
+Result<double> bleedToleranceOf(const std::string& metadataJson, const std::string& name);
 
 struct TextureOpenOptions {
     /// Limits for a .oct file (its whole tree is read into memory:
