@@ -22,6 +22,7 @@
 #include "octex/oct_file.h"
 #include "octex/octr_file.h"
 #include "octex/texture_file.h"
+#include "octex/texture_parts.h"
 #include "octex/versions.h"
 #include "octex_cli/bleed_tolerance.h"
 #include "octex_cli/command.h"
@@ -39,6 +40,16 @@ std::string hex64(uint64_t v) {
 }
 
 double ratio(uint64_t a, uint64_t b) { return b ? double(a) / double(b) : 0.0; }
+
+/// The "parts" member: how texture space differs from the rest pose (texture_parts.h).
+octex::Result<Report> partsReport(const std::string& metadata, const std::string& name) {
+    octex::Result<octex::TextureParts> parts = octex::partsFromMetadata(metadata);
+    if (!parts) return parts.status().withContext(name);
+    if (parts->by == octex::PartGrouping::None) return Report("none: texture space is the rest pose");
+    Report list = Report::array();
+    for (const octex::TexturePart& p : parts->parts) list.push_back({{"name", p.name}, {"translation", p.translation}});
+    return Report{{"by", octex::toString(parts->by)}, {"count", parts->parts.size()}, {"list", list}};
+}
 
 /// The "minification" member: the nodes not valid for minification, in all
 /// and per depth 0..`deepest`.
@@ -85,6 +96,7 @@ octex::Result<Report> describe(const std::string& name, const octex::OctFile& f)
         r["minification"] = minificationReport(m.invalid, m.invalidPerDepth.data(), s.deepestLeaf);
         r["minification"]["bleed_tolerance"] = octex::cli::bleedToleranceValue(tolerance);
     }
+    OCTEX_ASSIGN_OR_RETURN(r["parts"], partsReport(f.metadata, name));
     r["metadata"] = Report::parse(f.metadata, nullptr, false);
     return r;
 }
@@ -183,6 +195,7 @@ octex::Result<Report> describeOctr(const octex::OctrFile& f) {
     r["minification"] = minificationReport(invalid, invalidPerDepth.data(), deepest);
     // octr SPEC §7.3: a 1.x file stores no validity; the reader derives it from the normal flags.
     r["minification"]["validity"] = h.versionMajor == 1 ? "derived from the normal flags" : "stored";
+    OCTEX_ASSIGN_OR_RETURN(r["parts"], partsReport(f.metadata(), f.name()));
     r["metadata"] = Report::parse(f.metadata(), nullptr, false);
     return r;
 }
