@@ -165,7 +165,38 @@ print(f"adaptive --depth 7: leaves {u['leaves']} -> {ad['leaves']} (1/255), {ad3
       f"bytes {u['bytes']} -> {ad['bytes']}")
 PY
 "$bin/oct-info" "$tmp/u7.oct" | grep -q adaptive && fail "a uniform bake records adaptive settings"
-code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --tolerance 0.01
+code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --parts triangle
+code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --max-ratio-2d -1
+code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --max-ratio-2d 1
+code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --max-depth 5
+
+# The size budget: a tiny ratio caps the automatic depth, says so on one line,
+# and reports it; the estimate it compared stays within the ratio.
+"$bin/uv2oct" "$tmp/s.gltf" -o "$tmp/b.oct" --max-ratio-2d 0.05 --json >"$tmp/b.json" 2>"$tmp/b.err" ||
+  fail "uv2oct --max-ratio-2d 0.05 failed: $(cat "$tmp/b.err")"
+[ "$(grep -c 'caps the depth' "$tmp/b.err")" = 1 ] || fail "no one-line budget notice: $(cat "$tmp/b.err")"
+python3 - "$tmp/b.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+b = r["budget"]
+assert b["capped"] and b["chosen_depth"] < b["wanted_depth"] and r["depth"] == b["chosen_depth"], b
+assert b["estimated_bytes"] <= 0.05 * b["map_bytes"] or b["chosen_depth"] == 1, b
+assert b["wanted_bytes"] > 0.05 * b["map_bytes"], b
+print(f"budget: depth {b['wanted_depth']} -> {b['chosen_depth']}, estimate {b['estimated_bytes']:.0f} B, "
+      f"bake {r['bytes']} B, maps {b['map_bytes']:.0f} B")
+PY
+"$bin/uv2oct" "$tmp/s.gltf" -o "$tmp/b.oct" --max-depth 4 --json >"$tmp/b.json" 2>/dev/null || fail "--max-depth 4"
+python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['depth'] == 4, r['depth']" "$tmp/b.json" ||
+  fail "--max-depth 4 did not cap the depth"
+
+# Parts: the sample asset has one material, so --parts material bakes the tree
+# of --parts none (the metadata differs: it records the part).
+"$bin/uv2oct" "$tmp/s.gltf" -o "$tmp/p1.oct" --depth 6 --parts material -q || fail "--parts material"
+"$bin/uv2oct" "$tmp/s.gltf" -o "$tmp/p0.oct" --depth 6 --parts none -q || fail "--parts none"
+"$bin/oct-info" "$tmp/p1.oct" | grep -q '^parts.count: 1$' || fail "oct-info lists no part"
+"$bin/oct-info" "$tmp/p0.oct" | grep -q '^parts: none' || fail "oct-info lists parts of a --parts none texture"
+"$bin/oct-diff" "$tmp/p1.oct" "$tmp/p0.oct" --mesh "$tmp/s.gltf" --points 20000 --max-rmse 0 -q ||
+  fail "one part and no parts differ"
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --adaptive --tolerance -0.001
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --adaptive --tolerance nan
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --adaptive --tolerance inf
@@ -200,7 +231,10 @@ import json, sys
 r = json.load(open(sys.argv[1]))
 assert r["leaves"] > 0 and r["triangles"] > 0, r
 if sys.argv[3] == "--match-texels":
-    assert r["depth"] == r["matched_depth"], r
+    b = r["budget"]  # the matched depth, unless the size budget capped it (BoxTextured: 8 -> 7)
+    assert b["wanted_depth"] == r["matched_depth"], r
+    assert r["depth"] == (b["chosen_depth"] if b["capped"] else r["matched_depth"]), r
+    assert not b["capped"] or b["estimated_bytes"] <= 2.0 * b["map_bytes"], b
 print(f"{sys.argv[2]:24s} {sys.argv[3]:15s} depth {r['depth']:2d} leaves {r['leaves']:9d} "
       f"bytes {r['bytes']:10d} seconds {r['seconds']:.2f}")
 PY
