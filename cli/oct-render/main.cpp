@@ -196,15 +196,17 @@ int main(int argc, char** argv) {
             open.minify = filter == octex::OctreeShaderFilter::Mip;
             OCTEX_ASSIGN_OR_RETURN(access, octex::cli::openTexture(ctx, texture, open));
             OCTEX_RETURN_IF_ERROR(octex::cli::moveIntoTextureSpace(*access, texture, scene, model));
+        }
+        auto built = octex::RenderScene::build(renderMeshes(scene));
+        if (!built) return built.status().withContext(model);
+        const octex::RenderScene renderScene = std::move(built).value();
+        if (access) {
             const double outside = shareOutside(scene, access->info());
             if (outside > 0.0)
                 ctx.warn(texture + ": " + std::to_string(outside * 100.0) +
                          "% of the model's vertices lie outside the texture's root cube (a texture of another model?)");
             shader = octex::makeOctreeShader(*access, filter);
         }
-        auto built = octex::RenderScene::build(renderMeshes(scene));
-        if (!built) return built.status().withContext(model);
-        const octex::RenderScene renderScene = std::move(built).value();
 
         octex::Camera camera;
         if (!cameraPath.empty()) {
