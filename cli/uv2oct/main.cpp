@@ -196,11 +196,17 @@ int main(int argc, char** argv) {
         if (grouping != octex::PartGrouping::None)
             metadata["parts"] = octex::cli::Report::parse(octex::partsToJson(job->parts));
         const PartConflicts conflicts = partConflicts(*job, raster);
-        for (const PartConflict& c : conflicts.worst)
-            ctx.info("conflict: " + (c.part.empty() ? std::string("the model") : "part '" + c.part + "'") + ": " +
-                     shareText(c.share) +
-                     " of its surface shares cells with surface facing the other way or of another colour" +
-                     (grouping == octex::PartGrouping::None ? " (try --parts material)" : ""));
+        for (const PartConflict& c : conflicts.worst) {  // a warning from 1% of a part's surface, else with -v
+            const std::string line =
+                "conflict: " + (c.part.empty() ? std::string("the model") : "part '" + c.part + "'") + ": " +
+                shareText(c.share) +
+                " of its surface shares cells with surface facing the other way or of another colour" +
+                (grouping == octex::PartGrouping::None ? " (try --parts material)" : "");
+            if (c.share >= 0.01)
+                ctx.warn(line);
+            else
+                ctx.info(line);
+        }
         OCTEX_RETURN_IF_ERROR(octex::cli::appendHistory(ctx, metadata, settings));
         OCTEX_ASSIGN_OR_RETURN(const uint64_t bytes,
                                octex::cli::writeOctTexture(*out, tree, metadata.dump(), textureOutput));
