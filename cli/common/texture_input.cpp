@@ -1,7 +1,25 @@
 // A tool's texture input: '-' or a path, by the conventions of every input.
 #include "octex_cli/texture_input.h"
 
+#include "octex_cli/bleed_tolerance.h"
+
 namespace octex::cli {
+
+Status moveIntoTextureSpace(const TextureFile& texture, const std::string& textureName, GltfScene& scene,
+                            const std::string& modelName) {
+    Result<TextureParts> parts = partsFromMetadata(texture.metadata());
+    if (!parts) return parts.status().withContext(textureName);
+    const Status moved = applyParts(scene, *parts);
+    return moved ? moved : moved.withContext(modelName + " (with " + textureName + ")");
+}
+
+void reportMinification(const TextureFile& texture, Report& report) {
+    const OctMinification* m = texture.minification();
+    if (!m) return;
+    report["flags_changed"] = m->flagsChanged;
+    report["mip_values_computed"] = m->mipValuesComputed;
+    report["bleed_tolerance"] = bleedToleranceValue(m->bleedTolerance);
+}
 
 void TextureInputOptions::addMaxMemoryOption(CLI::App& app) {
     app.add_option("--max-memory-mb", maxMemoryMb,
@@ -24,8 +42,8 @@ TextureOpenOptions TextureInputOptions::openOptions() const {
     return options;
 }
 
-Result<std::unique_ptr<TextureAccess>> openTexture(Context& ctx, const std::string& path,
-                                                   const TextureOpenOptions& options) {
+Result<std::unique_ptr<TextureFile>> openTexture(Context& ctx, const std::string& path,
+                                                 const TextureOpenOptions& options) {
     if (path == "-") {
         OCTEX_ASSIGN_OR_RETURN(const std::unique_ptr<InputStream> in, ctx.openInput(path));
         return readTextureStream(*in, options);

@@ -199,13 +199,13 @@ TEST(OctrFile, ReadsANewerMinorVersionWithALargerHeaderAndRefusesANewerMajor) {
     const Octree tree = randomTree(2, ChannelLayout{}, 4);
     const auto bytes = pack(tree, 2);
     auto newer = bytes;
-    newer[kOffVersionMajor] = 2;
+    newer[kOffVersionMajor] = kOctrVersionMajor + 1;
     fixDirectory(newer);
     auto r = open(newer);
     EXPECT_EQ(r.status().code(), Errc::Unsupported);
-    EXPECT_NE(r.status().message().find("2.0"), std::string::npos);
+    EXPECT_NE(r.status().message().find(std::to_string(kOctrVersionMajor + 1) + ".0"), std::string::npos);
 
-    // A 1.1 file whose header grew by 16 bytes: every later offset moves by 16.
+    // A 2.1 file whose header grew by 16 bytes: every later offset moves by 16.
     std::vector<uint8_t> grown(bytes.begin(), bytes.begin() + kHeaderSize);
     grown.insert(grown.end(), 16, 0xab);
     grown.insert(grown.end(), bytes.begin() + kHeaderSize, bytes.end());
@@ -583,13 +583,12 @@ TEST(TextureFile, OpensEitherFormatByItsMagic) {
         std::fwrite(octr.data(), 1, octr.size(), f);
         std::fclose(f);
     }
-    TextureFormat format;
-    auto a = openTextureFile(dir.file("a.oct"), {}, &format);
+    auto a = openTextureFile(dir.file("a.oct"));
     ASSERT_TRUE(a) << a.status().message();
-    EXPECT_EQ(format, TextureFormat::Oct);
-    auto b = openTextureFile(dir.file("a.octr"), {}, &format);
+    EXPECT_EQ((*a)->format(), TextureFormat::Oct);
+    auto b = openTextureFile(dir.file("a.octr"));
     ASSERT_TRUE(b) << b.status().message();
-    EXPECT_EQ(format, TextureFormat::Octr);
+    EXPECT_EQ((*b)->format(), TextureFormat::Octr);
     const auto points = shellPoints(500, 4);
     EXPECT_EQ(*lookups(**a, points, Filter::Smooth), *lookups(**b, points, Filter::Smooth));
     auto missing = openTextureFile(dir.file("none.octr"));

@@ -20,7 +20,9 @@
 #include "octex/octr_file.h"
 #include "octex/status.h"
 #include "octex/texture_file.h"
+#include "octex/texture_parts.h"
 #include "octex_cli/context.h"
+#include "octex_cli/json_report.h"
 
 namespace octex::cli {
 
@@ -42,8 +44,20 @@ struct TextureInputOptions {
 /// Opens the texture `path` names for look-ups, .oct or .octr by its magic
 /// (openTextureFile); "-" reads it from stdin (readTextureStream). The errors
 /// of Context::openInput (a terminal on stdin, stdin twice) and of those.
-Result<std::unique_ptr<TextureAccess>> openTexture(Context& ctx, const std::string& path,
-                                                   const TextureOpenOptions& options = {});
+Result<std::unique_ptr<TextureFile>> openTexture(Context& ctx, const std::string& path,
+                                                 const TextureOpenOptions& options = {});
+
+/// Moves a model loaded from `modelName` into the space of the texture
+/// opened from `textureName`: applyParts() with the parts its metadata
+/// records (texture_parts.h; none: the rest pose). InvalidData naming the
+/// texture for malformed parts, naming the model for a part the texture lacks.
+Status moveIntoTextureSpace(const TextureFile& texture, const std::string& textureName, GltfScene& scene,
+                            const std::string& modelName);
+
+/// Adds, for a .oct opened with TextureOpenOptions::minify, what was done to
+/// it in memory to a tool's report: "flags_changed", "mip_values_computed" and
+/// "bleed_tolerance" (a number, or "inf").
+void reportMinification(const TextureFile& texture, Report& report);
 
 /// Reads a .oct whole from `in` (from Context::openInput: a path or "-"), for
 /// a tool that edits its tree, under --max-memory-mb: the errors of readOct,
