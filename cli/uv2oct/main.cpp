@@ -103,7 +103,11 @@ int main(int argc, char** argv) {
     app.add_option("-o,--output", output, "octree texture to write (.oct, '-' = stdout)")->required();
     auto* depthOption = app.add_option("--depth", depth, "depth of every leaf")->check(CLI::Range(1, octex::kMaxDepth));
     app.add_flag("--match-texels", matchTexels,
-                 "the depth whose cells match the maps' median texel on the surface (the default)")
+                 "the depths whose cells match the maps' texels on the surface (the default): every triangle at "
+                 "least at the median texel's depth, deeper where its own texels are finer")
+        ->excludes(depthOption);
+    bool oneDepth = false;
+    app.add_flag("--one-depth", oneDepth, "--match-texels with one depth for the whole model, the median texel's")
         ->excludes(depthOption);
     app.add_option("--map", mapName, "the material map to convert")
         ->check(CLI::IsMember({"baseColor", "emissive", "metallicRoughness", "occlusion"}))
@@ -158,11 +162,15 @@ int main(int argc, char** argv) {
         plan.parts = grouping;
         plan.maxDepth = maxDepth;
         plan.maxRatio2d = maxRatio2d;
+        plan.localDepths = !oneDepth;
         OCTEX_ASSIGN_OR_RETURN(auto job, octex::prepareUvBake(scene, role, depth, plan));
         const octex::DepthBudget& budget = job->budget;
         if (budget.capped())
             ctx.warn(model + ": the size budget (--max-ratio-2d " + shortNumber(maxRatio2d) + ") caps the depth at " +
                      std::to_string(budget.chosenDepth) + ": depth " + std::to_string(budget.wantedDepth) +
+                     (budget.baseDepth < budget.chosenDepth
+                          ? " (local depths from " + std::to_string(budget.baseDepth) + ")"
+                          : "") +
                      " would take about " + megabytes(budget.wantedBytes) + ", against " + megabytes(budget.mapBytes) +
                      " of maps (about " + megabytes(budget.estimatedBytes) +
                      " now; --depth or --max-ratio-2d 0 to go deeper)");
@@ -183,6 +191,11 @@ int main(int argc, char** argv) {
             ctx.warn(model + ": skipped " + std::to_string(raster.skippedDegenerate) + " degenerate and " +
                      std::to_string(raster.skippedNonFinite) + " non-finite triangles");
         octex::FitReport fitted;
+        const octex::OctreeStats baked = tree.stats();
+        if (fit && baked.leavesPerDepth[size_t(tree.maxDepth())] != baked.leaves)
+            return octex::invalidArgument(model + ": --fit needs leaves of one depth, and local depths put them at " +
+                                          std::to_string(job->input.depth) + ".." + std::to_string(tree.maxDepth()) +
+                                          ": add --one-depth or --depth N");
         if (fit) {
             OCTEX_ASSIGN_OR_RETURN(tree, octex::fitUvMaps(tree, job->input, {}, &fitted));
         }
@@ -202,6 +215,7 @@ int main(int argc, char** argv) {
                                                       : budget.wantedDepth < job->matchedDepth ? "--max-depth"
                                                                                                : "texels"},
                                        {"maps", job->mapNames}};
+        if (!depth) settings["depths"] = oneDepth ? "one" : "local";
         settings["values"] = fit ? "fitted" : "averages";
         if (adaptive) settings["adaptive"] = {{"tolerance", tolerance}, {"probes", "surface centroids"}};
         octex::cli::Report metadata = {{"source", {{"asset", asset}, {"mesh_fingerprint", scene.meshFingerprint}}}};
@@ -244,11 +258,13 @@ int main(int argc, char** argv) {
                 {"output", out->name()},
                 {"map", mapName},
                 {"depth", tree.maxDepth()},
+                {"base_depth", job->input.depth},
                 {"matched_depth", job->matchedDepth},
                 {"budget",
                  {{"max_ratio_2d", maxRatio2d},
                   {"wanted_depth", budget.wantedDepth},
                   {"chosen_depth", budget.chosenDepth},
+                  {"base_depth", budget.baseDepth},
                   {"capped", budget.capped()},
                   {"map_bytes", budget.mapBytes},
                   {"estimated_bytes", budget.estimatedBytes},

@@ -82,22 +82,33 @@ Aabb laidOutBounds(const GltfScene& scene, const TextureParts& parts) {
     return box;
 }
 
-// The automatic depth for a model of that bounds: the one matching the
-// texels, capped by the plan (its maxDepth and size budget).
+// The automatic depths for a model of that bounds: the base depth matching
+// the median texel, and with local depths the deepest one a triangle's own
+// texels match, both capped by the plan's maxDepth; then, over the size
+// budget, the deepest depth lowered first (down to the base), then both.
 DepthBudget automaticDepth(const BakeInput& in, double texelSize, const Aabb& bounds, const UvBakePlan& plan,
                            double mapBytes) {
     DepthBudget b;
     b.mapBytes = mapBytes;
-    b.wantedDepth = std::min(depthMatchingTexels(texelSize, largestExtent(bounds)), std::max(plan.maxDepth, 1));
-    const double perLeaf = double(in.layout.bytesPerValue()) + 1.0;
-    const auto bytesAt = [&](int d) {
-        return estimateLeaves(in, RootCube::around(bounds.min, bounds.max, d), d) * perLeaf;
+    const int cap = std::max(plan.maxDepth, 1);
+    b.baseDepth = std::min(depthMatchingTexels(texelSize, largestExtent(bounds)), cap);
+    const auto trial = [&](int base, int deepest) {
+        BakeInput t = in;
+        t.depth = base;
+        t.localDepthLimit = deepest;
+        t.root = RootCube::around(bounds.min, bounds.max, base);
+        return t;
     };
+    b.wantedDepth = plan.localDepths ? deepestDepth(trial(b.baseDepth, cap)) : b.baseDepth;
+    const double perLeaf = double(in.layout.bytesPerValue()) + 1.0;
+    const auto bytesAt = [&](int base, int deepest) { return estimateLeaves(trial(base, deepest)) * perLeaf; };
     b.chosenDepth = b.wantedDepth;
-    b.wantedBytes = b.estimatedBytes = bytesAt(b.chosenDepth);
+    b.wantedBytes = b.estimatedBytes = bytesAt(b.baseDepth, b.chosenDepth);
     if (plan.maxRatio2d > 0.0)
-        while (b.chosenDepth > 1 && b.estimatedBytes > plan.maxRatio2d * mapBytes)
-            b.estimatedBytes = bytesAt(--b.chosenDepth);
+        while (b.chosenDepth > 1 && b.estimatedBytes > plan.maxRatio2d * mapBytes) {
+            if (--b.chosenDepth < b.baseDepth) b.baseDepth = b.chosenDepth;
+            b.estimatedBytes = bytesAt(b.baseDepth, b.chosenDepth);
+        }
     return b;
 }
 
@@ -207,8 +218,9 @@ Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, GltfMapRole r
     double mapBytes = 0.0;
     for (const auto& m : job->maps)
         mapBytes += double(m->map.width) * double(m->map.height) * m->channels * (m->bitsPerChannel / 8.0);
+    // The parts' gap is in cells of the base depth: the coarsest leaves a part has.
     const auto chosenDepth = [&](const Aabb& bounds) {
-        return depth > 0 ? depth : automaticDepth(in, job->texelSize, bounds, plan, mapBytes).chosenDepth;
+        return depth > 0 ? depth : automaticDepth(in, job->texelSize, bounds, plan, mapBytes).baseDepth;
     };
     int chosen = chosenDepth(scene.bounds);
     if (parts != PartGrouping::None) {
@@ -228,7 +240,8 @@ Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, GltfMapRole r
         in.depth = depth;
     } else {
         job->budget = automaticDepth(in, job->texelSize, scene.bounds, plan, mapBytes);
-        in.depth = job->budget.chosenDepth;
+        in.depth = job->budget.baseDepth;
+        if (job->budget.chosenDepth > in.depth) in.localDepthLimit = job->budget.chosenDepth;
     }
     in.root = RootCube::around(scene.bounds.min, scene.bounds.max, in.depth);
     return job;

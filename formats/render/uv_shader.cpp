@@ -134,6 +134,10 @@ Result<bool> UvShadingContext::shade(const SurfaceHit& hit, float* rgb) {
 Result<std::unique_ptr<SurfaceShader>> makeUvShader(const GltfScene& scene, GltfMapRole role) {
     OIIO::TextureSystem* ts = OIIO::TextureSystem::create(false);
     ts->attribute("max_memory_MB", 2048.0f);
+    // glTF's colours are straight (unassociated) alpha, as a PNG stores them and
+    // uv2oct reads them: without this the TextureSystem premultiplies them on
+    // read, and a map with alpha would render darker than its colours.
+    ts->attribute("unassociatedalpha", 1);
     auto shader = std::make_unique<UvShader>(scene, ts);
     struct OpenedMap {
         OIIO::TextureSystem::TextureHandle* handle;

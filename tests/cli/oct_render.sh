@@ -24,6 +24,45 @@ render "$tmp/s.gltf" --uv -o "$tmp/uv.png" --size 256x256 --spp 4 || fail "rende
 "$bin/oct-diff" "$tmp/oct.png" "$tmp/uv.png" --max-rmse 0.0316 >"$tmp/diff.txt" || { cat "$tmp/diff.txt" >&2; fail "octree render vs --uv render under 30 dB"; }
 grep -q '^psnr: ' "$tmp/diff.txt" || fail "oct-diff printed no psnr"
 
+# A map with alpha (straight, as PNG and glTF store it) renders its stored
+# colours both ways: --uv does not premultiply them (a quad of one colour,
+# RGB 200 100 50, alpha 64).
+python3 - "$tmp" <<'PY'
+import base64, json, struct, sys, zlib
+tmp = sys.argv[1]
+def chunk(kind, data):
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xffffffff)
+rows = b"".join(b"\0" + bytes([200, 100, 50, 64]) * 8 for _ in range(8))
+png = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 8, 8, 8, 6, 0, 0, 0)) +
+       chunk(b"IDAT", zlib.compress(rows)) + chunk(b"IEND", b""))
+open(f"{tmp}/alpha.png", "wb").write(png)
+pos = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)]
+uv = [(0, 1), (1, 1), (1, 0), (0, 0)]
+blob = b"".join(struct.pack("<3f", *v) for v in pos) + b"".join(struct.pack("<2f", *v) for v in uv) + \
+    struct.pack("<6H", 0, 1, 2, 0, 2, 3)
+doc = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+       "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}],
+       "materials": [{"alphaMode": "BLEND", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+       "textures": [{"source": 0}], "images": [{"uri": "alpha.png"}],
+       "buffers": [{"byteLength": len(blob),
+                    "uri": "data:application/octet-stream;base64," + base64.b64encode(blob).decode()}],
+       "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48},
+                       {"buffer": 0, "byteOffset": 48, "byteLength": 32},
+                       {"buffer": 0, "byteOffset": 80, "byteLength": 12}],
+       "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
+                      "min": [0, 0, 0], "max": [1, 1, 0]},
+                     {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
+                     {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}]}
+json.dump(doc, open(f"{tmp}/alpha.gltf", "w"))
+PY
+"$bin/uv2oct" "$tmp/alpha.gltf" -o "$tmp/alpha.oct" --depth 5 -q || fail "uv2oct of the alpha quad"
+render "$tmp/alpha.gltf" --texture "$tmp/alpha.oct" -o "$tmp/alpha_oct.png" --view front --size 32x32 --spp 1 \
+  --shading unlit || fail "render the alpha quad's texture"
+render "$tmp/alpha.gltf" --uv -o "$tmp/alpha_uv.png" --view front --size 32x32 --spp 1 --shading unlit ||
+  fail "render the alpha quad --uv"
+"$bin/oct-diff" "$tmp/alpha_oct.png" "$tmp/alpha_uv.png" --max-rmse 0.004 >"$tmp/diff.txt" ||
+  { cat "$tmp/diff.txt" >&2; fail "a map with alpha: --uv and the texture show other colours"; }
+
 # Determinism, EXR output, lambert shading, turntable and camera files.
 render "$tmp/s.gltf" --texture "$tmp/s.octr" -o "$tmp/t1.png" --size 96x64 --spp 3 --threads 1 --shading lambert
 render "$tmp/s.gltf" --texture "$tmp/s.octr" -o "$tmp/t2.png" --size 96x64 --spp 3 --threads 2 --shading lambert

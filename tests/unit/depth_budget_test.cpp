@@ -31,7 +31,7 @@ TEST(DepthBudget, TheLeafEstimateIsCloseToTheBake) {
         GltfScene copy = scene;
         auto job = prepareUvBake(copy, GltfMapRole::BaseColor, depth);
         ASSERT_TRUE(job) << job.status().message();
-        const double estimate = estimateLeaves((*job)->input, (*job)->input.root, depth);
+        const double estimate = estimateLeaves((*job)->input);
         RasterReport raster;
         ASSERT_TRUE(bakeUvMaps((*job)->input, &raster));
         // Coarse depths have proportionally more cells along edges and corners: 25%; 10% from depth 7.
@@ -45,6 +45,7 @@ TEST(DepthBudget, TheAutomaticDepthIsTheDeepestWhoseEstimateFits) {
     GltfScene unbounded = scene;
     UvBakePlan none;
     none.maxRatio2d = 0.0;
+    none.localDepths = false;
     auto free = prepareUvBake(unbounded, GltfMapRole::BaseColor, 0, none);
     ASSERT_TRUE(free);
     const DepthBudget& b0 = (*free)->budget;
@@ -54,10 +55,11 @@ TEST(DepthBudget, TheAutomaticDepthIsTheDeepestWhoseEstimateFits) {
         GltfScene copy = scene;
         UvBakePlan plan;
         plan.maxRatio2d = ratio;
+        plan.localDepths = false;
         auto job = prepareUvBake(copy, GltfMapRole::BaseColor, 0, plan);
         ASSERT_TRUE(job);
         const DepthBudget& b = (*job)->budget;
-        EXPECT_EQ((*job)->input.depth, b.chosenDepth);
+        EXPECT_EQ(deepestDepth((*job)->input), b.chosenDepth);
         EXPECT_EQ(b.wantedDepth, b0.chosenDepth);
         if (b.chosenDepth > 1) {
             EXPECT_LE(b.estimatedBytes, ratio * b.mapBytes) << ratio;
@@ -65,6 +67,29 @@ TEST(DepthBudget, TheAutomaticDepthIsTheDeepestWhoseEstimateFits) {
         if (b.capped()) {  // one level deeper would not fit: about 4× the leaves
             EXPECT_GT(b.estimatedBytes * 4.5, ratio * b.mapBytes) << ratio;
         }
+    }
+    // Local depths: the median's depth at least, the deepest a triangle asks
+    // for at most; over the budget the deepest is lowered first.
+    GltfScene localScene = scene;
+    UvBakePlan localFree;
+    localFree.maxRatio2d = 0.0;
+    auto local = prepareUvBake(localScene, GltfMapRole::BaseColor, 0, localFree);
+    ASSERT_TRUE(local);
+    const DepthBudget& l0 = (*local)->budget;
+    EXPECT_EQ(l0.baseDepth, (*local)->matchedDepth);
+    EXPECT_GE(l0.chosenDepth, l0.baseDepth);
+    EXPECT_EQ(deepestDepth((*local)->input), l0.chosenDepth);
+    EXPECT_GE(l0.estimatedBytes, b0.estimatedBytes);
+    for (double share : {0.5, 0.9}) {  // a budget between the one-depth and the local estimates
+        GltfScene copy = scene;
+        UvBakePlan plan;
+        plan.maxRatio2d = (b0.estimatedBytes + share * (l0.estimatedBytes - b0.estimatedBytes)) / l0.mapBytes;
+        auto job = prepareUvBake(copy, GltfMapRole::BaseColor, 0, plan);
+        ASSERT_TRUE(job);
+        const DepthBudget& b = (*job)->budget;
+        EXPECT_EQ(b.baseDepth, l0.baseDepth) << share;
+        EXPECT_LE(b.estimatedBytes, plan.maxRatio2d * b.mapBytes) << share;
+        EXPECT_EQ(b.capped(), b.chosenDepth < l0.chosenDepth);
     }
     // --max-depth caps the wanted depth; a given depth ignores both.
     GltfScene capped = scene;

@@ -25,18 +25,25 @@ struct UvBakePlan {
     PartGrouping parts = PartGrouping::None;
     /// The automatic depth (depth 0) at most this (`--max-depth`).
     int maxDepth = kMaxDepth;
-    /// The automatic depth is the deepest, up to the one matching the texels,
+    /// The automatic depth is local (DESIGN.md §7): every triangle at least
+    /// at the depth matching the maps' median texel on the surface, and
+    /// deeper where its own texels are finer (BakeInput::localDepthLimit).
+    /// false (`uv2oct --one-depth`): every leaf at the median's depth.
+    bool localDepths = true;
+    /// The automatic depths are the deepest, up to those matching the texels,
     /// whose estimated raw .oct size (estimateLeaves() × (bytes per value + 1):
     /// a value and about a third of a 3-byte node record per leaf) is at most
     /// this times the maps' raw size (width × height × channels × bytes per
-    /// sample, each distinct map once). 0: no budget.
+    /// sample, each distinct map once): the deepest local depth is lowered
+    /// first, down to the base depth, then both. 0: no budget.
     double maxRatio2d = kDefaultMaxRatio2d;
 };
 
 /// What the budget did to the automatic depth.
 struct DepthBudget {
-    int wantedDepth = 0;          ///< the depth the texels ask for (after maxDepth)
-    int chosenDepth = 0;          ///< the depth taken
+    int wantedDepth = 0;          ///< the deepest depth the texels ask for (after maxDepth)
+    int chosenDepth = 0;          ///< the deepest depth taken: the tree's
+    int baseDepth = 0;            ///< the depth every triangle has at least (the median texel's, or lower)
     double estimatedBytes = 0.0;  ///< the estimate at the chosen depth
     double wantedBytes = 0.0;     ///< the estimate at the wanted depth
     double mapBytes = 0.0;        ///< the maps' raw size
@@ -64,12 +71,14 @@ struct UvBakeJob {
 /// (alpha when a map has alpha or a factor's alpha is below 1), emissive RGB
 /// sRGB, metallicRoughness RGB data, occlusion one data channel; u8 samples,
 /// u16 when a map has 16-bit samples, f16 when one is float. `depth` 0 means
-/// the depth matching the maps' texels (DESIGN.md §12), capped by the plan's
-/// maxDepth and size budget. With the plan's `parts` other
+/// the depths matching the maps' texels (DESIGN.md §7, §12: local depths
+/// unless the plan says otherwise), capped by the plan's maxDepth and size
+/// budget; the parts' gap is in cells of the base depth. With the plan's `parts` other
 /// than None, the primitives are grouped into parts, laid out kPartGapCells
 /// finest cells apart (planParts) and the scene is moved into that texture
 /// space (applyParts: positions and bounds change; the job's meshes point into
-/// the scene). The root cube is RootCube::around the scene's bounds at the depth.
+/// the scene). The root cube is RootCube::around the scene's bounds at the
+/// (base) depth.
 /// InvalidData: no material has a map of that role; an image is missing or
 /// cannot be decoded (named with its material); a primitive lacks the UV set
 /// its map needs. InvalidArgument: depth out of 0..kMaxDepth.

@@ -98,7 +98,7 @@ Result<Octree> mergeAdaptive(const Octree& tree, const std::vector<std::array<do
                              const AdaptiveOptions& options, AdaptiveReport* report = nullptr,
                              const OctreeLimits& limits = {});
 
-/// One probe per cell at input.depth that the input's surface meets: the
+/// One probe per leaf a bake of `input` makes (its depths, triangleDepths()): the
 /// area-weighted centroid of the surface inside it (exact for flat pieces; on
 /// a curved one it lies within the sagitta of the surface), in depth-first
 /// order of the cells. The rasterizer's errors.

@@ -1,6 +1,6 @@
-// Rasterizing a textured surface into the cells of one depth (DESIGN.md §4, §7).
+// Rasterizing a textured surface into the cells of an octree (DESIGN.md §4, §7).
 //
-// Every triangle goes into every cell at the target depth that holds part of
+// Every triangle goes into every cell at its depth that holds part of
 // its area (triangleBoxOverlap on the cell box, then cellOwnsPart on the
 // clipped part; candidates come from the triangle's bounding box). A cell's value is the area-weighted average, in
 // linear light, of the colour over the parts of all triangles inside it, then
@@ -21,6 +21,17 @@
 // a triangle lying in a cell boundary plane goes to the cell above the plane
 // only. So a face on the model's bounding box (which RootCube::around puts on
 // a cell boundary) fills one layer of cells, not two.
+//
+// Several depths (RasterInput::triangleDepths). Each triangle is rasterized
+// at its own depth, except in cells that a deeper triangle overlaps: those
+// are nodes, and the triangle goes into their children instead, down to
+// cells no deeper triangle overlaps. So where triangles of different depths
+// meet, the finer depth wins, every leaf holds each triangle's part in it
+// (no leaf lies inside another) and a cell's value is still the average of
+// all the surface in it. Nodes beside the shallower leaves then get held
+// values (holdValuesBesideLeaves(), tree_edit.h) so that look-ups across the
+// change of depth see both sides' colours. With one depth for all
+// triangles this is exactly the one-depth rasterization.
 //
 // Determinism. Triangles are processed in parallel (oneTBB); each
 // (cell, triangle) pair yields one record computed by one task, and the records
@@ -83,7 +94,10 @@ struct RasterInput {
     std::vector<std::array<std::array<double, 2>, 3>> cornerUvs;
     ChannelLayout layout;
     RootCube root;
-    int depth = 8;                       ///< target depth, 1..kMaxDepth; every leaf is there
+    int depth = 8;  ///< the tree's depth, 1..kMaxDepth: every triangle's without triangleDepths
+    /// Empty, or one entry per triangle: the depth it is rasterized at,
+    /// 1..depth (local depths, uv_bake.h). See "Several depths" above.
+    std::vector<uint8_t> triangleDepths;
     const ColorSource* color = nullptr;  ///< required
     /// Empty, or one entry per triangle: the surface it belongs to (uv2oct: its
     /// part and material), for the conflict count of RasterReport.
@@ -117,7 +131,9 @@ struct RasterReport {
     std::vector<double> surfaceArea, conflictArea;
 };
 
-/// Rasterizes the triangles into an octree whose leaves are all at input.depth.
+/// Rasterizes the triangles into an octree of depth input.depth: every leaf
+/// at its triangles' depth (input.depth without triangleDepths) or finer, as
+/// "Several depths" says.
 /// InvalidArgument for a bad layout, root cube, depth, sample counts, a missing
 /// colour source or cornerUvs of the wrong size; LimitExceeded past
 /// options.limits. `report`, when given, is filled in on success.

@@ -81,6 +81,17 @@ Result<Octree> rebuildOctree(const ChannelLayout& layout, const RootCube& root, 
 /// LimitExceeded past `limits`.
 Result<Octree> filterOctree(const Octree& tree, const LeafPredicate& keep, const OctreeLimits& limits = {});
 
+/// Held values where the tree changes depth (DESIGN.md §2, §7): every interior
+/// node without a held value that has, among the 26 cells around it at its
+/// level, a leaf of that depth or a cell inside a shallower leaf, gets its
+/// average (nodeAverages(), mip.h) as held value. A look-up on the coarse side
+/// of the change then refines its virtual cells with the node's colour
+/// instead of an empty cell. A tree whose leaves all lie at one depth has no
+/// such node and is left as it is. Changes no cell or leaf value. Returns how
+/// many held values it set. (uv2oct's local depths: rasterizeSurface() calls
+/// it when its triangles have several depths.)
+size_t holdValuesBesideLeaves(Octree& tree);
+
 /// The 3×3×3 cells around a cell at its level, as the refinement reads them:
 /// linear colour premultiplied by coverage, and coverage (1 for a value, 0
 /// for an empty cell, anything between for a virtual cell).

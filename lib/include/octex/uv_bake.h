@@ -1,7 +1,8 @@
 // Baking UV-mapped 2D maps into an octree texture (paper §5, DESIGN.md §7).
 //
-// Every triangle is rasterized into every cell at the target depth it
-// overlaps (rasterize.h: exact triangle–box test); each cell takes the
+// Every triangle is rasterized into every cell at its depth it overlaps
+// (rasterize.h: exact triangle–box test; one depth, or local depths:
+// triangleDepths()); each cell takes the
 // area-weighted average, in linear light, of its material's map over the part
 // of the surface inside it, sampled bilinearly through the sampler's wrap
 // modes at a spacing of half the finest map's texel, and the normal flags of
@@ -56,7 +57,12 @@ struct BakeInput {
     std::vector<BakeMaterial> materials;
     ChannelLayout layout;  ///< stores the first `channels` of RGBA (1: R, 3: RGB, 4: RGBA)
     RootCube root;
+    /// The depth of every triangle without local depths; the shallowest with them.
     int depth = 10;
+    /// Local depths (DESIGN.md §7): above `depth`, each triangle is baked at
+    /// the depth its own texels match, between `depth` and this
+    /// (triangleDepths()). At or below `depth` (the default 0): one depth.
+    int localDepthLimit = 0;
     double conflictTolerance = 1.0 / 255.0;  ///< RasterOptions::conflictTolerance
 };
 
@@ -70,13 +76,26 @@ double medianTexelSize(const BakeInput& input);
 /// RootCube::around at that depth; clamped to 1..kMaxDepth.
 int depthMatchingTexels(double texelSize, double extent);
 
+/// Local depths: the depth of each triangle of the input, in primitive and
+/// triangle order, the depth whose cell edge in input.root is nearest, in
+/// log2, to the edge of a texel of its own map on it (ties go deeper),
+/// clamped to depth..localDepthLimit; `depth` for a triangle without a map or
+/// without UV area. Empty when localDepthLimit <= depth (one depth).
+std::vector<uint8_t> triangleDepths(const BakeInput& input);
+
+/// The depth of the tree a bake of `input` makes: the deepest of
+/// triangleDepths(), or input.depth.
+int deepestDepth(const BakeInput& input);
+
 /// An estimate, made before any cell is allocated, of the leaves a bake of
-/// `input`'s triangles at `depth` in `root` makes: the cells a surface
-/// crosses, Σ over triangles of (|nx| + |ny| + |nz|) · area / cell², n the
-/// triangle's unit normal (as cells shrink, a plane crosses that many cells
-/// per unit of its area). Surface that folds within a cell (detail smaller
-/// than a cell) makes the true count lower; the estimate errs large.
-double estimateLeaves(const BakeInput& input, const RootCube& root, int depth);
+/// `input` makes: the cells a surface crosses, Σ over triangles of (|nx| +
+/// |ny| + |nz|) · area / cell², n the triangle's unit normal and the cell
+/// that of its depth (triangleDepths()) in input.root (as cells shrink, a
+/// plane crosses that many cells per unit of its area). Surface that folds
+/// within a cell (detail smaller than a cell) makes the true count lower;
+/// shallower triangles refined where deeper ones share their cells make it
+/// higher.
+double estimateLeaves(const BakeInput& input);
 
 /// Bakes the input. InvalidArgument for an inconsistent input (a material
 /// index out of range, UVs missing or of the wrong count); the rasterizer's

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "octex/mip.h"
+#include "octex/tree_edit.h"
 #include "octex/triangle_box.h"
 #include "octex/vec3.h"
 
@@ -20,13 +21,13 @@ namespace {
 
 // The colour of one triangle in one cell.
 struct Record {
-    uint64_t morton;  // the cell, at the target depth
+    uint64_t key;  // the cell: cellKey()
     uint32_t triangle;
     uint8_t flags;
     double area;       // of the triangle's part inside the cell
     double colour[4];  // area > 0: ∫ colour dA over that part; area == 0: the colour at the touching part
 
-    bool operator<(const Record& o) const { return morton != o.morton ? morton < o.morton : triangle < o.triangle; }
+    bool operator<(const Record& o) const { return key != o.key ? key < o.key : triangle < o.triangle; }
 };
 
 // Per-thread scratch space.
@@ -36,47 +37,121 @@ struct Scratch {
     std::vector<float> colours;
 };
 
+int triangleDepth(const RasterInput& in, uint32_t t) {
+    return in.triangleDepths.empty() ? in.depth : int(in.triangleDepths[t]);
+}
+
+// The cells that must be nodes: every cell shallower than a triangle's depth
+// that the triangle overlaps (triangleBoxOverlap: at least every cell it has
+// a part in), down to the shallowest triangle depth (no triangle starts above
+// it). Sorted cellKey()s. A triangle reaching such a cell from a shallower
+// depth is rasterized into its children, so no leaf lies inside another.
+// Empty when every triangle has one depth.
+std::vector<uint64_t> nodeCells(const RasterInput& in, const std::vector<uint32_t>& valid) {
+    if (in.triangleDepths.empty() || valid.empty()) return {};
+    int shallowest = kMaxDepth;
+    for (uint32_t t : valid) shallowest = std::min(shallowest, triangleDepth(in, t));
+    tbb::enumerable_thread_specific<std::vector<uint64_t>> found;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, valid.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+        std::vector<uint64_t>& keys = found.local();
+        for (size_t v = r.begin(); v != r.end(); ++v) {
+            const uint32_t t = valid[v];
+            const int depth = triangleDepth(in, t) - 1;
+            if (depth < shallowest) continue;
+            RasterTriangle tri;
+            for (int c = 0; c < 3; ++c)
+                for (int a = 0; a < 3; ++a) tri[c][a] = in.root.cellUnits(in.triangles[t][c][a], a, depth);
+            const int64_t cells = int64_t(1) << depth;
+            int64_t lo[3], hi[3];
+            bool inside = true;
+            for (int a = 0; a < 3; ++a) {
+                const double mn = std::min({tri[0][a], tri[1][a], tri[2][a]});
+                const double mx = std::max({tri[0][a], tri[1][a], tri[2][a]});
+                lo[a] = std::max<int64_t>(int64_t(std::floor(std::clamp(mn, -2.0, double(cells) + 2.0))), 0);
+                hi[a] = std::min<int64_t>(int64_t(std::floor(std::clamp(mx, -2.0, double(cells) + 2.0))), cells - 1);
+                inside = inside && lo[a] <= hi[a];
+            }
+            if (!inside) continue;
+            for (int64_t k = lo[2]; k <= hi[2]; ++k)
+                for (int64_t j = lo[1]; j <= hi[1]; ++j)
+                    for (int64_t i = lo[0]; i <= hi[0]; ++i) {
+                        const Vec3d bmin{double(i), double(j), double(k)};
+                        const Vec3d bmax{double(i + 1), double(j + 1), double(k + 1)};
+                        if (!triangleBoxOverlap(tri[0], tri[1], tri[2], bmin, bmax)) continue;
+                        // A parent's key is its child's shifted by one level (cellKey's marker bit moves with it).
+                        uint64_t key = cellKey(CellCoord{depth, uint32_t(i), uint32_t(j), uint32_t(k)});
+                        for (int d = depth; d >= shallowest; --d, key >>= 3) keys.push_back(key);
+                    }
+        }
+    });
+    std::vector<uint64_t> keys;
+    for (const std::vector<uint64_t>& k : found) keys.insert(keys.end(), k.begin(), k.end());
+    tbb::parallel_sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    return keys;
+}
+
 class TriangleRasterizer {
 public:
-    TriangleRasterizer(const RasterInput& in, const RasterOptions& opt)
-        : m_in(in), m_opt(opt), m_cells(int64_t(1) << in.depth) {}
+    // `nodeCells`: sorted cellKey()s of the cells that are nodes (nodeCells() below).
+    TriangleRasterizer(const RasterInput& in, const RasterOptions& opt, const std::vector<uint64_t>& nodeCells)
+        : m_in(in), m_opt(opt), m_nodeCells(nodeCells) {}
 
     // Works in cell units (RootCube::cellUnits), where cell (i, j, k) is the box
     // [i, i+1] × [j, j+1] × [k, k+1] exactly, so that which cell holds a part of
-    // the surface agrees with Octree::locate bit for bit.
+    // the surface agrees with Octree::locate bit for bit. A cell at the
+    // triangle's depth that is a node is split into its children, down to
+    // cells that are not.
     void run(uint32_t t, Scratch& s) const {
         const RasterTriangle& world = m_in.triangles[t];
-        const Vec3d normal = cross(sub(world[1], world[0]), sub(world[2], world[0]));
-        const uint8_t flags = normalFlagFor(normal);
-        RasterTriangle tri;
-        for (int v = 0; v < 3; ++v)
-            for (int a = 0; a < 3; ++a) tri[v][a] = m_in.root.cellUnits(world[v][a], a, m_in.depth);
+        const uint8_t flags = normalFlagFor(cross(sub(world[1], world[0]), sub(world[2], world[0])));
+        const int depth = triangleDepth(m_in, t);
+        const RasterTriangle tri = inCellUnits(t, depth);
+        const int64_t cells = int64_t(1) << depth;
         int64_t lo[3], hi[3];
         for (int a = 0; a < 3; ++a) {
             const double mn = std::min({tri[0][a], tri[1][a], tri[2][a]});
             const double mx = std::max({tri[0][a], tri[1][a], tri[2][a]});
             // Cells are half-open: a triangle reaching up to a boundary has no area above it.
-            lo[a] = std::max<int64_t>(int64_t(std::floor(std::clamp(mn, -2.0, double(m_cells) + 2.0))), 0);
-            hi[a] = std::min<int64_t>(int64_t(std::floor(std::clamp(mx, -2.0, double(m_cells) + 2.0))), m_cells - 1);
+            lo[a] = std::max<int64_t>(int64_t(std::floor(std::clamp(mn, -2.0, double(cells) + 2.0))), 0);
+            hi[a] = std::min<int64_t>(int64_t(std::floor(std::clamp(mx, -2.0, double(cells) + 2.0))), cells - 1);
             if (lo[a] > hi[a]) return;
         }
         for (int64_t k = lo[2]; k <= hi[2]; ++k)
             for (int64_t j = lo[1]; j <= hi[1]; ++j)
-                for (int64_t i = lo[0]; i <= hi[0]; ++i) {
-                    const Vec3d bmin{double(i), double(j), double(k)};
-                    const Vec3d bmax{double(i + 1), double(j + 1), double(k + 1)};
-                    if (!triangleBoxOverlap(tri[0], tri[1], tri[2], bmin, bmax)) continue;
-                    const ClippedPolygon part = clipTriangleToBox(tri[0], tri[1], tri[2], bmin, bmax);
-                    if (!cellOwnsPart(part, bmax)) continue;
-                    Record r{};
-                    r.morton = mortonEncode(uint32_t(i), uint32_t(j), uint32_t(k));
-                    r.triangle = t;
-                    r.flags = flags;
-                    if (integrate(t, part, r, s)) s.records.push_back(r);
-                }
+                for (int64_t i = lo[0]; i <= hi[0]; ++i)
+                    visit(t, flags, tri, CellCoord{depth, uint32_t(i), uint32_t(j), uint32_t(k)}, s);
     }
 
 private:
+    RasterTriangle inCellUnits(uint32_t t, int depth) const {
+        RasterTriangle tri;
+        for (int v = 0; v < 3; ++v)
+            for (int a = 0; a < 3; ++a) tri[v][a] = m_in.root.cellUnits(m_in.triangles[t][v][a], a, depth);
+        return tri;
+    }
+
+    // The triangle (`tri` in cell units of cell's depth) in one cell: a record,
+    // or, where the cell is a node, the same for each of its children.
+    void visit(uint32_t t, uint8_t flags, const RasterTriangle& tri, const CellCoord& cell, Scratch& s) const {
+        const Vec3d bmin{double(cell.i), double(cell.j), double(cell.k)};
+        const Vec3d bmax{double(cell.i + 1), double(cell.j + 1), double(cell.k + 1)};
+        if (!triangleBoxOverlap(tri[0], tri[1], tri[2], bmin, bmax)) return;
+        const ClippedPolygon part = clipTriangleToBox(tri[0], tri[1], tri[2], bmin, bmax);
+        if (!cellOwnsPart(part, bmax)) return;
+        const uint64_t key = cellKey(cell);
+        if (std::binary_search(m_nodeCells.begin(), m_nodeCells.end(), key)) {
+            const RasterTriangle finer = inCellUnits(t, cell.depth + 1);
+            for (int c = 0; c < 8; ++c) visit(t, flags, finer, cell.child(c), s);
+            return;
+        }
+        Record r{};
+        r.key = key;
+        r.triangle = t;
+        r.flags = flags;
+        if (integrate(t, part, r, s)) s.records.push_back(r);
+    }
+
     SurfaceSample sampleAt(uint32_t t, const std::array<double, 3>& bary) const {
         const RasterTriangle& tri = m_in.triangles[t];
         SurfaceSample p;
@@ -151,7 +226,7 @@ private:
 
     const RasterInput& m_in;
     const RasterOptions& m_opt;
-    int64_t m_cells;
+    const std::vector<uint64_t>& m_nodeCells;
 };
 
 Status validate(const RasterInput& in, const RasterOptions& opt) {
@@ -161,6 +236,13 @@ Status validate(const RasterInput& in, const RasterOptions& opt) {
         return invalidArgument("rasterize: depth " + std::to_string(in.depth) + " outside 1.." +
                                std::to_string(kMaxDepth));
     if (in.color == nullptr) return invalidArgument("rasterize: no colour source");
+    if (!in.triangleDepths.empty() && in.triangleDepths.size() != in.triangles.size())
+        return invalidArgument("rasterize: " + std::to_string(in.triangleDepths.size()) + " triangle depths for " +
+                               std::to_string(in.triangles.size()) + " triangles");
+    for (uint8_t d : in.triangleDepths)
+        if (d < 1 || d > in.depth)
+            return invalidArgument("rasterize: triangle depth " + std::to_string(d) + " outside 1.." +
+                                   std::to_string(in.depth));
     if (!in.cornerUvs.empty() && in.cornerUvs.size() != in.triangles.size())
         return invalidArgument("rasterize: " + std::to_string(in.cornerUvs.size()) + " corner UV sets for " +
                                std::to_string(in.triangles.size()) + " triangles");
@@ -232,7 +314,8 @@ Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& o
     }
 
     // Records, in parallel; their order across threads does not matter (sorted below).
-    const TriangleRasterizer rasterizer(input, options);
+    const std::vector<uint64_t> nodes = nodeCells(input, valid);
+    const TriangleRasterizer rasterizer(input, options, nodes);
     tbb::enumerable_thread_specific<Scratch> scratch;
     std::atomic<uint64_t> done{0};
     tbb::parallel_for(tbb::blocked_range<size_t>(0, valid.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
@@ -267,7 +350,7 @@ Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& o
         double sum[4] = {0.0, 0.0, 0.0, 0.0};
         double touch[4] = {0.0, 0.0, 0.0, 0.0};
         uint8_t flags = 0;
-        for (; e < records.size() && records[e].morton == records[b].morton; ++e) {
+        for (; e < records.size() && records[e].key == records[b].key; ++e) {
             const Record& r = records[e];
             flags |= r.flags;
             for (int c = 0; c < 4; ++c) (r.area > 0.0 ? sum : touch)[c] += r.colour[c];
@@ -293,9 +376,7 @@ Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& o
         float value[4];
         for (int c = 0; c < 4; ++c) value[c] = float(area > 0.0 ? sum[c] / area : touch[c] / double(e - b));
         LeafSample leaf;
-        uint32_t i, j, k;
-        mortonDecode(records[b].morton, i, j, k);
-        leaf.cell = {input.depth, i, j, k};
+        leaf.cell = cellFromKey(records[b].key);
         encodeValue(input.layout, value, leaf.value.data());
         leaf.normalFlags = flags;
         leaves.push_back(leaf);
@@ -304,8 +385,10 @@ Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& o
     rep.cells = leaves.size();
     std::vector<Record>().swap(records);
 
-    Result<Octree> tree = buildOctree(input.layout, input.root, input.depth, std::move(leaves), options.limits);
-    if (tree.isOk() && report != nullptr) *report = rep;
+    OCTEX_ASSIGN_OR_RETURN(Octree tree,
+                           buildOctree(input.layout, input.root, input.depth, std::move(leaves), options.limits));
+    if (!nodes.empty()) holdValuesBesideLeaves(tree);
+    if (report != nullptr) *report = rep;
     return tree;
 }
 

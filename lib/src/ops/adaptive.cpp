@@ -417,7 +417,8 @@ Result<std::vector<Vec3>> surfaceCentroids(const BakeInput& input, const OctreeL
     }
     raster.layout = ChannelLayout{3, SampleType::F32, ColorSpace::Data, Role::Other, false};
     raster.root = input.root;
-    raster.depth = input.depth;
+    raster.triangleDepths = triangleDepths(input);
+    raster.depth = deepestDepth(input);
     const PositionSource source;
     raster.color = &source;
     RasterOptions options;

@@ -18,22 +18,33 @@ std::array<double, 2> uvOf(const BakePrimitive& p, uint32_t vertex) {
     return p.uvTransform.apply({uv[0], uv[1]});
 }
 
+// The edge of a texel of the triangle's map on its surface,
+// sqrt(area / (UV area · width · height)); 0 without a map or UV area.
+double triangleTexelSize(const BakeInput& input, const BakePrimitive& p, const std::array<uint32_t, 3>& t) {
+    const TextureMap* map = input.materials[size_t(p.material)].map;
+    if (!map || !p.uvs) return 0.0;
+    const double area = triangleArea(corner(*p.mesh, t[0]), corner(*p.mesh, t[1]), corner(*p.mesh, t[2]));
+    const auto a = uvOf(p, t[0]), b = uvOf(p, t[1]), c = uvOf(p, t[2]);
+    const double uvArea = 0.5 * std::abs((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]));
+    const double texels = uvArea * map->width * map->height;
+    if (!(area > 0.0) || !(texels > 0.0) || !std::isfinite(area / texels)) return 0.0;
+    return std::sqrt(area / texels);
+}
+
+// The tree's depth for these triangle depths (none: every triangle at `depth`).
+int deepestOf(int depth, const std::vector<uint8_t>& depths) {
+    return depths.empty() ? depth : std::max(depth, int(*std::max_element(depths.begin(), depths.end())));
+}
+
 }  // namespace
 
 double medianTexelSize(const BakeInput& input) {
     std::vector<std::pair<double, double>> sizeAndWeight;
-    for (const BakePrimitive& p : input.primitives) {
-        const TextureMap* map = input.materials[size_t(p.material)].map;
-        if (!map || !p.uvs) continue;
-        for (const auto& t : p.mesh->triangles) {
-            const double area = triangleArea(corner(*p.mesh, t[0]), corner(*p.mesh, t[1]), corner(*p.mesh, t[2]));
-            const auto a = uvOf(p, t[0]), b = uvOf(p, t[1]), c = uvOf(p, t[2]);
-            const double uvArea = 0.5 * std::abs((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]));
-            const double texels = uvArea * map->width * map->height;
-            if (!(area > 0.0) || !(texels > 0.0) || !std::isfinite(area / texels)) continue;
-            sizeAndWeight.emplace_back(std::sqrt(area / texels), area);
-        }
-    }
+    for (const BakePrimitive& p : input.primitives)
+        for (const auto& t : p.mesh->triangles)
+            if (const double size = triangleTexelSize(input, p, t); size > 0.0)
+                sizeAndWeight.emplace_back(size, triangleArea(corner(*p.mesh, t[0]), corner(*p.mesh, t[1]),
+                                                              corner(*p.mesh, t[2])));
     if (sizeAndWeight.empty()) return 0.0;
     std::sort(sizeAndWeight.begin(), sizeAndWeight.end());
     double total = 0.0;
@@ -46,20 +57,37 @@ double medianTexelSize(const BakeInput& input) {
     return sizeAndWeight.back().first;
 }
 
-double estimateLeaves(const BakeInput& input, const RootCube& root, int depth) {
-    double crossings = 0.0;  // Σ (|nx| + |ny| + |nz|) · area
+std::vector<uint8_t> triangleDepths(const BakeInput& input) {
+    if (input.localDepthLimit <= input.depth) return {};
+    std::vector<uint8_t> depths;
+    for (const BakePrimitive& p : input.primitives)
+        for (const auto& t : p.mesh->triangles) {
+            const double size = triangleTexelSize(input, p, t);
+            const int matched = size > 0.0 ? int(std::floor(std::log2(input.root.edge / size) + 0.5)) : input.depth;
+            depths.push_back(uint8_t(std::clamp(matched, input.depth, std::min(input.localDepthLimit, kMaxDepth))));
+        }
+    return depths;
+}
+
+int deepestDepth(const BakeInput& input) { return deepestOf(input.depth, triangleDepths(input)); }
+
+double estimateLeaves(const BakeInput& input) {
+    const std::vector<uint8_t> depths = triangleDepths(input);
+    double leaves = 0.0;
+    size_t index = 0;
     for (const BakePrimitive& p : input.primitives) {
-        if (!p.mesh) continue;
         for (const auto& t : p.mesh->triangles) {
             const Vec3d a = corner(*p.mesh, t[0]);
             const Vec3d n =
                 cross(sub(corner(*p.mesh, t[1]), a), sub(corner(*p.mesh, t[2]), a));  // 2 · area · unit normal
-            const double sum = std::abs(n[0]) + std::abs(n[1]) + std::abs(n[2]);
-            if (std::isfinite(sum)) crossings += 0.5 * sum;
+            // Σ (|nx| + |ny| + |nz|) · area / cell²
+            const double crossings = 0.5 * (std::abs(n[0]) + std::abs(n[1]) + std::abs(n[2]));
+            const double cell = input.root.cellEdge(depths.empty() ? input.depth : depths[index]);
+            ++index;
+            if (std::isfinite(crossings)) leaves += crossings / (cell * cell);
         }
     }
-    const double cell = root.cellEdge(depth);
-    return crossings / (cell * cell);
+    return leaves;
 }
 
 int depthMatchingTexels(double texelSize, double extent) {
@@ -114,7 +142,8 @@ Result<Octree> bakeUvMaps(const BakeInput& input, RasterReport* report,
     RasterInput raster;
     raster.layout = input.layout;
     raster.root = input.root;
-    raster.depth = input.depth;
+    raster.triangleDepths = triangleDepths(input);
+    raster.depth = deepestOf(input.depth, raster.triangleDepths);
     raster.triangles = std::move(flat.triangles);
     raster.cornerUvs = std::move(flat.cornerUvs);
     raster.surfaces = std::move(flat.surfaces);
