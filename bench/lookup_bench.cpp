@@ -2,9 +2,14 @@
 // same ~1M points in every row, in random order (shuffled) and in coherent order
 // (as a scanline renderer visits them: bench/surface_points.h):
 //  - octex look-ups from the .octr render file of WaterBottle's uv2oct
-//    --match-texels texture: smooth (the default filter), nearest, quartic; smooth
-//    also from the in-memory tree, and through sampleBatch (one thread: it visits
-//    the points along a Morton curve, the sort included in the time);
+//    --match-texels --one-depth texture (every leaf at one depth): smooth (the
+//    default filter), nearest, quartic; smooth also from the in-memory tree, and
+//    through sampleBatch (one thread: it visits the points along a Morton curve,
+//    the sort included in the time);
+//  - smooth and quartic from the .octr of uv2oct's default bake (local depths,
+//    parts by material: WaterBottle has one, so its texture space is the same),
+//    a tree of mixed depths with held values, which takes the general descent
+//    (the *_defaults rows);
 //  - OpenImageIO TextureSystem bilinear look-ups (no MIP mapping) at the same
 //    points' UVs on the same baseColor map, made tiled with maketx (make_texture);
 //  - a dense 3D RGB8 array trilinear at the texture's depth (the floor: memory
@@ -20,7 +25,7 @@
 //    sqrt(UV area / surface area), isotropic (dsdx = dtdy, dtdx = dsdy = 0);
 //  - uv2oct against maketx on that map (one iteration each, one thread, process
 //    CPU seconds: decoding the PNG, converting, writing the .tx file / the .oct
-//    to memory).
+//    to memory), with one depth and with uv2oct's defaults.
 // Counters: ns_per_lookup (in the thread's CPU time, as the machine may be shared)
 // for every look-up row; vs_oiio = octex / OpenImageIO ns per look-up in the same
 // order (issue 4's goals: coherent <= 1.0, random <= 1.5; for the filtered rows,
@@ -78,10 +83,11 @@ struct Setup {
     fs::path dir;      ///< a temporary folder for the .octr and .tx files
     octex::GltfScene scene;
     std::unique_ptr<octex::UvBakeJob> job;
-    std::optional<octex::Octree> tree;  ///< with mip values (for the .octr)
+    std::optional<octex::Octree> tree;  ///< one depth, with mip values (for the .octr)
     std::unique_ptr<octex::OctreeAccess> memory;
     std::unique_ptr<octex::OctrFile> octr;
-    fs::path tx;  ///< the baseColor map, tiled by maketx
+    std::unique_ptr<octex::OctrFile> defaultsOctr;  ///< uv2oct's default bake
+    fs::path tx;                                    ///< the baseColor map, tiled by maketx
     std::string mapPath;
     octex::bench::SurfacePoints random, coherent;
 
@@ -93,6 +99,31 @@ struct Setup {
         }
     }
 };
+
+/// How uv2oct bakes: its defaults, or one depth (--one-depth).
+octex::UvBakePlan uv2octPlan(bool defaults) {
+    octex::UvBakePlan plan;
+    plan.parts = octex::PartGrouping::Material;
+    plan.localDepths = defaults;
+    return plan;
+}
+
+/// Writes `tree` (given mip values) as `path` and opens it; an error message, or "".
+std::string writeAndOpen(octex::Octree tree, const fs::path& path, std::unique_ptr<octex::OctrFile>& opened) {
+    octex::computeMipValues(tree);
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    if (!f) return "cannot write " + path.string();
+    octex::FileOutputStream out(f, path.string());
+    const octex::Status written = octex::writeOctr(out, tree, "{}");
+    const octex::Status flushed = out.flush();
+    std::fclose(f);
+    if (!written) return written.message();
+    if (!flushed) return flushed.message();
+    auto octr = octex::OctrFile::open(path.string());
+    if (!octr) return octr.status().message();
+    opened = std::move(octr).value();
+    return "";
+}
 
 void build(Setup& s) {
     if (!fs::exists(modelPath())) {
@@ -108,7 +139,8 @@ void build(Setup& s) {
     auto scene = octex::loadGltfScene(modelPath());
     if (!scene) return void(s.skip = scene.status().message());
     s.scene = std::move(scene).value();
-    auto job = octex::prepareUvBake(s.scene, octex::GltfMapRole::BaseColor, 0);
+    octex::GltfScene defaultsScene = s.scene;
+    auto job = octex::prepareUvBake(s.scene, octex::GltfMapRole::BaseColor, 0, uv2octPlan(false));
     if (!job) return void(s.skip = job.status().message());
     s.job = std::move(job).value();
     auto tree = octex::bakeUvMaps(s.job->input);
@@ -116,21 +148,16 @@ void build(Setup& s) {
     s.tree.emplace(std::move(tree).value());
     octex::computeMipValues(*s.tree);
     s.memory = std::make_unique<octex::OctreeAccess>(*s.tree);
-
-    const fs::path octrPath = s.dir / "WaterBottle.octr";
-    {
-        std::FILE* f = std::fopen(octrPath.c_str(), "wb");
-        if (!f) return void(s.skip = "cannot write " + octrPath.string());
-        octex::FileOutputStream out(f, octrPath.string());
-        const octex::Status written = octex::writeOctr(out, *s.tree, "{}");
-        const octex::Status flushed = out.flush();
-        std::fclose(f);
-        if (!written) return void(s.skip = written.message());
-        if (!flushed) return void(s.skip = flushed.message());
-    }
-    auto octr = octex::OctrFile::open(octrPath.string());
-    if (!octr) return void(s.skip = octr.status().message());
-    s.octr = std::move(octr).value();
+    if (std::string e = writeAndOpen(*s.tree, s.dir / "WaterBottle.octr", s.octr); !e.empty()) return void(s.skip = e);
+    auto defaultsJob = octex::prepareUvBake(defaultsScene, octex::GltfMapRole::BaseColor, 0, uv2octPlan(true));
+    if (!defaultsJob) return void(s.skip = defaultsJob.status().message());
+    if (defaultsScene.bounds.min != s.scene.bounds.min || defaultsScene.bounds.max != s.scene.bounds.max)
+        return void(s.skip = "WaterBottle's parts moved: the two bakes' texture spaces differ");
+    auto defaultsTree = octex::bakeUvMaps((*defaultsJob)->input);
+    if (!defaultsTree) return void(s.skip = defaultsTree.status().message());
+    if (std::string e = writeAndOpen(std::move(defaultsTree).value(), s.dir / "defaults.octr", s.defaultsOctr);
+        !e.empty())
+        return void(s.skip = e);
 
     const octex::GltfTextureRef* ref = nullptr;
     for (const octex::GltfMaterial& m : s.scene.materials)
@@ -242,27 +269,32 @@ void oiioBilinear(benchmark::State& state, bool coherent) {
     OIIO::TextureSystem::destroy(ts);
 }
 
-void octexLookups(benchmark::State& state, octex::Filter filter, bool coherent, bool fromOctr) {
+/// Which texture a look-up row reads.
+enum class Source { Octr, Memory, DefaultsOctr };
+
+void octexLookups(benchmark::State& state, octex::Filter filter, bool coherent, Source source) {
     const Setup& s = setup();
     if (!s.skip.empty()) return state.SkipWithError(s.skip.c_str());
-    const octex::TextureAccess& access = fromOctr ? static_cast<const octex::TextureAccess&>(*s.octr) : *s.memory;
+    const octex::TextureAccess& access = source == Source::Memory ? static_cast<const octex::TextureAccess&>(*s.memory)
+                                         : source == Source::DefaultsOctr ? *s.defaultsOctr
+                                                                          : *s.octr;
     const auto& pts = pointsIn(s, coherent);
     octex::Status status;
     octex::SamplerStats stats;
-    timeLookups(state, std::string(octex::toString(filter)) + (fromOctr ? "" : "-memory") + "/" + orderName(coherent),
-                pts.size(), [&] {
-                    octex::Sampler sampler(access);
-                    int64_t none = 0;
-                    float rgb[4];
-                    for (const auto& p : pts.xyz) {
-                        const octex::Status st = sampler.sample(p, filter, rgb);
-                        if (!st) status = st;
-                        none += std::isnan(rgb[0]);
-                        benchmark::DoNotOptimize(rgb);
-                    }
-                    stats = sampler.stats();
-                    return none;
-                });
+    const char* suffix = source == Source::Memory ? "-memory" : source == Source::DefaultsOctr ? "-defaults" : "";
+    timeLookups(state, std::string(octex::toString(filter)) + suffix + "/" + orderName(coherent), pts.size(), [&] {
+        octex::Sampler sampler(access);
+        int64_t none = 0;
+        float rgb[4];
+        for (const auto& p : pts.xyz) {
+            const octex::Status st = sampler.sample(p, filter, rgb);
+            if (!st) status = st;
+            none += std::isnan(rgb[0]);
+            benchmark::DoNotOptimize(rgb);
+        }
+        stats = sampler.stats();
+        return none;
+    });
     if (!status) return state.SkipWithError(status.message().c_str());
     const auto oiio = measured().find(std::string("oiio/") + orderName(coherent));
     if (oiio != measured().end()) state.counters["vs_oiio"] = state.counters["ns_per_lookup"] / oiio->second;
@@ -509,7 +541,7 @@ void convertMaketx(benchmark::State& state) {
     state.counters["seconds"] = measured()["maketx"];
 }
 
-void convertUv2oct(benchmark::State& state) {
+void convertUv2oct(benchmark::State& state, bool defaults) {
     const Setup& s = setup();
     if (!s.skip.empty()) return state.SkipWithError(s.skip.c_str());
     tbb::global_control oneThread(tbb::global_control::max_allowed_parallelism, 1);
@@ -517,7 +549,7 @@ void convertUv2oct(benchmark::State& state) {
     for (auto _ : state) {
         octex::GltfScene scene = s.scene;  // prepareUvBake may move parts: a copy each time, not timed
         const double t0 = cpuSeconds(CLOCK_PROCESS_CPUTIME_ID);
-        auto job = octex::prepareUvBake(scene, octex::GltfMapRole::BaseColor, 0);
+        auto job = octex::prepareUvBake(scene, octex::GltfMapRole::BaseColor, 0, uv2octPlan(defaults));
         if (!job) return state.SkipWithError(job.status().message().c_str());
         auto tree = octex::bakeUvMaps((*job)->input);
         if (!tree) return state.SkipWithError(tree.status().message().c_str());
@@ -538,19 +570,26 @@ const bool registered = [] {
         return benchmark::RegisterBenchmark(("lookup/" + name).c_str(), fn)->Unit(benchmark::kMillisecond);
     };
     reg("convert/maketx", convertMaketx)->Iterations(1);
-    reg("convert/uv2oct", convertUv2oct)->Iterations(1);
+    reg("convert/uv2oct", [](benchmark::State& st) { convertUv2oct(st, false); })->Iterations(1);
+    reg("convert/uv2oct_defaults", [](benchmark::State& st) { convertUv2oct(st, true); })->Iterations(1);
     for (const bool coherent : {false, true}) {
         const std::string order = orderName(coherent);
         reg("oiio_bilinear/" + order, [coherent](benchmark::State& st) { oiioBilinear(st, coherent); });
         reg("octex_smooth_octr/" + order,
-            [coherent](benchmark::State& st) { octexLookups(st, octex::Filter::Smooth, coherent, true); });
+            [coherent](benchmark::State& st) { octexLookups(st, octex::Filter::Smooth, coherent, Source::Octr); });
+        reg("octex_smooth_octr_defaults/" + order, [coherent](benchmark::State& st) {
+            octexLookups(st, octex::Filter::Smooth, coherent, Source::DefaultsOctr);
+        });
         reg("octex_smooth_octr_batch/" + order, [coherent](benchmark::State& st) { octexBatch(st, coherent); });
         reg("octex_smooth_memory/" + order,
-            [coherent](benchmark::State& st) { octexLookups(st, octex::Filter::Smooth, coherent, false); });
+            [coherent](benchmark::State& st) { octexLookups(st, octex::Filter::Smooth, coherent, Source::Memory); });
         reg("octex_nearest_octr/" + order,
-            [coherent](benchmark::State& st) { octexLookups(st, octex::Filter::Nearest, coherent, true); });
+            [coherent](benchmark::State& st) { octexLookups(st, octex::Filter::Nearest, coherent, Source::Octr); });
         reg("octex_quartic_octr/" + order,
-            [coherent](benchmark::State& st) { octexLookups(st, octex::Filter::Quartic, coherent, true); });
+            [coherent](benchmark::State& st) { octexLookups(st, octex::Filter::Quartic, coherent, Source::Octr); });
+        reg("octex_quartic_octr_defaults/" + order, [coherent](benchmark::State& st) {
+            octexLookups(st, octex::Filter::Quartic, coherent, Source::DefaultsOctr);
+        });
         reg("dense_trilinear/" + order, [coherent](benchmark::State& st) { denseTrilinear(st, coherent); });
     }
     for (const bool coherent : {false, true}) {

@@ -175,6 +175,12 @@ int main(int argc, char** argv) {
                      " of maps (about " + megabytes(budget.estimatedBytes) +
                      " now; --depth or --max-ratio-2d 0 to go deeper)");
         job->input.conflictTolerance = tolerance;
+        if (fit && octex::deepestDepth(job->input) != job->input.depth)
+            return octex::Status(octex::Errc::Usage,
+                                 model + ": --fit needs leaves of one depth, and its texels ask for depths " +
+                                     std::to_string(job->input.depth) + ".." +
+                                     std::to_string(octex::deepestDepth(job->input)) +
+                                     " (local depths): add --one-depth or --depth N");
         // Opened once the model's files are known, before the work: an output
         // that would replace one of them is refused at once.
         OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, true));
@@ -191,11 +197,6 @@ int main(int argc, char** argv) {
             ctx.warn(model + ": skipped " + std::to_string(raster.skippedDegenerate) + " degenerate and " +
                      std::to_string(raster.skippedNonFinite) + " non-finite triangles");
         octex::FitReport fitted;
-        const octex::OctreeStats baked = tree.stats();
-        if (fit && baked.leavesPerDepth[size_t(tree.maxDepth())] != baked.leaves)
-            return octex::invalidArgument(model + ": --fit needs leaves of one depth, and local depths put them at " +
-                                          std::to_string(job->input.depth) + ".." + std::to_string(tree.maxDepth()) +
-                                          ": add --one-depth or --depth N");
         if (fit) {
             OCTEX_ASSIGN_OR_RETURN(tree, octex::fitUvMaps(tree, job->input, {}, &fitted));
         }

@@ -259,10 +259,15 @@ import json, sys
 r = json.load(open(sys.argv[1]))
 assert r["leaves"] > 0 and r["triangles"] > 0, r
 if sys.argv[3] == "--match-texels":
-    b = r["budget"]  # the matched depth, unless the size budget capped it (BoxTextured: 8 -> 7)
-    assert b["wanted_depth"] == r["matched_depth"], r
-    assert r["depth"] == (b["chosen_depth"] if b["capped"] else r["matched_depth"]), r
+    # Local depths from the matched (median) depth up, unless the size budget
+    # capped them (BoxTextured: 8 -> 7); the tree's depth is the deepest taken.
+    b = r["budget"]
+    assert b["wanted_depth"] >= r["matched_depth"], r
+    assert r["depth"] == b["chosen_depth"] and r["base_depth"] == b["base_depth"] <= r["depth"], r
+    assert b["capped"] or r["base_depth"] == r["matched_depth"], r
     assert not b["capped"] or b["estimated_bytes"] <= 2.0 * b["map_bytes"], b
+    levels = [l["leaves"] for l in r["levels"]]
+    assert sum(levels[:r["base_depth"]]) == 0 and levels[r["depth"]] > 0, levels
 print(f"{sys.argv[2]:24s} {sys.argv[3]:15s} depth {r['depth']:2d} leaves {r['leaves']:9d} "
       f"bytes {r['bytes']:10d} seconds {r['seconds']:.2f}")
 PY

@@ -80,7 +80,8 @@ std::vector<LeafAt> leavesOf(const Octree& tree) {
 
 TEST(LocalDepths, EachTriangleAtItsDepthTheFinerWhereTheyShareACell) {
     const FunctionColorSource colour([](const SurfaceSample& s, float* rgba) { linearColour(s.position, rgba); });
-    const RasterInput in = twoDepthPlane(colour);
+    RasterInput in = twoDepthPlane(colour);
+    in.surfaces.assign(in.triangles.size(), 0);
     RasterReport report;
     Result<Octree> tree = rasterizeSurface(in, {}, &report);
     ASSERT_TRUE(tree) << tree.status().message();
@@ -101,6 +102,9 @@ TEST(LocalDepths, EachTriangleAtItsDepthTheFinerWhereTheyShareACell) {
     }
     EXPECT_GT(coarse, 0u);
     EXPECT_GT(fine, 0u);
+    // The report's area is in cells of the tree's depth, whatever depth each part was baked at.
+    ASSERT_EQ(report.surfaceArea.size(), 1u);
+    EXPECT_NEAR(report.surfaceArea[0], 0.75 * 0.75 * 128.0 * 128.0, 1e-6);
     // The surface's area is all in the leaves once: a constant colour makes every leaf that colour.
     const FunctionColorSource grey([](const SurfaceSample&, float* rgba) { rgba[0] = rgba[1] = rgba[2] = 0.25f; });
     const RasterInput flat = twoDepthPlane(grey);

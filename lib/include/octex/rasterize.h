@@ -128,6 +128,7 @@ struct RasterReport {
     /// the other way (the cell's normal flags hold both directions of an
     /// axis) or with another surface whose colour there differs by more than
     /// RasterOptions::conflictTolerance: where one cell must show two colours.
+    /// In units of a cell face at input.depth (cell edge², whatever the depth of the cells).
     std::vector<double> surfaceArea, conflictArea;
 };
 

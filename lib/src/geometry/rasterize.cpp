@@ -357,12 +357,14 @@ Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& o
             area += r.area;
         }
         if (surfaceCount > 0) {
+            // Areas are in cell units of the record's depth: the report's are in cells of input.depth.
+            const double toReport = std::ldexp(1.0, 2 * (input.depth - cellFromKey(records[b].key).depth));
             cellSurfaces.clear();
             for (size_t r = b; r < e; ++r) {
                 const Record& rec = records[r];
                 if (!(rec.area > 0.0)) continue;
                 const uint32_t surface = input.surfaces[rec.triangle];
-                rep.surfaceArea[surface] += rec.area;
+                rep.surfaceArea[surface] += rec.area * toReport;
                 auto it = std::find_if(cellSurfaces.begin(), cellSurfaces.end(),
                                        [&](const CellSurface& cs) { return cs.surface == surface; });
                 if (it == cellSurfaces.end())
@@ -371,7 +373,7 @@ Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& o
                 for (int c = 0; c < 4; ++c) it->colour[c] += rec.colour[c];
             }
             if (cellConflicts(cellSurfaces, flags, input.layout, options.conflictTolerance))
-                for (const CellSurface& cs : cellSurfaces) rep.conflictArea[cs.surface] += cs.area;
+                for (const CellSurface& cs : cellSurfaces) rep.conflictArea[cs.surface] += cs.area * toReport;
         }
         float value[4];
         for (int c = 0; c < 4; ++c) value[c] = float(area > 0.0 ? sum[c] / area : touch[c] / double(e - b));
