@@ -143,8 +143,8 @@ int main(int argc, char** argv) {
     app.add_flag("--fit,!--no-fit", fit,
                  "fit the leaf values so the smooth look-up reproduces the map over the surface (least squares, "
                  "a sharper texture at the same leaves: +2.5 to +5.4 dB on the charts) instead of each cell's "
-                 "average; off by default, since it loses on some models (FlightHelmet -0.3, WaterBottle -1.8, "
-                 "SheenCloth -2.6 dB; DESIGN.md section 7) and costs up to 14x the time");
+                 "average; off by default, since it loses on some models (WaterBottle -1.8, SheenCloth -2.6 dB; "
+                 "DESIGN.md section 7) and costs up to 14x the time; one-depth bakes only (--one-depth or --depth)");
 
     bool allowOutsidePaths = false;
     app.add_flag("--allow-outside-paths", allowOutsidePaths,
