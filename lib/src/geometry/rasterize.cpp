@@ -41,6 +41,30 @@ int triangleDepth(const RasterInput& in, uint32_t t) {
     return in.triangleDepths.empty() ? in.depth : int(in.triangleDepths[t]);
 }
 
+// Triangle t's corners in cell units of `depth` (RootCube::cellUnits), where
+// cell (i, j, k) is the box [i, i+1] × [j, j+1] × [k, k+1] exactly.
+RasterTriangle inCellUnits(const RasterInput& in, uint32_t t, int depth) {
+    RasterTriangle tri;
+    for (int v = 0; v < 3; ++v)
+        for (int a = 0; a < 3; ++a) tri[v][a] = in.root.cellUnits(in.triangles[t][v][a], a, depth);
+    return tri;
+}
+
+// The cells of `depth` that may hold part of `tri` (in its cell units): its
+// bounding box, clamped to the cube; false when that is empty. Cells are
+// half-open: a triangle reaching up to a boundary has no area above it.
+bool candidateCells(const RasterTriangle& tri, int depth, int64_t lo[3], int64_t hi[3]) {
+    const int64_t cells = int64_t(1) << depth;
+    for (int a = 0; a < 3; ++a) {
+        const double mn = std::min({tri[0][a], tri[1][a], tri[2][a]});
+        const double mx = std::max({tri[0][a], tri[1][a], tri[2][a]});
+        lo[a] = std::max<int64_t>(int64_t(std::floor(std::clamp(mn, -2.0, double(cells) + 2.0))), 0);
+        hi[a] = std::min<int64_t>(int64_t(std::floor(std::clamp(mx, -2.0, double(cells) + 2.0))), cells - 1);
+        if (lo[a] > hi[a]) return false;
+    }
+    return true;
+}
+
 // The cells that must be nodes: every cell shallower than a triangle's depth
 // that the triangle overlaps (triangleBoxOverlap: at least every cell it has
 // a part in), down to the shallowest triangle depth (no triangle starts above
@@ -58,20 +82,9 @@ std::vector<uint64_t> nodeCells(const RasterInput& in, const std::vector<uint32_
             const uint32_t t = valid[v];
             const int depth = triangleDepth(in, t) - 1;
             if (depth < shallowest) continue;
-            RasterTriangle tri;
-            for (int c = 0; c < 3; ++c)
-                for (int a = 0; a < 3; ++a) tri[c][a] = in.root.cellUnits(in.triangles[t][c][a], a, depth);
-            const int64_t cells = int64_t(1) << depth;
+            const RasterTriangle tri = inCellUnits(in, t, depth);
             int64_t lo[3], hi[3];
-            bool inside = true;
-            for (int a = 0; a < 3; ++a) {
-                const double mn = std::min({tri[0][a], tri[1][a], tri[2][a]});
-                const double mx = std::max({tri[0][a], tri[1][a], tri[2][a]});
-                lo[a] = std::max<int64_t>(int64_t(std::floor(std::clamp(mn, -2.0, double(cells) + 2.0))), 0);
-                hi[a] = std::min<int64_t>(int64_t(std::floor(std::clamp(mx, -2.0, double(cells) + 2.0))), cells - 1);
-                inside = inside && lo[a] <= hi[a];
-            }
-            if (!inside) continue;
+            if (!candidateCells(tri, depth, lo, hi)) continue;
             for (int64_t k = lo[2]; k <= hi[2]; ++k)
                 for (int64_t j = lo[1]; j <= hi[1]; ++j)
                     for (int64_t i = lo[0]; i <= hi[0]; ++i) {
@@ -97,8 +110,7 @@ public:
     TriangleRasterizer(const RasterInput& in, const RasterOptions& opt, const std::vector<uint64_t>& nodeCells)
         : m_in(in), m_opt(opt), m_nodeCells(nodeCells) {}
 
-    // Works in cell units (RootCube::cellUnits), where cell (i, j, k) is the box
-    // [i, i+1] × [j, j+1] × [k, k+1] exactly, so that which cell holds a part of
+    // Works in cell units (inCellUnits), so that which cell holds a part of
     // the surface agrees with Octree::locate bit for bit. A cell at the
     // triangle's depth that is a node is split into its children, down to
     // cells that are not.
@@ -106,17 +118,9 @@ public:
         const RasterTriangle& world = m_in.triangles[t];
         const uint8_t flags = normalFlagFor(cross(sub(world[1], world[0]), sub(world[2], world[0])));
         const int depth = triangleDepth(m_in, t);
-        const RasterTriangle tri = inCellUnits(t, depth);
-        const int64_t cells = int64_t(1) << depth;
+        const RasterTriangle tri = inCellUnits(m_in, t, depth);
         int64_t lo[3], hi[3];
-        for (int a = 0; a < 3; ++a) {
-            const double mn = std::min({tri[0][a], tri[1][a], tri[2][a]});
-            const double mx = std::max({tri[0][a], tri[1][a], tri[2][a]});
-            // Cells are half-open: a triangle reaching up to a boundary has no area above it.
-            lo[a] = std::max<int64_t>(int64_t(std::floor(std::clamp(mn, -2.0, double(cells) + 2.0))), 0);
-            hi[a] = std::min<int64_t>(int64_t(std::floor(std::clamp(mx, -2.0, double(cells) + 2.0))), cells - 1);
-            if (lo[a] > hi[a]) return;
-        }
+        if (!candidateCells(tri, depth, lo, hi)) return;
         for (int64_t k = lo[2]; k <= hi[2]; ++k)
             for (int64_t j = lo[1]; j <= hi[1]; ++j)
                 for (int64_t i = lo[0]; i <= hi[0]; ++i)
@@ -124,13 +128,6 @@ public:
     }
 
 private:
-    RasterTriangle inCellUnits(uint32_t t, int depth) const {
-        RasterTriangle tri;
-        for (int v = 0; v < 3; ++v)
-            for (int a = 0; a < 3; ++a) tri[v][a] = m_in.root.cellUnits(m_in.triangles[t][v][a], a, depth);
-        return tri;
-    }
-
     // The triangle (`tri` in cell units of cell's depth) in one cell: a record,
     // or, where the cell is a node, the same for each of its children.
     void visit(uint32_t t, uint8_t flags, const RasterTriangle& tri, const CellCoord& cell, Scratch& s) const {
@@ -141,7 +138,7 @@ private:
         if (!cellOwnsPart(part, bmax)) return;
         const uint64_t key = cellKey(cell);
         if (std::binary_search(m_nodeCells.begin(), m_nodeCells.end(), key)) {
-            const RasterTriangle finer = inCellUnits(t, cell.depth + 1);
+            const RasterTriangle finer = inCellUnits(m_in, t, cell.depth + 1);
             for (int c = 0; c < 8; ++c) visit(t, flags, finer, cell.child(c), s);
             return;
         }
