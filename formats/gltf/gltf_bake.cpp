@@ -70,13 +70,12 @@ double largestExtent(const Aabb& box) {
 
 // The bounds of the scene's positions once moved by `parts` (in double: an
 // estimate of what applyParts gives, for choosing the depth and the gap).
-Aabb laidOutBounds(const GltfScene& scene, const TextureParts& parts) {
-    std::map<std::string, std::array<double, 3>> translation;
-    for (const TexturePart& p : parts.parts) translation[p.name] = p.translation;
-    const std::vector<std::string> names = partNames(scene, parts.by);
+Result<Aabb> laidOutBounds(const GltfScene& scene, const TextureParts& parts) {
+    using Translations = std::vector<std::array<double, 3>>;
+    OCTEX_ASSIGN_OR_RETURN(const Translations translations, primitiveTranslations(scene, parts));
     Aabb box;
-    for (size_t n = 0; n < names.size(); ++n) {
-        const std::array<double, 3>& t = translation[names[n]];
+    for (size_t n = 0; n < translations.size(); ++n) {
+        const std::array<double, 3>& t = translations[n];
         for (const auto& v : scene.primitives[n].mesh.positions) box.extend({v[0] + t[0], v[1] + t[1], v[2] + t[2]});
     }
     return box;
@@ -227,7 +226,7 @@ Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, GltfMapRole r
         double gap = partGap(scene.bounds, chosen);
         for (int round = 0; round < 8; ++round) {
             job->parts = planParts(scene, parts, gap, kPartGapCells);
-            const Aabb laid = laidOutBounds(scene, job->parts);
+            OCTEX_ASSIGN_OR_RETURN(const Aabb laid, laidOutBounds(scene, job->parts));
             chosen = chosenDepth(laid);
             const double needed = partGap(laid, chosen);
             if (needed <= gap) break;

@@ -82,13 +82,15 @@ TextureParts planParts(const GltfScene& scene, PartGrouping by, double gap, int 
     return out;
 }
 
-Status applyParts(GltfScene& scene, const TextureParts& parts) {
-    if (parts.by == PartGrouping::None) return Status::ok();
+Result<std::vector<std::array<double, 3>>> primitiveTranslations(const GltfScene& scene, const TextureParts& parts) {
+    std::vector<std::array<double, 3>> out(scene.primitives.size(), std::array<double, 3>{0.0, 0.0, 0.0});
+    if (parts.by == PartGrouping::None) return out;
     std::map<std::string, std::array<double, 3>> translation;
     for (const TexturePart& p : parts.parts) translation[p.name] = p.translation;
     const std::vector<std::string> names = partNames(scene, parts.by);
-    for (size_t n = 0; n < names.size(); ++n)
-        if (!translation.count(names[n])) {
+    for (size_t n = 0; n < names.size(); ++n) {
+        const auto found = translation.find(names[n]);
+        if (found == translation.end()) {
             std::string known;
             for (size_t p = 0; p < parts.parts.size() && p < 8; ++p)
                 known += (p ? ", '" : "'") + parts.parts[p].name + "'";
@@ -97,14 +99,23 @@ Status applyParts(GltfScene& scene, const TextureParts& parts) {
                                "' is not one of the texture's parts (" + known +
                                "): the texture was made for another model, or its parts were renamed");
         }
+        out[n] = found->second;
+    }
+    return out;
+}
+
+Status applyParts(GltfScene& scene, const TextureParts& parts) {
+    if (parts.by == PartGrouping::None) return Status::ok();
+    using Translations = std::vector<std::array<double, 3>>;
+    OCTEX_ASSIGN_OR_RETURN(const Translations translations, primitiveTranslations(scene, parts));
     Aabb bounds;
-    for (size_t n = 0; n < names.size(); ++n) {
+    for (size_t n = 0; n < translations.size(); ++n) {
         GltfPrimitive& p = scene.primitives[n];
         if (p.posedPositions.empty()) {
             p.posedPositions = p.mesh.positions;
             p.posedNormals = p.mesh.normals;
         }
-        const std::array<double, 3>& t = translation.at(names[n]);
+        const std::array<double, 3>& t = translations[n];
         for (auto& v : p.mesh.positions) {
             for (size_t a = 0; a < 3; ++a) v[a] = float(double(v[a]) + t[a]);
             bounds.extend({v[0], v[1], v[2]});

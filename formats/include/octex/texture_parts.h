@@ -56,6 +56,11 @@ std::vector<std::string> partNames(const GltfScene& scene, PartGrouping by);
 /// (layoutParts, parts.h). None gives no parts.
 TextureParts planParts(const GltfScene& scene, PartGrouping by, double gap, int gapCells);
 
+/// The translation of each primitive of `scene` into the texture space of
+/// `parts`, in primitive order (zeros for no parts). InvalidData naming the
+/// part when a primitive's part is not in `parts` (as applyParts()).
+Result<std::vector<std::array<double, 3>>> primitiveTranslations(const GltfScene& scene, const TextureParts& parts);
+
 /// Moves every primitive of `scene` into the texture space of `parts`: its
 /// positions plus its part's translation (computed in double, stored as the
 /// float positions are), and `bounds` with them. A scene that was not posed
