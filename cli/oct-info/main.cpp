@@ -9,7 +9,6 @@
 #include <cinttypes>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <map>
 #include <memory>
 #include <optional>
@@ -107,11 +106,6 @@ octex::Result<std::vector<uint8_t>> readHead(octex::InputStream& in, size_t n) {
     OCTEX_ASSIGN_OR_RETURN(const size_t got, octex::readUpTo(in, bytes.data(), n));
     bytes.resize(got);
     return bytes;
-}
-
-bool isRenderMagic(const std::vector<uint8_t>& b) {
-    static const uint8_t kMagic[8] = {0x89, 'O', 'C', 'T', 'R', '\r', '\n', 0x1A};
-    return b.size() >= 8 && std::memcmp(b.data(), kMagic, 8) == 0;
 }
 
 Report layoutReport(const octex::ChannelLayout& l) {
@@ -318,7 +312,7 @@ int main(int argc, char** argv) {
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(input));
         OCTEX_ASSIGN_OR_RETURN(std::vector<uint8_t> head, readHead(*in, 8));
-        if (isRenderMagic(head)) {
+        if (octex::textureFormatOfMagic(head.data(), head.size()) == octex::TextureFormat::Octr) {
             if (!model.empty()) return octex::cli::usageError("--compare-2d reads .oct files; unpack the .octr first");
             // oct-info reads every tile anyway: the whole file, from the stream already open.
             octex::PrefixedInputStream whole(std::move(head), *in);

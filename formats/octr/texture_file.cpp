@@ -43,10 +43,6 @@ private:
     OctreeAccess m_access;  // after m_file, whose tree it walks
 };
 
-bool hasMagic(const uint8_t* bytes, size_t size, const uint8_t (&magic)[8]) {
-    return size >= 8 && std::memcmp(bytes, magic, 8) == 0;
-}
-
 /// A .oct read from `in` (from its start), its errors named by the file (a read error already names it).
 Result<std::unique_ptr<TextureFile>> readOctTexture(InputStream& in, const std::string& name,
                                                     const TextureOpenOptions& options) {
@@ -63,16 +59,24 @@ Result<std::unique_ptr<TextureFile>> readOctTexture(InputStream& in, const std::
 
 }  // namespace
 
+std::optional<TextureFormat> textureFormatOfMagic(const uint8_t* bytes, size_t size) {
+    if (size < 8) return std::nullopt;
+    if (std::memcmp(bytes, container::kOctrMagic, 8) == 0) return TextureFormat::Octr;
+    if (std::memcmp(bytes, container::kOctMagic, 8) == 0) return TextureFormat::Oct;
+    return std::nullopt;
+}
+
 Result<std::unique_ptr<TextureFile>> readTextureStream(InputStream& in, const TextureOpenOptions& options) {
     // Its magic number first, refused at once when it is neither format.
     uint8_t magic[8];
     OCTEX_ASSIGN_OR_RETURN(const size_t got, readUpTo(in, magic, sizeof magic));
     PrefixedInputStream stream(std::vector<uint8_t>(magic, magic + got), in);
-    if (hasMagic(magic, got, container::kOctrMagic)) {
+    const std::optional<TextureFormat> format = textureFormatOfMagic(magic, got);
+    if (format == TextureFormat::Octr) {
         OCTEX_ASSIGN_OR_RETURN(std::unique_ptr<OctrFile> f, OctrFile::read(stream, options.octr));
         return std::unique_ptr<TextureFile>(std::move(f));
     }
-    if (!hasMagic(magic, got, container::kOctMagic))
+    if (format != TextureFormat::Oct)
         return invalidData(in.name() + ": neither an .oct nor an .octr file (bad magic number)");
     return readOctTexture(stream, in.name(), options);
 }
@@ -83,7 +87,7 @@ Result<std::unique_ptr<TextureFile>> openTextureFile(std::unique_ptr<InputFile> 
     uint8_t magic[8];
     const auto got = file->readAt(0, magic, sizeof magic);
     if (!got) return ioError(file->name() + ": read failed: " + got.status().message());
-    if (hasMagic(magic, *got, container::kOctrMagic)) {
+    if (textureFormatOfMagic(magic, *got) == TextureFormat::Octr) {
         OCTEX_ASSIGN_OR_RETURN(std::unique_ptr<OctrFile> f, OctrFile::open(std::move(file), options.octr));
         return std::unique_ptr<TextureFile>(std::move(f));
     }

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "octex/input_file.h"
@@ -59,6 +60,10 @@ Result<std::unique_ptr<TextureFile>> openTextureFile(const std::string& path, co
 /// when it is a .octr read by tiles.
 Result<std::unique_ptr<TextureFile>> openTextureFile(std::unique_ptr<InputFile> file,
                                                      const TextureOpenOptions& options = {});
+
+/// The format whose magic number the first `size` bytes of a file start
+/// with; nothing when they start with neither (or are fewer than 8).
+std::optional<TextureFormat> textureFormatOfMagic(const uint8_t* bytes, size_t size);
 
 /// Reads a texture from a stream (stdin, a pipe), which cannot seek, named by
 /// in.name(): InvalidData right after its first 8 bytes when they are neither
