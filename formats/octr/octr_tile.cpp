@@ -4,6 +4,7 @@
 #include <xxhash.h>
 #include <zstd.h>
 
+#include <algorithm>
 #include <cstring>
 #include <string>
 
@@ -288,6 +289,15 @@ Status buildTile(const TileShape& s, DecodedTile& t) {
     blk.bytesPerValue = bpv;
     blk.rootDepth = rootDepth;
     blk.linkDepth = s.top ? s.tileDepth - 1 : -1;
+    // The shallowest leaf or held value (a tile below tile 0 holds its root's
+    // whole subtree); tile 0 knows nothing of its linked tiles' roots.
+    int colourDepth = kMaxDepth + 1;
+    for (size_t level = t.info.nodesPerLevel.size(); level-- > 0;) {
+        if (t.info.leavesPerLevel[level] > 0) colourDepth = rootDepth + int(level) + 1;
+        if (t.info.heldPerLevel[level] > 0) colourDepth = rootDepth + int(level);
+    }
+    if (s.top && s.links > 0) colourDepth = std::min(colourDepth, s.tileDepth);
+    blk.colourDepth = colourDepth;
     return Status::ok();
 }
 

@@ -219,6 +219,40 @@ TEST(LookupReference, LibraryEqualsTheReferenceDescent) {
     }
 }
 
+TEST(LookupReference, HeldValuesShallowerThanEveryLeafAreFound) {
+    // The look-up skips looking for held values above the shallowest depth
+    // holding colour (NodeBlock::colourDepth): held values on nodes far above
+    // every leaf, beside empty space, must still be found.
+    std::mt19937 rng(11);
+    Model m(f32(3), RootCube{{0.0, 0.0, 0.0}, 1.0}, 7);
+    fillDepth(
+        m, 6, [](const Point& u) { return std::hypot(u[0] - 0.7, u[1] - 0.7, u[2] - 0.7) < 0.06; },
+        [&](const CellCoord&, const Point&) { return randomColor(rng); });
+    const CellCoord leaf = sortedLeaves(m).front();
+    m.setHeld(leaf.ancestor(2), {0.9, 0.1, 0.2, 1.0});
+    m.setHeld(leaf.ancestor(4), {0.2, 0.8, 0.3, 1.0});
+    const Octree tree = buildTree(m);
+    const OctreeAccess access(tree);
+    for (Filter f : {Filter::Smooth, Filter::Quartic}) {
+        SCOPED_TRACE(toString(f));
+        Sampler sampler(access);
+        int coloured = 0;
+        for (int s = 0; s < 3000; ++s) {
+            const Point p = randomIn(rng, m.root(), 0.0, 1.0);
+            const ref::Lookup want = m.lookup(p, order(f));
+            const std::vector<float> got = look(sampler, p, f);
+            if (want.coverage == 0.0) {
+                for (float v : got) EXPECT_TRUE(std::isnan(v));
+                continue;
+            }
+            if (want.coverage < 1e-4) continue;
+            ++coloured;
+            for (size_t ch = 0; ch < 3; ++ch) ASSERT_NEAR(got[ch], want.value[ch], 1e-5) << "channel " << ch;
+        }
+        EXPECT_GT(coloured, 1000);  // most of the cube: the depth-2 held value colours it
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // 1. Uniform depth, no held values: the documented B-spline computed directly.
 

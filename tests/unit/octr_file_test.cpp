@@ -470,6 +470,44 @@ TEST(OctrFile, LookUpsEqualTheInMemoryTreeAtEveryTileDepth) {
     }
 }
 
+TEST(OctrFile, HeldValuesShallowerThanEveryLeafAreFoundInEveryTile) {
+    // A tile tells the look-up the shallowest depth holding colour
+    // (NodeBlock::colourDepth), which skips looking for held values above it:
+    // held values far above the leaves, in tile 0 and in deeper tiles, must
+    // still be found, as from the tree in memory.
+    Octree tree = makeSphereShellTexture(6).value();
+    std::vector<uint8_t> value(tree.bytesPerValue(), 200);
+    struct Pick {
+        const Octree& t;
+        std::vector<Octree::NodeIndex>& out;
+        void node(Octree::NodeIndex n, const CellCoord& c) {
+            if ((c.depth == 2 && c.i == 0) || (c.depth == 4 && c.i % 4 == 1)) out.push_back(n);
+        }
+        void leaf(Octree::NodeIndex, int, const CellCoord&, const uint8_t*) {}
+    };
+    std::vector<Octree::NodeIndex> nodes;
+    tree.visitDepthFirst(Pick{tree, nodes});
+    ASSERT_FALSE(nodes.empty());
+    for (const Octree::NodeIndex n : nodes) tree.setHeldValue(n, value.data());
+    computeMipValues(tree);
+    const OctreeAccess memory(tree);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<std::array<double, 3>> points = shellPoints(2000, 2);
+    for (int k = 0; k < 2000; ++k) points.push_back({u(rng), u(rng), u(rng)});  // the empty space around the shell
+    for (const Filter filter : {Filter::Smooth, Filter::Quartic}) {
+        const auto want = lookups(memory, points, filter);
+        ASSERT_TRUE(want);
+        for (const int td : {1, 3, 5}) {
+            auto f = open(pack(tree, td));
+            ASSERT_TRUE(f);
+            const auto got = lookups(**f, points, filter);
+            ASSERT_TRUE(got) << got.status().message();
+            EXPECT_EQ(*got, *want) << toString(filter) << " tile depth " << td;
+        }
+    }
+}
+
 TEST(OctrFile, ACacheSmallerThanTheTextureStillAnswersCorrectly) {
     Octree tree = makeSphereShellTexture(7).value();
     computeMipValues(tree);

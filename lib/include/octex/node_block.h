@@ -65,6 +65,11 @@ struct NodeBlock {
     size_t bytesPerValue = 0;
     int rootDepth = 0;   ///< depth of node 0 in the whole tree
     int linkDepth = -1;  ///< depth whose nodes' interior children are other blocks; -1: none
+    /// No leaf and no held value of this block lies at a depth shallower than
+    /// this; with links, nor do the roots of the linked blocks (it is at most
+    /// linkDepth + 1). A look-up need not look for colour among the children
+    /// of this block's nodes above it. 0: unknown (look everywhere).
+    int colourDepth = 0;
 
     /// Node or link number of interior child c of node n (precondition: bit c of its interior mask).
     uint32_t child(uint32_t n, int c) const { return firstChild[n] + rankBelow(nodes[n].interiorMask(), c); }

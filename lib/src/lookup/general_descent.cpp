@@ -44,7 +44,8 @@ bool kidsHaveColour(SamplerState& s, const typename StepTable<N>::Main* mains, c
         if (!parent.block) continue;
         const NodeHeader& h = parent.block->nodes[parent.node];
         if (h.leafMask & mains[m].kids) return true;
-        if (!s.info.hasHeldValues) continue;
+        // Held values: none to find above the block's colour depth.
+        if (!s.info.hasHeldValues || d + 1 < parent.block->colourDepth) continue;
         const uint8_t interior = h.interiorMask() & mains[m].kids;
         for (int c = 0; c < 8; ++c) {
             if (!(interior >> c & 1u)) continue;

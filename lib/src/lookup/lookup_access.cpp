@@ -37,6 +37,21 @@ private:
 
 namespace {
 // The depth of every leaf when they are all at one depth, else -1.
+// The shallowest depth holding a leaf or a held value (NodeBlock::colourDepth).
+int shallowestColourDepth(const Octree& tree) {
+    struct Find {
+        const Octree& tree;
+        int depth;
+        void node(Octree::NodeIndex n, const CellCoord& c) {
+            if (tree.hasHeldValue(n)) depth = std::min(depth, c.depth);
+        }
+        void leaf(Octree::NodeIndex, int, const CellCoord& c, const uint8_t*) { depth = std::min(depth, c.depth); }
+    };
+    Find find{tree, kMaxDepth + 1};
+    tree.visitDepthFirst(find);
+    return find.depth;
+}
+
 int uniformLeafDepth(const Octree& tree) {
     const OctreeStats stats = tree.stats();
     if (stats.leaves == 0) return -1;
@@ -48,6 +63,7 @@ OctreeAccess::OctreeAccess(const Octree& tree, double bleedTolerance)
     : m_info{tree.layout(), tree.root(), tree.maxDepth(), tree.nodeBlock().heldValues != nullptr,
              uniformLeafDepth(tree)},
       m_block(tree.nodeBlock()) {
+    if (m_block.heldValues) m_block.colourDepth = shallowestColourDepth(tree);
     if (!m_block.mipValues) return;
     const Minifiability rule = minifiableNodes(tree, bleedTolerance);
     if (rule.invalid == 0) return;
