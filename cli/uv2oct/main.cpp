@@ -175,11 +175,10 @@ int main(int argc, char** argv) {
                      " of maps (about " + megabytes(budget.estimatedBytes) +
                      " now; --depth or --max-ratio-2d 0 to go deeper)");
         job->input.conflictTolerance = tolerance;
-        if (fit && octex::deepestDepth(job->input) != job->input.depth)
+        if (const int deepest = octex::deepestDepth(job->input); fit && deepest != job->input.depth)
             return octex::Status(octex::Errc::Usage,
                                  model + ": --fit needs leaves of one depth, and its texels ask for depths " +
-                                     std::to_string(job->input.depth) + ".." +
-                                     std::to_string(octex::deepestDepth(job->input)) +
+                                     std::to_string(job->input.depth) + ".." + std::to_string(deepest) +
                                      " (local depths): add --one-depth or --depth N");
         // Opened once the model's files are known, before the work: an output
         // that would replace one of them is refused at once.

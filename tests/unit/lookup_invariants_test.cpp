@@ -183,6 +183,34 @@ TEST(LookupReference, BSplineAndMaskAreTheDocumentedOnes) {
     }
 }
 
+// Smooth and Quartic look-ups of m's tree at `points` random points of the unit
+// box [lo, hi] against the reference descent: NaN exactly where it has no
+// colour, else the same value and stopping depth; at least `minColoured`
+// points with colour.
+void expectLibraryEqualsReference(Model& m, std::mt19937& rng, int points, double lo, double hi, int minColoured) {
+    const Octree tree = buildTree(m);
+    const OctreeAccess access(tree);
+    for (Filter f : {Filter::Smooth, Filter::Quartic}) {
+        SCOPED_TRACE(toString(f));
+        Sampler sampler(access);
+        int coloured = 0;
+        for (int s = 0; s < points; ++s) {
+            const Point p = randomIn(rng, m.root(), lo, hi);
+            const ref::Lookup want = m.lookup(p, order(f));
+            const std::vector<float> got = look(sampler, p, f);
+            if (want.coverage == 0.0) {
+                for (float v : got) EXPECT_TRUE(std::isnan(v));
+                continue;
+            }
+            if (want.coverage < 1e-4) continue;
+            ++coloured;
+            EXPECT_EQ(sampler.lastStencil().depth, want.depth);
+            for (size_t ch = 0; ch < 3; ++ch) ASSERT_NEAR(got[ch], want.value[ch], 1e-5) << "channel " << ch;
+        }
+        EXPECT_GT(coloured, minColoured);
+    }
+}
+
 // The library against the reference descent on a shell of mixed depths with held values:
 // the same value, coverage zero exactly where it has no colour, the same stopping depth.
 TEST(LookupReference, LibraryEqualsTheReferenceDescent) {
@@ -196,27 +224,7 @@ TEST(LookupReference, LibraryEqualsTheReferenceDescent) {
         },
         [&](const CellCoord&, const Point&) { return randomColor(rng); });
     refineRandomly(m, rng, 150, 0.1, 0.9, 3);
-    const Octree tree = buildTree(m);
-    const OctreeAccess access(tree);
-    for (Filter f : {Filter::Smooth, Filter::Quartic}) {
-        SCOPED_TRACE(toString(f));
-        Sampler sampler(access);
-        int coloured = 0;
-        for (int s = 0; s < 1500; ++s) {
-            const Point p = randomIn(rng, m.root(), 0.1, 0.9);
-            const ref::Lookup want = m.lookup(p, order(f));
-            const std::vector<float> got = look(sampler, p, f);
-            if (want.coverage == 0.0) {
-                for (float v : got) EXPECT_TRUE(std::isnan(v));
-                continue;
-            }
-            if (want.coverage < 1e-4) continue;
-            ++coloured;
-            EXPECT_EQ(sampler.lastStencil().depth, want.depth);
-            for (size_t ch = 0; ch < 3; ++ch) ASSERT_NEAR(got[ch], want.value[ch], 1e-5) << "channel " << ch;
-        }
-        EXPECT_GT(coloured, 300);
-    }
+    expectLibraryEqualsReference(m, rng, 1500, 0.1, 0.9, 300);
 }
 
 TEST(LookupReference, HeldValuesShallowerThanEveryLeafAreFound) {
@@ -231,26 +239,8 @@ TEST(LookupReference, HeldValuesShallowerThanEveryLeafAreFound) {
     const CellCoord leaf = sortedLeaves(m).front();
     m.setHeld(leaf.ancestor(2), {0.9, 0.1, 0.2, 1.0});
     m.setHeld(leaf.ancestor(4), {0.2, 0.8, 0.3, 1.0});
-    const Octree tree = buildTree(m);
-    const OctreeAccess access(tree);
-    for (Filter f : {Filter::Smooth, Filter::Quartic}) {
-        SCOPED_TRACE(toString(f));
-        Sampler sampler(access);
-        int coloured = 0;
-        for (int s = 0; s < 3000; ++s) {
-            const Point p = randomIn(rng, m.root(), 0.0, 1.0);
-            const ref::Lookup want = m.lookup(p, order(f));
-            const std::vector<float> got = look(sampler, p, f);
-            if (want.coverage == 0.0) {
-                for (float v : got) EXPECT_TRUE(std::isnan(v));
-                continue;
-            }
-            if (want.coverage < 1e-4) continue;
-            ++coloured;
-            for (size_t ch = 0; ch < 3; ++ch) ASSERT_NEAR(got[ch], want.value[ch], 1e-5) << "channel " << ch;
-        }
-        EXPECT_GT(coloured, 1000);  // most of the cube: the depth-2 held value colours it
-    }
+    // Most of the cube has colour: the depth-2 held value's.
+    expectLibraryEqualsReference(m, rng, 3000, 0.0, 1.0, 1000);
 }
 
 // ---------------------------------------------------------------------------------------------

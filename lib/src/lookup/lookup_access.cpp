@@ -36,7 +36,6 @@ private:
 }  // namespace
 
 namespace {
-// The depth of every leaf when they are all at one depth, else -1.
 // The shallowest depth holding a leaf or a held value (NodeBlock::colourDepth).
 int shallowestColourDepth(const Octree& tree) {
     struct Find {
@@ -52,6 +51,7 @@ int shallowestColourDepth(const Octree& tree) {
     return find.depth;
 }
 
+// The depth of every leaf when they are all at one depth, else -1.
 int uniformLeafDepth(const Octree& tree) {
     const OctreeStats stats = tree.stats();
     if (stats.leaves == 0) return -1;
