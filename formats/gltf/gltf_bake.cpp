@@ -6,6 +6,7 @@
 #include <map>
 #include <utility>
 
+#include "octex/normal_texture.h"
 #include "octex/parts.h"
 
 namespace octex {
@@ -16,6 +17,7 @@ const char* toString(GltfMapRole role) {
         case GltfMapRole::Emissive: return "emissive";
         case GltfMapRole::MetallicRoughness: return "metallicRoughness";
         case GltfMapRole::Occlusion: return "occlusion";
+        case GltfMapRole::Normal: return "normal";
     }
     return "invalid";
 }
@@ -56,6 +58,7 @@ void setFactors(const GltfMaterial& m, GltfMapRole role, BakeMaterial& b) {
             b.offset = {1.0f - s, 1.0f - s, 1.0f - s, 0.0f};
             break;
         }
+        case GltfMapRole::Normal: break;  // the map's texels are turned into normals, not scaled
     }
 }
 
@@ -207,6 +210,7 @@ Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, GltfMapRole r
             in.layout = {3, type, ColorSpace::Data, Role::MetallicRoughness, false};
             break;
         case GltfMapRole::Occlusion: in.layout = {1, type, ColorSpace::Data, Role::Occlusion, false}; break;
+        case GltfMapRole::Normal: in.layout = normalTextureLayout(type); break;
     }
 
     // Moving parts changes no length on the surface, so the texel size holds

@@ -38,6 +38,7 @@ const GltfTextureRef* GltfMaterial::map(GltfMapRole role) const {
         case GltfMapRole::Emissive: m = &emissive; break;
         case GltfMapRole::MetallicRoughness: m = &metallicRoughness; break;
         case GltfMapRole::Occlusion: m = &occlusion; break;
+        case GltfMapRole::Normal: m = &normal; break;
     }
     return m && m->has_value() ? &**m : nullptr;
 }

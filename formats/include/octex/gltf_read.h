@@ -58,7 +58,7 @@ struct GltfTextureRef {
 };
 
 /// The material roles uv2oct knows.
-enum class GltfMapRole { BaseColor, Emissive, MetallicRoughness, Occlusion };
+enum class GltfMapRole { BaseColor, Emissive, MetallicRoughness, Occlusion, Normal };
 
 /// The maps and factors of one glTF material (pbrMetallicRoughness only).
 /// Factors are the file's values (glTF defaults when absent).
@@ -68,11 +68,15 @@ struct GltfMaterial {
     std::optional<GltfTextureRef> emissive;           ///< sRGB
     std::optional<GltfTextureRef> metallicRoughness;  ///< data (G roughness, B metallic)
     std::optional<GltfTextureRef> occlusion;          ///< data (R)
+    /// Tangent-space normals (RGB ↦ 2·RGB − 1: X along the tangent, Y along
+    /// the bitangent, Z along the normal; glTF's convention, data).
+    std::optional<GltfTextureRef> normal;
     std::array<double, 4> baseColorFactor{{1.0, 1.0, 1.0, 1.0}};
     std::array<double, 3> emissiveFactor{{0.0, 0.0, 0.0}};
     double metallicFactor = 1.0;
     double roughnessFactor = 1.0;
     double occlusionStrength = 1.0;
+    double normalScale = 1.0;  ///< normalTexture.scale: multiplies the map's X and Y
     bool doubleSided = false;
 
     /// The map of that role, or nullptr.
@@ -89,6 +93,14 @@ struct GltfPrimitive {
     /// uvSets[n] holds TEXCOORD_n (one entry per position, glTF convention,
     /// normalized integer UVs converted to [0, 1]); sets are consecutive from 0.
     std::vector<std::vector<std::array<float, 2>>> uvSets;
+    /// One per vertex when the file has TANGENT or the material has a normal
+    /// map, else empty: the texture-space unit tangent (xyz) and handedness w
+    /// (±1), the bitangent being w · cross(normal, tangent) (glTF). From
+    /// TANGENT, the xyz through the node's (or skin's) linear part, made
+    /// orthogonal to the normal and renormalised, and w negated under a
+    /// mirroring transform; otherwise generated from the normal map's UV set
+    /// (generateTangents(), gltf_tangents.h).
+    std::vector<std::array<float, 4>> tangents;
     int material = -1;        ///< index into GltfScene::materials, -1 for none
     int meshIndex = -1;       ///< the glTF mesh
     int primitiveIndex = -1;  ///< the primitive within that mesh
