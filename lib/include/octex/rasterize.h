@@ -68,7 +68,9 @@ public:
     virtual ~ColorSource() = default;
     /// Writes the linear colour of each of the `count` samples (all of one
     /// triangle, `samples[i].triangle`) into out[4·i .. 4·i + channels); the
-    /// channels past the layout's are ignored.
+    /// channels past the layout's are ignored. With RasterInput::moreLayouts
+    /// (T textures in all), sample i's colour for texture x goes to
+    /// out[4·(T·i + x) ..].
     virtual void sample(const SurfaceSample* samples, size_t count, float* out) const = 0;
 };
 
@@ -93,6 +95,11 @@ struct RasterInput {
     /// Empty, or one entry per triangle: the UVs of its three corners.
     std::vector<std::array<std::array<double, 2>, 3>> cornerUvs;
     ChannelLayout layout;
+    /// More textures from the same rasterization (rasterizeSurfaces): the
+    /// layouts of textures 1, 2, … (the colour source gives each its colour).
+    /// They have the cells and normal flags of texture 0; the conflict count
+    /// looks at texture 0's colours.
+    std::vector<ChannelLayout> moreLayouts;
     RootCube root;
     int depth = 8;  ///< the tree's depth, 1..kMaxDepth: every triangle's without triangleDepths
     /// Empty, or one entry per triangle: the depth it is rasterized at,
@@ -138,6 +145,14 @@ struct RasterReport {
 /// InvalidArgument for a bad layout, root cube, depth, sample counts, a missing
 /// colour source or cornerUvs of the wrong size; LimitExceeded past
 /// options.limits. `report`, when given, is filled in on success.
+/// InvalidArgument too when input.moreLayouts is not empty.
 Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& options, RasterReport* report = nullptr);
+
+/// rasterizeSurface for 1 + input.moreLayouts.size() textures at once, one
+/// tree per layout (input.layout's first): each the bytes rasterizeSurface
+/// makes of a colour source giving that texture's colours alone. The work
+/// is shared: one rasterization serves every texture.
+Result<std::vector<Octree>> rasterizeSurfaces(const RasterInput& input, const RasterOptions& options,
+                                              RasterReport* report = nullptr);
 
 }  // namespace octex

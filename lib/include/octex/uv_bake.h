@@ -7,6 +7,15 @@
 // of the surface inside it, sampled bilinearly through the sampler's wrap
 // modes at a spacing of half the finest map's texel, and the normal flags of
 // the triangles in it. Deterministic for any thread count.
+//
+// Normal maps (BakeInput::normals): each sample's tangent-space texel becomes
+// a texture-space unit normal in the surface's frame there (the interpolated
+// vertex normal, or the triangle's where the mesh has none, and tangent;
+// tangentToTextureNormal, normal_map.h), stored biased (biasNormal), so a
+// cell's value is the biased average of the normals in it.
+//
+// Several textures of one model (bakeUvMapSet): one BakeInput per texture,
+// of the same primitives, root cube and depths; one rasterization serves all.
 #pragma once
 
 #include <array>
@@ -31,6 +40,10 @@ struct BakeMaterial {
     WrapMode wrapS = WrapMode::Repeat, wrapT = WrapMode::Repeat;
     std::array<float, 4> scale{{1, 1, 1, 1}};
     std::array<float, 4> offset{{0, 0, 0, 0}};
+    /// Normal maps: the material's normalTexture.scale (multiplies X and Y).
+    /// A material without a normal map has scale 0 and offset (0.5, 0.5, 1):
+    /// the surface's own normal.
+    float normalScale = 1.0f;
 };
 
 /// uv' = (a·u + b·v + c, d·u + e·v + f): a texture transform as an affine map.
@@ -50,6 +63,10 @@ struct BakePrimitive {
     /// Its surface for the conflict count (RasterReport::conflictArea): uv2oct
     /// numbers each distinct part and material.
     uint32_t surface = 0;
+    /// Normal maps: one texture-space tangent (xyz, handedness w) per vertex
+    /// (GltfPrimitive::tangents); null or empty: normals only (the map's X and
+    /// Y then have no direction: the sample is the surface's normal).
+    const std::vector<std::array<float, 4>>* tangents = nullptr;
 };
 
 struct BakeInput {
@@ -64,12 +81,18 @@ struct BakeInput {
     /// (triangleDepths()). At or below `depth` (the default 0): one depth.
     int localDepthLimit = 0;
     double conflictTolerance = 1.0 / 255.0;  ///< RasterOptions::conflictTolerance
+    /// The maps are tangent-space normal maps (the layout: 3 data channels):
+    /// see Normal maps at the top of this file.
+    bool normals = false;
 };
 
 /// The area-weighted median edge of a texel on the surface: per triangle with
 /// a map, sqrt(area in texture space / (area in UV · width · height)), weighted
 /// by the triangle's area. 0 when no triangle has a map with UV area.
 double medianTexelSize(const BakeInput& input);
+/// For several textures of one model: per triangle the finest texel of any
+/// of the inputs' maps on it (the inputs have the same primitives).
+double medianTexelSize(const std::vector<BakeInput>& inputs);
 
 /// The depth whose cell edge for a model of largest extent `extent` is
 /// nearest, in log2, to `texelSize` (ties go deeper), with the root cube of
@@ -82,10 +105,14 @@ int depthMatchingTexels(double texelSize, double extent);
 /// clamped to depth..localDepthLimit; `depth` for a triangle without a map or
 /// without UV area. Empty when localDepthLimit <= depth (one depth).
 std::vector<uint8_t> triangleDepths(const BakeInput& input);
+/// For several textures of one model: per triangle the deepest of the
+/// inputs' depths for it (the inputs share depth and localDepthLimit).
+std::vector<uint8_t> triangleDepths(const std::vector<BakeInput>& inputs);
 
 /// The depth of the tree a bake of `input` makes: the deepest of
 /// triangleDepths(), or input.depth.
 int deepestDepth(const BakeInput& input);
+int deepestDepth(const std::vector<BakeInput>& inputs);
 
 /// An estimate, made before any cell is allocated, of the leaves a bake of
 /// `input` makes: the cells a surface crosses, Σ over triangles of (|nx| +
@@ -96,6 +123,9 @@ int deepestDepth(const BakeInput& input);
 /// shallower triangles refined where deeper ones share their cells make it
 /// higher.
 double estimateLeaves(const BakeInput& input);
+/// For several textures of one model: the leaves each of them has (they
+/// share their cells), at the triangle depths of triangleDepths(inputs).
+double estimateLeaves(const std::vector<BakeInput>& inputs);
 
 /// Bakes the input. InvalidArgument for an inconsistent input (a material
 /// index out of range, UVs missing or of the wrong count); the rasterizer's
@@ -103,5 +133,17 @@ double estimateLeaves(const BakeInput& input);
 /// RasterOptions::progress.
 Result<Octree> bakeUvMaps(const BakeInput& input, RasterReport* report = nullptr,
                           std::function<void(uint64_t done, uint64_t total)> progress = {});
+
+/// Bakes several textures of one model with one rasterization
+/// (rasterizeSurfaces): one tree per input, in order, all with the same
+/// cells, each triangle at the deepest of its depths over the inputs
+/// (triangleDepths(inputs)). The samples per triangle are at least those of
+/// each input baked alone (the UV set with the longest edges on the triangle
+/// sets them, at half the finest texel of all maps), so one input alone gives
+/// bakeUvMaps' bytes. InvalidArgument for no inputs, or inputs that differ in
+/// their primitives' meshes or surfaces, root cube, depth or localDepthLimit;
+/// as bakeUvMaps otherwise. The conflict report is the first input's.
+Result<std::vector<Octree>> bakeUvMapSet(const std::vector<BakeInput>& inputs, RasterReport* report = nullptr,
+                                         std::function<void(uint64_t done, uint64_t total)> progress = {});
 
 }  // namespace octex

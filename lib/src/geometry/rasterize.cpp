@@ -19,13 +19,13 @@
 namespace octex {
 namespace {
 
-// The colour of one triangle in one cell.
+// The colour of one triangle in one cell (its normal flags are the triangle's: triangleFlags()).
 struct Record {
     uint64_t key;  // the cell: cellKey()
     uint32_t triangle;
-    uint8_t flags;
+    uint32_t more;     // with more textures (RasterInput::moreLayouts): where their colours start, / 4·more textures
     double area;       // of the triangle's part inside the cell
-    double colour[4];  // area > 0: ∫ colour dA over that part; area == 0: the colour at the touching part
+    double colour[4];  // texture 0: ∫ colour dA over the part (area > 0), or the colour at the touching part
 
     bool operator<(const Record& o) const { return key != o.key ? key < o.key : triangle < o.triangle; }
 };
@@ -33,6 +33,7 @@ struct Record {
 // Per-thread scratch space.
 struct Scratch {
     std::vector<Record> records;
+    std::vector<double> moreColours;  // 4 per record per texture past the first, in record order
     std::vector<SurfaceSample> samples;
     std::vector<float> colours;
 };
@@ -115,8 +116,6 @@ public:
     // triangle's depth that is a node is split into its children, down to
     // cells that are not.
     void run(uint32_t t, Scratch& s) const {
-        const RasterTriangle& world = m_in.triangles[t];
-        const uint8_t flags = normalFlagFor(cross(sub(world[1], world[0]), sub(world[2], world[0])));
         const int depth = triangleDepth(m_in, t);
         const RasterTriangle tri = inCellUnits(m_in, t, depth);
         int64_t lo[3], hi[3];
@@ -124,13 +123,13 @@ public:
         for (int64_t k = lo[2]; k <= hi[2]; ++k)
             for (int64_t j = lo[1]; j <= hi[1]; ++j)
                 for (int64_t i = lo[0]; i <= hi[0]; ++i)
-                    visit(t, flags, tri, CellCoord{depth, uint32_t(i), uint32_t(j), uint32_t(k)}, s);
+                    visit(t, tri, CellCoord{depth, uint32_t(i), uint32_t(j), uint32_t(k)}, s);
     }
 
 private:
     // The triangle (`tri` in cell units of cell's depth) in one cell: a record,
     // or, where the cell is a node, the same for each of its children.
-    void visit(uint32_t t, uint8_t flags, const RasterTriangle& tri, const CellCoord& cell, Scratch& s) const {
+    void visit(uint32_t t, const RasterTriangle& tri, const CellCoord& cell, Scratch& s) const {
         const Vec3d bmin{double(cell.i), double(cell.j), double(cell.k)};
         const Vec3d bmax{double(cell.i + 1), double(cell.j + 1), double(cell.k + 1)};
         if (!triangleBoxOverlap(tri[0], tri[1], tri[2], bmin, bmax)) return;
@@ -139,14 +138,19 @@ private:
         const uint64_t key = cellKey(cell);
         if (std::binary_search(m_nodeCells.begin(), m_nodeCells.end(), key)) {
             const RasterTriangle finer = inCellUnits(m_in, t, cell.depth + 1);
-            for (int c = 0; c < 8; ++c) visit(t, flags, finer, cell.child(c), s);
+            for (int c = 0; c < 8; ++c) visit(t, finer, cell.child(c), s);
             return;
         }
         Record r{};
         r.key = key;
         r.triangle = t;
-        r.flags = flags;
-        if (integrate(t, part, r, s)) s.records.push_back(r);
+        const size_t more = m_in.moreLayouts.size();
+        r.more = uint32_t(s.records.size());
+        s.moreColours.resize(4 * more * (s.records.size() + 1), 0.0);
+        if (integrate(t, part, r, s))
+            s.records.push_back(r);
+        else
+            s.moreColours.resize(4 * more * s.records.size());
     }
 
     SurfaceSample sampleAt(uint32_t t, const std::array<double, 3>& bary) const {
@@ -208,13 +212,17 @@ private:
                         add((i + 1.0 / 3.0) * inv, (j + 1.0 / 3.0) * inv);
                         if (i + j <= n - 2) add((i + 2.0 / 3.0) * inv, (j + 2.0 / 3.0) * inv);
                     }
-                s.colours.assign(4 * s.samples.size(), 0.0f);
+                const size_t textures = 1 + m_in.moreLayouts.size();
+                s.colours.assign(4 * textures * s.samples.size(), 0.0f);
                 m_in.color->sample(s.samples.data(), s.samples.size(), s.colours.data());
-                double sum[4] = {0.0, 0.0, 0.0, 0.0};
-                for (size_t q = 0; q < s.samples.size(); ++q)
-                    for (int c = 0; c < 4; ++c) sum[c] += double(s.colours[4 * q + c]);
                 const double w = area / double(s.samples.size());
-                for (int c = 0; c < 4; ++c) r.colour[c] += w * sum[c];
+                for (size_t x = 0; x < textures; ++x) {
+                    double sum[4] = {0.0, 0.0, 0.0, 0.0};
+                    for (size_t q = 0; q < s.samples.size(); ++q)
+                        for (int c = 0; c < 4; ++c) sum[c] += double(s.colours[4 * (textures * q + x) + size_t(c)]);
+                    double* into = x == 0 ? r.colour : &s.moreColours[4 * ((textures - 1) * r.more + x - 1)];
+                    for (int c = 0; c < 4; ++c) into[c] += w * sum[c];
+                }
                 r.area += area;
             }
         }
@@ -228,6 +236,7 @@ private:
 
 Status validate(const RasterInput& in, const RasterOptions& opt) {
     OCTEX_RETURN_IF_ERROR(in.layout.validate());
+    for (const ChannelLayout& layout : in.moreLayouts) OCTEX_RETURN_IF_ERROR(layout.validate());
     if (!isValidRootCube(in.root)) return invalidArgument("rasterize: invalid root cube");
     if (in.depth < 1 || in.depth > kMaxDepth)
         return invalidArgument("rasterize: depth " + std::to_string(in.depth) + " outside 1.." +
@@ -281,7 +290,8 @@ bool cellConflicts(const std::vector<CellSurface>& surfaces, uint8_t flags, cons
 
 }  // namespace
 
-Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& options, RasterReport* report) {
+Result<std::vector<Octree>> rasterizeSurfaces(const RasterInput& input, const RasterOptions& options,
+                                              RasterReport* report) {
     OCTEX_RETURN_IF_ERROR(validate(input, options));
     RasterReport rep;
     rep.triangles = input.triangles.size();
@@ -321,21 +331,38 @@ Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& o
         const uint64_t now = done += r.size();
         if (options.progress) options.progress(now, valid.size());
     });
+    const size_t more = input.moreLayouts.size();
     std::vector<Record> records;
+    std::vector<double> moreColours;
     {
         size_t total = 0;
         for (const Scratch& s : scratch) total += s.records.size();
+        if (more > 0 && total > size_t(UINT32_MAX))
+            return limitExceeded("rasterize: " + std::to_string(total) + " (cell, triangle) pairs for " +
+                                 std::to_string(more + 1) + " textures");
         records.reserve(total);
+        moreColours.reserve(4 * more * total);
         for (Scratch& s : scratch) {
-            records.insert(records.end(), s.records.begin(), s.records.end());
+            const uint32_t offset = uint32_t(records.size());
+            for (Record r : s.records) {
+                r.more += offset;
+                records.push_back(r);
+            }
+            moreColours.insert(moreColours.end(), s.moreColours.begin(), s.moreColours.end());
             std::vector<Record>().swap(s.records);
+            std::vector<double>().swap(s.moreColours);
         }
     }
     // (cell, triangle) pairs are unique, so this order is total and the reduction below fixed.
     tbb::parallel_sort(records.begin(), records.end());
     rep.pairs = records.size();
 
-    std::vector<LeafSample> leaves;
+    std::vector<uint8_t> flagsOf(input.triangles.size(), 0);
+    for (uint32_t t : valid) {
+        const RasterTriangle& tri = input.triangles[t];
+        flagsOf[t] = normalFlagFor(cross(sub(tri[1], tri[0]), sub(tri[2], tri[0])));
+    }
+    std::vector<std::vector<LeafSample>> leaves(1 + more);
     uint32_t surfaceCount = 0;
     for (uint32_t surface : input.surfaces) surfaceCount = std::max(surfaceCount, surface + 1);
     rep.surfaceArea.assign(surfaceCount, 0.0);
@@ -349,7 +376,7 @@ Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& o
         uint8_t flags = 0;
         for (; e < records.size() && records[e].key == records[b].key; ++e) {
             const Record& r = records[e];
-            flags |= r.flags;
+            flags |= flagsOf[r.triangle];
             for (int c = 0; c < 4; ++c) (r.area > 0.0 ? sum : touch)[c] += r.colour[c];
             area += r.area;
         }
@@ -372,23 +399,44 @@ Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& o
             if (cellConflicts(cellSurfaces, flags, input.layout, options.conflictTolerance))
                 for (const CellSurface& cs : cellSurfaces) rep.conflictArea[cs.surface] += cs.area * toReport;
         }
-        float value[4];
-        for (int c = 0; c < 4; ++c) value[c] = float(area > 0.0 ? sum[c] / area : touch[c] / double(e - b));
         LeafSample leaf;
         leaf.cell = cellFromKey(records[b].key);
-        encodeValue(input.layout, value, leaf.value.data());
         leaf.normalFlags = flags;
-        leaves.push_back(leaf);
+        for (size_t x = 0; x <= more; ++x) {
+            double moreSum[4] = {0.0, 0.0, 0.0, 0.0}, moreTouch[4] = {0.0, 0.0, 0.0, 0.0};
+            if (x > 0)
+                for (size_t r = b; r < e; ++r) {
+                    const double* colour = &moreColours[4 * (more * records[r].more + x - 1)];
+                    for (int c = 0; c < 4; ++c) (records[r].area > 0.0 ? moreSum : moreTouch)[c] += colour[c];
+                }
+            const double* s = x == 0 ? sum : moreSum;
+            const double* t = x == 0 ? touch : moreTouch;
+            float value[4];
+            for (int c = 0; c < 4; ++c) value[c] = float(area > 0.0 ? s[c] / area : t[c] / double(e - b));
+            encodeValue(x == 0 ? input.layout : input.moreLayouts[x - 1], value, leaf.value.data());
+            leaves[x].push_back(leaf);
+        }
         b = e;
     }
-    rep.cells = leaves.size();
+    rep.cells = leaves[0].size();
     std::vector<Record>().swap(records);
+    std::vector<double>().swap(moreColours);
 
-    OCTEX_ASSIGN_OR_RETURN(Octree tree,
-                           buildOctree(input.layout, input.root, input.depth, std::move(leaves), options.limits));
-    if (!nodes.empty()) holdValuesBesideLeaves(tree);
+    std::vector<Octree> trees;
+    for (size_t x = 0; x <= more; ++x) {
+        OCTEX_ASSIGN_OR_RETURN(Octree tree, buildOctree(x == 0 ? input.layout : input.moreLayouts[x - 1], input.root,
+                                                        input.depth, std::move(leaves[x]), options.limits));
+        if (!nodes.empty()) holdValuesBesideLeaves(tree);
+        trees.push_back(std::move(tree));
+    }
     if (report != nullptr) *report = rep;
-    return tree;
+    return trees;
+}
+
+Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& options, RasterReport* report) {
+    if (!input.moreLayouts.empty()) return invalidArgument("rasterize: several layouts need rasterizeSurfaces");
+    OCTEX_ASSIGN_OR_RETURN(std::vector<Octree> trees, rasterizeSurfaces(input, options, report));
+    return std::move(trees[0]);
 }
 
 }  // namespace octex

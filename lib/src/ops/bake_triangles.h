@@ -19,26 +19,35 @@ struct BakeTriangles {
     std::vector<uint32_t> material;                               ///< index into BakeInput::materials
     std::vector<uint32_t> surfaces;                               ///< BakePrimitive::surface
     int finestMap = 0;                                            ///< the largest width or height of a map used
+    /// Only for BakeInput::normals, per triangle: its corners' normals (the
+    /// face's, not unit, where the mesh has none) and tangents (zeros where
+    /// the primitive has none).
+    std::vector<std::array<std::array<double, 3>, 3>> cornerNormals;
+    std::vector<std::array<std::array<double, 4>, 3>> cornerTangents;
 };
 
 /// The input's triangles. InvalidArgument for a primitive without a mesh, a
-/// material index out of range, or a map without one UV per vertex.
+/// material index out of range, a map without one UV per vertex, or normals
+/// or tangents not one per vertex.
 Result<BakeTriangles> bakeTriangles(const BakeInput& input);
 
-/// The colour of each sample from its triangle's material:
-/// offset + scale · map(uv), the map sampled bilinearly through the
-/// material's wrap modes (white without a map). Thread-safe.
+/// The colour of each sample for each texture x (ColorSource's order) from
+/// its triangle's material in inputs[x]: offset + scale · map(uv), the map
+/// sampled bilinearly through the material's wrap modes (white without a
+/// map) at the UV of the sample's barycentrics in triangles[x].cornerUvs;
+/// for a normal-map input, that texel turned into a biased texture-space
+/// normal (uv_bake.h). Thread-safe.
 class MaterialColorSource final : public ColorSource {
 public:
-    /// Both must outlive the source.
-    MaterialColorSource(const std::vector<BakeMaterial>& materials, const std::vector<uint32_t>& triangleMaterial)
-        : m_materials(materials), m_triangleMaterial(triangleMaterial) {}
+    /// One entry each per texture (triangles[x] = bakeTriangles(*inputs[x]));
+    /// all must outlive the source.
+    MaterialColorSource(std::vector<const BakeInput*> inputs, std::vector<const BakeTriangles*> triangles);
 
     void sample(const SurfaceSample* samples, size_t count, float* out) const override;
 
 private:
-    const std::vector<BakeMaterial>& m_materials;
-    const std::vector<uint32_t>& m_triangleMaterial;
+    std::vector<const BakeInput*> m_inputs;
+    std::vector<const BakeTriangles*> m_triangles;
 };
 
 }  // namespace octex::detail

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "bake_triangles.h"
+#include "octex/normal_map.h"
 #include "octex/vec3.h"
 
 namespace octex {
@@ -36,15 +37,51 @@ int deepestOf(int depth, const std::vector<uint8_t>& depths) {
     return depths.empty() ? depth : std::max(depth, int(*std::max_element(depths.begin(), depths.end())));
 }
 
+// Whether input `x` has the first input's primitives (the same meshes and surfaces).
+bool sharesPrimitives(const std::vector<BakeInput>& inputs, size_t x) {
+    const std::vector<BakePrimitive>& a = inputs[0].primitives;
+    const std::vector<BakePrimitive>& b = inputs[x].primitives;
+    if (a.size() != b.size()) return false;
+    for (size_t p = 0; p < a.size(); ++p)
+        if (a[p].mesh != b[p].mesh || a[p].surface != b[p].surface) return false;
+    return true;
+}
+
+// Per triangle of the first input's primitives, in order, the finest texel
+// edge of the maps of every input sharing them (0 where none has a map).
+std::vector<double> finestTexelSizes(const std::vector<BakeInput>& inputs) {
+    std::vector<double> sizes;
+    if (inputs.empty()) return sizes;
+    std::vector<size_t> sharing;
+    for (size_t x = 0; x < inputs.size(); ++x)
+        if (sharesPrimitives(inputs, x)) sharing.push_back(x);
+    const std::vector<BakePrimitive>& primitives = inputs[0].primitives;
+    for (size_t p = 0; p < primitives.size(); ++p)
+        for (const auto& t : primitives[p].mesh->triangles) {
+            double finest = 0.0;
+            for (size_t x : sharing) {
+                const double size = triangleTexelSize(inputs[x], inputs[x].primitives[p], t);
+                if (size > 0.0 && (finest == 0.0 || size < finest)) finest = size;
+            }
+            sizes.push_back(finest);
+        }
+    return sizes;
+}
+
 }  // namespace
 
-double medianTexelSize(const BakeInput& input) {
+double medianTexelSize(const BakeInput& input) { return medianTexelSize(std::vector<BakeInput>{input}); }
+
+double medianTexelSize(const std::vector<BakeInput>& inputs) {
+    const std::vector<double> sizes = finestTexelSizes(inputs);
     std::vector<std::pair<double, double>> sizeAndWeight;
-    for (const BakePrimitive& p : input.primitives)
-        for (const auto& t : p.mesh->triangles)
-            if (const double size = triangleTexelSize(input, p, t); size > 0.0)
-                sizeAndWeight.emplace_back(size, triangleArea(corner(*p.mesh, t[0]), corner(*p.mesh, t[1]),
-                                                              corner(*p.mesh, t[2])));
+    size_t index = 0;
+    if (!inputs.empty())
+        for (const BakePrimitive& p : inputs[0].primitives)
+            for (const auto& t : p.mesh->triangles)
+                if (const double size = sizes[index++]; size > 0.0)
+                    sizeAndWeight.emplace_back(size, triangleArea(corner(*p.mesh, t[0]), corner(*p.mesh, t[1]),
+                                                                  corner(*p.mesh, t[2])));
     if (sizeAndWeight.empty()) return 0.0;
     std::sort(sizeAndWeight.begin(), sizeAndWeight.end());
     double total = 0.0;
@@ -57,22 +94,31 @@ double medianTexelSize(const BakeInput& input) {
     return sizeAndWeight.back().first;
 }
 
-std::vector<uint8_t> triangleDepths(const BakeInput& input) {
-    if (input.localDepthLimit <= input.depth) return {};
+std::vector<uint8_t> triangleDepths(const BakeInput& input) { return triangleDepths(std::vector<BakeInput>{input}); }
+
+std::vector<uint8_t> triangleDepths(const std::vector<BakeInput>& inputs) {
+    if (inputs.empty() || inputs[0].localDepthLimit <= inputs[0].depth) return {};
+    const BakeInput& input = inputs[0];
     std::vector<uint8_t> depths;
-    for (const BakePrimitive& p : input.primitives)
-        for (const auto& t : p.mesh->triangles) {
-            const double size = triangleTexelSize(input, p, t);
-            const int matched = size > 0.0 ? int(std::floor(std::log2(input.root.edge / size) + 0.5)) : input.depth;
-            depths.push_back(uint8_t(std::clamp(matched, input.depth, std::min(input.localDepthLimit, kMaxDepth))));
-        }
+    for (const double size : finestTexelSizes(inputs)) {
+        const int matched = size > 0.0 ? int(std::floor(std::log2(input.root.edge / size) + 0.5)) : input.depth;
+        depths.push_back(uint8_t(std::clamp(matched, input.depth, std::min(input.localDepthLimit, kMaxDepth))));
+    }
     return depths;
 }
 
 int deepestDepth(const BakeInput& input) { return deepestOf(input.depth, triangleDepths(input)); }
 
-double estimateLeaves(const BakeInput& input) {
-    const std::vector<uint8_t> depths = triangleDepths(input);
+int deepestDepth(const std::vector<BakeInput>& inputs) {
+    return inputs.empty() ? 0 : deepestOf(inputs[0].depth, triangleDepths(inputs));
+}
+
+double estimateLeaves(const BakeInput& input) { return estimateLeaves(std::vector<BakeInput>{input}); }
+
+double estimateLeaves(const std::vector<BakeInput>& inputs) {
+    if (inputs.empty()) return 0.0;
+    const BakeInput& input = inputs[0];
+    const std::vector<uint8_t> depths = triangleDepths(inputs);
     double leaves = 0.0;
     size_t index = 0;
     for (const BakePrimitive& p : input.primitives) {
@@ -103,12 +149,48 @@ int depthMatchingTexels(double texelSize, double extent) {
 
 namespace detail {
 
+namespace {
+
+// b0·v0 + b1·v1 + b2·v2, in the rasterizer's order (SurfaceSample::uv).
+template <size_t N>
+std::array<double, N> interpolate(const std::array<double, 3>& b, const std::array<std::array<double, N>, 3>& v) {
+    std::array<double, N> out;
+    for (size_t a = 0; a < N; ++a) out[a] = b[0] * v[0][a] + b[1] * v[1][a] + b[2] * v[2][a];
+    return out;
+}
+
+}  // namespace
+
+MaterialColorSource::MaterialColorSource(std::vector<const BakeInput*> inputs,
+                                         std::vector<const BakeTriangles*> triangles)
+    : m_inputs(std::move(inputs)), m_triangles(std::move(triangles)) {}
+
 void MaterialColorSource::sample(const SurfaceSample* samples, size_t count, float* out) const {
+    const size_t textures = m_inputs.size();
     for (size_t i = 0; i < count; ++i) {
-        const BakeMaterial& m = m_materials[m_triangleMaterial[samples[i].triangle]];
-        float texel[4] = {1, 1, 1, 1};
-        if (m.map) m.map->sampleBilinear(samples[i].uv[0], samples[i].uv[1], m.wrapS, m.wrapT, texel);
-        for (int c = 0; c < 4; ++c) out[4 * i + size_t(c)] = m.offset[size_t(c)] + m.scale[size_t(c)] * texel[c];
+        const SurfaceSample& s = samples[i];
+        for (size_t x = 0; x < textures; ++x) {
+            const BakeInput& input = *m_inputs[x];
+            const BakeTriangles& tris = *m_triangles[x];
+            const BakeMaterial& m = input.materials[tris.material[s.triangle]];
+            float texel[4] = {1, 1, 1, 1};
+            if (m.map) {
+                const std::array<double, 2> uv = interpolate(s.bary, tris.cornerUvs[s.triangle]);
+                m.map->sampleBilinear(uv[0], uv[1], m.wrapS, m.wrapT, texel);
+            }
+            float* colour = out + 4 * (textures * i + x);
+            for (int c = 0; c < 4; ++c) colour[c] = m.offset[size_t(c)] + m.scale[size_t(c)] * texel[c];
+            if (input.normals) {
+                const std::array<float, 3> n =
+                    biasNormal(tangentToTextureNormal(colour, m.normalScale,
+                                                      interpolate(s.bary, tris.cornerNormals[s.triangle]),
+                                                      interpolate(s.bary, tris.cornerTangents[s.triangle])));
+                colour[0] = n[0];
+                colour[1] = n[1];
+                colour[2] = n[2];
+                colour[3] = 1.0f;
+            }
+        }
     }
 }
 
@@ -121,6 +203,12 @@ Result<BakeTriangles> bakeTriangles(const BakeInput& input) {
         const TextureMap* map = input.materials[size_t(p.material)].map;
         if (map && (!p.uvs || p.uvs->size() != p.mesh->positions.size()))
             return invalidArgument("primitive " + std::to_string(pi) + ": its map needs one UV per vertex");
+        const bool tangents = p.tangents && !p.tangents->empty();
+        if (tangents && p.tangents->size() != p.mesh->positions.size())
+            return invalidArgument("primitive " + std::to_string(pi) + ": not one tangent per vertex");
+        const bool normals = !p.mesh->normals.empty();
+        if (normals && p.mesh->normals.size() != p.mesh->positions.size())
+            return invalidArgument("primitive " + std::to_string(pi) + ": not one normal per vertex");
         if (map) out.finestMap = std::max({out.finestMap, map->width, map->height});
         for (const auto& t : p.mesh->triangles) {
             out.triangles.push_back({corner(*p.mesh, t[0]), corner(*p.mesh, t[1]), corner(*p.mesh, t[2])});
@@ -129,6 +217,20 @@ Result<BakeTriangles> bakeTriangles(const BakeInput& input) {
                                         : std::array<std::array<double, 2>, 3>{});
             out.material.push_back(uint32_t(p.material));
             out.surfaces.push_back(p.surface);
+            if (!input.normals) continue;
+            const RasterTriangle& tri = out.triangles.back();
+            const Vec3d face = cross(sub(tri[1], tri[0]), sub(tri[2], tri[0]));
+            std::array<Vec3d, 3> n{face, face, face};
+            std::array<std::array<double, 4>, 3> tangent{};
+            for (int v = 0; v < 3; ++v) {
+                if (normals) n[size_t(v)] = toDouble(p.mesh->normals[t[size_t(v)]]);
+                if (tangents) {
+                    const auto& tv = (*p.tangents)[t[size_t(v)]];
+                    tangent[size_t(v)] = {tv[0], tv[1], tv[2], tv[3]};
+                }
+            }
+            out.cornerNormals.push_back(n);
+            out.cornerTangents.push_back(tangent);
         }
     }
     return out;
@@ -136,24 +238,85 @@ Result<BakeTriangles> bakeTriangles(const BakeInput& input) {
 
 }  // namespace detail
 
+namespace {
+
+// The longest edge of a triangle's UVs.
+double longestUvEdge(const std::array<std::array<double, 2>, 3>& uv) {
+    double longest = 0.0;
+    for (int e = 0; e < 3; ++e)
+        longest = std::max(longest, std::hypot(uv[size_t((e + 1) % 3)][0] - uv[size_t(e)][0],
+                                               uv[size_t((e + 1) % 3)][1] - uv[size_t(e)][1]));
+    return longest;
+}
+
+bool finiteUvs(const std::array<std::array<double, 2>, 3>& uv) {
+    for (const auto& c : uv)
+        if (!std::isfinite(c[0]) || !std::isfinite(c[1])) return false;
+    return true;
+}
+
+Status checkSet(const std::vector<BakeInput>& inputs) {
+    if (inputs.empty()) return invalidArgument("bake: no textures to bake");
+    const BakeInput& first = inputs[0];
+    for (size_t x = 1; x < inputs.size(); ++x) {
+        const BakeInput& in = inputs[x];
+        if (!sharesPrimitives(inputs, x) || !(in.root == first.root) || in.depth != first.depth ||
+            in.localDepthLimit != first.localDepthLimit)
+            return invalidArgument("bake: texture " + std::to_string(x) +
+                                   " differs from the first in its primitives, root cube or depths");
+    }
+    return Status::ok();
+}
+
+}  // namespace
+
 Result<Octree> bakeUvMaps(const BakeInput& input, RasterReport* report,
                           std::function<void(uint64_t done, uint64_t total)> progress) {
-    OCTEX_ASSIGN_OR_RETURN(detail::BakeTriangles flat, detail::bakeTriangles(input));
+    OCTEX_ASSIGN_OR_RETURN(std::vector<Octree> trees,
+                           bakeUvMapSet(std::vector<BakeInput>{input}, report, std::move(progress)));
+    return std::move(trees[0]);
+}
+
+Result<std::vector<Octree>> bakeUvMapSet(const std::vector<BakeInput>& inputs, RasterReport* report,
+                                         std::function<void(uint64_t done, uint64_t total)> progress) {
+    OCTEX_RETURN_IF_ERROR(checkSet(inputs));
+    std::vector<detail::BakeTriangles> flat;
+    int finestMap = 0;
+    for (const BakeInput& in : inputs) {
+        OCTEX_ASSIGN_OR_RETURN(detail::BakeTriangles t, detail::bakeTriangles(in));
+        finestMap = std::max(finestMap, t.finestMap);
+        flat.push_back(std::move(t));
+    }
     RasterInput raster;
-    raster.layout = input.layout;
-    raster.root = input.root;
-    raster.triangleDepths = triangleDepths(input);
-    raster.depth = deepestOf(input.depth, raster.triangleDepths);
-    raster.triangles = std::move(flat.triangles);
-    raster.cornerUvs = std::move(flat.cornerUvs);
-    raster.surfaces = std::move(flat.surfaces);
-    const detail::MaterialColorSource color(input.materials, flat.material);
+    raster.layout = inputs[0].layout;
+    for (size_t x = 1; x < inputs.size(); ++x) raster.moreLayouts.push_back(inputs[x].layout);
+    raster.root = inputs[0].root;
+    raster.triangleDepths = triangleDepths(inputs);
+    raster.depth = deepestOf(inputs[0].depth, raster.triangleDepths);
+    raster.triangles = flat[0].triangles;
+    raster.surfaces = flat[0].surfaces;
+    // The UVs that set a triangle's samples: the longest on it of any texture
+    // (so each texture gets at least the samples it would alone); UVs that
+    // are not finite in any texture, so that the rasterizer skips the triangle.
+    raster.cornerUvs = flat[0].cornerUvs;
+    for (size_t t = 0; t < raster.cornerUvs.size(); ++t)
+        for (size_t x = 1; x < flat.size() && finiteUvs(raster.cornerUvs[t]); ++x)
+            if (!finiteUvs(flat[x].cornerUvs[t]) ||
+                longestUvEdge(flat[x].cornerUvs[t]) > longestUvEdge(raster.cornerUvs[t]))
+                raster.cornerUvs[t] = flat[x].cornerUvs[t];
+    std::vector<const BakeInput*> inputPointers;
+    std::vector<const detail::BakeTriangles*> trianglePointers;
+    for (size_t x = 0; x < inputs.size(); ++x) {
+        inputPointers.push_back(&inputs[x]);
+        trianglePointers.push_back(&flat[x]);
+    }
+    const detail::MaterialColorSource color(std::move(inputPointers), std::move(trianglePointers));
     raster.color = &color;
     RasterOptions options;
-    options.conflictTolerance = input.conflictTolerance;
-    if (flat.finestMap > 0) options.uvSpacing = 0.5 / flat.finestMap;
+    options.conflictTolerance = inputs[0].conflictTolerance;
+    if (finestMap > 0) options.uvSpacing = 0.5 / finestMap;
     options.progress = std::move(progress);
-    return rasterizeSurface(raster, options, report);
+    return rasterizeSurfaces(raster, options, report);
 }
 
 }  // namespace octex

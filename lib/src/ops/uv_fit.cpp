@@ -245,7 +245,7 @@ Result<Octree> fitUvMaps(const Octree& baked, const BakeInput& input, const FitO
         return limitExceeded("fit: " + std::to_string(sampleCount) + " surface samples are more than the fit handles");
     std::vector<Sample> samples(sampleCount);
     {
-        const detail::MaterialColorSource colour(input.materials, tris.material);
+        const detail::MaterialColorSource colour({&input}, {&tris});
         const SampleMaker maker(tris, input, leaves, colour);
         tbb::parallel_for(size_t(0), tris.triangles.size(), [&](size_t t) {
             const int n = perEdge[t];
