@@ -143,7 +143,7 @@ void build(Setup& s) {
     auto job = octex::prepareUvBake(s.scene, octex::GltfMapRole::BaseColor, 0, uv2octPlan(false));
     if (!job) return void(s.skip = job.status().message());
     s.job = std::move(job).value();
-    auto tree = octex::bakeUvMaps(s.job->input);
+    auto tree = octex::bakeUvMaps(s.job->input());
     if (!tree) return void(s.skip = tree.status().message());
     s.tree.emplace(std::move(tree).value());
     octex::computeMipValues(*s.tree);
@@ -153,7 +153,7 @@ void build(Setup& s) {
     if (!defaultsJob) return void(s.skip = defaultsJob.status().message());
     if (defaultsScene.bounds.min != s.scene.bounds.min || defaultsScene.bounds.max != s.scene.bounds.max)
         return void(s.skip = "WaterBottle's parts moved: the two bakes' texture spaces differ");
-    auto defaultsTree = octex::bakeUvMaps((*defaultsJob)->input);
+    auto defaultsTree = octex::bakeUvMaps((*defaultsJob)->input());
     if (!defaultsTree) return void(s.skip = defaultsTree.status().message());
     if (std::string e = writeAndOpen(std::move(defaultsTree).value(), s.dir / "defaults.octr", s.defaultsOctr);
         !e.empty())
@@ -551,7 +551,7 @@ void convertUv2oct(benchmark::State& state, bool defaults) {
         const double t0 = cpuSeconds(CLOCK_PROCESS_CPUTIME_ID);
         auto job = octex::prepareUvBake(scene, octex::GltfMapRole::BaseColor, 0, uv2octPlan(defaults));
         if (!job) return state.SkipWithError(job.status().message().c_str());
-        auto tree = octex::bakeUvMaps((*job)->input);
+        auto tree = octex::bakeUvMaps((*job)->input());
         if (!tree) return state.SkipWithError(tree.status().message().c_str());
         octex::MemoryOutputStream out;
         const octex::Status written = octex::writeOct(out, *tree, "{}");

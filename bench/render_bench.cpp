@@ -58,7 +58,7 @@ void build(RenderSetup& s) {
     s.scene = std::move(scene).value();
     auto job = octex::prepareUvBake(s.scene, octex::GltfMapRole::BaseColor, 0);
     if (!job) return void(s.skip = job.status().message());
-    auto tree = octex::bakeUvMaps((*job)->input);
+    auto tree = octex::bakeUvMaps((*job)->input());
     if (!tree) return void(s.skip = tree.status().message());
     octex::computeMipValues(*tree);
     const fs::path octrPath = s.dir / "FlightHelmet.octr";

@@ -12,6 +12,7 @@
 
 #include "octex/adaptive.h"
 #include "octex/gltf_bake.h"
+#include "octex/normal_texture.h"
 #include "octex/oct_file.h"
 #include "octex/uv_fit.h"
 #include "octex_cli/command.h"
@@ -81,6 +82,53 @@ std::string shareText(double share) {
     return text;
 }
 
+// The roles --map names: one, several joined by commas, or "all" (every role
+// the model's materials have a map of). Usage naming the bad role.
+octex::Result<std::vector<octex::GltfMapRole>> mapRoles(const std::string& text, const octex::GltfScene& scene,
+                                                        const std::string& model) {
+    const octex::GltfMapRole every[] = {octex::GltfMapRole::BaseColor, octex::GltfMapRole::Emissive,
+                                        octex::GltfMapRole::MetallicRoughness, octex::GltfMapRole::Occlusion,
+                                        octex::GltfMapRole::Normal};
+    if (text == "all") {
+        std::vector<octex::GltfMapRole> roles = octex::mapRolesOf(scene);
+        if (roles.empty()) return octex::invalidData(model + ": no material has a map");
+        return roles;
+    }
+    std::vector<octex::GltfMapRole> roles;
+    size_t begin = 0;
+    while (begin <= text.size()) {
+        const size_t end = std::min(text.find(',', begin), text.size());
+        const std::string name = text.substr(begin, end - begin);
+        const auto* found = std::find_if(std::begin(every), std::end(every),
+                                         [&](octex::GltfMapRole r) { return name == octex::toString(r); });
+        if (found == std::end(every))
+            return octex::cli::usageError("--map " + text + ": '" + name +
+                                          "' is not baseColor, emissive, metallicRoughness, occlusion, normal or all");
+        if (std::find(roles.begin(), roles.end(), *found) != roles.end())
+            return octex::cli::usageError("--map " + text + ": '" + name + "' is named twice");
+        roles.push_back(*found);
+        begin = end + 1;
+    }
+    return roles;
+}
+
+// The output of each role: -o with {role} replaced by the role's name. Usage
+// when several roles would write one file.
+octex::Result<std::vector<std::string>> outputPaths(const std::string& pattern,
+                                                    const std::vector<octex::GltfMapRole>& roles) {
+    const std::string key = "{role}";
+    const size_t at = pattern.find(key);
+    if (at == std::string::npos && roles.size() > 1)
+        return octex::cli::usageError("-o " + pattern + ": " + std::to_string(roles.size()) +
+                                      " maps need an output pattern with {role} (e.g. OUT.{role}.oct)");
+    std::vector<std::string> paths;
+    for (octex::GltfMapRole role : roles)
+        paths.push_back(at == std::string::npos
+                            ? pattern
+                            : pattern.substr(0, at) + octex::toString(role) + pattern.substr(at + key.size()));
+    return paths;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -93,14 +141,12 @@ int main(int argc, char** argv) {
     bool matchTexels = false, adaptive = false;
     octex::cli::TextureOutputOptions textureOutput;
     double tolerance = octex::kAdaptiveDefaultTolerance;
-    const std::map<std::string, octex::GltfMapRole> roles = {
-        {"baseColor", octex::GltfMapRole::BaseColor},
-        {"emissive", octex::GltfMapRole::Emissive},
-        {"metallicRoughness", octex::GltfMapRole::MetallicRoughness},
-        {"occlusion", octex::GltfMapRole::Occlusion}};
     CLI::App& app = cmd.app();
     app.add_option("MODEL", model, "glTF model (.gltf or .glb)")->required();
-    app.add_option("-o,--output", output, "octree texture to write (.oct, '-' = stdout)")->required();
+    app.add_option("-o,--output", output,
+                   "octree texture to write (.oct, '-' = stdout); with several maps a pattern with {role}, "
+                   "replaced by each map's role (OUT.{role}.oct)")
+        ->required();
     auto* depthOption = app.add_option("--depth", depth, "depth of every leaf")->check(CLI::Range(1, octex::kMaxDepth));
     app.add_flag("--match-texels", matchTexels,
                  "the depths whose cells match the maps' texels on the surface (the default): every triangle at "
@@ -109,8 +155,11 @@ int main(int argc, char** argv) {
     bool oneDepth = false;
     app.add_flag("--one-depth", oneDepth, "--match-texels with one depth for the whole model, the median texel's")
         ->excludes(depthOption);
-    app.add_option("--map", mapName, "the material map to convert")
-        ->check(CLI::IsMember({"baseColor", "emissive", "metallicRoughness", "occlusion"}))
+    app.add_option("--map", mapName,
+                   "the material maps to convert: a role (baseColor, emissive, metallicRoughness, occlusion, "
+                   "normal), several joined by commas, or all (every role a material has a map of); several maps "
+                   "share one rasterization, texture space and depths, chosen from all of their texels. normal: "
+                   "tangent-space normal maps become texture-space unit normals (formats/oct/SPEC.md 4.4)")
         ->capture_default_str();
     textureOutput.addCompressOption(app);
     app.add_flag(
@@ -156,14 +205,15 @@ int main(int argc, char** argv) {
         loadOptions.allowOutsidePaths = allowOutsidePaths;
         OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadGltfScene(model, loadOptions));
         for (const std::string& file : scene.files) ctx.noteInput(file);  // the model, its buffers and maps
-        const octex::GltfMapRole role = roles.at(mapName);
+        OCTEX_ASSIGN_OR_RETURN(const std::vector<octex::GltfMapRole> roles, mapRoles(mapName, scene, model));
+        OCTEX_ASSIGN_OR_RETURN(const std::vector<std::string> outputs, outputPaths(output, roles));
         OCTEX_ASSIGN_OR_RETURN(const octex::PartGrouping grouping, octex::parsePartGrouping(partsName));
         octex::UvBakePlan plan;
         plan.parts = grouping;
         plan.maxDepth = maxDepth;
         plan.maxRatio2d = maxRatio2d;
         plan.localDepths = !oneDepth;
-        OCTEX_ASSIGN_OR_RETURN(auto job, octex::prepareUvBake(scene, role, depth, plan));
+        OCTEX_ASSIGN_OR_RETURN(auto job, octex::prepareUvBake(scene, roles, depth, plan));
         const octex::DepthBudget& budget = job->budget;
         if (budget.capped())
             ctx.warn(model + ": the size budget (--max-ratio-2d " + shortNumber(maxRatio2d) + ") caps the depth at " +
@@ -174,20 +224,24 @@ int main(int argc, char** argv) {
                      " would take about " + megabytes(budget.wantedBytes) + ", against " + megabytes(budget.mapBytes) +
                      " of maps (about " + megabytes(budget.estimatedBytes) +
                      " now; --depth or --max-ratio-2d 0 to go deeper)");
-        job->input.conflictTolerance = tolerance;
-        if (const int deepest = octex::deepestDepth(job->input); fit && deepest != job->input.depth)
+        for (octex::BakeInput& in : job->inputs) in.conflictTolerance = tolerance;
+        if (const int deepest = octex::deepestDepth(job->inputs); fit && deepest != job->input().depth)
             return octex::Status(octex::Errc::Usage,
                                  model + ": --fit needs leaves of one depth, and its texels ask for depths " +
-                                     std::to_string(job->input.depth) + ".." + std::to_string(deepest) +
+                                     std::to_string(job->input().depth) + ".." + std::to_string(deepest) +
                                      " (local depths): add --one-depth or --depth N");
         // Opened once the model's files are known, before the work: an output
         // that would replace one of them is refused at once.
-        OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, true));
+        std::vector<std::unique_ptr<octex::cli::AtomicOutput>> outs;
+        for (const std::string& path : outputs) {
+            OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(path, true));
+            outs.push_back(std::move(out));
+        }
         octex::RasterReport raster;
         octex::cli::Progress progress = ctx.progress("rasterizing", scene.triangleCount());
-        OCTEX_ASSIGN_OR_RETURN(octex::Octree tree, octex::bakeUvMaps(job->input, &raster, [&](uint64_t done, uint64_t) {
-                                   progress.update(done);
-                               }));
+        OCTEX_ASSIGN_OR_RETURN(std::vector<octex::Octree> trees,
+                               octex::bakeUvMapSet(job->inputs, &raster,
+                                                   [&](uint64_t done, uint64_t) { progress.update(done); }));
         progress.finish();
         if (raster.skippedDegenerate + raster.skippedNonFinite == raster.triangles)
             return octex::invalidData(model + ": no surface to texture: all " + std::to_string(raster.triangles) +
@@ -195,33 +249,7 @@ int main(int argc, char** argv) {
         if (raster.skippedDegenerate + raster.skippedNonFinite > 0)
             ctx.warn(model + ": skipped " + std::to_string(raster.skippedDegenerate) + " degenerate and " +
                      std::to_string(raster.skippedNonFinite) + " non-finite triangles");
-        octex::FitReport fitted;
-        if (fit) {
-            OCTEX_ASSIGN_OR_RETURN(tree, octex::fitUvMaps(tree, job->input, {}, &fitted));
-        }
-        octex::AdaptiveReport merged;
-        if (adaptive) {
-            OCTEX_ASSIGN_OR_RETURN(const auto probes, octex::surfaceCentroids(job->input));
-            octex::AdaptiveOptions adaptiveOptions;
-            adaptiveOptions.tolerance = tolerance;
-            OCTEX_ASSIGN_OR_RETURN(tree, octex::mergeAdaptive(tree, probes, adaptiveOptions, &merged));
-        }
-
         const std::string asset = std::filesystem::path(model).filename().string();
-        octex::cli::Report settings = {{"map", mapName},
-                                       {"depth", tree.maxDepth()},
-                                       {"depth_from", depth                                    ? "--depth"
-                                                      : budget.capped()                        ? "--max-ratio-2d"
-                                                      : budget.wantedDepth < job->matchedDepth ? "--max-depth"
-                                                                                               : "texels"},
-                                       {"maps", job->mapNames}};
-        if (!depth) settings["depths"] = oneDepth ? "one" : "local";
-        settings["values"] = fit ? "fitted" : "averages";
-        if (adaptive) settings["adaptive"] = {{"tolerance", tolerance}, {"probes", "surface centroids"}};
-        octex::cli::Report metadata = {{"source", {{"asset", asset}, {"mesh_fingerprint", scene.meshFingerprint}}}};
-        settings["parts"] = partsName;
-        if (grouping != octex::PartGrouping::None)
-            metadata["parts"] = octex::cli::Report::parse(octex::partsToJson(job->parts));
         const PartConflicts conflicts = partConflicts(*job, raster);
         for (const PartConflict& c : conflicts.worst) {  // a warning from 1% of a part's surface, else with -v
             const std::string line =
@@ -234,31 +262,101 @@ int main(int argc, char** argv) {
             else
                 ctx.info(line);
         }
-        OCTEX_RETURN_IF_ERROR(octex::cli::appendHistory(ctx, metadata, settings));
-        OCTEX_ASSIGN_OR_RETURN(const uint64_t bytes,
-                               octex::cli::writeOctTexture(*out, tree, metadata.dump(), textureOutput));
+        octex::cli::Report roleNames = octex::cli::Report::array();
+        for (octex::GltfMapRole role : roles) roleNames.push_back(octex::toString(role));
 
-        const octex::OctreeStats s = tree.stats();
-        ctx.info("wrote " + out->name() + ": depth " + std::to_string(tree.maxDepth()) + ", " +
-                 std::to_string(s.leaves) + " leaves, " + std::to_string(bytes) + " bytes");
-        if (fit)
-            ctx.info("fit: " + std::to_string(fitted.samples) + " surface samples, " +
-                     std::to_string(fitted.iterations) + " iterations; mean squared error at the samples " +
-                     shortNumber(fitted.errorBefore) + " with averages, " + shortNumber(fitted.errorAfter) + " fitted");
-        if (adaptive)
-            ctx.info("adaptive: " + std::to_string(merged.leavesBefore) + " leaves before, " +
-                     std::to_string(merged.leavesAfter) + " after; largest look-up change at the " +
-                     std::to_string(merged.probes) + " probes " + std::to_string(merged.maxLookupChange));
-        if (ctx.json()) {
+        octex::cli::Report textures = octex::cli::Report::array();
+        for (size_t x = 0; x < trees.size(); ++x) {
+            octex::Octree& tree = trees[x];
+            const octex::BakeInput& input = job->inputs[x];
+            const std::string role = octex::toString(roles[x]);
+            octex::FitReport fitted;
+            if (fit) {
+                OCTEX_ASSIGN_OR_RETURN(tree, octex::fitUvMaps(tree, input, {}, &fitted));
+            }
+            octex::AdaptiveReport merged;
+            if (adaptive) {
+                OCTEX_ASSIGN_OR_RETURN(const auto probes, octex::surfaceCentroids(input));
+                octex::AdaptiveOptions adaptiveOptions;
+                adaptiveOptions.tolerance = tolerance;
+                OCTEX_ASSIGN_OR_RETURN(tree, octex::mergeAdaptive(tree, probes, adaptiveOptions, &merged));
+            }
+
+            octex::cli::Report settings = {{"map", role},
+                                           {"depth", tree.maxDepth()},
+                                           {"depth_from", depth                                    ? "--depth"
+                                                          : budget.capped()                        ? "--max-ratio-2d"
+                                                          : budget.wantedDepth < job->matchedDepth ? "--max-depth"
+                                                                                                   : "texels"},
+                                           {"maps", job->mapNames[x]}};
+            if (roles.size() > 1) settings["set"] = roleNames;  // the depths see every role's maps
+            if (!depth) settings["depths"] = oneDepth ? "one" : "local";
+            settings["values"] = fit ? "fitted" : "averages";
+            if (adaptive) settings["adaptive"] = {{"tolerance", tolerance}, {"probes", "surface centroids"}};
+            octex::cli::Report metadata = {{"source", {{"asset", asset}, {"mesh_fingerprint", scene.meshFingerprint}}}};
+            settings["parts"] = partsName;
+            if (grouping != octex::PartGrouping::None)
+                metadata["parts"] = octex::cli::Report::parse(octex::partsToJson(job->parts));
+            if (input.normals) metadata["normal"] = octex::cli::Report::parse(octex::normalMemberJson());
+            OCTEX_RETURN_IF_ERROR(octex::cli::appendHistory(ctx, metadata, settings));
+            octex::cli::AtomicOutput& out = *outs[x];
+            OCTEX_ASSIGN_OR_RETURN(const uint64_t bytes,
+                                   octex::cli::writeOctTexture(out, tree, metadata.dump(), textureOutput));
+
+            const octex::OctreeStats s = tree.stats();
+            ctx.info("wrote " + out.name() + ": " + role + ", depth " + std::to_string(tree.maxDepth()) + ", " +
+                     std::to_string(s.leaves) + " leaves, " + std::to_string(bytes) + " bytes");
+            if (fit)
+                ctx.info("fit: " + role + ": " + std::to_string(fitted.samples) + " surface samples, " +
+                         std::to_string(fitted.iterations) + " iterations; mean squared error at the samples " +
+                         shortNumber(fitted.errorBefore) + " with averages, " + shortNumber(fitted.errorAfter) +
+                         " fitted");
+            if (adaptive)
+                ctx.info("adaptive: " + role + ": " + std::to_string(merged.leavesBefore) + " leaves before, " +
+                         std::to_string(merged.leavesAfter) + " after; largest look-up change at the " +
+                         std::to_string(merged.probes) + " probes " + std::to_string(merged.maxLookupChange));
             octex::cli::Report levels = octex::cli::Report::array();
             for (int d = 0; d <= std::max(s.deepestLeaf, 0); ++d)
                 levels.push_back({{"nodes", s.nodesPerDepth[size_t(d)]}, {"leaves", s.leavesPerDepth[size_t(d)]}});
+            octex::cli::Report entry = {{"map", role},      {"output", out.name()}, {"depth", tree.maxDepth()},
+                                        {"levels", levels}, {"nodes", s.nodes},     {"leaves", s.leaves},
+                                        {"bytes", bytes}};
+            if (fit)
+                entry["fit"] = {{"samples", fitted.samples},       {"dropped_samples", fitted.droppedSamples},
+                                {"iterations", fitted.iterations}, {"residual", fitted.residual},
+                                {"clamped", fitted.clamped},       {"error_before", fitted.errorBefore},
+                                {"error_after", fitted.errorAfter}};
+            if (adaptive) {
+                octex::cli::Report merges = octex::cli::Report::array();
+                for (const octex::AdaptiveLevel& l : merged.levels)
+                    merges.push_back({{"depth", l.depth},
+                                      {"candidates", l.candidates},
+                                      {"value_rejected", l.valueRejected},
+                                      {"lookup_reverted", l.lookupReverted},
+                                      {"merged", l.merged},
+                                      {"passes", l.passes}});
+                entry["adaptive"] = {{"tolerance", tolerance},
+                                     {"leaves_before", merged.leavesBefore},
+                                     {"leaves_after", merged.leavesAfter},
+                                     {"held_values_added", merged.heldValuesAdded},
+                                     {"probes", merged.probes},
+                                     {"max_lookup_change", merged.maxLookupChange},
+                                     {"mean_lookup_change", merged.meanLookupChange},
+                                     {"levels", merges}};
+            }
+            textures.push_back(entry);
+        }
+
+        if (ctx.json()) {
+            // The first texture's figures at the top, as a one-map run has them; every texture's in "textures".
+            const octex::cli::Report& first = textures[0];
             octex::cli::Report report = {
                 {"model", model},
-                {"output", out->name()},
+                {"output", first["output"]},
                 {"map", mapName},
-                {"depth", tree.maxDepth()},
-                {"base_depth", job->input.depth},
+                {"roles", roleNames},
+                {"depth", first["depth"]},
+                {"base_depth", job->input().depth},
                 {"matched_depth", job->matchedDepth},
                 {"budget",
                  {{"max_ratio_2d", maxRatio2d},
@@ -275,35 +373,15 @@ int main(int argc, char** argv) {
                  {{"degenerate", raster.skippedDegenerate},
                   {"non_finite", raster.skippedNonFinite},
                   {"primitives", scene.skippedPrimitives}}},
-                {"levels", levels},
+                {"levels", first["levels"]},
                 {"parts", conflicts.json},
-                {"nodes", s.nodes},
-                {"leaves", s.leaves},
-                {"bytes", bytes},
+                {"nodes", first["nodes"]},
+                {"leaves", first["leaves"]},
+                {"bytes", first["bytes"]},
+                {"textures", textures},
                 {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
-            if (fit)
-                report["fit"] = {{"samples", fitted.samples},       {"dropped_samples", fitted.droppedSamples},
-                                 {"iterations", fitted.iterations}, {"residual", fitted.residual},
-                                 {"clamped", fitted.clamped},       {"error_before", fitted.errorBefore},
-                                 {"error_after", fitted.errorAfter}};
-            if (adaptive) {
-                octex::cli::Report merges = octex::cli::Report::array();
-                for (const octex::AdaptiveLevel& l : merged.levels)
-                    merges.push_back({{"depth", l.depth},
-                                      {"candidates", l.candidates},
-                                      {"value_rejected", l.valueRejected},
-                                      {"lookup_reverted", l.lookupReverted},
-                                      {"merged", l.merged},
-                                      {"passes", l.passes}});
-                report["adaptive"] = {{"tolerance", tolerance},
-                                      {"leaves_before", merged.leavesBefore},
-                                      {"leaves_after", merged.leavesAfter},
-                                      {"held_values_added", merged.heldValuesAdded},
-                                      {"probes", merged.probes},
-                                      {"max_lookup_change", merged.maxLookupChange},
-                                      {"mean_lookup_change", merged.meanLookupChange},
-                                      {"levels", merges}};
-            }
+            if (first.contains("fit")) report["fit"] = first["fit"];
+            if (first.contains("adaptive")) report["adaptive"] = first["adaptive"];
             octex::cli::printJsonReport(ctx, report);
         }
         return octex::Status::ok();

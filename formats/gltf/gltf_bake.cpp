@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <utility>
 
 #include "octex/normal_texture.h"
@@ -40,6 +41,14 @@ UvAffine affineOf(const std::optional<GltfTextureTransform>& t) {
 
 bool isSrgb(GltfMapRole role) { return role == GltfMapRole::BaseColor || role == GltfMapRole::Emissive; }
 
+// A normal-map material without a normal map: the surface's own normal (BakeMaterial::normalScale).
+BakeMaterial flatNormal() {
+    BakeMaterial b;
+    b.scale = {0.0f, 0.0f, 0.0f, 0.0f};
+    b.offset = {0.5f, 0.5f, 1.0f, 1.0f};
+    return b;
+}
+
 // The factor a material applies to its map (BakeMaterial's scale and offset).
 void setFactors(const GltfMaterial& m, GltfMapRole role, BakeMaterial& b) {
     switch (role) {
@@ -58,7 +67,7 @@ void setFactors(const GltfMaterial& m, GltfMapRole role, BakeMaterial& b) {
             b.offset = {1.0f - s, 1.0f - s, 1.0f - s, 0.0f};
             break;
         }
-        case GltfMapRole::Normal: break;  // the map's texels are turned into normals, not scaled
+        case GltfMapRole::Normal: b.normalScale = float(m.normalScale); break;  // texels become normals (uv_bake.h)
     }
 }
 
@@ -88,21 +97,24 @@ Result<Aabb> laidOutBounds(const GltfScene& scene, const TextureParts& parts) {
 // the median texel, and with local depths the deepest one a triangle's own
 // texels match, both capped by the plan's maxDepth; then, over the size
 // budget, the deepest depth lowered first (down to the base), then both.
-DepthBudget automaticDepth(const BakeInput& in, double texelSize, const Aabb& bounds, const UvBakePlan& plan,
-                           double mapBytes) {
+DepthBudget automaticDepth(const std::vector<BakeInput>& inputs, double texelSize, const Aabb& bounds,
+                           const UvBakePlan& plan, double mapBytes) {
     DepthBudget b;
     b.mapBytes = mapBytes;
     const int cap = std::max(plan.maxDepth, 1);
     b.baseDepth = std::min(depthMatchingTexels(texelSize, largestExtent(bounds)), cap);
     const auto trial = [&](int base, int deepest) {
-        BakeInput t = in;
-        t.depth = base;
-        t.localDepthLimit = deepest;
-        t.root = RootCube::around(bounds.min, bounds.max, base);
+        std::vector<BakeInput> t = inputs;
+        for (BakeInput& in : t) {
+            in.depth = base;
+            in.localDepthLimit = deepest;
+            in.root = RootCube::around(bounds.min, bounds.max, base);
+        }
         return t;
     };
     b.wantedDepth = plan.localDepths ? deepestDepth(trial(b.baseDepth, cap)) : b.baseDepth;
-    const double perLeaf = double(in.layout.bytesPerValue()) + 1.0;
+    double perLeaf = 0.0;  // every texture has every leaf
+    for (const BakeInput& in : inputs) perLeaf += double(in.layout.bytesPerValue()) + 1.0;
     const auto bytesAt = [&](int base, int deepest) { return estimateLeaves(trial(base, deepest)) * perLeaf; };
     b.chosenDepth = b.wantedDepth;
     b.wantedBytes = b.estimatedBytes = bytesAt(b.baseDepth, b.chosenDepth);
@@ -119,19 +131,53 @@ double partGap(const Aabb& bounds, int depth) {
     return kPartGapCells * RootCube::around(bounds.min, bounds.max, depth).cellEdge(depth);
 }
 
-}  // namespace
+// The maps of the scene decoded once per image and decoding (sRGB or data).
+class MapDecoder {
+public:
+    MapDecoder(const GltfScene& scene, UvBakeJob& job)
+        : m_job(job), m_model(std::filesystem::path(scene.path).filename().string()) {}
 
-Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, GltfMapRole role, int depth,
-                                                 const UvBakePlan& plan) {
-    const PartGrouping parts = plan.parts;
-    if (depth < 0 || depth > kMaxDepth)
-        return invalidArgument("depth " + std::to_string(depth) + " is not 1.." + std::to_string(kMaxDepth));
-    auto job = std::make_unique<UvBakeJob>();
-    BakeInput& in = job->input;
-    const std::string model = std::filesystem::path(scene.path).filename().string();
+    // The decoded map of material `mi`'s `ref`; its name is added to `names`
+    // the first time the role reads it.
+    Result<const DecodedMap*> decode(size_t mi, const GltfTextureRef& ref, bool srgb, std::vector<std::string>& names) {
+        const std::string name = ref.imagePath.empty() ? "image " + std::to_string(ref.image) + " (embedded)"
+                                                       : std::filesystem::path(ref.imagePath).filename().string();
+        if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+        const auto key = std::make_pair(ref.image, srgb);
+        if (auto found = m_decoded.find(key); found != m_decoded.end()) return found->second;
+        const std::string what = "material " + std::to_string(mi) + ": image '" + name + "'";
+        if (ref.imagePath.empty() && ref.encodedBytes.empty())
+            return invalidData(m_model + ": " + what + " has no data");
+        if (!ref.imagePath.empty() && !std::filesystem::exists(ref.imagePath))
+            return invalidData(m_model + ": " + what + " not found");
+        Result<DecodedMap> map = ref.imagePath.empty() ? readTextureMap(ref.encodedBytes, name, srgb, ref.mimeType)
+                                                       : readTextureMap(ref.imagePath, srgb);
+        if (!map) return invalidData(m_model + ": material " + std::to_string(mi) + ": " + map.status().message());
+        m_job.maps.push_back(std::make_unique<DecodedMap>(std::move(map).value()));
+        const DecodedMap* d = m_job.maps.back().get();
+        if (m_bytesCounted.insert(ref.image).second)
+            m_mapBytes += double(d->map.width) * double(d->map.height) * d->channels * (d->bitsPerChannel / 8.0);
+        return m_decoded.emplace(key, d).first->second;
+    }
 
-    // One BakeMaterial per glTF material, then the default material (white, no maps).
-    std::map<int, const DecodedMap*> decoded;  // by glTF image index
+    // The raw size of the distinct images decoded (each once, whatever its decodings).
+    double mapBytes() const { return m_mapBytes; }
+    const std::string& model() const { return m_model; }
+
+private:
+    UvBakeJob& m_job;
+    std::string m_model;
+    std::map<std::pair<int, bool>, const DecodedMap*> m_decoded;
+    std::set<int> m_bytesCounted;
+    double m_mapBytes = 0.0;
+};
+
+// One role's BakeInput: a BakeMaterial per glTF material and the default
+// material, the primitives (numbered `surfaces`), the layout.
+Result<BakeInput> roleInput(const GltfScene& scene, GltfMapRole role, const std::vector<uint32_t>& surfaces,
+                            MapDecoder& decoder, std::vector<std::string>& names) {
+    BakeInput in;
+    in.normals = role == GltfMapRole::Normal;
     bool anyMap = false, alpha = false;
     SampleType type = SampleType::U8;
     for (size_t mi = 0; mi < scene.materials.size(); ++mi) {
@@ -141,57 +187,37 @@ Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, GltfMapRole r
         if (role == GltfMapRole::BaseColor && m.baseColorFactor[3] < 1.0) alpha = true;
         if (const GltfTextureRef* ref = m.map(role)) {
             anyMap = true;
-            auto found = decoded.find(ref->image);
-            if (found == decoded.end()) {
-                const std::string name = ref->imagePath.empty()
-                                             ? "image " + std::to_string(ref->image) + " (embedded)"
-                                             : std::filesystem::path(ref->imagePath).filename().string();
-                const std::string what = "material " + std::to_string(mi) + ": image '" + name + "'";
-                if (ref->imagePath.empty() && ref->encodedBytes.empty())
-                    return invalidData(model + ": " + what + " has no data");
-                if (!ref->imagePath.empty() && !std::filesystem::exists(ref->imagePath))
-                    return invalidData(model + ": " + what + " not found");
-                Result<DecodedMap> map = ref->imagePath.empty()
-                                             ? readTextureMap(ref->encodedBytes, name, isSrgb(role), ref->mimeType)
-                                             : readTextureMap(ref->imagePath, isSrgb(role));
-                if (!map)
-                    return invalidData(model + ": material " + std::to_string(mi) + ": " + map.status().message());
-                job->maps.push_back(std::make_unique<DecodedMap>(std::move(map).value()));
-                job->mapNames.push_back(name);
-                found = decoded.emplace(ref->image, job->maps.back().get()).first;
-            }
-            const DecodedMap& d = *found->second;
-            if (d.channels == 2 || d.channels == 4) alpha = alpha || role == GltfMapRole::BaseColor;
-            if (d.isFloat)
+            OCTEX_ASSIGN_OR_RETURN(const DecodedMap* d, decoder.decode(mi, *ref, isSrgb(role), names));
+            if (d->channels == 2 || d->channels == 4) alpha = alpha || role == GltfMapRole::BaseColor;
+            if (d->isFloat)
                 type = SampleType::F16;
-            else if (d.bitsPerChannel > 8 && type == SampleType::U8)
+            else if (d->bitsPerChannel > 8 && type == SampleType::U8)
                 type = SampleType::U16;
-            b.map = &d.map;
+            b.map = &d->map;
             b.wrapS = wrapOf(ref->wrapS);
             b.wrapT = wrapOf(ref->wrapT);
+        } else if (in.normals) {
+            b = flatNormal();
         }
         in.materials.push_back(b);
     }
-    if (!anyMap) return invalidData(model + ": no material has a " + std::string(toString(role)) + " texture");
-    in.materials.push_back(BakeMaterial{});
+    if (!anyMap)
+        return invalidData(decoder.model() + ": no material has a " + std::string(toString(role)) + " texture");
+    in.materials.push_back(in.normals ? flatNormal() : BakeMaterial{});
     const int defaultMaterial = int(in.materials.size()) - 1;
 
-    const std::vector<std::string> names = partNames(scene, parts);
-    std::map<std::pair<std::string, int>, uint32_t> surfaces;  // (part, material) → surface number
     for (size_t pi = 0; pi < scene.primitives.size(); ++pi) {
         const GltfPrimitive& p = scene.primitives[pi];
         BakePrimitive b;
         b.mesh = &p.mesh;
         b.material = p.material >= 0 ? p.material : defaultMaterial;
-        const auto [surface, added] =
-            surfaces.emplace(std::make_pair(names[pi], b.material), uint32_t(surfaces.size()));
-        if (added) job->surfaceParts.push_back(names[pi]);
-        b.surface = surface->second;
+        b.surface = surfaces[pi];
+        if (in.normals) b.tangents = &p.tangents;
         if (p.material >= 0) {
             if (const GltfTextureRef* ref = scene.materials[size_t(p.material)].map(role)) {
                 const int set = ref->uvSet();
                 if (set < 0 || size_t(set) >= p.uvSets.size())
-                    return invalidData(model + ": mesh " + std::to_string(p.meshIndex) + " primitive " +
+                    return invalidData(decoder.model() + ": mesh " + std::to_string(p.meshIndex) + " primitive " +
                                        std::to_string(p.primitiveIndex) + ": no TEXCOORD_" + std::to_string(set) +
                                        " for its " + toString(role) + " map");
                 b.uvs = &p.uvSets[size_t(set)];
@@ -212,18 +238,68 @@ Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, GltfMapRole r
         case GltfMapRole::Occlusion: in.layout = {1, type, ColorSpace::Data, Role::Occlusion, false}; break;
         case GltfMapRole::Normal: in.layout = normalTextureLayout(type); break;
     }
+    return in;
+}
+
+}  // namespace
+
+std::vector<GltfMapRole> mapRolesOf(const GltfScene& scene) {
+    std::vector<GltfMapRole> roles;
+    for (GltfMapRole role : {GltfMapRole::BaseColor, GltfMapRole::Emissive, GltfMapRole::MetallicRoughness,
+                             GltfMapRole::Occlusion, GltfMapRole::Normal})
+        for (const GltfMaterial& m : scene.materials)
+            if (m.map(role)) {
+                roles.push_back(role);
+                break;
+            }
+    return roles;
+}
+
+Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, GltfMapRole role, int depth,
+                                                 const UvBakePlan& plan) {
+    return prepareUvBake(scene, std::vector<GltfMapRole>{role}, depth, plan);
+}
+
+Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, const std::vector<GltfMapRole>& roles, int depth,
+                                                 const UvBakePlan& plan) {
+    const PartGrouping parts = plan.parts;
+    if (depth < 0 || depth > kMaxDepth)
+        return invalidArgument("depth " + std::to_string(depth) + " is not 1.." + std::to_string(kMaxDepth));
+    if (roles.empty()) return invalidArgument("no map roles to bake");
+    for (size_t r = 0; r < roles.size(); ++r)
+        if (std::find(roles.begin(), roles.begin() + long(r), roles[r]) != roles.begin() + long(r))
+            return invalidArgument(std::string("the ") + toString(roles[r]) + " role is asked for twice");
+    auto job = std::make_unique<UvBakeJob>();
+    job->roles = roles;
+
+    // Surfaces for the conflict count: one per distinct part and material.
+    const std::vector<std::string> names = partNames(scene, parts);
+    const int defaultMaterial = int(scene.materials.size());
+    std::vector<uint32_t> surfaceOf;
+    std::map<std::pair<std::string, int>, uint32_t> surfaces;  // (part, material) → surface number
+    for (size_t pi = 0; pi < scene.primitives.size(); ++pi) {
+        const int material = scene.primitives[pi].material >= 0 ? scene.primitives[pi].material : defaultMaterial;
+        const auto [surface, added] = surfaces.emplace(std::make_pair(names[pi], material), uint32_t(surfaces.size()));
+        if (added) job->surfaceParts.push_back(names[pi]);
+        surfaceOf.push_back(surface->second);
+    }
+    MapDecoder decoder(scene, *job);
+    for (GltfMapRole role : roles) {
+        job->mapNames.emplace_back();
+        OCTEX_ASSIGN_OR_RETURN(BakeInput in, roleInput(scene, role, surfaceOf, decoder, job->mapNames.back()));
+        job->inputs.push_back(std::move(in));
+    }
+    std::vector<BakeInput>& inputs = job->inputs;
 
     // Moving parts changes no length on the surface, so the texel size holds
     // for any layout. The layout's size sets the depth and the depth the gap:
     // settle the two together (each round lays out with the gap the last
     // round's bounds ask for, until the layout needs no wider one).
-    job->texelSize = medianTexelSize(in);
-    double mapBytes = 0.0;
-    for (const auto& m : job->maps)
-        mapBytes += double(m->map.width) * double(m->map.height) * m->channels * (m->bitsPerChannel / 8.0);
+    job->texelSize = medianTexelSize(inputs);
+    const double mapBytes = decoder.mapBytes();
     // The parts' gap is in cells of the base depth: the coarsest leaves a part has.
     const auto chosenDepth = [&](const Aabb& bounds) {
-        return depth > 0 ? depth : automaticDepth(in, job->texelSize, bounds, plan, mapBytes).baseDepth;
+        return depth > 0 ? depth : automaticDepth(inputs, job->texelSize, bounds, plan, mapBytes).baseDepth;
     };
     int chosen = chosenDepth(scene.bounds);
     if (parts != PartGrouping::None) {
@@ -239,14 +315,17 @@ Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, GltfMapRole r
         OCTEX_RETURN_IF_ERROR(applyParts(scene, job->parts));
     }
     job->matchedDepth = depthMatchingTexels(job->texelSize, largestExtent(scene.bounds));
-    if (depth > 0) {
-        in.depth = depth;
-    } else {
-        job->budget = automaticDepth(in, job->texelSize, scene.bounds, plan, mapBytes);
-        in.depth = job->budget.baseDepth;
-        if (job->budget.chosenDepth > in.depth) in.localDepthLimit = job->budget.chosenDepth;
+    int baseDepth = depth, localDepthLimit = 0;
+    if (depth == 0) {
+        job->budget = automaticDepth(inputs, job->texelSize, scene.bounds, plan, mapBytes);
+        baseDepth = job->budget.baseDepth;
+        if (job->budget.chosenDepth > baseDepth) localDepthLimit = job->budget.chosenDepth;
     }
-    in.root = RootCube::around(scene.bounds.min, scene.bounds.max, in.depth);
+    for (BakeInput& in : inputs) {
+        in.depth = baseDepth;
+        in.localDepthLimit = localDepthLimit;
+        in.root = RootCube::around(scene.bounds.min, scene.bounds.max, baseDepth);
+    }
     return job;
 }
 

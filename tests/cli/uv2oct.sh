@@ -136,7 +136,10 @@ code 3 "$tmp/does-not-exist.gltf" -o "$tmp/x.oct" --depth 6
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 21
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 0
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 5 --match-texels
-code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --map normal
+code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --map bump
+code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --map baseColor,baseColor
+code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --map baseColor,occlusion  # two maps, one file: needs {role}
+code 1 "$tmp/s.gltf" -o "$tmp/x.oct" --map normal                # the asset has no normal map
 
 # --adaptive: fewer leaves than the uniform bake, checks, the same bytes for any
 # --threads, the tolerance in the metadata and the report; --tolerance needs

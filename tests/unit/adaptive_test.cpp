@@ -315,12 +315,12 @@ void bakeAndMerge(const std::string& gltf, int depth, const char* name) {
     Result<std::unique_ptr<UvBakeJob>> job = prepareUvBake(scene.value(), GltfMapRole::BaseColor, depth);
     ASSERT_TRUE(job.isOk()) << job.status().message();
     auto start = std::chrono::steady_clock::now();
-    Result<Octree> baked = bakeUvMaps(job.value()->input);
+    Result<Octree> baked = bakeUvMaps(job.value()->input());
     std::printf("%s: bake %.2f s\n", name, seconds(start));
     start = std::chrono::steady_clock::now();
     ASSERT_TRUE(baked.isOk()) << baked.status().message();
     const Octree& in = baked.value();
-    Result<std::vector<V3>> probes = surfaceCentroids(job.value()->input);
+    Result<std::vector<V3>> probes = surfaceCentroids(job.value()->input());
     ASSERT_TRUE(probes.isOk()) << probes.status().message();
     std::printf("%s: centroids %.2f s\n", name, seconds(start));
     // One probe per leaf, inside its leaf's cell.
@@ -337,7 +337,7 @@ void bakeAndMerge(const std::string& gltf, int depth, const char* name) {
         EXPECT_LE(r.maxLookupChange, tol + kAdaptiveFloatSlack);
         EXPECT_LT(out.leafCount(), in.leafCount());
         // Random surface points are not probes: measured, bounded loosely.
-        const std::vector<double> d = changes(in, out, surfacePoints(job.value()->input, 100000));
+        const std::vector<double> d = changes(in, out, surfacePoints(job.value()->input(), 100000));
         double worst = 0, sum = 0;
         for (double x : d) worst = std::max(worst, x), sum += x;
         std::printf(

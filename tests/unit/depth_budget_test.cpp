@@ -31,9 +31,9 @@ TEST(DepthBudget, TheLeafEstimateIsCloseToTheBake) {
         GltfScene copy = scene;
         auto job = prepareUvBake(copy, GltfMapRole::BaseColor, depth);
         ASSERT_TRUE(job) << job.status().message();
-        const double estimate = estimateLeaves((*job)->input);
+        const double estimate = estimateLeaves((*job)->input());
         RasterReport raster;
-        ASSERT_TRUE(bakeUvMaps((*job)->input, &raster));
+        ASSERT_TRUE(bakeUvMaps((*job)->input(), &raster));
         // Coarse depths have proportionally more cells along edges and corners: 25%; 10% from depth 7.
         EXPECT_NEAR(estimate / double(raster.cells), 1.0, depth >= 7 ? 0.10 : 0.25) << depth;
     }
@@ -59,7 +59,7 @@ TEST(DepthBudget, TheAutomaticDepthIsTheDeepestWhoseEstimateFits) {
         auto job = prepareUvBake(copy, GltfMapRole::BaseColor, 0, plan);
         ASSERT_TRUE(job);
         const DepthBudget& b = (*job)->budget;
-        EXPECT_EQ(deepestDepth((*job)->input), b.chosenDepth);
+        EXPECT_EQ(deepestDepth((*job)->input()), b.chosenDepth);
         EXPECT_EQ(b.wantedDepth, b0.chosenDepth);
         if (b.chosenDepth > 1) {
             EXPECT_LE(b.estimatedBytes, ratio * b.mapBytes) << ratio;
@@ -78,7 +78,7 @@ TEST(DepthBudget, TheAutomaticDepthIsTheDeepestWhoseEstimateFits) {
     const DepthBudget& l0 = (*local)->budget;
     EXPECT_EQ(l0.baseDepth, (*local)->matchedDepth);
     EXPECT_GE(l0.chosenDepth, l0.baseDepth);
-    EXPECT_EQ(deepestDepth((*local)->input), l0.chosenDepth);
+    EXPECT_EQ(deepestDepth((*local)->input()), l0.chosenDepth);
     EXPECT_GE(l0.estimatedBytes, b0.estimatedBytes);
     for (double share : {0.5, 0.9}) {  // a budget between the one-depth and the local estimates
         GltfScene copy = scene;
@@ -95,10 +95,10 @@ TEST(DepthBudget, TheAutomaticDepthIsTheDeepestWhoseEstimateFits) {
     GltfScene capped = scene;
     UvBakePlan plan;
     plan.maxDepth = 3;
-    EXPECT_EQ((*prepareUvBake(capped, GltfMapRole::BaseColor, 0, plan))->input.depth, 3);
+    EXPECT_EQ((*prepareUvBake(capped, GltfMapRole::BaseColor, 0, plan))->input().depth, 3);
     GltfScene given = scene;
     plan.maxRatio2d = 1e-9;
-    EXPECT_EQ((*prepareUvBake(given, GltfMapRole::BaseColor, 9, plan))->input.depth, 9);
+    EXPECT_EQ((*prepareUvBake(given, GltfMapRole::BaseColor, 9, plan))->input().depth, 9);
 }
 
 }  // namespace

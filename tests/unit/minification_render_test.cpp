@@ -245,7 +245,7 @@ TEST(MinificationRender, TwoSidedPlane) {
     ASSERT_TRUE(scene.isOk()) << scene.status().message();
     Result<std::unique_ptr<UvBakeJob>> job = prepareUvBake(scene.value(), GltfMapRole::BaseColor, 0);
     ASSERT_TRUE(job.isOk()) << job.status().message();
-    Result<Octree> baked = bakeUvMaps(job.value()->input);
+    Result<Octree> baked = bakeUvMaps(job.value()->input());
     ASSERT_TRUE(baked.isOk()) << baked.status().message();
     Octree tree = std::move(baked).value();
     orNormalFlagsUp(tree);

@@ -143,7 +143,7 @@ Baked bake(GltfScene& scene, PartGrouping by) {
     Result<std::unique_ptr<UvBakeJob>> job = prepareUvBake(scene, GltfMapRole::BaseColor, 6, plan);
     EXPECT_TRUE(job) << job.status().message();
     RasterReport raster;
-    Result<Octree> tree = bakeUvMaps((*job)->input, &raster);
+    Result<Octree> tree = bakeUvMaps((*job)->input(), &raster);
     EXPECT_TRUE(tree) << tree.status().message();
     return {std::move(tree).value(), raster, std::move(job).value()};
 }

@@ -99,7 +99,7 @@ CheckResult checkAgainstMaps(GltfScene scene, GltfMapRole role, int depth, int p
     EXPECT_TRUE(jobR.isOk()) << jobR.status().message();
     if (!jobR.isOk()) return r;
     const UvBakeJob& job = *jobR.value();
-    Result<Octree> treeR = bakeUvMaps(job.input);
+    Result<Octree> treeR = bakeUvMaps(job.input());
     EXPECT_TRUE(treeR.isOk()) << treeR.status().message();
     if (!treeR.isOk()) return r;
     const Octree& tree = treeR.value();
@@ -130,7 +130,7 @@ CheckResult checkAgainstMaps(GltfScene scene, GltfMapRole role, int depth, int p
         s.wrapS = wrapFromGltf(ref->wrapS);
         s.wrapT = wrapFromGltf(ref->wrapT);
         // The decoded map: the one of job.maps the baker uses for this material.
-        const TextureMap* used = job.input.materials[size_t(p.material)].map;
+        const TextureMap* used = job.input().materials[size_t(p.material)].map;
         for (const auto& d : job.maps)
             if (&d->map == used) s.map = used;
         EXPECT_NE(s.map, nullptr) << "material " << p.material << "'s map is not among job.maps";
@@ -485,7 +485,7 @@ TEST(UvBakeTexels, PreparedJobMatchesTexels) {
     EXPECT_GT(job.value()->texelSize, 0.0);
     EXPECT_EQ(job.value()->matchedDepth,
               depthMatchingTexels(job.value()->texelSize, std::max({ext[0], ext[1], ext[2]})));
-    EXPECT_EQ(job.value()->input.depth, job.value()->matchedDepth);
+    EXPECT_EQ(job.value()->input().depth, job.value()->matchedDepth);
     EXPECT_FALSE(prepareUvBake(scene.value(), GltfMapRole::BaseColor, kMaxDepth + 1).isOk());
     EXPECT_FALSE(prepareUvBake(scene.value(), GltfMapRole::Emissive, 6).isOk());  // no emissive map
 }

@@ -50,27 +50,42 @@ struct DepthBudget {
     bool capped() const { return chosenDepth < wantedDepth; }
 };
 
-/// A bake ready to run. It points into the GltfScene it was made from, which
-/// must outlive it.
+/// A bake ready to run: one texture per role, of one texture space, one root
+/// cube and one set of depths (bakeUvMapSet). It points into the GltfScene it
+/// was made from, which must outlive it.
 struct UvBakeJob {
-    BakeInput input;
-    std::vector<std::unique_ptr<DecodedMap>> maps;  ///< the distinct images used, decoded
-    std::vector<std::string> mapNames;              ///< file name, or "image N (embedded)"
-    double texelSize = 0.0;                         ///< medianTexelSize() of the input
-    int matchedDepth = 0;                           ///< depthMatchingTexels() of it
-    TextureParts parts;                             ///< the parts the scene was moved by
-    DepthBudget budget;                             ///< for the automatic depth (zeros for a given depth)
+    std::vector<GltfMapRole> roles;
+    std::vector<BakeInput> inputs;                  ///< one per role
+    std::vector<std::unique_ptr<DecodedMap>> maps;  ///< the distinct images used, decoded (once per decoding)
+    /// Per role, the maps it reads: file name, or "image N (embedded)".
+    std::vector<std::vector<std::string>> mapNames;
+    double texelSize = 0.0;  ///< medianTexelSize() of the inputs
+    int matchedDepth = 0;    ///< depthMatchingTexels() of it
+    /// The first role's input (the only one of a one-role job).
+    BakeInput& input() { return inputs[0]; }
+    const BakeInput& input() const { return inputs[0]; }
+    TextureParts parts;  ///< the parts the scene was moved by
+    DepthBudget budget;  ///< for the automatic depth (zeros for a given depth)
     /// The part of each surface number (BakePrimitive::surface: one per
     /// distinct part and material), "" without parts.
     std::vector<std::string> surfaceParts;
 };
 
-/// Decodes the maps of `role` that the scene's materials use, builds one
+/// The roles some material of the scene has a map of, in GltfMapRole's order.
+std::vector<GltfMapRole> mapRolesOf(const GltfScene& scene);
+
+/// Decodes the maps of each role that the scene's materials use, builds one
 /// BakeMaterial per glTF material (plus the glTF default material for
-/// primitives without one), and chooses the layout: baseColor RGB(A) sRGB
-/// (alpha when a map has alpha or a factor's alpha is below 1), emissive RGB
-/// sRGB, metallicRoughness RGB data, occlusion one data channel; u8 samples,
-/// u16 when a map has 16-bit samples, f16 when one is float. `depth` 0 means
+/// primitives without one) per role, and chooses each role's layout:
+/// baseColor RGB(A) sRGB (alpha when a map has alpha or a factor's alpha is
+/// below 1), emissive RGB sRGB, metallicRoughness RGB data, occlusion one data
+/// channel, normal the normal texture layout (normal_texture.h: three data
+/// channels of biased texture-space normals, BakeInput::normals, the
+/// primitives' tangents); u8 samples, u16 when a map of the role has 16-bit
+/// samples, f16 when one is float. The roles share everything else: the
+/// depth rule sees every role's maps (a triangle's texel is the finest of
+/// its maps), the size budget weighs all the textures against all the maps,
+/// and the parts, root cube and depths are one. `depth` 0 means
 /// the depths matching the maps' texels (DESIGN.md §7, §12: local depths
 /// unless the plan says otherwise), capped by the plan's maxDepth and size
 /// budget; the parts' gap is in cells of the base depth. With the plan's `parts` other
@@ -79,9 +94,13 @@ struct UvBakeJob {
 /// space (applyParts: positions and bounds change; the job's meshes point into
 /// the scene). The root cube is RootCube::around the scene's bounds at the
 /// (base) depth.
-/// InvalidData: no material has a map of that role; an image is missing or
+/// InvalidData: no material has a map of a role; an image is missing or
 /// cannot be decoded (named with its material); a primitive lacks the UV set
-/// its map needs. InvalidArgument: depth out of 0..kMaxDepth.
+/// its map needs. InvalidArgument: depth out of 0..kMaxDepth, no roles, or a
+/// role twice.
+Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, const std::vector<GltfMapRole>& roles, int depth,
+                                                 const UvBakePlan& plan = {});
+/// prepareUvBake for one role.
 Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, GltfMapRole role, int depth,
                                                  const UvBakePlan& plan = {});
 
