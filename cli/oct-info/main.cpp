@@ -9,6 +9,7 @@
 #include <cinttypes>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -18,6 +19,7 @@
 #include "octex/gltf_read.h"
 #include "octex/image_probe.h"
 #include "octex/mip.h"
+#include "octex/normal_texture.h"
 #include "octex/oct_file.h"
 #include "octex/octr_file.h"
 #include "octex/texture_file.h"
@@ -200,6 +202,21 @@ const std::map<std::string, octex::GltfMapRole> kMapRoles = {
     {"emissive", octex::GltfMapRole::Emissive},
     {"metallicRoughness", octex::GltfMapRole::MetallicRoughness},
     {"occlusion", octex::GltfMapRole::Occlusion},
+    {"normal", octex::GltfMapRole::Normal},
+};
+
+/// The role of a texture's maps: "normal" for a normal texture (its metadata
+/// says so), else its layout's role name.
+octex::Result<std::string> roleOf(const octex::OctFile& f) {
+    OCTEX_ASSIGN_OR_RETURN(const bool normal, octex::isNormalTexture(f.metadata, f.header.layout));
+    return std::string(normal ? "normal" : octex::toString(f.header.layout.role));
+}
+
+/// One texture of a --compare-2d: the file and the role of the maps it replaced.
+struct Compared {
+    const octex::OctFile* file;
+    std::string role;
+    std::string name;  ///< the file's name as given
 };
 
 std::string baseName(const std::string& path) {
@@ -207,12 +224,15 @@ std::string baseName(const std::string& path) {
     return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
-/// The "compare_2d" member: the octree's bytes beside the distinct images the
-/// model's primitives use for `roleName` (deduplicated by resolved path, or by
-/// image index for embedded images), and the ratios octree / 2D.
-octex::Result<Report> compare2d(const octex::OctFile& f, const std::string& modelPath, const std::string& roleName,
+/// The "compare_2d" member: the octree textures' bytes beside the distinct
+/// images the model's primitives use for their roles (deduplicated by resolved
+/// path, or by image index for embedded images, across the roles too), and
+/// the ratios octree / 2D. One texture: "map" names its role. A set
+/// (uv2oct --map all): "maps" names the roles, "textures" lists each file and
+/// every image the roles that use it.
+octex::Result<Report> compare2d(const std::vector<Compared>& textures, const std::string& modelPath,
                                 bool allowOutsidePaths) {
-    const octex::GltfMapRole role = kMapRoles.at(roleName);
+    const bool set = textures.size() > 1;
     octex::GltfLoadOptions loadOptions;
     loadOptions.allowOutsidePaths = allowOutsidePaths;
     OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadGltfScene(modelPath, loadOptions));
@@ -230,49 +250,90 @@ octex::Result<Report> compare2d(const octex::OctFile& f, const std::string& mode
     Report images = Report::array();
     std::vector<std::string> seen;
     uint64_t diskTotal = 0, rawTotal = 0;
-    for (const int m : materials) {
-        const octex::GltfTextureRef* ref = scene.materials[size_t(m)].map(role);
-        if (!ref) continue;
-        const bool embedded = ref->imagePath.empty();
-        const std::string key = embedded ? "#" + std::to_string(ref->image) : ref->imagePath;
-        if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
-        seen.push_back(key);
-        const std::string name =
-            embedded ? "image " + std::to_string(ref->image) + " (embedded)" : baseName(ref->imagePath);
-        auto probe = embedded ? octex::probeImage(ref->encodedBytes, modelPath + ": " + name, ref->mimeType)
-                              : octex::probeImage(ref->imagePath);
-        if (!probe) {
-            // A missing or unreadable map is the model's fault, not the system's.
-            const octex::Status s = probe.status();
-            return octex::Status(s.code() == octex::Errc::Io ? octex::Errc::InvalidData : s.code(),
-                                 embedded ? s.message()
-                                          : modelPath + ": material " + std::to_string(m) + ": " + s.message());
+    for (const Compared& t : textures) {
+        bool any = false;
+        for (const int m : materials) {
+            const octex::GltfTextureRef* ref = scene.materials[size_t(m)].map(kMapRoles.at(t.role));
+            if (!ref) continue;
+            any = true;
+            const bool embedded = ref->imagePath.empty();
+            const std::string key = embedded ? "#" + std::to_string(ref->image) : ref->imagePath;
+            if (const auto at = std::find(seen.begin(), seen.end(), key); at != seen.end()) {
+                Report& maps = images[size_t(at - seen.begin())]["maps"];
+                if (set && std::find(maps.begin(), maps.end(), t.role) == maps.end()) maps.push_back(t.role);
+                continue;
+            }
+            seen.push_back(key);
+            const std::string name =
+                embedded ? "image " + std::to_string(ref->image) + " (embedded)" : baseName(ref->imagePath);
+            auto probe = embedded ? octex::probeImage(ref->encodedBytes, modelPath + ": " + name, ref->mimeType)
+                                  : octex::probeImage(ref->imagePath);
+            if (!probe) {
+                // A missing or unreadable map is the model's fault, not the system's.
+                const octex::Status s = probe.status();
+                return octex::Status(s.code() == octex::Errc::Io ? octex::Errc::InvalidData : s.code(),
+                                     embedded ? s.message()
+                                              : modelPath + ": material " + std::to_string(m) + ": " + s.message());
+            }
+            diskTotal += probe->bytesOnDisk;
+            rawTotal += probe->rawBytes();
+            images.push_back({{"name", name},
+                              {"image", ref->image},
+                              {"width", probe->width},
+                              {"height", probe->height},
+                              {"channels", probe->channels},
+                              {"bits_per_channel", probe->bitsPerChannel},
+                              {"on_disk", probe->bytesOnDisk},
+                              {"raw", probe->rawBytes()}});
+            if (set) images.back()["maps"] = Report::array({t.role});
         }
-        diskTotal += probe->bytesOnDisk;
-        rawTotal += probe->rawBytes();
-        images.push_back({{"name", name},
-                          {"image", ref->image},
-                          {"width", probe->width},
-                          {"height", probe->height},
-                          {"channels", probe->channels},
-                          {"bits_per_channel", probe->bitsPerChannel},
-                          {"on_disk", probe->bytesOnDisk},
-                          {"raw", probe->rawBytes()}});
+        if (!any) return octex::invalidData(modelPath + ": no material has a map for role '" + t.role + "'");
     }
-    if (images.empty()) return octex::invalidData(modelPath + ": no material has a map for role '" + roleName + "'");
 
-    const octex::OctreeStats s = f.tree.stats();
-    const uint64_t bpv = f.header.layout.bytesPerValue();
-    const uint64_t octRaw = (s.leaves + s.heldValues + s.mipValues) * bpv;
+    uint64_t octDisk = 0, octRaw = 0;
+    Report files = Report::array();
+    for (const Compared& t : textures) {
+        const octex::OctreeStats s = t.file->tree.stats();
+        const uint64_t raw = (s.leaves + s.heldValues + s.mipValues) * t.file->header.layout.bytesPerValue();
+        octDisk += t.file->fileBytes;
+        octRaw += raw;
+        files.push_back({{"map", t.role}, {"file", t.name}, {"on_disk", t.file->fileBytes}, {"raw", raw}});
+    }
 
     Report r;
     r["model"] = modelPath;
-    r["map"] = roleName;
+    if (set) {
+        Report roles = Report::array();
+        for (const Compared& t : textures) roles.push_back(t.role);
+        r["maps"] = roles;
+        r["textures"] = files;
+    } else {
+        r["map"] = textures[0].role;
+    }
     r["images"] = images;
     r["maps_2d"] = {{"count", images.size()}, {"on_disk", diskTotal}, {"raw", rawTotal}};
-    r["octree"] = {{"on_disk", f.fileBytes}, {"raw", octRaw}};
-    r["ratio"] = {{"on_disk", ratio(f.fileBytes, diskTotal)}, {"raw", ratio(octRaw, rawTotal)}};
+    r["octree"] = {{"on_disk", octDisk}, {"raw", octRaw}};
+    r["ratio"] = {{"on_disk", ratio(octDisk, diskTotal)}, {"raw", ratio(octRaw, rawTotal)}};
     return r;
+}
+
+/// `pattern` with {role} replaced by `role`.
+std::string withRole(const std::string& pattern, const std::string& role) {
+    const size_t at = pattern.find("{role}");
+    return at == std::string::npos ? pattern : pattern.substr(0, at) + role + pattern.substr(at + 6);
+}
+
+/// --max-ratio: fails the gate (exit 4) when the compared octree is over `maxRatio` times the 2D maps on disk.
+octex::Status gateRatio(octex::cli::Context& ctx, const Report& report, bool given, double maxRatio) {
+    if (!given) return octex::Status::ok();
+    const double onDisk = report["compare_2d"]["ratio"]["on_disk"].get<double>();
+    if (onDisk > maxRatio) {
+        char text[160];
+        std::snprintf(text, sizeof text, "octree texture is %.3g\u00d7 its 2D maps on disk, over --max-ratio %g",
+                      onDisk, maxRatio);
+        ctx.failGate(text);
+    }
+    return octex::Status::ok();
 }
 
 }  // namespace
@@ -285,7 +346,10 @@ int main(int argc, char** argv) {
     bool check = false;
     uint64_t maxMemoryMb = 16384;
     CLI::App& app = cmd.app();
-    app.add_option("INPUT", input, "texture file (.oct or .octr), '-' for stdin")->required();
+    app.add_option("INPUT", input,
+                   "texture file (.oct or .octr), '-' for stdin; with --compare-2d also a set, OUT.{role}.oct "
+                   "(uv2oct --map all): every file of it that exists, against all the maps it replaced")
+        ->required();
     app.add_flag("--check", check, "verify structure and checksums (every tile of a .octr); exit 1 on any fault");
     app.add_option("--max-memory-mb", maxMemoryMb,
                    "refuse a .oct tree, or a .octr (read whole), larger than this in memory")
@@ -310,6 +374,36 @@ int main(int argc, char** argv) {
         ->needs(compareOpt);
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
+        if (!model.empty() && input.find("{role}") != std::string::npos) {
+            // A set: each role's file that exists, read and checked, against all the maps.
+            if (!mapRole.empty()) return octex::cli::usageError("--map names one role; a set names its files");
+            std::vector<octex::OctFile> files;
+            std::vector<std::string> names, roles;
+            for (const auto& [role, unused] : kMapRoles) {
+                const std::string path = withRole(input, role);
+                if (!std::filesystem::exists(path)) continue;
+                OCTEX_ASSIGN_OR_RETURN(auto setIn, ctx.openInput(path));
+                octex::OctReadOptions options;
+                options.limits.maxMemoryBytes = size_t(maxMemoryMb) << 20;
+                auto file = octex::readOct(*setIn, options);
+                if (!file) return file.status().withContext(setIn->name());
+                OCTEX_ASSIGN_OR_RETURN(const std::string fileRole, roleOf(*file));
+                if (fileRole != role)
+                    return octex::invalidData(setIn->name() + ": holds a " + fileRole + " texture, not " + role);
+                files.push_back(std::move(file).value());
+                names.push_back(setIn->name());
+                roles.push_back(role);
+            }
+            if (files.empty()) return octex::Status(octex::Errc::Io, input + ": no file of the set exists");
+            std::vector<Compared> textures;
+            for (size_t t = 0; t < files.size(); ++t) textures.push_back({&files[t], roles[t], names[t]});
+            Report report;
+            report["set"] = input;
+            if (check) report["check"] = "ok";
+            OCTEX_ASSIGN_OR_RETURN(report["compare_2d"], compare2d(textures, model, allowOutsidePaths));
+            octex::cli::printReport(ctx, report, {});
+            return gateRatio(ctx, report, bool(*maxRatioOpt), maxRatio);
+        }
         OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(input));
         OCTEX_ASSIGN_OR_RETURN(std::vector<uint8_t> head, readHead(*in, 8));
         if (octex::textureFormatOfMagic(head.data(), head.size()) == octex::TextureFormat::Octr) {
@@ -338,24 +432,15 @@ int main(int argc, char** argv) {
         if (!model.empty()) {
             std::string role = mapRole;
             if (role.empty()) {
-                role = octex::toString(file->header.layout.role);
+                OCTEX_ASSIGN_OR_RETURN(role, roleOf(*file));
                 if (kMapRoles.find(role) == kMapRoles.end())
                     return octex::cli::usageError(in->name() + ": the texture's role is '" + role +
                                                   "'; name the maps to compare with --map");
             }
-            OCTEX_ASSIGN_OR_RETURN(report["compare_2d"], compare2d(*file, model, role, allowOutsidePaths));
+            OCTEX_ASSIGN_OR_RETURN(report["compare_2d"],
+                                   compare2d({{&*file, role, in->name()}}, model, allowOutsidePaths));
         }
         octex::cli::printReport(ctx, report, {"metadata"});
-        if (*maxRatioOpt) {
-            const double onDisk = report["compare_2d"]["ratio"]["on_disk"].get<double>();
-            if (onDisk > maxRatio) {
-                char text[160];
-                std::snprintf(text, sizeof text,
-                              "octree texture is %.3g\u00d7 its 2D maps on disk, over --max-ratio %g", onDisk,
-                              maxRatio);
-                ctx.failGate(text);
-            }
-        }
-        return octex::Status::ok();
+        return gateRatio(ctx, report, bool(*maxRatioOpt), maxRatio);
     });
 }
