@@ -208,6 +208,11 @@ Status checkAttributeFormat(const tinygltf::Model& model, int index, const std::
         ok = ct == kFloat || (meshQuantization && n && (ct == kByte || ct == kShort));
         allowed = meshQuantization ? "FLOAT, or (KHR_mesh_quantization) normalized BYTE or SHORT"
                                    : "FLOAT (integer types need KHR_mesh_quantization, which the file does not use)";
+    } else if (semantic == "TANGENT") {
+        type = TINYGLTF_TYPE_VEC4;
+        ok = ct == kFloat || (meshQuantization && n && (ct == kByte || ct == kShort));
+        allowed = meshQuantization ? "FLOAT, or (KHR_mesh_quantization) normalized BYTE or SHORT"
+                                   : "FLOAT (integer types need KHR_mesh_quantization, which the file does not use)";
     } else if (semantic.rfind("TEXCOORD_", 0) == 0) {
         type = TINYGLTF_TYPE_VEC2;
         ok = ct == kFloat || (n && (ct == kUByte || ct == kUShort)) || (meshQuantization && integer);

@@ -33,16 +33,16 @@ struct Values {
 Result<Values> readAccessor(const tinygltf::Model& model, int index, const std::string& context);
 
 /// Checks that accessor `index`, read as the vertex attribute `semantic`, has
-/// a format glTF 2.0 allows for it (octex reads POSITION, NORMAL, TEXCOORD_n,
-/// JOINTS_0, WEIGHTS_0; others pass):
-///  - POSITION VEC3 FLOAT; NORMAL VEC3 FLOAT;
+/// a format glTF 2.0 allows for it (octex reads POSITION, NORMAL, TANGENT,
+/// TEXCOORD_n, JOINTS_0, WEIGHTS_0; others pass):
+///  - POSITION VEC3 FLOAT; NORMAL VEC3 FLOAT; TANGENT VEC4 FLOAT;
 ///  - TEXCOORD_n VEC2 FLOAT, normalized UNSIGNED_BYTE or UNSIGNED_SHORT;
 ///  - JOINTS_0 VEC4 UNSIGNED_BYTE or UNSIGNED_SHORT;
 ///  - WEIGHTS_0 VEC4 FLOAT, normalized UNSIGNED_BYTE or UNSIGNED_SHORT;
 ///  - with `meshQuantization` (the file uses KHR_mesh_quantization), also
 ///    what that extension allows: POSITION and TEXCOORD_n as BYTE,
-///    UNSIGNED_BYTE, SHORT or UNSIGNED_SHORT (normalized or not), NORMAL as
-///    normalized BYTE or SHORT.
+///    UNSIGNED_BYTE, SHORT or UNSIGNED_SHORT (normalized or not), NORMAL and
+///    TANGENT as normalized BYTE or SHORT.
 /// InvalidData naming `context + semantic` and the accessor otherwise.
 Status checkAttributeFormat(const tinygltf::Model& model, int index, const std::string& semantic, bool meshQuantization,
                             const std::string& context);

@@ -5,6 +5,7 @@
 #include "gltf_accessor.h"
 #include "gltf_file_access.h"
 #include "gltf_pose.h"
+#include "gltf_tangents.h"
 #include "gltf_transform.h"
 #include "gltf_uri.h"
 #include "gltf_validate.h"
@@ -157,6 +158,11 @@ Result<GltfMaterial> material(const tinygltf::Model& model, const std::string& b
                                textureRef(model, baseDir, m.occlusionTexture.index, m.occlusionTexture.texCoord,
                                           m.occlusionTexture.extensions, what + " occlusion"));
     }
+    if (m.normalTexture.index >= 0) {
+        OCTEX_ASSIGN_OR_RETURN(out.normal, textureRef(model, baseDir, m.normalTexture.index, m.normalTexture.texCoord,
+                                                      m.normalTexture.extensions, what + " normal"));
+        out.normalScale = m.normalTexture.scale;
+    }
     return out;
 }
 
@@ -257,6 +263,15 @@ public:
                 return invalidData(ctx + ": NORMAL is not VEC3 with one per vertex");
             normals = std::move(nv);
         }
+        std::optional<Values> tangents;
+        auto tIt = prim.attributes.find("TANGENT");
+        if (tIt != prim.attributes.end()) {
+            OCTEX_RETURN_IF_ERROR(checkAttributeFormat(m_model, tIt->second, "TANGENT", m_meshQuantization, actx));
+            OCTEX_ASSIGN_OR_RETURN(Values tv, readAccessor(m_model, tIt->second, actx + "TANGENT: "));
+            if (tv.components != 4 || tv.count != n)
+                return invalidData(ctx + ": TANGENT is not VEC4 with one per vertex");
+            tangents = std::move(tv);
+        }
         for (int set = 0;; ++set) {
             auto it = prim.attributes.find("TEXCOORD_" + std::to_string(set));
             if (it == prim.attributes.end()) break;
@@ -279,7 +294,8 @@ public:
             const std::pair<GltfMapRole, const char*> roles[] = {{GltfMapRole::BaseColor, "baseColor"},
                                                                  {GltfMapRole::Emissive, "emissive"},
                                                                  {GltfMapRole::MetallicRoughness, "metallicRoughness"},
-                                                                 {GltfMapRole::Occlusion, "occlusion"}};
+                                                                 {GltfMapRole::Occlusion, "occlusion"},
+                                                                 {GltfMapRole::Normal, "normal"}};
             for (const auto& [role, name] : roles) {
                 const GltfTextureRef* ref = mat.map(role);
                 if (ref && (ref->uvSet() < 0 || static_cast<size_t>(ref->uvSet()) >= out.uvSets.size()))
@@ -311,6 +327,17 @@ public:
             if (mirrored) std::swap(t[1], t[2]);
         }
         out.mesh.triangles = std::move(tris);
+        const GltfTextureRef* normalMap =
+            prim.material >= 0 ? m_scene.materials[static_cast<size_t>(prim.material)].map(GltfMapRole::Normal)
+                               : nullptr;
+        if (tangents) {
+            OCTEX_RETURN_IF_ERROR(textureSpaceTangents(nodeWorld, skinMats, *tangents, out.mesh.normals,
+                                                       ctx + ": TANGENT of vertex ", out.tangents));
+        } else if (normalMap) {
+            // In texture space directly: positions, normals and winding are final here.
+            out.tangents = generateTangents(out.mesh, out.uvSets[static_cast<size_t>(normalMap->uvSet())],
+                                            normalMap->transform ? &*normalMap->transform : nullptr);
+        }
         m_scene.primitives.push_back(std::move(out));
         return Status::ok();
     }

@@ -215,6 +215,55 @@ TEST(GltfRead, TextureTransformAndClampAreRead) {
     EXPECT_NEAR(uv[1], -1.5 * std::sin(0.3) - 0.1, 1e-12);
 }
 
+TEST(GltfRead, NormalTexturesAreRead) {
+    ScratchDir dir;
+    writeFile(dir.file("tri.bin"), floatBytes(kTriangle));
+    std::string doc = minimalGltf("tri.bin");  // its primitive uses no material
+    doc.pop_back();
+    doc += R"(,"extensionsUsed":["KHR_texture_transform"],"materials":[)"
+           R"({"normalTexture":{"index":0,"texCoord":1,"scale":0.25,"extensions":{"KHR_texture_transform":)"
+           R"({"offset":[0.5,0],"rotation":0.3,"texCoord":2}}}},{"normalTexture":{"index":1}}],)"
+           R"("samplers":[{"wrapS":33071}],"textures":[{"source":0,"sampler":0},{"source":0}],)"
+           R"("images":[{"uri":"normal%20map.png"}]})";
+    writeFile(dir.file("normal.gltf"), doc);
+    Result<GltfScene> r = loadGltfScene(dir.file("normal.gltf"));
+    ASSERT_TRUE(r.isOk()) << r.status().message();
+    ASSERT_EQ(r->materials.size(), 2u);
+    const GltfMaterial& m = r->materials[0];
+    ASSERT_TRUE(m.normal);
+    EXPECT_EQ(m.map(GltfMapRole::Normal), &*m.normal);
+    EXPECT_EQ(m.normal->texture, 0);
+    EXPECT_EQ(fs::path(m.normal->imagePath).filename(), "normal map.png");
+    EXPECT_EQ(m.normal->texCoord, 1);
+    EXPECT_EQ(m.normal->uvSet(), 2);
+    EXPECT_EQ(m.normal->wrapS, kGltfWrapClampToEdge);
+    EXPECT_EQ(m.normal->wrapT, kGltfWrapRepeat);
+    EXPECT_DOUBLE_EQ(m.normalScale, 0.25);
+    ASSERT_TRUE(m.normal->transform);
+    EXPECT_DOUBLE_EQ(m.normal->transform->offset[0], 0.5);
+    EXPECT_DOUBLE_EQ(m.normal->transform->rotation, 0.3);
+    EXPECT_EQ(m.map(GltfMapRole::BaseColor), nullptr);
+    const GltfMaterial& plain = r->materials[1];
+    ASSERT_TRUE(plain.normal);
+    EXPECT_EQ(plain.normal->texture, 1);
+    EXPECT_EQ(plain.normal->uvSet(), 0);
+    EXPECT_DOUBLE_EQ(plain.normalScale, 1.0);  // the glTF default
+    EXPECT_FALSE(plain.normal->transform);
+
+    // A scale that is not a finite number is refused before parsing.
+    for (const std::string& scale : {std::string(R"("much")"), std::string("1e999")}) {
+        std::string bad = doc;
+        bad.replace(bad.find(R"("scale":0.25)"), 12, R"("scale":)" + scale);
+        const std::string path = dir.file("badscale.gltf");
+        writeFile(path, bad);
+        Result<GltfScene> b = loadGltfScene(path);
+        expectOneLineError(b, Errc::InvalidData, path);
+        EXPECT_NE(b.status().message().find(scale == "1e999" ? "1e999" : "materials[0].normalTexture.scale"),
+                  std::string::npos)
+            << b.status().message();
+    }
+}
+
 TEST(GltfRead, SampleAssetRoundTrip) {
     Result<SampleAsset> asset = makeSampleAsset({64, 2});
     ASSERT_TRUE(asset.isOk()) << asset.status().message();
@@ -344,6 +393,18 @@ TEST(GltfRead, BadInputIsRefusedWithOneLine) {
     r = loadGltfScene(noUvPath);
     expectOneLineError(r, Errc::InvalidData, noUvPath);
     EXPECT_NE(r.status().message().find("TEXCOORD_1"), std::string::npos) << r.status().message();
+
+    // The same for a normal map.
+    std::string noNormalUv = minimalGltf("tri.bin");
+    noNormalUv.replace(noNormalUv.find(R"("mode":4)"), 8, R"("mode":4,"material":0)");
+    noNormalUv.pop_back();
+    noNormalUv += R"(,"materials":[{"normalTexture":{"index":0}}],)"
+                  R"("textures":[{"source":0}],"images":[{"uri":"missing.png"}]})";
+    const std::string noNormalUvPath = dir.file("nonormaluv.gltf");
+    writeFile(noNormalUvPath, noNormalUv);
+    r = loadGltfScene(noNormalUvPath);
+    expectOneLineError(r, Errc::InvalidData, noNormalUvPath);
+    EXPECT_NE(r.status().message().find("normal map needs TEXCOORD_0"), std::string::npos) << r.status().message();
 }
 
 }  // namespace

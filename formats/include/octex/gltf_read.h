@@ -205,7 +205,9 @@ struct GltfLoadOptions {
 /// skin is skinned at the rest pose: each vertex = sum_i w_i * (world(joint_i)
 /// * inverseBind_i) * v with JOINTS_0 / WEIGHTS_0 (the skinned node's own
 /// transform is ignored, as glTF says); weights are normalised to sum 1, and a
-/// vertex with zero weight sum takes the node's world matrix.
+/// vertex with zero weight sum takes the node's world matrix. Tangents
+/// (GltfPrimitive::tangents) follow the positions' matrices; a primitive
+/// without TANGENT whose material has a normal map gets generated ones.
 ///
 /// Before tinygltf parses anything, the file is checked in one pass
 /// (formats/gltf/gltf_validate.h): JSON nesting at most 256 levels, asset
@@ -217,8 +219,8 @@ struct GltfLoadOptions {
 /// GltfLoadOptions::allowOutsidePaths). Buffers and images are read only
 /// from the model's folder (never the current directory) and only when they
 /// are regular files. Vertex attributes must have the formats glTF allows
-/// (POSITION and NORMAL FLOAT VEC3, TEXCOORD_n FLOAT or normalized unsigned
-/// byte/short VEC2, JOINTS_0 / WEIGHTS_0 as glTF says, and what
+/// (POSITION and NORMAL FLOAT VEC3, TANGENT FLOAT VEC4, TEXCOORD_n FLOAT or
+/// normalized unsigned byte/short VEC2, JOINTS_0 / WEIGHTS_0 as glTF says, and what
 /// KHR_mesh_quantization adds when the file uses it); accessor counts are
 /// checked against their bytes before anything is allocated.
 ///
@@ -230,7 +232,8 @@ struct GltfLoadOptions {
 ///    glTF, a buffer that cannot be loaded (missing or truncated .bin), an
 ///    accessor outside its buffer view or a view outside its buffer, an index
 ///    out of range, an attribute of the wrong format, a NaN or infinite
-///    position or joint weight, a primitive missing the TEXCOORD_n its
+///    position, tangent or joint weight, a zero-length tangent ("mesh 0
+///    primitive 1: TANGENT of vertex 7 has zero length"), a primitive missing the TEXCOORD_n its
 ///    material's maps need, or no triangles at all ("no triangles").
 Result<GltfScene> loadGltfScene(const std::string& path);
 
