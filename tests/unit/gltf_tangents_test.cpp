@@ -43,14 +43,17 @@ struct Model {
     Json node = Json::object();  // the mesh's node, "mesh" added
     Json normalTexture = Json{{"index", 1}};
     std::string tangentType = "VEC4";
-    int tangentCount = -1;  // -1: one per vertex
+    int tangentCount = -1;          // -1: one per vertex
+    bool byteTangents = false;      // TANGENT as normalized BYTE (round(127 v)), not FLOAT
+    bool meshQuantization = false;  // the file uses KHR_mesh_quantization
 
     size_t vertexCount() const { return positions.size() / 3; }
 
     void write(const std::string& path) const {
         std::string bin;
         Json views = Json::array(), accessors = Json::array(), attributes = Json::object();
-        auto add = [&](const void* data, size_t bytes, int componentType, const std::string& type, size_t count) {
+        auto add = [&](const void* data, size_t bytes, int componentType, const std::string& type, size_t count,
+                       bool normalized = false) {
             while (bin.size() % 4) bin.push_back('\0');
             views.push_back({{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", bytes}});
             bin.append(static_cast<const char*>(data), bytes);
@@ -58,15 +61,20 @@ struct Model {
                                  {"componentType", componentType},
                                  {"type", type},
                                  {"count", count}});
+            if (normalized) accessors.back()["normalized"] = true;
             return accessors.size() - 1;
         };
         const size_t n = vertexCount();
         attributes["POSITION"] = add(positions.data(), positions.size() * 4, 5126, "VEC3", n);
         if (!normals.empty()) attributes["NORMAL"] = add(normals.data(), normals.size() * 4, 5126, "VEC3", n);
         attributes["TEXCOORD_0"] = add(uvs.data(), uvs.size() * 4, 5126, "VEC2", n);
-        if (!tangents.empty())
-            attributes["TANGENT"] = add(tangents.data(), tangents.size() * 4, 5126, tangentType,
-                                        tangentCount < 0 ? n : static_cast<size_t>(tangentCount));
+        const size_t tangentElements = tangentCount < 0 ? n : static_cast<size_t>(tangentCount);
+        std::vector<int8_t> quantized;
+        for (float t : tangents) quantized.push_back(static_cast<int8_t>(std::lround(127 * t)));
+        if (!tangents.empty() && byteTangents)
+            attributes["TANGENT"] = add(quantized.data(), quantized.size(), 5120, tangentType, tangentElements, true);
+        else if (!tangents.empty())
+            attributes["TANGENT"] = add(tangents.data(), tangents.size() * 4, 5126, tangentType, tangentElements);
         const size_t idx = add(indices.data(), indices.size() * 2, 5123, "SCALAR", indices.size());
         Json material = {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}};
         if (!normalTexture.is_null()) material["normalTexture"] = normalTexture;
@@ -83,7 +91,9 @@ struct Model {
                     {"accessors", accessors},
                     {"bufferViews", views},
                     {"buffers", {{{"uri", fs::path(path).stem().string() + ".bin"}, {"byteLength", bin.size()}}}}};
-        if (normalTexture.contains("extensions")) doc["extensionsUsed"] = {"KHR_texture_transform"};
+        doc["extensionsUsed"] = Json::array();
+        if (normalTexture.contains("extensions")) doc["extensionsUsed"].push_back("KHR_texture_transform");
+        if (meshQuantization) doc["extensionsUsed"].push_back("KHR_mesh_quantization");
         std::ofstream(fs::path(path).replace_extension(".bin"), std::ios::binary) << bin;
         std::ofstream(path) << doc.dump();
     }
@@ -169,6 +179,12 @@ TEST(GltfTangents, FileTangentsFollowTheNodeAndFlipUnderMirrors) {
     // Read even without a normal map.
     m.normalTexture = nullptr;
     EXPECT_EQ(load(dir, m, "nomap").primitives.at(0).tangents.size(), 4u);
+
+    // KHR_mesh_quantization's normalized BYTE tangents.
+    m = square(true);
+    m.byteTangents = m.meshQuantization = true;
+    m.node = {{"scale", {-1, 1, 1}}};
+    expectFrame(load(dir, m, "bytes"), {-1, 0, 0}, -1, {0, 0, 1}, {0, 1, 0}, "normalized BYTE");
 }
 
 TEST(GltfTangents, GeneratedTangentsFollowTheUvLayout) {
@@ -362,6 +378,9 @@ TEST(GltfTangents, BadTangentsAreRefusedWithOneLine) {
     m = square(true);
     m.tangents[4] = 0;
     expectRefused(dir, m, "zero", "TANGENT of vertex 1 has zero length");
+    m = square(true);
+    m.byteTangents = true;  // without KHR_mesh_quantization
+    expectRefused(dir, m, "bytes", "TANGENT: accessor 3 is normalized BYTE, not FLOAT");
 }
 
 TEST(GltfTangents, WaterBottleHasUnitTangentsOnEveryVertex) {
