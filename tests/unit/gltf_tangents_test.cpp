@@ -2,7 +2,7 @@
 // through loadGltfScene): the file's TANGENT under mirroring and rotating
 // nodes, generated tangents (UV handedness, mirrored islands, mirror seams,
 // KHR_texture_transform, degenerate UVs), the two agreeing, bad TANGENT data
-// and WaterBottle's tangents.
+// and WaterBottle's tangents (unit, and the generated ones agreeing with its file's).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -401,6 +402,39 @@ TEST(GltfTangents, WaterBottleHasUnitTangentsOnEveryVertex) {
             ASSERT_TRUE(p.tangents[v][3] == 1.0f || p.tangents[v][3] == -1.0f) << "vertex " << v;
         }
     }
+}
+
+TEST(GltfTangents, WaterBottleGeneratedTangentsAgreeWithItsFile) {
+    // WaterBottle's TANGENT (an exporter's MikkTSpace) against the tangents
+    // generated from the same mesh without it: the conventions (dP/du, image-up
+    // bitangent, handedness) are the same, so nearly every vertex agrees.
+    const std::string folder = std::string(OCTEX_SOURCE_DIR) + "/../shared/assets/WaterBottle";
+    if (!fs::exists(folder + "/WaterBottle.gltf")) GTEST_SKIP() << "no " << folder;
+    ScratchDir dir;
+    fs::copy_file(folder + "/WaterBottle.bin", dir.file("WaterBottle.bin"));
+    Json doc = Json::parse(std::ifstream(folder + "/WaterBottle.gltf"));
+    for (Json& mesh : doc["meshes"])
+        for (Json& prim : mesh["primitives"]) prim["attributes"].erase("TANGENT");
+    std::ofstream(dir.file("generated.gltf")) << doc.dump();
+    Result<GltfScene> file = loadGltfScene(folder + "/WaterBottle.gltf");
+    Result<GltfScene> made = loadGltfScene(dir.file("generated.gltf"));
+    ASSERT_TRUE(file.isOk()) << file.status().message();
+    ASSERT_TRUE(made.isOk()) << made.status().message();
+    ASSERT_EQ(file->primitives.size(), made->primitives.size());
+    size_t vertices = 0, close = 0, sameHand = 0;
+    for (size_t i = 0; i < file->primitives.size(); ++i) {
+        const auto& a = file->primitives[i].tangents;
+        const auto& b = made->primitives[i].tangents;
+        ASSERT_EQ(a.size(), b.size());
+        for (size_t v = 0; v < a.size(); ++v) {
+            ++vertices;
+            close += dot(xyz(a[v]), xyz(b[v])) > 0.9;
+            sameHand += a[v][3] == b[v][3];
+        }
+    }
+    std::printf("WaterBottle: %zu vertices, %zu tangents within 26°, %zu with the same w\n", vertices, close, sameHand);
+    EXPECT_GE(close, vertices * 95 / 100);
+    EXPECT_GE(sameHand, vertices * 99 / 100);
 }
 
 }  // namespace
