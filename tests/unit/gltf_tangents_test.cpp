@@ -404,37 +404,51 @@ TEST(GltfTangents, WaterBottleHasUnitTangentsOnEveryVertex) {
     }
 }
 
-TEST(GltfTangents, WaterBottleGeneratedTangentsAgreeWithItsFile) {
-    // WaterBottle's TANGENT (an exporter's MikkTSpace) against the tangents
-    // generated from the same mesh without it: the conventions (dP/du, image-up
-    // bitangent, handedness) are the same, so nearly every vertex agrees.
-    const std::string folder = std::string(OCTEX_SOURCE_DIR) + "/../shared/assets/WaterBottle";
-    if (!fs::exists(folder + "/WaterBottle.gltf")) GTEST_SKIP() << "no " << folder;
-    ScratchDir dir;
-    fs::copy_file(folder + "/WaterBottle.bin", dir.file("WaterBottle.bin"));
-    Json doc = Json::parse(std::ifstream(folder + "/WaterBottle.gltf"));
-    for (Json& mesh : doc["meshes"])
-        for (Json& prim : mesh["primitives"]) prim["attributes"].erase("TANGENT");
-    std::ofstream(dir.file("generated.gltf")) << doc.dump();
-    Result<GltfScene> file = loadGltfScene(folder + "/WaterBottle.gltf");
-    Result<GltfScene> made = loadGltfScene(dir.file("generated.gltf"));
-    ASSERT_TRUE(file.isOk()) << file.status().message();
-    ASSERT_TRUE(made.isOk()) << made.status().message();
-    ASSERT_EQ(file->primitives.size(), made->primitives.size());
-    size_t vertices = 0, close = 0, sameHand = 0;
-    for (size_t i = 0; i < file->primitives.size(); ++i) {
-        const auto& a = file->primitives[i].tangents;
-        const auto& b = made->primitives[i].tangents;
-        ASSERT_EQ(a.size(), b.size());
-        for (size_t v = 0; v < a.size(); ++v) {
-            ++vertices;
-            close += dot(xyz(a[v]), xyz(b[v])) > 0.9;
-            sameHand += a[v][3] == b[v][3];
+TEST(GltfTangents, GeneratedTangentsAgreeWithTheSampleModelsFiles) {
+    // The TANGENT of sample models with normal maps (their exporters'
+    // MikkTSpace) against the tangents generated from the same meshes without
+    // it: the conventions (dP/du, image-up bitangent, handedness) are the
+    // same, so nearly every vertex agrees. SheenCloth's normal map reads its
+    // UVs through KHR_texture_transform scale (30, -30), a mirror in v that
+    // its TANGENT (apparently made from the raw UVs) leaves out and the
+    // generated tangents take in: the same xyz, every w the opposite.
+    int found = 0;
+    for (const std::string name : {"WaterBottle", "Avocado", "FlightHelmet", "SheenCloth"}) {
+        const std::string folder = std::string(OCTEX_SOURCE_DIR) + "/../shared/assets/" + name;
+        if (!fs::exists(folder + "/" + name + ".gltf")) continue;
+        ++found;
+        ScratchDir dir;
+        fs::copy_file(folder + "/" + name + ".bin", dir.file(name + ".bin"));
+        Json doc = Json::parse(std::ifstream(folder + "/" + name + ".gltf"));
+        for (Json& mesh : doc["meshes"])
+            for (Json& prim : mesh["primitives"]) prim["attributes"].erase("TANGENT");
+        std::ofstream(dir.file("generated.gltf")) << doc.dump();
+        Result<GltfScene> file = loadGltfScene(folder + "/" + name + ".gltf");
+        Result<GltfScene> made = loadGltfScene(dir.file("generated.gltf"));
+        ASSERT_TRUE(file.isOk()) << file.status().message();
+        ASSERT_TRUE(made.isOk()) << made.status().message();
+        ASSERT_EQ(file->primitives.size(), made->primitives.size());
+        size_t vertices = 0, close = 0, sameHand = 0;
+        for (size_t i = 0; i < file->primitives.size(); ++i) {
+            const auto& a = file->primitives[i].tangents;
+            const auto& b = made->primitives[i].tangents;
+            ASSERT_EQ(a.size(), b.size()) << name;
+            for (size_t v = 0; v < a.size(); ++v) {
+                ++vertices;
+                close += dot(xyz(a[v]), xyz(b[v])) > 0.9;
+                sameHand += a[v][3] == b[v][3];
+            }
         }
+        std::printf("%s: %zu vertices, %zu tangents within 26°, %zu with the same w\n", name.c_str(), vertices, close,
+                    sameHand);
+        EXPECT_GT(vertices, 0u) << name;
+        EXPECT_GE(close, vertices * 95 / 100) << name;
+        if (name == "SheenCloth")
+            EXPECT_EQ(sameHand, 0u) << name;
+        else
+            EXPECT_GE(sameHand, vertices * 99 / 100) << name;
     }
-    std::printf("WaterBottle: %zu vertices, %zu tangents within 26°, %zu with the same w\n", vertices, close, sameHand);
-    EXPECT_GE(close, vertices * 95 / 100);
-    EXPECT_GE(sameHand, vertices * 99 / 100);
+    if (found == 0) GTEST_SKIP() << "no shared assets";
 }
 
 }  // namespace
