@@ -93,7 +93,7 @@ std::vector<std::array<float, 4>> generateTangents(const TriangleMesh& mesh,
             continue;
         // e1 = T du1 + V dv1, e2 = T du2 + V dv2 with T = dP/du, V = dP/dv:
         // T = (e1 dv2 - e2 dv1) / det, -V = (e1 du2 - e2 du1) / det. Only the
-        // directions matter: only det's sign is applied.
+        // directions matter, so only det's sign is applied.
         const double s = det > 0 ? 1.0 : -1.0;
         const Vec3d t = unitOrZero(scaled(sub(scaled(e1, dv2), scaled(e2, dv1)), s));
         const Vec3d b = unitOrZero(scaled(sub(scaled(e1, du2), scaled(e2, du1)), s));
