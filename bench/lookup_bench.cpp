@@ -565,6 +565,41 @@ void convertUv2oct(benchmark::State& state, bool defaults) {
     if (maketx != measured().end()) state.counters["vs_maketx"] = state.counters["seconds"] / maketx->second;
 }
 
+// Every map of the model (uv2oct --map all) in one bake against one bake per
+// role, both at the defaults and one thread: CPU seconds of prepare, bake and
+// write, and their ratio.
+void convertAllMaps(benchmark::State& state) {
+    const Setup& s = setup();
+    if (!s.skip.empty()) return state.SkipWithError(s.skip.c_str());
+    tbb::global_control oneThread(tbb::global_control::max_allowed_parallelism, 1);
+    const std::vector<octex::GltfMapRole> roles = octex::mapRolesOf(s.scene);
+    const auto convert = [&](const std::vector<octex::GltfMapRole>& these) -> octex::Result<double> {
+        octex::GltfScene scene = s.scene;  // prepareUvBake may move parts: a copy each time, not timed
+        const double t0 = cpuSeconds(CLOCK_PROCESS_CPUTIME_ID);
+        OCTEX_ASSIGN_OR_RETURN(auto job, octex::prepareUvBake(scene, these, 0, uv2octPlan(true)));
+        OCTEX_ASSIGN_OR_RETURN(const std::vector<octex::Octree> trees, octex::bakeUvMapSet(job->inputs));
+        for (const octex::Octree& tree : trees) {
+            octex::MemoryOutputStream out;
+            OCTEX_RETURN_IF_ERROR(octex::writeOct(out, tree, "{}"));
+        }
+        return cpuSeconds(CLOCK_PROCESS_CPUTIME_ID) - t0;
+    };
+    for (auto _ : state) {
+        const octex::Result<double> together = convert(roles);
+        if (!together) return state.SkipWithError(together.status().message().c_str());
+        double apart = 0.0;
+        for (const octex::GltfMapRole role : roles) {
+            const octex::Result<double> one = convert({role});
+            if (!one) return state.SkipWithError(one.status().message().c_str());
+            apart += *one;
+        }
+        state.counters["roles"] = double(roles.size());
+        state.counters["seconds"] = *together;
+        state.counters["seconds_one_by_one"] = apart;
+        state.counters["vs_one_by_one"] = *together / apart;
+    }
+}
+
 const bool registered = [] {
     const auto reg = [](const std::string& name, auto fn) {
         return benchmark::RegisterBenchmark(("lookup/" + name).c_str(), fn)->Unit(benchmark::kMillisecond);
@@ -572,6 +607,7 @@ const bool registered = [] {
     reg("convert/maketx", convertMaketx)->Iterations(1);
     reg("convert/uv2oct", [](benchmark::State& st) { convertUv2oct(st, false); })->Iterations(1);
     reg("convert/uv2oct_defaults", [](benchmark::State& st) { convertUv2oct(st, true); })->Iterations(1);
+    reg("convert/uv2oct_all_maps", convertAllMaps)->Iterations(1);
     for (const bool coherent : {false, true}) {
         const std::string order = orderName(coherent);
         reg("oiio_bilinear/" + order, [coherent](benchmark::State& st) { oiioBilinear(st, coherent); });

@@ -1,4 +1,4 @@
-// Normal textures (DESIGN.md §7.3): unit normals in texture space, stored
+// Normal textures (DESIGN.md §7.2): unit normals in texture space, stored
 // biased in three data channels.
 //
 // A normal map in a 2D file is tangent-space: its RGB in [0,1] is 2·RGB − 1
