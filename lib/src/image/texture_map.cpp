@@ -30,9 +30,20 @@ void TextureMap::sampleBilinear(double u, double v, WrapMode wrapS, WrapMode wra
         return mode == WrapMode::ClampToEdge ? int64_t(std::clamp(f, -1.0, double(n)))
                                              : int64_t(f - period * std::floor(f / period));
     };
-    const int64_t x0 = base(fx, width, wrapS), y0 = base(fy, height, wrapT);
-    const int xa = wrapIndex(x0, width, wrapS), xb = wrapIndex(x0 + 1, width, wrapS);
-    const int ya = wrapIndex(y0, height, wrapT), yb = wrapIndex(y0 + 1, height, wrapT);
+    // Both texels inside the map: every wrap mode leaves them as they are.
+    const auto pair = [&](double f, int n, WrapMode mode, int& lo, int& hi) {
+        if (f >= 0.0 && f < double(n - 1)) {
+            lo = int(f);
+            hi = lo + 1;
+            return;
+        }
+        const int64_t i = base(f, n, mode);
+        lo = wrapIndex(i, n, mode);
+        hi = wrapIndex(i + 1, n, mode);
+    };
+    int xa, xb, ya, yb;
+    pair(fx, width, wrapS, xa, xb);
+    pair(fy, height, wrapT, ya, yb);
     const float *a = texel(xa, ya), *b = texel(xb, ya), *c = texel(xa, yb), *d = texel(xb, yb);
     for (int k = 0; k < 4; ++k) {
         const float top = a[k] + (b[k] - a[k]) * tx, bottom = c[k] + (d[k] - c[k]) * tx;
