@@ -97,7 +97,8 @@ grep -q "sample_baseColor.png" "$tmp/err" || fail "missing image not named: $(ca
 mv "$tmp/gone.png" "$png"
 expect 2 "$tmp/t.oct" --max-ratio 2
 expect 2 "$tmp/t.oct" --map baseColor
-expect 2 "$tmp/t.oct" --compare-2d "$tmp/sample.gltf" --map normal
+expect 2 "$tmp/t.oct" --compare-2d "$tmp/sample.gltf" --map bump
+expect 1 "$tmp/t.oct" --compare-2d "$tmp/sample.gltf" --map normal  # the asset has no normal map
 expect 2 "$tmp/t.oct" --compare-2d "$tmp/sample.gltf" --max-ratio -1
 
 # A real model, when the shared assets are there.
