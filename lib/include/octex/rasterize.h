@@ -1,8 +1,9 @@
 // Rasterizing a textured surface into the cells of an octree (DESIGN.md §4, §7).
 //
 // Every triangle goes into every cell at its depth that holds part of
-// its area (triangleBoxOverlap on the cell box, then cellOwnsPart on the
-// clipped part; candidates come from the triangle's bounding box). A cell's value is the area-weighted average, in
+// its area (cellHoldsPart, triangle_cells.h: triangleBoxOverlap on the cell
+// box, then cellOwnsPart on the clipped part; candidates come from the
+// triangle's bounding box, candidateCells). A cell's value is the area-weighted average, in
 // linear light, of the colour over the parts of all triangles inside it, then
 // encoded with encodeValue(); its normal flags are the OR of normalFlagFor()
 // of the normals of the triangles in it (buildOctree ORs them upward).
@@ -50,6 +51,7 @@
 #include "octex/channels.h"
 #include "octex/octree.h"
 #include "octex/status.h"
+#include "octex/triangle_cells.h"
 
 namespace octex {
 
@@ -86,9 +88,6 @@ public:
 private:
     Function m_f;
 };
-
-/// A triangle to rasterize: its corners in texture space.
-using RasterTriangle = std::array<std::array<double, 3>, 3>;
 
 struct RasterInput {
     std::vector<RasterTriangle> triangles;

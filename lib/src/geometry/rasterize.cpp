@@ -9,11 +9,13 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "octex/mip.h"
 #include "octex/tree_edit.h"
 #include "octex/triangle_box.h"
+#include "octex/triangle_cells.h"
 #include "octex/vec3.h"
 
 namespace octex {
@@ -42,30 +44,6 @@ int triangleDepth(const RasterInput& in, uint32_t t) {
     return in.triangleDepths.empty() ? in.depth : int(in.triangleDepths[t]);
 }
 
-// Triangle t's corners in cell units of `depth` (RootCube::cellUnits), where
-// cell (i, j, k) is the box [i, i+1] × [j, j+1] × [k, k+1] exactly.
-RasterTriangle inCellUnits(const RasterInput& in, uint32_t t, int depth) {
-    RasterTriangle tri;
-    for (int v = 0; v < 3; ++v)
-        for (int a = 0; a < 3; ++a) tri[v][a] = in.root.cellUnits(in.triangles[t][v][a], a, depth);
-    return tri;
-}
-
-// The cells of `depth` that may hold part of `tri` (in its cell units): its
-// bounding box, clamped to the cube; false when that is empty. Cells are
-// half-open: a triangle reaching up to a boundary has no area above it.
-bool candidateCells(const RasterTriangle& tri, int depth, int64_t lo[3], int64_t hi[3]) {
-    const int64_t cells = int64_t(1) << depth;
-    for (int a = 0; a < 3; ++a) {
-        const double mn = std::min({tri[0][a], tri[1][a], tri[2][a]});
-        const double mx = std::max({tri[0][a], tri[1][a], tri[2][a]});
-        lo[a] = std::max<int64_t>(int64_t(std::floor(std::clamp(mn, -2.0, double(cells) + 2.0))), 0);
-        hi[a] = std::min<int64_t>(int64_t(std::floor(std::clamp(mx, -2.0, double(cells) + 2.0))), cells - 1);
-        if (lo[a] > hi[a]) return false;
-    }
-    return true;
-}
-
 // The cells that must be nodes: every cell shallower than a triangle's depth
 // that the triangle overlaps (triangleBoxOverlap: at least every cell it has
 // a part in), down to the shallowest triangle depth (no triangle starts above
@@ -83,12 +61,12 @@ std::vector<uint64_t> nodeCells(const RasterInput& in, const std::vector<uint32_
             const uint32_t t = valid[v];
             const int depth = triangleDepth(in, t) - 1;
             if (depth < shallowest) continue;
-            const RasterTriangle tri = inCellUnits(in, t, depth);
-            int64_t lo[3], hi[3];
-            if (!candidateCells(tri, depth, lo, hi)) continue;
-            for (int64_t k = lo[2]; k <= hi[2]; ++k)
-                for (int64_t j = lo[1]; j <= hi[1]; ++j)
-                    for (int64_t i = lo[0]; i <= hi[0]; ++i) {
+            const RasterTriangle tri = inCellUnits(in.root, in.triangles[t], depth);
+            const std::optional<CellRange> range = candidateCells(tri, depth);
+            if (!range) continue;
+            for (int64_t k = range->lo[2]; k <= range->hi[2]; ++k)
+                for (int64_t j = range->lo[1]; j <= range->hi[1]; ++j)
+                    for (int64_t i = range->lo[0]; i <= range->hi[0]; ++i) {
                         const Vec3d bmin{double(i), double(j), double(k)};
                         const Vec3d bmax{double(i + 1), double(j + 1), double(k + 1)};
                         if (!triangleBoxOverlap(tri[0], tri[1], tri[2], bmin, bmax)) continue;
@@ -117,12 +95,12 @@ public:
     // cells that are not.
     void run(uint32_t t, Scratch& s) const {
         const int depth = triangleDepth(m_in, t);
-        const RasterTriangle tri = inCellUnits(m_in, t, depth);
-        int64_t lo[3], hi[3];
-        if (!candidateCells(tri, depth, lo, hi)) return;
-        for (int64_t k = lo[2]; k <= hi[2]; ++k)
-            for (int64_t j = lo[1]; j <= hi[1]; ++j)
-                for (int64_t i = lo[0]; i <= hi[0]; ++i)
+        const RasterTriangle tri = inCellUnits(m_in.root, m_in.triangles[t], depth);
+        const std::optional<CellRange> range = candidateCells(tri, depth);
+        if (!range) return;
+        for (int64_t k = range->lo[2]; k <= range->hi[2]; ++k)
+            for (int64_t j = range->lo[1]; j <= range->hi[1]; ++j)
+                for (int64_t i = range->lo[0]; i <= range->hi[0]; ++i)
                     visit(t, tri, CellCoord{depth, uint32_t(i), uint32_t(j), uint32_t(k)}, s);
     }
 
@@ -130,14 +108,11 @@ private:
     // The triangle (`tri` in cell units of cell's depth) in one cell: a record,
     // or, where the cell is a node, the same for each of its children.
     void visit(uint32_t t, const RasterTriangle& tri, const CellCoord& cell, Scratch& s) const {
-        const Vec3d bmin{double(cell.i), double(cell.j), double(cell.k)};
-        const Vec3d bmax{double(cell.i + 1), double(cell.j + 1), double(cell.k + 1)};
-        if (!triangleBoxOverlap(tri[0], tri[1], tri[2], bmin, bmax)) return;
-        const ClippedPolygon part = clipTriangleToBox(tri[0], tri[1], tri[2], bmin, bmax);
-        if (!cellOwnsPart(part, bmax)) return;
+        ClippedPolygon part;
+        if (!cellHoldsPart(tri, cell, &part)) return;
         const uint64_t key = cellKey(cell);
         if (std::binary_search(m_nodeCells.begin(), m_nodeCells.end(), key)) {
-            const RasterTriangle finer = inCellUnits(m_in, t, cell.depth + 1);
+            const RasterTriangle finer = inCellUnits(m_in.root, m_in.triangles[t], cell.depth + 1);
             for (int c = 0; c < 8; ++c) visit(t, finer, cell.child(c), s);
             return;
         }
@@ -308,12 +283,7 @@ Result<std::vector<Octree>> rasterizeSurfaces(const RasterInput& input, const Ra
             ++rep.skippedNonFinite;
             continue;
         }
-        const Vec3d e0 = sub(tri[1], tri[0]), e1 = sub(tri[2], tri[0]), e2 = sub(tri[2], tri[1]);
-        const double longest2 =
-            std::max({e0[0] * e0[0] + e0[1] * e0[1] + e0[2] * e0[2], e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2],
-                      e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2]});
-        const double n = length(cross(e0, e1));
-        if (!(n > 1e-14 * longest2)) {
+        if (!hasArea(tri)) {
             ++rep.skippedDegenerate;
             continue;
         }
