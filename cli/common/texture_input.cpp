@@ -7,7 +7,12 @@ namespace octex::cli {
 
 Status moveIntoTextureSpace(const TextureFile& texture, const std::string& textureName, GltfScene& scene,
                             const std::string& modelName) {
-    Result<TextureParts> parts = partsFromMetadata(texture.metadata());
+    return moveIntoTextureSpace(texture.metadata(), textureName, scene, modelName);
+}
+
+Status moveIntoTextureSpace(const std::string& metadataJson, const std::string& textureName, GltfScene& scene,
+                            const std::string& modelName) {
+    Result<TextureParts> parts = partsFromMetadata(metadataJson);
     if (!parts) return parts.status().withContext(textureName);
     const Status moved = applyParts(scene, *parts);
     return moved ? moved : moved.withContext(modelName + " (with " + textureName + ")");

@@ -53,6 +53,10 @@ Result<std::unique_ptr<TextureFile>> openTexture(Context& ctx, const std::string
 /// texture for malformed parts, naming the model for a part the texture lacks.
 Status moveIntoTextureSpace(const TextureFile& texture, const std::string& textureName, GltfScene& scene,
                             const std::string& modelName);
+/// The same for a texture whose metadata JSON is `metadataJson` (a .oct read
+/// whole, readOctTexture()).
+Status moveIntoTextureSpace(const std::string& metadataJson, const std::string& textureName, GltfScene& scene,
+                            const std::string& modelName);
 
 /// Adds, for a .oct opened with TextureOpenOptions::minify, what was done to
 /// it in memory to a tool's report: "flags_changed", "mip_values_computed" and
