@@ -7,6 +7,7 @@
 // and normal flags, and their mip values where nothing below them changed
 // (the rest are recomputed when the input had mip values, so the output is
 // as ready to pack as the input). Appends a history entry ("oct-cull").
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <string>

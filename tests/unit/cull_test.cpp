@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
-#include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -133,7 +132,7 @@ TEST(Cull, HalfTheMeshRemovesExactlyTheCellsOnlyTheOtherHalfMet) {
         EXPECT_EQ(leafKeys(out), expected);
         EXPECT_GT(expected.size(), 0u);
         EXPECT_LT(expected.size(), tree.leafCount());
-        // Each leaf gone was met only by a triangle that went.
+        // The whole mesh met every leaf: so each leaf gone was met only by triangles that went.
         EXPECT_EQ(metByBruteForce(tree, tris).size(), tree.leafCount());
         expectReportAddsUp(tree, out, report);
         // Values and the flags of the leaves' parents are the input's.

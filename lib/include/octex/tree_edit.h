@@ -6,8 +6,8 @@
 // canonical depth-first layout, octree.h), so every edit collects the leaves
 // and node values it keeps, changes them, and builds a new tree with
 // rebuildOctree(): buildOctree() plus the node values put back on the nodes
-// that still exist. The adaptive merge (adaptive.h) edits this way, and
-// culling and painting (issue 14) and farm merges are meant to. (oct-mip
+// that still exist. The adaptive merge (adaptive.h) and culling (cull.h)
+// edit this way, and painting (issue 14) and farm merges are meant to. (oct-mip
 // changes no cell: it sets mip values and flags in place, mip.h.)
 //
 // One refinement rule. virtualChild() is the value the look-up's
