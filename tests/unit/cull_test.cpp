@@ -267,6 +267,22 @@ TEST(Cull, MipValuesOfNodesThatLostSurfaceAreRecomputed) {
     EXPECT_NE(mipAt(cellOf[losing]), std::vector<uint8_t>(fake, fake + 3));
 }
 
+// Half-open cells: a triangle in the plane z = 1/2 meets the cells above it
+// only, and one that only touches a cell along an edge meets none of it.
+TEST(Cull, ASurfaceOnACellBoundaryMeetsTheCellAboveIt) {
+    std::vector<LeafSample> leaves(3);
+    leaves[0].cell = CellCoord{2, 1, 1, 1};  // z in [1/4, 1/2): below the plane
+    leaves[1].cell = CellCoord{2, 1, 1, 2};  // z in [1/2, 3/4): above it
+    leaves[2].cell = CellCoord{2, 2, 1, 2};  // x in [1/2, 3/4): the triangle reaches x = 1/2 only
+    Result<Octree> tree = buildOctree(ChannelLayout{}, kUnit, 2, leaves);
+    ASSERT_TRUE(tree.isOk());
+    const RasterTriangle inPlane{{{0.3, 0.3, 0.5}, {0.5, 0.3, 0.5}, {0.3, 0.45, 0.5}}};
+    CullReport report;
+    const Octree out = culled(*tree, {inPlane}, &report);
+    EXPECT_EQ(leafKeys(out), std::set<uint64_t>{cellKey(leaves[1].cell)});
+    EXPECT_EQ(report.removedLeaves[2], 2u);
+}
+
 TEST(Cull, SameTreeForAnyThreadCount) {
     std::mt19937 rng(3);
     const std::vector<RasterTriangle> tris = randomMesh(rng, 400);
