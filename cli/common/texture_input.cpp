@@ -1,6 +1,7 @@
 // A tool's texture input: '-' or a path, by the conventions of every input.
 #include "octex_cli/texture_input.h"
 
+#include "octex/normal_texture.h"
 #include "octex_cli/bleed_tolerance.h"
 
 namespace octex::cli {
@@ -11,6 +12,12 @@ Status moveIntoTextureSpace(const TextureFile& texture, const std::string& textu
     if (!parts) return parts.status().withContext(textureName);
     const Status moved = applyParts(scene, *parts);
     return moved ? moved : moved.withContext(modelName + " (with " + textureName + ")");
+}
+
+Result<bool> isNormalTextureFile(const TextureFile& texture, const std::string& name) {
+    Result<bool> normal = isNormalTexture(texture.metadata(), texture.info().layout);
+    if (!normal) return normal.status().withContext(name);
+    return normal;
 }
 
 void reportMinification(const TextureFile& texture, Report& report) {

@@ -5,13 +5,18 @@
 // values scaled to [0,1]. Two textures (.oct/.octr) with --mesh: the same over
 // Smooth look-ups of both at --points points spread evenly (by area, seeded)
 // over the model's rest surface, in the textures' stored encoding; a point
-// where either texture has no colour is counted and excluded. --max-rmse turns
-// the report into a gate (exit 4).
+// where either texture has no colour is counted and excluded. Two normal
+// textures (the "normal" metadata member) are compared by the angle between
+// their unit normals (unbiasNormal) at those points instead: mean and max in
+// degrees; a normal texture against another is refused. --max-rmse turns the
+// report into a gate (exit 4; colour only).
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +24,7 @@
 #include "octex/image_diff.h"
 #include "octex/image_io.h"
 #include "octex/lookup.h"
+#include "octex/normal_map.h"
 #include "octex/surface_sampling.h"
 #include "octex/texture_file.h"
 #include "octex_cli/command.h"
@@ -93,6 +99,33 @@ bool storedRgb(const octex::ChannelLayout& layout, float* v, float* rgb) {
     return true;
 }
 
+/// The unit normal of a normal texture's look-up (three biased channels), or
+/// nothing where it has none (no colour, or (nearly) zero: unbiasNormal).
+std::optional<std::array<float, 3>> normalOf(const float* biased) {
+    const std::array<float, 3> n = octex::unbiasNormal(biased);
+    if (n[0] == 0.0f && n[1] == 0.0f && n[2] == 0.0f) return std::nullopt;
+    return n;
+}
+
+/// The angles between unit normals at the points compared.
+class AngleAccumulator {
+public:
+    void add(const std::array<float, 3>& na, const std::array<float, 3>& nb) {
+        const double cosine = double(na[0]) * nb[0] + double(na[1]) * nb[1] + double(na[2]) * nb[2];
+        const double degrees = std::acos(std::clamp(cosine, -1.0, 1.0)) * (180.0 / 3.14159265358979323846);
+        m_sum += degrees;
+        m_max = std::max(m_max, degrees);
+        ++m_count;
+    }
+    uint64_t count() const { return m_count; }
+    double meanDegrees() const { return m_count ? m_sum / double(m_count) : 0.0; }
+    double maxDegrees() const { return m_max; }
+
+private:
+    double m_sum = 0.0, m_max = 0.0;
+    uint64_t m_count = 0;
+};
+
 // The surface points in a texture's space: their barycentric weights on the
 // same triangles of the scene moved into it (moveIntoTextureSpace).
 void placeSamples(const octex::GltfScene& space, const std::vector<octex::SurfacePoint>& samples,
@@ -116,7 +149,13 @@ octex::Result<Report> diffTextureFiles(octex::cli::Context& ctx, const std::stri
     OCTEX_ASSIGN_OR_RETURN(const auto tb, octex::cli::openTexture(ctx, b));
     const octex::ChannelLayout& la = ta->info().layout;
     const octex::ChannelLayout& lb = tb->info().layout;
-    if (la != lb)
+    OCTEX_ASSIGN_OR_RETURN(const bool normalA, octex::cli::isNormalTextureFile(*ta, a));
+    OCTEX_ASSIGN_OR_RETURN(const bool normalB, octex::cli::isNormalTextureFile(*tb, b));
+    if (normalA != normalB)
+        return octex::invalidData((normalA ? a : b) + " is a normal texture and " + (normalA ? b : a) +
+                                  " is not: a normal texture compares with normal textures only");
+    const bool normals = normalA;
+    if (la != lb && !normals)
         return octex::invalidData(b + ": channel layout " + std::to_string(lb.channels) + "x" +
                                   octex::toString(lb.type) + " " + octex::toString(lb.space) + " " +
                                   octex::toString(lb.role) + " differs from " + a + "'s " +
@@ -136,6 +175,7 @@ octex::Result<Report> diffTextureFiles(octex::cli::Context& ctx, const std::stri
     if (sampler.empty()) return octex::invalidData(meshPath + ": no triangle of positive area");
 
     octex::DiffAccumulator acc(threshold);
+    AngleAccumulator angles;
     uint64_t noColourA = 0, noColourB = 0;
     std::vector<octex::SurfacePoint> samples;
     std::vector<double> xyz;
@@ -151,7 +191,14 @@ octex::Result<Report> diffTextureFiles(octex::cli::Context& ctx, const std::stri
         OCTEX_RETURN_IF_ERROR(octex::sampleBatch(*ta, xyz.data(), n, octex::Filter::Smooth, va.data()));
         placeSamples(inB, samples, xyz);
         OCTEX_RETURN_IF_ERROR(octex::sampleBatch(*tb, xyz.data(), n, octex::Filter::Smooth, vb.data()));
-        for (size_t i = 0; i < n; ++i) {
+        for (size_t i = 0; normals && i < n; ++i) {
+            const std::optional<std::array<float, 3>> na = normalOf(&va[i * channels]),
+                                                      nb = normalOf(&vb[i * channels]);
+            noColourA += !na;
+            noColourB += !nb;
+            if (na && nb) angles.add(*na, *nb);
+        }
+        for (size_t i = 0; !normals && i < n; ++i) {
             float ra[3], rb[3];
             const bool hasA = storedRgb(la, &va[i * channels], ra);
             const bool hasB = storedRgb(lb, &vb[i * channels], rb);
@@ -167,24 +214,35 @@ octex::Result<Report> diffTextureFiles(octex::cli::Context& ctx, const std::stri
     }
     progress.finish();
     const octex::ImageDiff d = acc.result();
+    const char* what = normals ? "no normal" : "no colour";
     for (const auto& [path, count] : {std::pair{&a, noColourA}, std::pair{&b, noColourB}})
         if (count > 0) {
             char share[32];
             std::snprintf(share, sizeof share, "%.2f%%", 100.0 * double(count) / double(points));
-            ctx.warn(*path + ": no colour at " + std::to_string(count) + " of " + std::to_string(points) +
+            ctx.warn(*path + ": " + what + " at " + std::to_string(count) + " of " + std::to_string(points) +
                      " surface points (" + share + "): its root cube or cells do not cover all of " + meshPath);
         }
-    if (d.compared == 0)
-        return octex::invalidData(meshPath + ": no surface point has colour in both textures: not their model?");
+    if ((normals ? angles.count() : d.compared) == 0)
+        return octex::invalidData(meshPath + ": no surface point has " + (normals ? "a normal" : "colour") +
+                                  " in both textures: not their model?");
     Report r;
-    r["kind"] = "textures";
+    r["kind"] = normals ? "normal textures" : "textures";
     r["a"] = a;
     r["b"] = b;
     r["mesh"] = meshPath;
     r["surface_area"] = sampler.area();
-    r["points"] = d.total;
+    r["points"] = normals ? points : d.total;
     r["seed"] = seed;
     r["filter"] = octex::toString(octex::Filter::Smooth);
+    if (normals) {
+        r["no_normal_a"] = noColourA;
+        r["no_normal_b"] = noColourB;
+        r["compared"] = angles.count();
+        r["excluded"] = points - angles.count();
+        r["mean_angle_degrees"] = angles.meanDegrees();
+        r["max_angle_degrees"] = angles.maxDegrees();
+        return r;
+    }
     r["no_colour_a"] = noColourA;
     r["no_colour_b"] = noColourB;
     addStatistics(r, d);
@@ -226,7 +284,10 @@ int main(int argc, char** argv) {
         "'inf' when the images are equal. Textures (with --mesh): Smooth look-ups of both at\n"
         "the same points spread by area over the model's rest surface, in the textures'\n"
         "stored encoding; points where either has no colour are excluded and counted\n"
-        "(a warning; an error when no point is left).\n"
+        "(a warning; an error when no point is left). Two normal textures (the \"normal\" metadata\n"
+        "member, formats/oct/SPEC.md 4.4) are compared by the angle between their unit normals at\n"
+        "those points: mean_angle_degrees, max_angle_degrees (--threshold and --max-rmse do not\n"
+        "apply); a normal texture against one that is not is refused (exit 1).\n"
         "The default threshold is half an 8-bit code value (0.5/255).\n\n" +
         app.get_footer());
 
@@ -243,6 +304,12 @@ int main(int argc, char** argv) {
         } else {
             OCTEX_ASSIGN_OR_RETURN(report,
                                    diffTextureFiles(ctx, a, b, mesh, points, seed, threshold, allowOutsidePaths));
+        }
+        if (!report.contains("rmse")) {  // normal textures: angles
+            if (maxRmse >= 0.0)
+                return octex::cli::usageError("--max-rmse: normal textures are compared by angle, not by RMSE");
+            octex::cli::printReport(ctx, report);
+            return octex::Status::ok();
         }
         const double rmse = report["rmse"].get<double>();
         const bool over = maxRmse >= 0.0 && !(rmse <= maxRmse);

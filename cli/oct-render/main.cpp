@@ -2,11 +2,15 @@
 // own 2D maps) from a camera, to PNG (8-bit sRGB) or EXR (half, linear); alpha
 // is coverage. Rest pose unless --frame poses it through its animations.
 // --filter mip (the default) minifies over each sample's footprint (render.h),
-// --filter point looks up the hit's point.
+// --filter point looks up the hit's point. --shading lambert lights it from the
+// camera, with the shading normals of a normal texture (--texture normal=FILE)
+// or, with --uv, of the model's own normal maps.
 #include <algorithm>
+#include <cctype>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,6 +59,89 @@ std::vector<octex::RenderMesh> renderMeshes(const octex::GltfScene& scene) {
         meshes.push_back(std::move(m));
     }
     return meshes;
+}
+
+/// The textures a render reads: the colour shown and the shading normals
+/// (either may be empty).
+struct TextureChoice {
+    std::string colour, normal;
+};
+
+/// The roles `--texture ROLE=FILE` takes for the colour shown.
+constexpr const char* kColourRoles[] = {"baseColor", "emissive", "metallicRoughness", "occlusion"};
+constexpr const char* kNormalRole = "normal";
+
+/// --texture's arguments, each FILE or ROLE=FILE (ROLE a word of letters
+/// before the first '='; anything else is a file name): at most one colour
+/// texture (FILE, or a colour role) and one normal texture.
+octex::Result<TextureChoice> parseTextures(const std::vector<std::string>& args) {
+    TextureChoice chosen;
+    for (const std::string& arg : args) {
+        std::string role, file = arg;
+        const size_t eq = arg.find('=');
+        if (eq != std::string::npos && eq > 0 && std::all_of(arg.begin(), arg.begin() + std::ptrdiff_t(eq), [](char c) {
+                return std::isalpha(static_cast<unsigned char>(c)) != 0;
+            })) {
+            role = arg.substr(0, eq);
+            file = arg.substr(eq + 1);
+            const bool colourRole =
+                std::find(std::begin(kColourRoles), std::end(kColourRoles), role) != std::end(kColourRoles);
+            if (!colourRole && role != kNormalRole)
+                return octex::cli::usageError("--texture " + arg + ": unknown role '" + role +
+                                              "' (baseColor, emissive, metallicRoughness, occlusion or normal)");
+            if (file.empty()) return octex::cli::usageError("--texture " + arg + ": no file after '='");
+        }
+        const bool normal = role == kNormalRole;
+        std::string& slot = normal ? chosen.normal : chosen.colour;
+        if (!slot.empty())
+            return octex::cli::usageError("--texture: two " + std::string(normal ? "normal" : "colour") +
+                                          " textures (" + slot + ", " + file + "): the render takes one");
+        slot = file;
+    }
+    return chosen;
+}
+
+/// `pattern` with every "{role}" replaced by `role`.
+std::string withRole(const std::string& pattern, const std::string& role) {
+    std::string out;
+    size_t from = 0;
+    for (size_t at; (at = pattern.find("{role}", from)) != std::string::npos; from = at + 6)
+        out += pattern.substr(from, at - from) + role;
+    return out + pattern.substr(from);
+}
+
+/// --texture-set PATTERN: the baseColor and normal files it names, each
+/// where it exists (at least one must).
+octex::Result<TextureChoice> textureSet(const std::string& pattern) {
+    if (pattern.find("{role}") == std::string::npos)
+        return octex::cli::usageError("--texture-set " + pattern + ": the pattern has no {role}");
+    TextureChoice chosen;
+    const std::string colour = withRole(pattern, "baseColor"), normal = withRole(pattern, kNormalRole);
+    if (std::filesystem::exists(colour)) chosen.colour = colour;
+    if (std::filesystem::exists(normal)) chosen.normal = normal;
+    if (chosen.colour.empty() && chosen.normal.empty())
+        return octex::invalidData("--texture-set " + pattern + ": neither " + colour + " nor " + normal + " exists");
+    return chosen;
+}
+
+/// Shades every hit white: the colour of a render given normals alone.
+class WhiteShader final : public octex::SurfaceShader {
+    struct Context final : octex::ShadingContext {
+        octex::Result<bool> shade(const octex::SurfaceHit&, float* rgb) override {
+            rgb[0] = rgb[1] = rgb[2] = 1.0f;
+            return true;
+        }
+    };
+
+public:
+    std::unique_ptr<octex::ShadingContext> newContext() const override { return std::make_unique<Context>(); }
+};
+
+/// Whether two scenes place every vertex alike (a model moved into two textures' spaces).
+bool samePlacement(const octex::GltfScene& a, const octex::GltfScene& b) {
+    for (size_t p = 0; p < a.primitives.size(); ++p)
+        if (a.primitives[p].mesh.positions != b.primitives[p].mesh.positions) return false;
+    return true;
 }
 
 /// The share of the model's vertices whose rest position lies outside the texture's root cube.
@@ -106,19 +193,34 @@ int main(int argc, char** argv) {
     cmd.setFormats({octex::TextureFormat::Oct, octex::TextureFormat::Octr});
     cmd.addThreads();
     cmd.addJson();
-    std::string model, texture, output, cameraPath, cameraOut, viewName = "iso", size, shadingName = "unlit",
-                                                               filterName = "mip";
+    std::string model, textureSetPattern, output, cameraPath, cameraOut, viewName = "iso", size, shadingName = "unlit",
+                                                                         filterName = "mip";
     bool uv = false;
     int spp = 16, turntable = 0;
     double frame = 0.0;
+    std::vector<std::string> textureArgs;
     octex::cli::TextureInputOptions textureInput;
     textureInput.cacheMb = 1024;
     CLI::App& app = cmd.app();
     app.add_option("MODEL", model, "glTF model (.gltf or .glb)")->required();
     CLI::Option* texOpt =
-        app.add_option("--texture", texture, "octree texture (.oct or .octr, '-' = stdin) looked up at the rest pose");
-    CLI::Option* uvOpt = app.add_flag("--uv", uv, "shade with the model's own baseColor maps through its UVs instead");
+        app.add_option("--texture", textureArgs,
+                       "octree texture (.oct or .octr, '-' = stdin) looked up at the rest pose, as FILE or ROLE=FILE "
+                       "(may be repeated): the colour shown (FILE, or ROLE baseColor, emissive, metallicRoughness or "
+                       "occlusion: one) and ROLE normal, a normal texture lighting --shading lambert")
+            ->expected(1)
+            ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    CLI::Option* setOpt =
+        app.add_option("--texture-set", textureSetPattern,
+                       "textures named by a pattern with {role} in it (as uv2oct --map all -o 'OUT.{role}.oct' "
+                       "writes them): the colour from its baseColor file, the normals from its normal file, each "
+                       "where it exists")
+            ->excludes(texOpt);
+    CLI::Option* uvOpt = app.add_flag("--uv", uv,
+                                      "shade with the model's own baseColor maps through its UVs instead (with "
+                                      "--shading lambert, lit with the shading normals of its own normal maps)");
     texOpt->excludes(uvOpt);
+    setOpt->excludes(uvOpt);
     app.add_option("-o,--output", output, "image to write: .png (8-bit sRGB) or .exr (half, linear)")
         ->required()
         ->check(CLI::Validator(
@@ -151,7 +253,9 @@ int main(int argc, char** argv) {
                        "texture look-up: mip (averaged over each sample's footprint, read from the mip values; a .oct "
                        "gets them computed in memory), or point (the Smooth look-up at the hit)")
             ->capture_default_str();
-    app.add_option("--shading", shadingName, "unlit, or lambert (a light at the camera)")
+    app.add_option("--shading", shadingName,
+                   "unlit, or lambert (a light at the camera; the normal texture's shading normals, or with --uv the "
+                   "model's normal maps', where they are given, else the geometric normal)")
         ->check(CLI::IsMember({"unlit", "lambert"}))
         ->capture_default_str();
     CLI::Option* frameOpt =
@@ -164,15 +268,32 @@ int main(int argc, char** argv) {
     bool allowOutsidePaths = false;
     app.add_flag("--allow-outside-paths", allowOutsidePaths,
                  "read buffers and maps the model names outside its folder (absolute or ../ URIs; refused by default)");
+    app.footer(
+        "Textures: --texture FILE (or ROLE=FILE, ROLE baseColor, emissive, metallicRoughness or occlusion)\n"
+        "is the colour shown, one at most; --texture normal=FILE is a normal texture (the \"normal\"\n"
+        "metadata member, formats/oct/SPEC.md 4.4; any other texture there is refused, exit 1) whose\n"
+        "shading normals light --shading lambert (--shading unlit ignores them, with a warning). A\n"
+        "normal texture given as the colour shows its biased RGB (a warning says so). With normals\n"
+        "alone the model is white. --texture-set 'OUT.{role}.oct' takes OUT.baseColor.oct and\n"
+        "OUT.normal.oct, each where it exists. --uv --shading lambert uses the model's own normal\n"
+        "maps (where a primitive has one and tangents). Lambert: max(0, n . -d), the normal carried\n"
+        "from the rest to the posed triangle (lib/include/octex/render.h); the geometric normal where\n"
+        "no normal is given. --json reports the normal source (texture, uv or geometric) and per frame\n"
+        "the hits lit with its normals (shading_normals).\n\n" +
+        app.get_footer());
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
-        if (texture.empty() && !uv) return octex::cli::usageError("give --texture TEX or --uv");
+        if (textureArgs.empty() && textureSetPattern.empty() && !uv)
+            return octex::cli::usageError("give --texture TEX, --texture-set PATTERN or --uv");
         if (filterName != "mip" && filterName != "point")
             return octex::cli::usageError("--filter " + filterName + ": expected mip or point");
         if (uv && filterOpt->count())
             return octex::cli::usageError("--filter applies to --texture (--uv filters through OpenImageIO)");
         const octex::OctreeShaderFilter filter =
             filterName == "point" ? octex::OctreeShaderFilter::Point : octex::OctreeShaderFilter::Mip;
+        OCTEX_ASSIGN_OR_RETURN(const TextureChoice chosen,
+                               setOpt->count() ? textureSet(textureSetPattern) : parseTextures(textureArgs));
+        const bool lambert = shadingName == "lambert";
         OCTEX_ASSIGN_OR_RETURN(const octex::View view, octex::parseView(viewName));  // checked by --view
         int width = 1024, height = 1024;
         if (!size.empty()) OCTEX_RETURN_IF_ERROR(parseSize(size, width, height));
@@ -187,25 +308,65 @@ int main(int argc, char** argv) {
                      std::to_string(scene.animationSeconds) + " s): clamped");
         if (scene.triangleCount() == 0) return octex::invalidData(model + ": the model has no triangles");
 
-        std::unique_ptr<octex::TextureFile> access;
+        std::unique_ptr<octex::TextureFile> access, normalAccess;  // the colour's and the normals' textures
         std::unique_ptr<octex::SurfaceShader> shader;
+        std::unique_ptr<octex::NormalShader> normals;
         if (uv) {
             OCTEX_ASSIGN_OR_RETURN(shader, octex::makeUvShader(scene));
+            if (lambert) {
+                OCTEX_ASSIGN_OR_RETURN(normals, octex::makeUvNormalShader(scene));
+            }
         } else {
             octex::TextureOpenOptions open = textureInput.openOptions();
             open.minify = filter == octex::OctreeShaderFilter::Mip;
-            OCTEX_ASSIGN_OR_RETURN(access, octex::cli::openTexture(ctx, texture, open));
-            OCTEX_RETURN_IF_ERROR(octex::cli::moveIntoTextureSpace(*access, texture, scene, model));
+            if (!chosen.normal.empty()) {
+                OCTEX_ASSIGN_OR_RETURN(normalAccess, octex::cli::openTexture(ctx, chosen.normal, open));
+                OCTEX_ASSIGN_OR_RETURN(const bool isNormal,
+                                       octex::cli::isNormalTextureFile(*normalAccess, chosen.normal));
+                if (!isNormal)
+                    return octex::invalidData(chosen.normal +
+                                              ": not a normal texture (its metadata has no \"normal\" member), so "
+                                              "it cannot be the normal texture");
+                if (!lambert) ctx.warn(chosen.normal + ": the normal texture is unused with --shading unlit");
+            }
+            octex::GltfScene normalSpace;
+            if (!chosen.colour.empty()) {
+                OCTEX_ASSIGN_OR_RETURN(access, octex::cli::openTexture(ctx, chosen.colour, open));
+                const octex::Result<bool> isNormal = octex::cli::isNormalTextureFile(*access, chosen.colour);
+                if (isNormal && *isNormal)
+                    ctx.warn(chosen.colour + ": a normal texture, shown as the colour: its biased RGB (give normal=" +
+                             chosen.colour + " to light with it)");
+                if (normalAccess) {
+                    normalSpace = scene;
+                    OCTEX_RETURN_IF_ERROR(octex::cli::moveIntoTextureSpace(*normalAccess, chosen.normal, normalSpace,
+                                                                           model));
+                }
+                OCTEX_RETURN_IF_ERROR(octex::cli::moveIntoTextureSpace(*access, chosen.colour, scene, model));
+                if (normalAccess && !samePlacement(scene, normalSpace))
+                    return octex::invalidData(chosen.normal + ": its parts place " + model + " otherwise than " +
+                                              chosen.colour + "'s do");
+            } else {
+                OCTEX_RETURN_IF_ERROR(octex::cli::moveIntoTextureSpace(*normalAccess, chosen.normal, scene, model));
+            }
         }
         auto built = octex::RenderScene::build(renderMeshes(scene));
         if (!built) return built.status().withContext(model);
         const octex::RenderScene renderScene = std::move(built).value();
-        if (access) {
-            const double outside = shareOutside(scene, access->info());
+        for (const auto& [file, name] :
+             {std::pair{access.get(), &chosen.colour}, {normalAccess.get(), &chosen.normal}}) {
+            if (!file) continue;
+            const double outside = shareOutside(scene, file->info());
             if (outside > 0.0)
-                ctx.warn(texture + ": " + std::to_string(outside * 100.0) +
+                ctx.warn(*name + ": " + std::to_string(outside * 100.0) +
                          "% of the model's vertices lie outside the texture's root cube (a texture of another model?)");
-            shader = octex::makeOctreeShader(*access, filter);
+        }
+        if (access) shader = octex::makeOctreeShader(*access, filter);
+        if (!uv && !access) {
+            if (setOpt->count()) ctx.warn("--texture-set " + textureSetPattern + ": no baseColor texture: shown white");
+            shader = std::make_unique<WhiteShader>();
+        }
+        if (normalAccess && lambert) {
+            OCTEX_ASSIGN_OR_RETURN(normals, octex::makeOctreeNormalShader(*normalAccess, filter));
         }
 
         octex::Camera camera;
@@ -235,7 +396,8 @@ int main(int argc, char** argv) {
 
         octex::RenderOptions options;
         options.samplesPerPixel = spp;
-        options.shading = shadingName == "lambert" ? octex::Shading::Lambert : octex::Shading::Unlit;
+        options.shading = lambert ? octex::Shading::Lambert : octex::Shading::Unlit;
+        options.normals = normals.get();
         // The run's outputs, committed together at the end: a failure leaves none
         // of them. The camera file and the first frame are opened before any
         // rendering (a missing folder fails at once); every frame is closed as
@@ -279,6 +441,7 @@ int main(int argc, char** argv) {
                               {"rays", stats.samples},
                               {"hits", stats.hits},
                               {"no_colour", stats.noColour},
+                              {"shading_normals", stats.shadingNormals},
                               {"seconds", stats.seconds},
                               {"rays_per_second", stats.seconds > 0 ? double(stats.samples) / stats.seconds : 0.0}});
             total.samples += stats.samples;
@@ -292,10 +455,12 @@ int main(int argc, char** argv) {
         report["model"] = model;
         report["shading_source"] = uv ? "uv" : "texture";
         if (!uv) {
-            report["texture"] = texture;
+            if (access) report["texture"] = chosen.colour;
             report["filter"] = octex::toString(filter);
             if (access) octex::cli::reportMinification(*access, report);
+            if (normalAccess) report["normal_texture"] = chosen.normal;
         }
+        report["normal_source"] = !normals ? "geometric" : uv ? "uv" : "texture";
         report["width"] = cameras.front().width;
         report["height"] = cameras.front().height;
         report["spp"] = spp;

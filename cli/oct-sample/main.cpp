@@ -5,6 +5,9 @@
 // ("nan" in every channel where there is no colour), or with --binary float32
 // little-endian channels. Values are in the texture's stored colour space
 // (toStoredSpace) unless --linear; u8/u16 textures give [0,1], f16/f32 are unclamped.
+// A normal texture (its metadata's "normal" member) gives unit normals instead:
+// the three components of unbiasNormal() of the look-up (normal_map.h), "nan" in
+// every one where it has no colour or the filtered normal is (nearly) zero.
 //
 // --width W looks every point up averaged over a footprint W texture-space units
 // across (Sampler::sample with a width, lookup.h); a .oct gets its mip values
@@ -18,6 +21,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -28,6 +32,7 @@
 #include <vector>
 
 #include "octex/lookup.h"
+#include "octex/normal_map.h"
 #include "octex/texture_file.h"
 #include "octex_cli/command.h"
 #include "octex_cli/json_report.h"
@@ -177,6 +182,14 @@ void finishValues(const octex::ChannelLayout& layout, bool linear, float* v) {
         }
 }
 
+/// Makes a normal texture's look-up (three biased channels) a unit normal,
+/// NaN in every component where it has none (no colour, or (nearly) zero).
+void finishNormal(float* v) {
+    const std::array<float, 3> n = octex::unbiasNormal(v);
+    const bool none = n[0] == 0.0f && n[1] == 0.0f && n[2] == 0.0f;
+    for (size_t c = 0; c < 3; ++c) v[c] = none ? std::nanf("") : n[c];
+}
+
 /// Appends `count` values of `channels` each as text lines ("%.6g", "nan").
 void formatText(const float* values, size_t count, int channels, std::string& out) {
     const size_t start = out.size();
@@ -235,7 +248,11 @@ int main(int argc, char** argv) {
         "before the values of its chunk of 65536 points are written (with -o FILE, before\n"
         "anything is: the file appears only when every point was looked up).\n"
         "--width applies to every point (a per-point width column is not supported: a line of\n"
-        "four numbers is malformed). --filter is the look-up where minification reaches the leaves.\n\n" +
+        "four numbers is malformed). --filter is the look-up where minification reaches the leaves.\n"
+        "A normal texture (the \"normal\" metadata member, formats/oct/SPEC.md 4.4) prints unit\n"
+        "normals: x y z in texture space, the look-up's biased values unbiased and renormalised,\n"
+        "'nan' in all three where it has no colour or they average out to nothing (--linear\n"
+        "changes nothing; --json says \"values\": \"normal\", else \"stored\" or \"linear\").\n\n" +
         app.get_footer());
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
@@ -255,6 +272,7 @@ int main(int argc, char** argv) {
         const octex::TextureAccess& access = *tex;
         const octex::ChannelLayout layout = access.info().layout;
         const size_t channels = layout.channels;
+        OCTEX_ASSIGN_OR_RETURN(const bool normal, octex::cli::isNormalTextureFile(*tex, texture));
 
         const auto start = std::chrono::steady_clock::now();
         PointReader reader(*in, binary);
@@ -275,7 +293,12 @@ int main(int argc, char** argv) {
             tbb::parallel_for(size_t(0), pieces, [&](size_t piece) {
                 const size_t first = piece * kFormatPoints, n = std::min(kFormatPoints, count - first);
                 float* v = values.data() + first * channels;
-                for (size_t i = 0; i < n; ++i) finishValues(layout, linear, v + i * channels);
+                for (size_t i = 0; i < n; ++i) {
+                    if (normal)
+                        finishNormal(v + i * channels);
+                    else
+                        finishValues(layout, linear, v + i * channels);
+                }
                 if (!binary) {
                     text[piece].clear();
                     formatText(v, n, int(channels), text[piece]);
@@ -299,6 +322,7 @@ int main(int argc, char** argv) {
             report["points"] = total;
             report["filter"] = octex::toString(filter);
             report["width"] = width;
+            report["values"] = normal ? "normal" : linear ? "linear" : "stored";
             octex::cli::reportMinification(*tex, report);
             report["seconds"] = seconds;
             octex::cli::printReport(ctx, report);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "octex/render.h"
+#include "render_fixtures.h"
 
 namespace octex {
 namespace {
@@ -24,18 +25,6 @@ RenderMesh square(double side, double cx) {
     m.triangles = {{0, 1, 2}, {0, 2, 3}};
     return m;
 }
-
-class FlatShader final : public SurfaceShader {
-    struct Context final : ShadingContext {
-        Result<bool> shade(const SurfaceHit&, float* rgb) override {
-            rgb[0] = rgb[1] = rgb[2] = 0.5f;
-            return true;
-        }
-    };
-
-public:
-    std::unique_ptr<ShadingContext> newContext() const override { return std::make_unique<Context>(); }
-};
 
 Camera lookingAtOrigin(std::array<double, 3> position) {
     Camera c;
@@ -72,7 +61,7 @@ TEST(RenderHostile, VerticesFloatRaysCannotTraceAreRefusedNamingTheVertex) {
     ASSERT_TRUE(scene) << scene.status().message();
     const Camera c = frameView(scene->bounds(), View::Front, 8, 8);
     if (c.validate()) {
-        EXPECT_TRUE(scene->render(c, FlatShader(), {}).isOk());
+        EXPECT_TRUE(scene->render(c, test_support::ConstantShader(0.5f), {}).isOk());
     }
 }
 
@@ -126,7 +115,8 @@ TEST(RenderHostile, ACameraTooFarForFloatRaysToResolveTheModelIsRefused) {
     ASSERT_FALSE(far);
     EXPECT_EQ(far.code(), Errc::InvalidArgument);
     expectOneLineNaming(far, "model's size");
-    EXPECT_EQ(unit->render(lookingAtOrigin({0, 0, 1e11}), FlatShader(), {}).status().code(), Errc::InvalidArgument);
+    EXPECT_EQ(unit->render(lookingAtOrigin({0, 0, 1e11}), test_support::ConstantShader(0.5f), {}).status().code(),
+              Errc::InvalidArgument);
     // 1e5 away (floats 0.0078 apart) is fine, and so is the same distance from a larger model.
     EXPECT_TRUE(unit->checkCamera(lookingAtOrigin({0, 0, 1e5})));
     const Result<RenderScene> large = RenderScene::build({square(1e5, 0.0)});
@@ -165,7 +155,8 @@ TEST(RenderHostile, EveryCameraTheChecksAcceptRendersAndNoneAborts) {
         if (c.orthoHeight) c.orthoHeight = std::abs(*c.orthoHeight);
         const RenderScene& scene = *scenes[size_t(n) % scenes.size()];
         const Status accepted = scene.checkCamera(c);
-        const Result<std::vector<float>> image = scene.render(c, FlatShader(), {1, Shading::Lambert});
+        const Result<std::vector<float>> image =
+            scene.render(c, test_support::ConstantShader(0.5f), {1, Shading::Lambert});
         EXPECT_EQ(image.isOk(), accepted.isOk()) << image.status().message();
         if (!accepted) {
             EXPECT_EQ(accepted.code(), Errc::InvalidArgument);

@@ -6,9 +6,12 @@
 #include <cstring>
 
 #include "octex/render.h"
+#include "render_fixtures.h"
 
 namespace octex {
 namespace {
+
+using test_support::orthoFront;
 
 // A square of side `side` in the plane z = z0, centred on (cx, cy).
 RenderMesh square(double side, double cx, double cy, double z0) {
@@ -21,17 +24,6 @@ RenderMesh square(double side, double cx, double cy, double z0) {
     m.rest = m.posed;
     m.triangles = {{0, 1, 2}, {0, 2, 3}};
     return m;
-}
-
-// Looking down -z at the square [-1, 1]² of the plane z = 0.
-Camera orthoFront(int size) {
-    Camera c;
-    c.position = {0, 0, 5};
-    c.target = {0, 0, 0};
-    c.up = {0, 1, 0};
-    c.width = c.height = size;
-    c.orthoHeight = 2.0;
-    return c;
 }
 
 // Colours a hit with its rest position mapped to [0, 1] (x, y) and 0.5.

@@ -28,11 +28,28 @@
 //  - times sqrt(rest area / posed area) of the hit triangle: from posed to
 //    texture space (1 where the posed triangle has no area).
 // makeOctreeShader(texture, OctreeShaderFilter::Mip) looks up with it.
+//
+// Shading (Shading). Unlit shows the shader's colour. Lambert multiplies it
+// by the cosine of a light at the camera, max(0, n · (−d)), d the ray's unit
+// direction and n the hit's shading normal:
+//  - without RenderOptions::normals, the posed triangle's geometric normal
+//    facing the ray (then |n · d|, bit for bit as before normal sources);
+//  - with a NormalShader, the texture-space (rest) normal it gives, carried to
+//    the posed frame by the hit triangle's deformation (posedShadingNormal):
+//    A is the linear map taking the rest triangle's edges p1 − p0, p2 − p0 and
+//    unit normal to the posed triangle's, and normals go through A^−T,
+//    renormalised, so skinning turns them with the surface (A is the identity
+//    where rest and posed triangles are the same). The result is faced to the
+//    side of the geometric normal that faces the ray, so a two-sided surface
+//    seen from behind is lit as from the front. Where the source has no
+//    normal, or either triangle has no area (A is singular), the geometric
+//    normal is used.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "octex/camera.h"
@@ -89,10 +106,38 @@ public:
     virtual std::unique_ptr<ShadingContext> newContext() const = 0;
 };
 
-/// How hits are lit.
+/// The shading normals of hits for one thread: a normal shader makes one per tile of pixels.
+class NormalContext {
+public:
+    virtual ~NormalContext() = default;
+    /// The shading normal at the hit in texture (rest) space, unit length,
+    /// either side of the surface (the renderer faces it). Returns false where
+    /// the source has no normal there (then the geometric normal lights the
+    /// hit); an error Status ends the render.
+    virtual Result<bool> normal(const SurfaceHit& hit, std::array<double, 3>& restNormal) = 0;
+};
+
+/// Makes normal contexts; shared by all threads.
+class NormalShader {
+public:
+    virtual ~NormalShader() = default;
+    virtual std::unique_ptr<NormalContext> newContext() const = 0;
+};
+
+/// A rest (texture-space) normal carried into the posed frame by the
+/// deformation of its triangle (Shading at the top of this file): A^−T
+/// `restNormal`, renormalised, for the A taking the rest triangle's edges and
+/// unit normal to the posed one's. Nothing where either triangle has no area
+/// (to rounding) or the result is not a finite non-zero vector. Not faced:
+/// its side is the rest normal's as the deformation carries it.
+std::optional<std::array<double, 3>> posedShadingNormal(const std::array<std::array<double, 3>, 3>& restTriangle,
+                                                        const std::array<std::array<double, 3>, 3>& posedTriangle,
+                                                        const std::array<double, 3>& restNormal);
+
+/// How hits are lit (Shading at the top of this file).
 enum class Shading : uint8_t {
     Unlit = 0,    ///< the surface colour as it is
-    Lambert = 1,  ///< times |n · d|: a light at the camera, so nothing is in shadow
+    Lambert = 1,  ///< times max(0, n · (−d)): a light at the camera, so nothing is in shadow
 };
 
 /// The colour shown where the surface has no colour: magenta, linear.
@@ -101,13 +146,19 @@ inline constexpr std::array<float, 3> kNoColour{{1.0f, 0.0f, 1.0f}};
 struct RenderOptions {
     int samplesPerPixel = 16;  ///< 1..1024
     Shading shading = Shading::Unlit;
+    /// Lambert's shading normals (nullptr: the geometric normal); it must
+    /// outlive the render. Unlit ignores it (and makes no contexts of it).
+    const NormalShader* normals = nullptr;
 };
 
 struct RenderStats {
     uint64_t samples = 0;   ///< primary rays traced
     uint64_t hits = 0;      ///< rays that hit the model
     uint64_t noColour = 0;  ///< hits the shader had no colour for
-    double seconds = 0.0;   ///< tracing and shading
+    /// Lambert hits lit with RenderOptions::normals' normal (the others, the
+    /// geometric normal); 0 without a normal shader or for Unlit.
+    uint64_t shadingNormals = 0;
+    double seconds = 0.0;  ///< tracing and shading
 };
 
 /// The meshes in an Embree scene, ready to be rendered from any camera.
@@ -166,5 +217,15 @@ const char* toString(OctreeShaderFilter f);
 /// nowhere: the image is then the point look-up's).
 std::unique_ptr<SurfaceShader> makeOctreeShader(const TextureAccess& texture,
                                                 OctreeShaderFilter filter = OctreeShaderFilter::Point);
+
+/// Shading normals from a normal texture (normal_map.h: three channels of
+/// biased texture-space unit normals; the "normal" metadata member says a
+/// file is one, formats/oct/SPEC.md §4.4): the same Smooth look-up as
+/// makeOctreeShader's with `filter` (one Sampler per context), unbiasNormal()
+/// of its first three channels. No normal where the texture has no colour or
+/// the filtered vector is (nearly) zero. InvalidArgument for a texture of
+/// fewer than three channels. The texture must outlive the shader.
+Result<std::unique_ptr<NormalShader>> makeOctreeNormalShader(const TextureAccess& texture,
+                                                             OctreeShaderFilter filter = OctreeShaderFilter::Point);
 
 }  // namespace octex

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "octex/vec3.h"
@@ -43,6 +44,11 @@ const char* positionFault(const std::array<float, 3>& p) {
         if (std::abs(double(c)) > kMaxRenderCoordinate) return "lies beyond the range float rays can trace";
     }
     return nullptr;
+}
+
+// A triangle's corners in double precision (exact).
+std::array<Vec3d, 3> corners(const std::vector<std::array<float, 3>>& positions, const std::array<uint32_t, 3>& tri) {
+    return {toDouble(positions[tri[0]]), toDouble(positions[tri[1]]), toDouble(positions[tri[2]])};
 }
 
 }  // namespace
@@ -159,14 +165,17 @@ Result<std::vector<float>> RenderScene::render(const Camera& camera, const Surfa
     std::vector<float> image(size_t(width) * size_t(height) * 4, 0.0f);
     struct TileResult {
         Status status;
-        uint64_t hits = 0, noColour = 0;
+        uint64_t hits = 0, noColour = 0, shadingNormals = 0;
     };
     std::vector<TileResult> tiles(size_t(tilesX) * size_t(tilesY));
     const Impl& s = *m_impl;
 
+    const bool lambert = options.shading == Shading::Lambert;
     tbb::parallel_for(size_t(0), tiles.size(), [&](size_t tile) {
         TileResult& result = tiles[tile];
         std::unique_ptr<ShadingContext> context = shader.newContext();
+        std::unique_ptr<NormalContext> normals =
+            lambert && options.normals ? options.normals->newContext() : std::unique_ptr<NormalContext>();
         RTCIntersectContext rtc;
         rtcInitIntersectContext(&rtc);
         const int x0 = int(tile % size_t(tilesX)) * kTile, y0 = int(tile / size_t(tilesX)) * kTile;
@@ -232,10 +241,27 @@ Result<std::vector<float>> RenderScene::render(const Camera& camera, const Surfa
                         ++result.noColour;
                     }
                     double light = 1.0;
-                    if (options.shading == Shading::Lambert)
+                    std::optional<Vec3d> shadingNormal;
+                    if (normals) {
+                        Vec3d restNormal;
+                        Result<bool> found = normals->normal(hit, restNormal);
+                        if (!found) {
+                            result.status = found.status();
+                            return;
+                        }
+                        if (*found)
+                            shadingNormal =
+                                posedShadingNormal(corners(mesh.rest, tri), corners(mesh.posed, tri), restNormal);
+                    }
+                    if (shadingNormal) {
+                        const double side = dot(*shadingNormal, toDouble(hit.normal)) < 0.0 ? -1.0 : 1.0;
+                        light = std::max(0.0, -side * dot(*shadingNormal, ray.direction));
+                        ++result.shadingNormals;
+                    } else if (lambert) {
                         light = std::abs(double(hit.normal[0]) * ray.direction[0] +
                                          double(hit.normal[1]) * ray.direction[1] +
                                          double(hit.normal[2]) * ray.direction[2]);
+                    }
                     for (int c = 0; c < 3; ++c) sum[c] += double(rgb[c]) * light;
                     ++hits;
                 }
@@ -252,57 +278,12 @@ Result<std::vector<float>> RenderScene::render(const Camera& camera, const Surfa
         if (!t.status) return t.status;
         total.hits += t.hits;
         total.noColour += t.noColour;
+        total.shadingNormals += t.shadingNormals;
     }
     total.samples = uint64_t(width) * uint64_t(height) * uint64_t(spp);
     total.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (stats) *stats = total;
     return image;
-}
-
-namespace {
-class OctreeShadingContext final : public ShadingContext {
-public:
-    OctreeShadingContext(const TextureAccess& texture, OctreeShaderFilter filter)
-        : m_sampler(texture), m_channels(texture.info().layout.channels), m_filter(filter) {}
-    Result<bool> shade(const SurfaceHit& hit, float* rgb) override {
-        float v[4];
-        if (m_filter == OctreeShaderFilter::Mip) {
-            OCTEX_RETURN_IF_ERROR(m_sampler.sample(hit.rest, hit.footprint, Filter::Smooth, v));
-        } else {
-            OCTEX_RETURN_IF_ERROR(m_sampler.sample(hit.rest, Filter::Smooth, v));
-        }
-        if (std::isnan(v[0])) return false;
-        if (m_channels >= 3) {
-            for (int c = 0; c < 3; ++c) rgb[c] = v[c];
-        } else {
-            rgb[0] = rgb[1] = rgb[2] = v[0];
-        }
-        return true;
-    }
-
-private:
-    Sampler m_sampler;
-    int m_channels;
-    OctreeShaderFilter m_filter;
-};
-
-class OctreeShader final : public SurfaceShader {
-public:
-    OctreeShader(const TextureAccess& texture, OctreeShaderFilter filter) : m_texture(texture), m_filter(filter) {}
-    std::unique_ptr<ShadingContext> newContext() const override {
-        return std::make_unique<OctreeShadingContext>(m_texture, m_filter);
-    }
-
-private:
-    const TextureAccess& m_texture;
-    OctreeShaderFilter m_filter;
-};
-}  // namespace
-
-const char* toString(OctreeShaderFilter f) { return f == OctreeShaderFilter::Mip ? "mip" : "point"; }
-
-std::unique_ptr<SurfaceShader> makeOctreeShader(const TextureAccess& texture, OctreeShaderFilter filter) {
-    return std::make_unique<OctreeShader>(texture, filter);
 }
 
 }  // namespace octex

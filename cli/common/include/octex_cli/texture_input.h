@@ -54,6 +54,12 @@ Result<std::unique_ptr<TextureFile>> openTexture(Context& ctx, const std::string
 Status moveIntoTextureSpace(const TextureFile& texture, const std::string& textureName, GltfScene& scene,
                             const std::string& modelName);
 
+/// Whether the texture opened from `name` is a normal texture (its metadata's
+/// "normal" member, normal_texture.h): the errors of isNormalTexture() (a
+/// malformed member, a newer version, a layout no normal texture has) named
+/// by `name`.
+Result<bool> isNormalTextureFile(const TextureFile& texture, const std::string& name);
+
 /// Adds, for a .oct opened with TextureOpenOptions::minify, what was done to
 /// it in memory to a tool's report: "flags_changed", "mip_values_computed" and
 /// "bleed_tolerance" (a number, or "inf").
