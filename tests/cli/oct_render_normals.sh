@@ -10,7 +10,7 @@
 # line, no image), warns that normals are unused with --shading unlit (the image
 # unchanged), lights with them (--json), and --texture-set finds the same files.
 # With uv2oct --map normal and ../shared/assets, an end-to-end check renders
-# WaterBottle from its normal texture and with --uv, and prints the PSNR.
+# WaterBottle lit with its normal texture and with --uv (--filter point), at least 35 dB apart.
 set -euo pipefail
 bin=$1
 tmp=$(mktemp -d)
@@ -146,17 +146,20 @@ render --texture "$tmp/up.oct" -o "$tmp/biased.png" 2>"$tmp/err"
 grep -q "biased RGB" "$tmp/err" || fail "oct-render: no warning for a normal texture as the colour"
 
 # ---- end to end: uv2oct's normal texture against the model's own normal map --------
-assets=$(cd "$(dirname "$0")/../.." && pwd)/../shared/assets
-model=$assets/WaterBottle/WaterBottle.gltf
+# --filter point: --uv looks its maps up at points too (no MIP mapping). 35 dB: RMSE 0.0178.
+model=../shared/assets/WaterBottle/WaterBottle.gltf
 if [ ! -f "$model" ]; then
   echo "SKIP end to end: $model is absent"
-elif ! "$bin/uv2oct" --help | grep -q "normal"; then
-  echo "SKIP end to end: uv2oct has no --map normal"
+elif ! "$bin/uv2oct" --help | grep -q "{role}"; then
+  echo "SKIP end to end: uv2oct has no --map all -o 'OUT.{role}.oct'"
 else
   "$bin/uv2oct" -q "$model" --map all -o "$tmp/wb.{role}.oct"
   [ -f "$tmp/wb.normal.oct" ] || fail "uv2oct --map all wrote no normal texture"
   "$bin/oct-render" -q "$model" --texture-set "$tmp/wb.{role}.oct" --shading lambert --view iso --size 256x256 \
-    --spp 4 -o "$tmp/wb_oct.png"
+    --spp 4 --filter point -o "$tmp/wb_oct.png"
   "$bin/oct-render" -q "$model" --uv --shading lambert --view iso --size 256x256 --spp 4 -o "$tmp/wb_uv.png"
-  "$bin/oct-diff" "$tmp/wb_oct.png" "$tmp/wb_uv.png" | grep '^psnr: ' || fail "oct-diff printed no psnr"
+  "$bin/oct-diff" "$tmp/wb_oct.png" "$tmp/wb_uv.png" --max-rmse 0.0178 >"$tmp/wb.txt" ||
+    { cat "$tmp/wb.txt" >&2; fail "WaterBottle lit with normals: octree render vs --uv under 35 dB"; }
+  grep '^psnr: ' "$tmp/wb.txt"
 fi
+echo "oct_render_normals: ok"
