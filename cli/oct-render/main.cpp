@@ -208,7 +208,7 @@ int main(int argc, char** argv) {
                        "octree texture (.oct or .octr, '-' = stdin) looked up at the rest pose, as FILE or ROLE=FILE "
                        "(may be repeated): the colour shown (FILE, or ROLE baseColor, emissive, metallicRoughness or "
                        "occlusion: one) and ROLE normal, a normal texture lighting --shading lambert")
-            ->expected(1)
+            ->allow_extra_args(false)  // one file per --texture: `--texture T MODEL` leaves MODEL positional
             ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     CLI::Option* setOpt =
         app.add_option("--texture-set", textureSetPattern,

@@ -114,6 +114,10 @@ expect_exit 2 oct-render "$tmp/s.gltf" --texture "bump=$tmp/up.oct" -o "$tmp/bad
 expect_exit 2 oct-render "$tmp/s.gltf" --texture-set "$tmp/set.oct" -o "$tmp/bad.png"
 
 render --texture "$tmp/s.oct" -o "$tmp/unlit.png" -q
+# One file per --texture: the model may follow it.
+"$bin/oct-render" -q --texture "$tmp/s.oct" "$tmp/s.gltf" --size 48x48 --spp 2 -o "$tmp/after.png" ||
+  fail "oct-render --texture T MODEL"
+cmp -s "$tmp/after.png" "$tmp/unlit.png" || fail "oct-render --texture T MODEL: another image"
 render --texture "$tmp/s.oct" --texture "normal=$tmp/up.oct" -o "$tmp/unlit_n.png" 2>"$tmp/err"
 grep -q "unused with --shading unlit" "$tmp/err" || fail "oct-render: no warning that normals are unused"
 cmp -s "$tmp/unlit.png" "$tmp/unlit_n.png" || fail "an unlit render changed with a normal texture"
