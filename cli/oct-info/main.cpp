@@ -29,6 +29,7 @@
 #include "octex_cli/command.h"
 #include "octex_cli/json_report.h"
 #include "octex_cli/number_check.h"
+#include "octex_cli/texture_set.h"
 
 namespace {
 
@@ -317,12 +318,6 @@ octex::Result<Report> compare2d(const std::vector<Compared>& textures, const std
     return r;
 }
 
-/// `pattern` with {role} replaced by `role`.
-std::string withRole(const std::string& pattern, const std::string& role) {
-    const size_t at = pattern.find("{role}");
-    return at == std::string::npos ? pattern : pattern.substr(0, at) + role + pattern.substr(at + 6);
-}
-
 /// --max-ratio: fails the gate (exit 4) when the compared octree is over `maxRatio` times the 2D maps on disk.
 octex::Status gateRatio(octex::cli::Context& ctx, const Report& report, bool given, double maxRatio) {
     if (!given) return octex::Status::ok();
@@ -374,13 +369,13 @@ int main(int argc, char** argv) {
         ->needs(compareOpt);
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
-        if (!model.empty() && input.find("{role}") != std::string::npos) {
+        if (!model.empty() && octex::cli::isTextureSet(input)) {
             // A set: each role's file that exists, read and checked, against all the maps.
             if (!mapRole.empty()) return octex::cli::usageError("--map names one role; a set names its files");
             std::vector<octex::OctFile> files;
             std::vector<std::string> names, roles;
             for (const auto& [role, unused] : kMapRoles) {
-                const std::string path = withRole(input, role);
+                const std::string path = octex::cli::textureOfRole(input, role);
                 if (!std::filesystem::exists(path)) continue;
                 OCTEX_ASSIGN_OR_RETURN(auto setIn, ctx.openInput(path));
                 octex::OctReadOptions options;

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "octex/camera_file.h"
+#include "octex/gltf_bake.h"
 #include "octex/gltf_read.h"
 #include "octex/image_io.h"
 #include "octex/render.h"
@@ -25,6 +26,7 @@
 #include "octex_cli/json_report.h"
 #include "octex_cli/number_check.h"
 #include "octex_cli/texture_input.h"
+#include "octex_cli/texture_set.h"
 
 namespace {
 
@@ -67,9 +69,12 @@ struct TextureChoice {
     std::string colour, normal;
 };
 
-/// The roles `--texture ROLE=FILE` takes for the colour shown.
-constexpr const char* kColourRoles[] = {"baseColor", "emissive", "metallicRoughness", "occlusion"};
-constexpr const char* kNormalRole = "normal";
+/// The roles `--texture ROLE=FILE` takes, by their names (toString): all
+/// but Normal name the colour shown.
+constexpr octex::GltfMapRole kTextureRoles[] = {octex::GltfMapRole::BaseColor, octex::GltfMapRole::Emissive,
+                                                octex::GltfMapRole::MetallicRoughness, octex::GltfMapRole::Occlusion,
+                                                octex::GltfMapRole::Normal};
+const std::string kNormalRole = octex::toString(octex::GltfMapRole::Normal);
 
 /// --texture's arguments, each FILE or ROLE=FILE (ROLE a word of letters
 /// before the first '='; anything else is a file name): at most one colour
@@ -84,9 +89,8 @@ octex::Result<TextureChoice> parseTextures(const std::vector<std::string>& args)
             })) {
             role = arg.substr(0, eq);
             file = arg.substr(eq + 1);
-            const bool colourRole =
-                std::find(std::begin(kColourRoles), std::end(kColourRoles), role) != std::end(kColourRoles);
-            if (!colourRole && role != kNormalRole)
+            if (std::none_of(std::begin(kTextureRoles), std::end(kTextureRoles),
+                             [&](octex::GltfMapRole r) { return role == octex::toString(r); }))
                 return octex::cli::usageError("--texture " + arg + ": unknown role '" + role +
                                               "' (baseColor, emissive, metallicRoughness, occlusion or normal)");
             if (file.empty()) return octex::cli::usageError("--texture " + arg + ": no file after '='");
@@ -101,22 +105,14 @@ octex::Result<TextureChoice> parseTextures(const std::vector<std::string>& args)
     return chosen;
 }
 
-/// `pattern` with every "{role}" replaced by `role`.
-std::string withRole(const std::string& pattern, const std::string& role) {
-    std::string out;
-    size_t from = 0;
-    for (size_t at; (at = pattern.find("{role}", from)) != std::string::npos; from = at + 6)
-        out += pattern.substr(from, at - from) + role;
-    return out + pattern.substr(from);
-}
-
 /// --texture-set PATTERN: the baseColor and normal files it names, each
 /// where it exists (at least one must).
 octex::Result<TextureChoice> textureSet(const std::string& pattern) {
-    if (pattern.find("{role}") == std::string::npos)
+    if (!octex::cli::isTextureSet(pattern))
         return octex::cli::usageError("--texture-set " + pattern + ": the pattern has no {role}");
     TextureChoice chosen;
-    const std::string colour = withRole(pattern, "baseColor"), normal = withRole(pattern, kNormalRole);
+    const std::string colour = octex::cli::textureOfRole(pattern, octex::toString(octex::GltfMapRole::BaseColor));
+    const std::string normal = octex::cli::textureOfRole(pattern, kNormalRole);
     if (std::filesystem::exists(colour)) chosen.colour = colour;
     if (std::filesystem::exists(normal)) chosen.normal = normal;
     if (chosen.colour.empty() && chosen.normal.empty())
