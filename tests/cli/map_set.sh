@@ -117,6 +117,7 @@ for kind in plane mirrored negative-scale; do
     "$bin/oct-sample" "$tmp/$kind.normal.oct" <"$tmp/$kind.points" >"$tmp/$kind.got"
     python3 "$tmp/angles.py" "$tmp/$kind.want" "$tmp/$kind.got" >"$tmp/$kind.angles" \
         || fail "$kind: the normals are not the analytic ones: $(cat "$tmp/$kind.angles")"
+    echo "$kind: $(cat "$tmp/$kind.angles")"
 done
 
 # A real model: every map of WaterBottle's material.
