@@ -5,7 +5,7 @@ pattern, for the normal-map tests (issue 13). Pure python3 (zlib, struct).
 Usage: normal_models.py KIND OUT.gltf
 
 Writes OUT.gltf (buffers embedded as base64), beside it STEM_normal.png (the
-normal map, 256 x 256 RGB, data), STEM_baseColor.png (a checker, sRGB) and
+normal map, 256 x 256 RGB, data), STEM_baseColor.png (a smooth colour, sRGB) and
 STEM.json (the sidecar: the pattern's parameters and the expected normals).
 
 The normal map: a GRID x GRID grid of spherical-cap bumps in UV space, one
@@ -91,8 +91,10 @@ def normal_texel(i, j):
     return bytes(max(0, min(255, int(round((c + 1) / 2 * 255)))) for c in n)
 
 
-def checker_texel(i, j):
-    return bytes((230, 80, 40)) if (i // 8 + j // 8) % 2 else bytes((40, 90, 220))
+def colour_texel(i, j):
+    """A smooth colour (hard colour edges would measure the octree's softness, not its normals)."""
+    return bytes((int(round(150 + 60 * math.sin(2 * math.pi * i / 64))),
+                  int(round(150 + 60 * math.cos(2 * math.pi * j / 64))), 170))
 
 
 class Buffer:
@@ -253,7 +255,7 @@ def main():
     with open(out, "w") as f:
         json.dump(doc, f)
     write_png(os.path.join(folder, stem + "_normal.png"), SIZE, SIZE, normal_texel)
-    write_png(os.path.join(folder, stem + "_baseColor.png"), 64, 64, checker_texel)
+    write_png(os.path.join(folder, stem + "_baseColor.png"), 64, 64, colour_texel)
     with open(os.path.join(folder, stem + ".json"), "w") as f:
         json.dump(sidecar(kind, stem), f, indent=1)
 

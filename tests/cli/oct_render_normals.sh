@@ -151,14 +151,42 @@ grep -q "biased RGB" "$tmp/err" || fail "oct-render: no warning for a normal tex
 
 # ---- end to end: uv2oct's normal texture against the model's own normal map --------
 # --filter point: --uv looks its maps up at points too (no MIP mapping). 35 dB: RMSE 0.0178.
+# ---- generated models: mirrored UVs, a mirroring node, a skinned pose ---------------
+# Each converted with --map all and rendered lit with its normal texture against
+# --uv with its own normal map (the skinned strip posed at --frame 1.0, the
+# acceptance's posed model: no shared model is skinned and normal mapped).
+# The plane and its mirrored-island twin have the same texture-space normals:
+# lit with their normals alone (white), the two renders agree, so the mirrored
+# half shows bumps, not dents.
+models=$(cd "$(dirname "$0")" && pwd)/normal_models.py
+for kind in plane mirrored negative-scale skinned; do
+  python3 "$models" "$kind" "$tmp/$kind.gltf" >/dev/null
+  frame=()
+  [ "$kind" = skinned ] && frame=(--frame 1.0)
+  "$bin/uv2oct" -q "$tmp/$kind.gltf" --map all -o "$tmp/$kind.{role}.oct"
+  "$bin/oct-render" -q "$tmp/$kind.gltf" "${frame[@]}" --texture-set "$tmp/$kind.{role}.oct" --shading lambert \
+    --view iso --size 256x256 --spp 4 --filter point -o "$tmp/${kind}_oct.png"
+  "$bin/oct-render" -q "$tmp/$kind.gltf" "${frame[@]}" --uv --shading lambert --view iso --size 256x256 --spp 4 \
+    -o "$tmp/${kind}_uv.png"
+  "$bin/oct-diff" "$tmp/${kind}_oct.png" "$tmp/${kind}_uv.png" --max-rmse 0.0178 >"$tmp/$kind.txt" ||
+    { cat "$tmp/$kind.txt" >&2; fail "$kind lit with normals: octree render vs --uv under 35 dB"; }
+  echo "$kind: $(grep '^psnr: ' "$tmp/$kind.txt")"
+done
+for kind in plane mirrored; do
+  "$bin/oct-render" -q "$tmp/$kind.gltf" --texture "normal=$tmp/$kind.normal.oct" --shading lambert --view iso \
+    --size 256x256 --spp 4 --filter point -o "$tmp/${kind}_lit.png"
+done
+"$bin/oct-diff" "$tmp/plane_lit.png" "$tmp/mirrored_lit.png" --max-rmse 0.0178 >"$tmp/mirror.txt" ||
+  { cat "$tmp/mirror.txt" >&2; fail "the mirrored UV island is lit unlike the plane"; }
+
+# ---- end to end: uv2oct's normal texture against the model's own normal map --------
+# --filter point: --uv looks its maps up at points too (no MIP mapping). 35 dB: RMSE 0.0178.
 model=../shared/assets/WaterBottle/WaterBottle.gltf
 if [ ! -f "$model" ]; then
   echo "SKIP end to end: $model is absent"
-elif ! "$bin/uv2oct" --help | grep -q "{role}"; then
-  echo "SKIP end to end: uv2oct has no --map all -o 'OUT.{role}.oct'"
 else
-  "$bin/uv2oct" -q "$model" --map all -o "$tmp/wb.{role}.oct"
-  [ -f "$tmp/wb.normal.oct" ] || fail "uv2oct --map all wrote no normal texture"
+  "$bin/uv2oct" -q "$model" --map baseColor,normal -o "$tmp/wb.{role}.oct"
+  [ -f "$tmp/wb.normal.oct" ] || fail "uv2oct --map baseColor,normal wrote no normal texture"
   "$bin/oct-render" -q "$model" --texture-set "$tmp/wb.{role}.oct" --shading lambert --view iso --size 256x256 \
     --spp 4 --filter point -o "$tmp/wb_oct.png"
   "$bin/oct-render" -q "$model" --uv --shading lambert --view iso --size 256x256 --spp 4 -o "$tmp/wb_uv.png"
