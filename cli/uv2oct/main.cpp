@@ -20,6 +20,7 @@
 #include "octex_cli/json_report.h"
 #include "octex_cli/number_check.h"
 #include "octex_cli/texture_output.h"
+#include "octex_cli/texture_set.h"
 
 namespace {
 
@@ -112,20 +113,15 @@ octex::Result<std::vector<octex::GltfMapRole>> mapRoles(const std::string& text,
     return roles;
 }
 
-// The output of each role: -o with {role} replaced by the role's name. Usage
-// when several roles would write one file.
+// The output of each role: -o with {role} replaced by the role's name
+// (texture_set.h). Usage when several roles would write one file.
 octex::Result<std::vector<std::string>> outputPaths(const std::string& pattern,
                                                     const std::vector<octex::GltfMapRole>& roles) {
-    const std::string key = "{role}";
-    const size_t at = pattern.find(key);
-    if (at == std::string::npos && roles.size() > 1)
+    if (!octex::cli::isTextureSet(pattern) && roles.size() > 1)
         return octex::cli::usageError("-o " + pattern + ": " + std::to_string(roles.size()) +
                                       " maps need an output pattern with {role} (e.g. OUT.{role}.oct)");
     std::vector<std::string> paths;
-    for (octex::GltfMapRole role : roles)
-        paths.push_back(at == std::string::npos
-                            ? pattern
-                            : pattern.substr(0, at) + octex::toString(role) + pattern.substr(at + key.size()));
+    for (octex::GltfMapRole role : roles) paths.push_back(octex::cli::textureOfRole(pattern, octex::toString(role)));
     return paths;
 }
 
