@@ -37,6 +37,15 @@ std::string generate(const ScratchDir& dir, const std::string& kind) {
     return std::system(cmd.c_str()) == 0 ? out : std::string();
 }
 
+// The model of `kind`, generated and loaded at its rest pose; a failure names the kind.
+Result<GltfScene> generateAndLoad(const ScratchDir& dir, const std::string& kind) {
+    const std::string path = generate(dir, kind);
+    if (path.empty()) return invalidData(kind + ": normal_models.py failed");
+    Result<GltfScene> scene = loadGltfScene(path);
+    if (!scene) return invalidData(kind + ": " + scene.status().message());
+    return scene;
+}
+
 Json sidecar(const ScratchDir& dir, const std::string& kind) {
     std::ifstream in(dir.file(kind + ".json"));
     return Json::parse(in);
@@ -53,10 +62,8 @@ TEST(NormalModels, EveryKindLoadsWithItsTangentFrames) {
     SKIP_WITHOUT_PYTHON();
     ScratchDir dir;
     for (const std::string kind : kKinds) {
-        const std::string path = generate(dir, kind);
-        ASSERT_FALSE(path.empty()) << kind;
-        Result<GltfScene> r = loadGltfScene(path);
-        ASSERT_TRUE(r.isOk()) << kind << ": " << r.status().message();
+        Result<GltfScene> r = generateAndLoad(dir, kind);
+        ASSERT_TRUE(r.isOk()) << r.status().message();
         ASSERT_EQ(r->primitives.size(), 1u) << kind;
         const GltfPrimitive& p = r->primitives[0];
         const GltfMaterial& mat = r->materials.at(0);
@@ -131,10 +138,8 @@ TEST(NormalModels, MapTangentsAndNormalsGiveTheAnalyticNormals) {
     SKIP_WITHOUT_PYTHON();
     ScratchDir dir;
     for (const std::string kind : kKinds) {
-        const std::string path = generate(dir, kind);
-        ASSERT_FALSE(path.empty()) << kind;
-        Result<GltfScene> r = loadGltfScene(path);
-        ASSERT_TRUE(r.isOk()) << kind << ": " << r.status().message();
+        Result<GltfScene> r = generateAndLoad(dir, kind);
+        ASSERT_TRUE(r.isOk()) << r.status().message();
         const Json side = sidecar(dir, kind);
         const GltfPrimitive& p = r->primitives.at(0);
         const GltfMaterial& mat = r->materials.at(0);

@@ -109,7 +109,6 @@ public:
     void row(uint32_t t, int n, int i, double alpha, Sample* out, std::vector<SurfaceSample>& scratch,
              std::vector<float>& colours) const {
         const RasterTriangle& tri = m_tris.triangles[t];
-        const auto& uv = m_tris.cornerUvs[t];
         scratch.clear();
         const double inv = 1.0 / double(n);
         auto add = [&](double ps, double pt) {
@@ -119,9 +118,6 @@ public:
             for (int a = 0; a < 3; ++a)
                 s.position[size_t(a)] =
                     s.bary[0] * tri[0][size_t(a)] + s.bary[1] * tri[1][size_t(a)] + s.bary[2] * tri[2][size_t(a)];
-            for (int a = 0; a < 2; ++a)
-                s.uv[size_t(a)] =
-                    s.bary[0] * uv[0][size_t(a)] + s.bary[1] * uv[1][size_t(a)] + s.bary[2] * uv[2][size_t(a)];
             scratch.push_back(s);
         };
         for (int j = 0; i + j < n; ++j) {
