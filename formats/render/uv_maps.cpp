@@ -30,7 +30,11 @@ std::string firstLine(std::string message) {
 
 }  // namespace
 
-UvMaps::~UvMaps() { OIIO::TextureSystem::destroy(m_ts); }  // before the readers of embedded maps
+// Before the readers of embedded maps. teardown_imagecache: OpenImageIO 2.4
+// frees the ImageCache a non-shared TextureSystem made for itself only then
+// (its header says the flag matters only for the shared one); without it
+// each UvMaps leaked its cache.
+UvMaps::~UvMaps() { OIIO::TextureSystem::destroy(m_ts, /*teardown_imagecache=*/true); }
 
 const GltfMaterial* UvMaps::material(uint32_t mesh) const {
     const int m = m_scene.primitives[mesh].material;
