@@ -266,7 +266,7 @@ void oiioBilinear(benchmark::State& state, bool coherent) {
     }
     state.counters["diff_vs_octex"] = diff;
     state.counters["diff_t_flipped"] = flipped;
-    OIIO::TextureSystem::destroy(ts);
+    OIIO::TextureSystem::destroy(ts, true);
 }
 
 /// Which texture a look-up row reads.
@@ -348,7 +348,7 @@ void oiioTrilinear(benchmark::State& state, int cells, bool coherent) {
     ts->get_texture_info(handle, thread, 0, OIIO::ustring("resolution"), OIIO::TypeDesc(OIIO::TypeDesc::INT, 2),
                          resolution);
     if (mipLevels <= 1) {
-        OIIO::TextureSystem::destroy(ts);
+        OIIO::TextureSystem::destroy(ts, true);
         return state.SkipWithError("the .tx map has no MIP levels: trilinear look-ups would not filter");
     }
     OIIO::TextureOpt opt;
@@ -394,7 +394,7 @@ void oiioTrilinear(benchmark::State& state, int cells, bool coherent) {
     state.counters["diff_vs_octex"] = compared ? diff / double(compared) : 0.0;
     state.counters["mip_levels"] = mipLevels;
     state.counters["footprint_texels"] = texels;
-    OIIO::TextureSystem::destroy(ts);
+    OIIO::TextureSystem::destroy(ts, true);
 }
 
 /// octex filtered look-ups (Sampler::sample with a width, Smooth where it falls

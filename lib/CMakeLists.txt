@@ -7,7 +7,8 @@ set(OCTEX_CORE_SUBSYSTEMS
   geometry  # meshes, triangle-box tests, rasterizing, surface sampling, cameras
   image     # 2D maps in memory and their sampling, image comparison
   ops       # whole-tree operations: UV baking, adaptive merging, mip values, tree editing
-  render    # the one Embree user: ray-traced frames of a textured model
+  render    # the one Embree user: ray-traced frames of a textured model, visibility
+  paint     # painting: paint projected from an image onto the surface, blended into a texture
   assets    # generated inputs: the sample asset, procedural textures
 )
 set(OCTEX_CORE_SOURCES)

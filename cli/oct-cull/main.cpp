@@ -16,29 +16,14 @@
 #include "octex/cull.h"
 #include "octex/gltf_read.h"
 #include "octex/oct_file.h"
+#include "octex/scene_geometry.h"
 #include "octex/stream.h"
 #include "octex/texture_file.h"
-#include "octex/vec3.h"
 #include "octex_cli/command.h"
 #include "octex_cli/history.h"
 #include "octex_cli/json_report.h"
 #include "octex_cli/texture_input.h"
 #include "octex_cli/texture_output.h"
-
-namespace {
-
-/// Every triangle of the scene's primitives, at their (texture-space) rest positions.
-std::vector<octex::RasterTriangle> sceneTriangles(const octex::GltfScene& scene) {
-    std::vector<octex::RasterTriangle> out;
-    out.reserve(scene.triangleCount());
-    for (const octex::GltfPrimitive& p : scene.primitives)
-        for (const auto& t : p.mesh.triangles)
-            out.push_back({octex::toDouble(p.mesh.positions[t[0]]), octex::toDouble(p.mesh.positions[t[1]]),
-                           octex::toDouble(p.mesh.positions[t[2]])});
-    return out;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
     octex::cli::Command cmd("oct-cull",
@@ -92,7 +77,7 @@ int main(int argc, char** argv) {
         OCTEX_ASSIGN_OR_RETURN(octex::OctFile file, octex::cli::readOctTexture(stream, textureInput));
         OCTEX_RETURN_IF_ERROR(octex::cli::moveIntoTextureSpace(file.metadata, in->name(), scene, model));
 
-        const std::vector<octex::RasterTriangle> triangles = sceneTriangles(scene);
+        const std::vector<octex::RasterTriangle> triangles = octex::restTriangles(scene);
         octex::CullOptions options;
         options.limits = textureInput.openOptions().oct.limits;
         octex::cli::Progress progress = ctx.progress("culling", triangles.size());

@@ -20,6 +20,7 @@
 #include "octex/gltf_read.h"
 #include "octex/image_io.h"
 #include "octex/render.h"
+#include "octex/scene_geometry.h"
 #include "octex/texture_file.h"
 #include "octex/uv_shader.h"
 #include "octex_cli/command.h"
@@ -47,20 +48,6 @@ std::string framePath(const std::string& path, int frame) {
     char number[16];
     std::snprintf(number, sizeof number, ".%04d", frame);
     return dot == std::string::npos ? path + number : path.substr(0, dot) + number + path.substr(dot);
-}
-
-/// The scene's primitives as render meshes: rest positions for the look-ups,
-/// posed ones (when the scene was posed) for the rays.
-std::vector<octex::RenderMesh> renderMeshes(const octex::GltfScene& scene) {
-    std::vector<octex::RenderMesh> meshes;
-    for (const octex::GltfPrimitive& p : scene.primitives) {
-        octex::RenderMesh m;
-        m.rest = p.mesh.positions;
-        m.posed = p.posedPositions.empty() ? p.mesh.positions : p.posedPositions;
-        m.triangles = p.mesh.triangles;
-        meshes.push_back(std::move(m));
-    }
-    return meshes;
 }
 
 /// The textures a render reads: the colour shown and the shading normals
@@ -345,7 +332,7 @@ int main(int argc, char** argv) {
                 OCTEX_RETURN_IF_ERROR(octex::cli::moveIntoTextureSpace(*normalAccess, chosen.normal, scene, model));
             }
         }
-        auto built = octex::RenderScene::build(renderMeshes(scene));
+        auto built = octex::RenderScene::build(octex::renderMeshes(scene));
         if (!built) return built.status().withContext(model);
         const octex::RenderScene renderScene = std::move(built).value();
         for (const auto& [file, name] :

@@ -79,6 +79,13 @@ struct SurfaceHit {
     double footprint = 0.0;
 };
 
+/// What the ray through a pixel's centre hits first (RenderScene::firstHits).
+struct PixelHit {
+    static constexpr uint32_t kNone = 0xffffffffu;
+    uint32_t mesh = kNone;  ///< kNone where the ray hits nothing
+    uint32_t triangle = 0;
+};
+
 /// The floor of |cos θ| in the footprint: at most 4× stretch at grazing angles.
 inline constexpr double kMinFootprintCosine = 0.25;
 
@@ -178,6 +185,8 @@ public:
     /// The posed positions' bounding box.
     const Aabb& bounds() const;
     uint64_t triangleCount() const;
+    /// The meshes the scene was built from.
+    const std::vector<RenderMesh>& meshes() const;
 
     /// InvalidArgument unless the camera is valid (Camera::validate) and float
     /// rays from it can resolve the scene: the spacing of floats at its ray
@@ -193,6 +202,21 @@ public:
     /// refuses, or bad options.
     Result<std::vector<float>> render(const Camera& camera, const SurfaceShader& shader, const RenderOptions& options,
                                       RenderStats* stats = nullptr) const;
+
+    /// Visibility, as painting asks it (paint_projection.h). The first hit of
+    /// the ray through the centre of every pixel (primaryRay(camera, i + ½,
+    /// j + ½)), rows top to bottom; independent of the thread count.
+    /// InvalidArgument for a camera checkCamera() refuses.
+    Result<std::vector<PixelHit>> firstHits(const Camera& camera) const;
+
+    /// Whether the camera sees the posed point `p` of triangle `triangle` of
+    /// mesh `mesh` (indices in range): the ray through `at` (its image point,
+    /// projectPoint()) hits nothing before reaching p, except that triangle.
+    /// "Before" allows for the rounding of float rays: a hit within 1e-4 of
+    /// the distance to p, plus 1e-6 of the scene's size, does not hide it.
+    /// Precondition: checkCamera(camera) is ok. Thread-safe.
+    bool sees(const Camera& camera, const ImagePoint& at, const std::array<double, 3>& p, uint32_t mesh,
+              uint32_t triangle) const;
 
 private:
     struct Impl;

@@ -153,6 +153,18 @@ float virtualChild(const RefinementNeighbourhood& around, int child, float* out)
 /// maxDepth(); LimitExceeded past `limits`.
 Result<Octree> refineLeaves(const Octree& tree, const std::vector<CellCoord>& leaves, const OctreeLimits& limits = {});
 
+/// `tree` with every leaf inside which `finer` has a node (finer cells)
+/// refined by refineLeaves(), level by level, until none is; only leaves
+/// `mayRefine` accepts (empty: all) are refined, and so are their pieces.
+/// `refined`, when given, gets the number of leaves refined. The trees must
+/// share root cube and max depth. Errors as refineLeaves().
+Result<Octree> refineWhereFiner(Octree tree, const Octree& finer, const LeafPredicate& mayRefine = {},
+                                const OctreeLimits& limits = {}, uint64_t* refined = nullptr);
+
+/// `tree` with max depth `maxDepth` (>= the depth of its deepest leaf), its
+/// leaves and node values unchanged (rebuildOctree()).
+Result<Octree> withMaxDepth(const Octree& tree, int maxDepth, const OctreeLimits& limits = {});
+
 /// `over` merged onto `under` (same layout, root cube and max depth):
 ///  - every leaf of `over` is in the result;
 ///  - a leaf of `under` is kept where `over` has nothing at its cell or

@@ -105,21 +105,35 @@ Result<Octree> filterOctree(const Octree& tree, const LeafPredicate& keep, const
                          collectNodeValues(tree), limits);
 }
 
+Result<Octree> refineWhereFiner(Octree tree, const Octree& finer, const LeafPredicate& mayRefine,
+                                const OctreeLimits& limits, uint64_t* refined) {
+    uint64_t count = 0;
+    for (;;) {  // one level per pass
+        std::vector<CellCoord> cells;
+        for (const LeafSample& s : collectLeaves(tree))
+            if (finer.locate(s.cell).kind == Octree::Location::Kind::Node &&
+                (!mayRefine || mayRefine(s.cell, s.value.data())))
+                cells.push_back(s.cell);
+        if (cells.empty()) break;
+        count += cells.size();
+        OCTEX_ASSIGN_OR_RETURN(tree, refineLeaves(tree, cells, limits));
+    }
+    if (refined != nullptr) *refined = count;
+    return tree;
+}
+
+Result<Octree> withMaxDepth(const Octree& tree, int maxDepth, const OctreeLimits& limits) {
+    if (maxDepth == tree.maxDepth()) return tree;
+    return rebuildOctree(tree.layout(), tree.root(), maxDepth, collectLeaves(tree), collectNodeValues(tree), limits);
+}
+
 Result<Octree> mergeOctrees(const Octree& under, const Octree& over, const OctreeLimits& limits) {
     if (under.layout() != over.layout()) return invalidArgument("merged trees have different channel layouts");
     if (under.root() != over.root()) return invalidArgument("merged trees have different root cubes");
     if (under.maxDepth() != over.maxDepth())
         return invalidArgument("merged trees have different maximum depths (" + std::to_string(under.maxDepth()) +
                                " and " + std::to_string(over.maxDepth()) + ")");
-    // Refine `under`'s leaves where `over` is a node, one level per pass.
-    Octree refined = under;
-    for (;;) {
-        std::vector<CellCoord> toRefine;
-        for (const LeafSample& s : collectLeaves(refined))
-            if (over.locate(s.cell).kind == Octree::Location::Kind::Node) toRefine.push_back(s.cell);
-        if (toRefine.empty()) break;
-        OCTEX_ASSIGN_OR_RETURN(refined, refineLeaves(refined, toRefine, limits));
-    }
+    OCTEX_ASSIGN_OR_RETURN(const Octree refined, refineWhereFiner(under, over, {}, limits));
     std::vector<LeafSample> leaves = filterLeaves(collectLeaves(refined), [&](const CellCoord& cell, const uint8_t*) {
         return over.locate(cell).kind == Octree::Location::Kind::Empty;
     });

@@ -9,11 +9,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <optional>
 #include <string>
 
 #include "octex/vec3.h"
+#include "render_scene_impl.h"
 
 namespace octex {
 
@@ -59,19 +59,6 @@ double footprintWidth(double pixelWidth, int strata, double cosine, double restA
     const double width = pixelWidth / double(std::max(strata, 1)) * stretch * toRest;
     return width >= 0.0 ? width : 0.0;  // NaN (a rest position that is not finite): a point look-up
 }
-
-struct RenderScene::Impl {
-    RTCDevice device = nullptr;
-    RTCScene scene = nullptr;
-    std::vector<RenderMesh> meshes;
-    Aabb bounds;
-    uint64_t triangles = 0;
-
-    ~Impl() {
-        if (scene) rtcReleaseScene(scene);
-        if (device) rtcReleaseDevice(device);
-    }
-};
 
 RenderScene::RenderScene(std::unique_ptr<Impl> impl) : m_impl(std::move(impl)) {}
 RenderScene::RenderScene(RenderScene&&) noexcept = default;
@@ -188,18 +175,7 @@ Result<std::vector<float>> RenderScene::render(const Camera& camera, const Surfa
                     const double sx = x + (double(n % strata) + unitFloat(h)) / strata;
                     const double sy = y + (double(n / strata) + unitFloat(mix(h))) / strata;
                     const Ray ray = primaryRay(camera, sx, sy);
-                    RTCRayHit rh{};
-                    rh.ray.org_x = float(ray.origin[0]);
-                    rh.ray.org_y = float(ray.origin[1]);
-                    rh.ray.org_z = float(ray.origin[2]);
-                    rh.ray.dir_x = float(ray.direction[0]);
-                    rh.ray.dir_y = float(ray.direction[1]);
-                    rh.ray.dir_z = float(ray.direction[2]);
-                    rh.ray.tnear = 0.0f;
-                    rh.ray.tfar = std::numeric_limits<float>::infinity();
-                    rh.ray.mask = ~0u;
-                    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-                    rtcIntersect1(s.scene, &rtc, &rh);
+                    const RTCRayHit rh = traceRay(s.scene, rtc, ray);
                     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
 
                     const RenderMesh& mesh = s.meshes[rh.hit.geomID];

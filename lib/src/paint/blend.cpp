@@ -1,0 +1,309 @@
+// blendPaint: the boundary layer, refinement both ways, the merge (blend.h).
+#include "octex/blend.h"
+
+#include <algorithm>
+#include <array>
+#include <unordered_set>
+#include <vector>
+
+#include "octex/mip.h"
+#include "octex/tree_edit.h"
+
+namespace octex {
+
+namespace {
+
+constexpr const char* kModeNames[] = {"over", "multiply", "add", "replace", "erase"};
+
+using Kind = Octree::Location::Kind;
+
+// The paint's straight colour and alpha (times the opacity) at a leaf.
+struct PaintValue {
+    std::array<float, 3> colour{};
+    float alpha = 0.0f;
+};
+
+PaintValue straightPaint(const std::array<float, 4>& premultiplied, float opacity) {
+    PaintValue p;
+    const float a = std::clamp(premultiplied[3], 0.0f, 1.0f);
+    for (int c = 0; c < 3; ++c) p.colour[size_t(c)] = a > 0.0f ? premultiplied[size_t(c)] / a : 0.0f;
+    p.alpha = a * opacity;
+    return p;
+}
+
+PaintValue paintValue(const uint8_t* stored, float opacity) {
+    std::array<float, 4> v{};
+    decodeValue(paintLayout(), stored, v.data());
+    return straightPaint(v, opacity);
+}
+
+// Every node's premultiplied paint averaged over its cell's volume (an empty
+// part counts as no paint), by node number.
+std::vector<std::array<float, 4>> volumeAverages(const Octree& paint) {
+    std::vector<std::array<float, 4>> averages(paint.nodeCount());
+    const auto average = [&](auto&& self, Octree::NodeIndex n) -> void {
+        std::array<float, 4> sum{};
+        for (int c = 0; c < 8; ++c) {
+            if (!(paint.childMask(n) >> c & 1u)) continue;
+            std::array<float, 4> child{};
+            if (paint.leafMask(n) >> c & 1u) {
+                decodeValue(paintLayout(), paint.leafValue(n, c), child.data());
+            } else {
+                const Octree::NodeIndex m = paint.childNode(n, c);
+                self(self, m);
+                child = averages[m];
+            }
+            for (int k = 0; k < 4; ++k) sum[size_t(k)] += child[size_t(k)];
+        }
+        for (int k = 0; k < 4; ++k) averages[n][size_t(k)] = sum[size_t(k)] / 8.0f;
+    };
+    average(average, Octree::kRoot);
+    return averages;
+}
+
+// Blends paint into values of one texture layout (the table in blend.h).
+class Blender {
+public:
+    Blender(const ChannelLayout& layout, BlendMode mode)
+        : m_layout(layout), m_mode(mode), m_colours(layout.channels - (layout.hasAlpha ? 1 : 0)) {}
+
+    bool hasColour() const { return m_colours > 0; }
+
+    // The texture leaf `under` blended with `paint` into `out`; false when the leaf goes.
+    bool blend(const uint8_t* under, const PaintValue& paint, uint8_t* out) const {
+        float x[4];
+        decodeValue(m_layout, under, x);
+        const float a = paint.alpha;
+        float& alpha = x[m_layout.channels - 1];
+        for (int c = 0; c < m_colours; ++c) {
+            const float p = paintChannel(paint, c);
+            switch (m_mode) {
+                case BlendMode::Over: x[c] = a * p + (1.0f - a) * x[c]; break;
+                case BlendMode::Multiply: x[c] = x[c] * (1.0f - a + a * p); break;
+                case BlendMode::Add: x[c] = x[c] + a * p; break;
+                case BlendMode::Replace:
+                    if (a > 0.0f) x[c] = p;
+                    break;
+                case BlendMode::Erase: break;
+            }
+        }
+        if (m_layout.hasAlpha) {
+            if (m_mode == BlendMode::Over) alpha = a + (1.0f - a) * alpha;
+            if (m_mode == BlendMode::Replace && a > 0.0f) alpha = a;
+            if (m_mode == BlendMode::Erase) alpha = (1.0f - a) * alpha;
+        } else if (m_mode == BlendMode::Erase && a >= kNewLeafAlpha) {
+            return false;
+        }
+        encodeValue(m_layout, x, out);
+        return true;
+    }
+
+    // A new leaf of paint where the texture has none; false where it makes none.
+    bool create(const PaintValue& paint, uint8_t* out) const {
+        const bool makes = m_mode == BlendMode::Over || m_mode == BlendMode::Add || m_mode == BlendMode::Replace;
+        if (!makes || !(paint.alpha > 0.0f) || (!m_layout.hasAlpha && paint.alpha < kNewLeafAlpha)) return false;
+        float x[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+        for (int c = 0; c < m_colours; ++c) x[c] = paintChannel(paint, c);
+        if (m_layout.hasAlpha) x[m_layout.channels - 1] = paint.alpha;
+        encodeValue(m_layout, x, out);
+        return true;
+    }
+
+private:
+    float paintChannel(const PaintValue& paint, int c) const {
+        if (m_colours == 1) return 0.2126f * paint.colour[0] + 0.7152f * paint.colour[1] + 0.0722f * paint.colour[2];
+        return paint.colour[size_t(std::min(c, 2))];
+    }
+
+    const ChannelLayout& m_layout;
+    BlendMode m_mode;
+    int m_colours;
+};
+
+// Step 1: transparent leaves in the empty cells beside the paint's leaves, at
+// their depth. Where candidates nest, the finer ones stay.
+std::vector<LeafSample> boundaryLayer(const Octree& paint, const std::vector<LeafSample>& leaves) {
+    std::unordered_set<uint64_t> leafKeys;
+    leafKeys.reserve(leaves.size());
+    for (const LeafSample& s : leaves) leafKeys.insert(cellKey(s.cell));
+    std::unordered_set<uint64_t> candidates;
+    for (const LeafSample& s : leaves) {
+        const CellCoord& c = s.cell;
+        const int64_t side = int64_t(1) << c.depth;
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int64_t i = int64_t(c.i) + dx, j = int64_t(c.j) + dy, k = int64_t(c.k) + dz;
+                    if ((dx == 0 && dy == 0 && dz == 0) || i < 0 || j < 0 || k < 0 || i >= side || j >= side ||
+                        k >= side)
+                        continue;
+                    const CellCoord n{c.depth, uint32_t(i), uint32_t(j), uint32_t(k)};
+                    const uint64_t key = cellKey(n);
+                    if (leafKeys.count(key) || candidates.count(key)) continue;
+                    if (paint.locate(n).kind == Kind::Empty) candidates.insert(key);
+                }
+    }
+    std::vector<uint64_t> keys(candidates.begin(), candidates.end());
+    std::sort(keys.begin(), keys.end());  // a deterministic order
+    // A candidate with a finer candidate inside it goes.
+    std::unordered_set<uint64_t> ancestors;
+    for (const uint64_t key : keys)
+        for (uint64_t up = key >> 3; up > 1 && ancestors.insert(up).second;) up >>= 3;
+    std::vector<LeafSample> out;
+    for (const uint64_t key : keys) {
+        if (ancestors.count(key)) continue;
+        LeafSample s;
+        s.cell = cellFromKey(key);
+        out.push_back(s);
+    }
+    return out;
+}
+
+}  // namespace
+
+const char* toString(BlendMode mode) { return kModeNames[size_t(mode)]; }
+
+Result<BlendMode> parseBlendMode(const std::string& name) {
+    for (size_t m = 0; m < std::size(kModeNames); ++m)
+        if (name == kModeNames[m]) return BlendMode(m);
+    return invalidArgument("blend mode '" + name + "' is not one of over, multiply, add, replace, erase");
+}
+
+ChannelLayout paintLayout() {
+    ChannelLayout layout;
+    layout.channels = 4;
+    layout.type = SampleType::F32;
+    layout.space = ColorSpace::Linear;
+    layout.role = Role::Other;
+    layout.hasAlpha = true;
+    return layout;
+}
+
+Result<Octree> blendPaint(const Octree& texture, const Octree& paint, const BlendOptions& options,
+                          BlendReport* report) {
+    if (paint.layout() != paintLayout()) return invalidArgument("blend: the paint is not in the paint layout");
+    if (paint.root() != texture.root())
+        return invalidArgument("blend: the paint and the texture have different root cubes");
+    if (!(options.opacity >= 0.0 && options.opacity <= 1.0))
+        return invalidArgument("blend: opacity " + std::to_string(options.opacity) + " is not in [0, 1]");
+    const Blender blender(texture.layout(), options.mode);
+    if (!blender.hasColour()) return invalidArgument("blend: the texture has no colour channel");
+    const float opacity = float(options.opacity);
+    const OctreeLimits& limits = options.limits;
+    const int maxDepth = std::max(texture.maxDepth(), paint.maxDepth());
+    BlendReport rep;
+    rep.leavesBefore = texture.leafCount();
+    rep.paintLeaves = paint.leafCount();
+
+    // Step 1: the boundary layer, in a copy of the paint that only step 2 reads.
+    OCTEX_ASSIGN_OR_RETURN(const Octree deepPaint, withMaxDepth(paint, maxDepth, limits));
+    std::vector<LeafSample> boundedLeaves = collectLeaves(deepPaint);
+    const std::vector<LeafSample> boundary = boundaryLayer(deepPaint, boundedLeaves);
+    rep.boundaryCells = boundary.size();
+    boundedLeaves.insert(boundedLeaves.end(), boundary.begin(), boundary.end());
+    OCTEX_ASSIGN_OR_RETURN(const Octree bounded, rebuildOctree(paint.layout(), paint.root(), maxDepth,
+                                                               std::move(boundedLeaves), NodeValues{}, limits));
+
+    // Step 2: the texture refined where the paint, its boundary included, is finer.
+    OCTEX_ASSIGN_OR_RETURN(const Octree deep, withMaxDepth(texture, maxDepth, limits));
+    OCTEX_ASSIGN_OR_RETURN(const Octree refinedTexture,
+                           refineWhereFiner(deep, bounded, {}, limits, &rep.textureRefined));
+    // Step 3: the paint refined where the texture is finer. Not its boundary:
+    // that would read as transparent paint off the surface too, where the
+    // look-up finds no cell.
+    OCTEX_ASSIGN_OR_RETURN(const Octree refinedPaint,
+                           refineWhereFiner(deepPaint, refinedTexture, {}, limits, &rep.paintRefined));
+
+    // Step 4: the merge, each leaf blended once.
+    std::unordered_set<uint64_t> changed;  // nodes above a changed leaf
+    const auto markChanged = [&](const CellCoord& cell) {
+        for (uint64_t key = cellKey(cell) >> 3; changed.insert(key).second && key > 1;) key >>= 3;
+    };
+    std::vector<LeafSample> leaves;
+    const size_t bytes = texture.bytesPerValue();
+    for (LeafSample& s : collectLeaves(refinedTexture)) {
+        const Octree::Location at = refinedPaint.locate(s.cell);
+        if (at.kind == Kind::Leaf) {
+            const PaintValue p = paintValue(refinedPaint.leafValue(at.node, at.child), opacity);
+            if (p.alpha > 0.0f) {
+                std::array<uint8_t, 16> out{};
+                const bool kept = blender.blend(s.value.data(), p, out.data());
+                markChanged(s.cell);
+                if (!kept) {
+                    ++rep.removed;
+                    continue;
+                }
+                ++rep.blended;
+                std::copy(out.begin(), out.begin() + long(bytes), s.value.begin());
+            }
+        }
+        leaves.push_back(s);
+    }
+    for (const LeafSample& s : collectLeaves(refinedPaint)) {
+        if (refinedTexture.locate(s.cell).kind != Kind::Empty) continue;
+        LeafSample made = s;
+        made.value = {};
+        if (!blender.create(paintValue(s.value.data(), opacity), made.value.data())) continue;
+        ++rep.added;
+        markChanged(s.cell);
+        leaves.push_back(made);
+    }
+
+    // Held values: each node's coarse value, blended with the paint's average over its cell.
+    NodeValues carried = collectNodeValues(refinedTexture);
+    const std::vector<std::array<float, 4>> paintAverages = volumeAverages(refinedPaint);
+    for (auto& [key, held] : carried.held) {
+        const Octree::Location at = refinedPaint.locate(cellFromKey(key));
+        std::array<float, 4> average{};
+        if (at.kind == Kind::Node)
+            average = paintAverages[at.node];
+        else if (at.kind == Kind::Leaf)
+            decodeValue(paintLayout(), refinedPaint.leafValue(at.node, at.child), average.data());
+        const PaintValue p = straightPaint(average, opacity);
+        if (!(p.alpha > 0.0f)) continue;
+        StoredValue out{};
+        if (blender.blend(held.data(), p, out.data())) {
+            held = out;
+            ++rep.heldBlended;
+        }
+    }
+    const bool hadMip = texture.stats().mipValues > 0;
+    for (const uint64_t key : changed) carried.mip.erase(key);
+    OCTEX_ASSIGN_OR_RETURN(Octree merged, rebuildOctree(texture.layout(), texture.root(), maxDepth, std::move(leaves),
+                                                        carried, limits));
+    if (hadMip) rep.mipValuesRecomputed = computeMipValues(merged);
+    rep.leavesAfter = merged.leafCount();
+    if (report != nullptr) *report = rep;
+    return merged;
+}
+
+Result<Octree> textureAsPaint(const Octree& layer, const OctreeLimits& limits) {
+    const ChannelLayout& from = layer.layout();
+    const ChannelLayout to = paintLayout();
+    const int colours = from.channels - (from.hasAlpha ? 1 : 0);
+    const auto convert = [&](const uint8_t* stored, uint8_t* out) {
+        float v[4];
+        decodeValue(from, stored, v);
+        const float alpha = from.hasAlpha ? std::clamp(v[from.channels - 1], 0.0f, 1.0f) : 1.0f;
+        float p[4];
+        for (int c = 0; c < 3; ++c) p[c] = alpha * (colours >= 3 ? v[c] : colours == 1 ? v[0] : c < 2 ? v[c] : 0.0f);
+        p[3] = alpha;
+        encodeValue(to, p, out);
+    };
+    std::vector<LeafSample> leaves = collectLeaves(layer);
+    for (LeafSample& s : leaves) {
+        std::array<uint8_t, 16> out{};
+        convert(s.value.data(), out.data());
+        s.value = out;
+    }
+    NodeValues values = collectNodeValues(layer);
+    values.mip.clear();
+    for (auto& [key, held] : values.held) {
+        StoredValue out{};
+        convert(held.data(), out.data());
+        held = out;
+    }
+    return rebuildOctree(to, layer.root(), layer.maxDepth(), std::move(leaves), values, limits);
+}
+
+}  // namespace octex
