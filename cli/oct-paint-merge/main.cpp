@@ -135,6 +135,14 @@ int main(int argc, char** argv) {
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         const auto start = std::chrono::steady_clock::now();
+        auto lap = start;  // the phases' wall seconds, for --json
+        const auto phaseSeconds = [&lap] {
+            const auto now = std::chrono::steady_clock::now();
+            const double seconds = std::chrono::duration<double>(now - lap).count();
+            lap = now;
+            return seconds;
+        };
+        octex::cli::Report phases;
         if (paintPath.empty() && layerPath.empty())
             return octex::cli::usageError("give the paint (--camera CAM.json --paint PAINT.png) or --layer OTHER.oct");
         if (!paintPath.empty() && model.empty()) return octex::cli::usageError("--paint needs --mesh MODEL.gltf");
@@ -173,6 +181,7 @@ int main(int argc, char** argv) {
         if (!model.empty())
             OCTEX_RETURN_IF_ERROR(octex::cli::moveIntoTextureSpace(file.metadata, in->name(), scene, model));
         const octex::OctreeLimits limits = textureInput.openOptions().oct.limits;
+        phases["read"] = phaseSeconds();  // the model, camera and texture
 
         octex::Octree paint(octex::paintLayout(), texture.root(), texture.maxDepth());
         octex::cli::Report paintReport;
@@ -223,6 +232,7 @@ int main(int argc, char** argv) {
             OCTEX_ASSIGN_OR_RETURN(paint, octex::textureAsPaint(layer.tree, limits));
             paintReport = {{"layer", layerIn->name()}, {"cells", layer.tree.leafCount()}};
         }
+        phases["paint"] = phaseSeconds();  // the paint image read and projected, or the layer read
 
         octex::BlendOptions blend;
         blend.mode = mode;
@@ -230,12 +240,14 @@ int main(int argc, char** argv) {
         blend.limits = limits;
         octex::BlendReport blended;
         OCTEX_ASSIGN_OR_RETURN(octex::Octree tree, octex::blendPaint(texture, paint, blend, &blended));
+        phases["blend"] = phaseSeconds();
         octex::CullReport culled;
         if (!model.empty() && !noCull) {
             octex::CullOptions cull;
             cull.limits = limits;
             OCTEX_ASSIGN_OR_RETURN(tree, octex::cullToSurface(tree, octex::restTriangles(scene), cull, &culled));
         }
+        phases["cull"] = phaseSeconds();
 
         octex::cli::Report metadata = octex::cli::Report::parse(file.metadata);
         octex::cli::Report settings = {{"mode", modeName}, {"opacity", opacity}};
@@ -255,6 +267,7 @@ int main(int argc, char** argv) {
         OCTEX_RETURN_IF_ERROR(octex::cli::appendHistory(ctx, metadata, settings));
         OCTEX_ASSIGN_OR_RETURN(const uint64_t bytes,
                                octex::cli::writeOctTexture(*out, tree, metadata.dump(), textureOutput));
+        phases["write"] = phaseSeconds();
 
         ctx.info("wrote " + out->name() + ": " + std::to_string(blended.blended) + " leaves blended, " +
                  std::to_string(blended.added) + " added, " + std::to_string(blended.textureRefined) + " refined; " +
@@ -281,7 +294,8 @@ int main(int argc, char** argv) {
                 {"leaves_before", texture.leafCount()},
                 {"leaves_after", tree.leafCount()},
                 {"bytes", bytes},
-                {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
+                {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()},
+                {"phase_seconds", phases}};
             octex::cli::printJsonReport(ctx, report);
         }
         return octex::Status::ok();
