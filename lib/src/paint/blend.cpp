@@ -1,6 +1,10 @@
 // blendPaint: the boundary layer, refinement both ways, the merge (blend.h).
 #include "octex/blend.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
 #include <unordered_set>
@@ -120,38 +124,76 @@ private:
     int m_colours;
 };
 
-// Step 1: transparent leaves in the empty cells beside the paint's leaves, at
-// their depth. Where candidates nest, the finer ones stay.
-std::vector<LeafSample> boundaryLayer(const Octree& paint, const std::vector<LeafSample>& leaves) {
-    std::unordered_set<uint64_t> leafKeys;
-    leafKeys.reserve(leaves.size());
-    for (const LeafSample& s : leaves) leafKeys.insert(cellKey(s.cell));
-    std::unordered_set<uint64_t> candidates;
-    for (const LeafSample& s : leaves) {
-        const CellCoord& c = s.cell;
-        const int64_t side = int64_t(1) << c.depth;
-        for (int dz = -1; dz <= 1; ++dz)
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
-                    const int64_t i = int64_t(c.i) + dx, j = int64_t(c.j) + dy, k = int64_t(c.k) + dz;
-                    if ((dx == 0 && dy == 0 && dz == 0) || i < 0 || j < 0 || k < 0 || i >= side || j >= side ||
-                        k >= side)
-                        continue;
-                    const CellCoord n{c.depth, uint32_t(i), uint32_t(j), uint32_t(k)};
-                    const uint64_t key = cellKey(n);
-                    if (leafKeys.count(key) || candidates.count(key)) continue;
-                    if (paint.locate(n).kind == Kind::Empty) candidates.insert(key);
-                }
+// Whether `cell` is empty in `paint` (paint.locate(cell).kind == Empty), for a
+// cell of the depth of `leaf`, a leaf of `paint` whose ancestors at depths
+// 0..leaf.depth - 1 are the nodes path[0..]: locate()'s descent, started at the
+// deepest ancestor the two cells share instead of the root.
+bool emptyBeside(const Octree& paint, const std::array<Octree::NodeIndex, kMaxDepth + 1>& path, const CellCoord& leaf,
+                 const CellCoord& cell) {
+    const uint32_t differ = (leaf.i ^ cell.i) | (leaf.j ^ cell.j) | (leaf.k ^ cell.k);  // not 0: another cell
+    const int shared = cell.depth - (32 - __builtin_clz(differ));  // the same ancestors down to this depth
+    Octree::NodeIndex n = path[size_t(shared)];
+    for (int d = shared; d < cell.depth; ++d) {
+        const int c = cell.ancestor(d + 1).childIndex();
+        if (!(paint.childMask(n) >> c & 1u)) return true;
+        if (paint.leafMask(n) >> c & 1u) return false;
+        n = paint.childNode(n, c);
     }
-    std::vector<uint64_t> keys(candidates.begin(), candidates.end());
+    return false;  // an interior node
+}
+
+// Step 1: transparent leaves in the empty cells beside the paint's leaves, at
+// their depth. Where candidates nest, the finer ones stay. The leaves are
+// visited in parallel, each thread keeping the empty neighbours it finds (a
+// small cache of recent ones skips most repeats); sorted and made unique, they
+// are the same keys in the same order whatever the threads did.
+std::vector<LeafSample> boundaryLayer(const Octree& paint, const std::vector<LeafSample>& leaves) {
+    tbb::enumerable_thread_specific<std::vector<uint64_t>> found;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
+        std::vector<uint64_t>& out = found.local();
+        std::vector<uint64_t> recent(1024, 0);  // direct-mapped by key; 0 is no cell key
+        for (size_t l = r.begin(); l != r.end(); ++l) {
+            const CellCoord& c = leaves[l].cell;
+            std::array<Octree::NodeIndex, kMaxDepth + 1> path{};
+            path[0] = Octree::kRoot;
+            for (int d = 0; d + 1 < c.depth; ++d)
+                path[size_t(d + 1)] = paint.childNode(path[size_t(d)], c.ancestor(d + 1).childIndex());
+            const int64_t side = int64_t(1) << c.depth;
+            for (int dz = -1; dz <= 1; ++dz)
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dx = -1; dx <= 1; ++dx) {
+                        const int64_t i = int64_t(c.i) + dx, j = int64_t(c.j) + dy, k = int64_t(c.k) + dz;
+                        if ((dx == 0 && dy == 0 && dz == 0) || i < 0 || j < 0 || k < 0 || i >= side || j >= side ||
+                            k >= side)
+                            continue;
+                        const CellCoord n{c.depth, uint32_t(i), uint32_t(j), uint32_t(k)};
+                        const uint64_t key = cellKey(n);
+                        uint64_t& slot = recent[size_t((key * 0x9E3779B97F4A7C15ull) >> 54)];
+                        if (slot == key) continue;
+                        if (!emptyBeside(paint, path, c, n)) continue;
+                        slot = key;
+                        out.push_back(key);
+                    }
+        }
+    });
+    std::vector<uint64_t> keys;
+    for (const std::vector<uint64_t>& part : found) keys.insert(keys.end(), part.begin(), part.end());
     std::sort(keys.begin(), keys.end());  // a deterministic order
-    // A candidate with a finer candidate inside it goes.
-    std::unordered_set<uint64_t> ancestors;
-    for (const uint64_t key : keys)
-        for (uint64_t up = key >> 3; up > 1 && ancestors.insert(up).second;) up >>= 3;
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    // A candidate with a finer candidate inside it goes. The keys of a cell's
+    // descendants s levels down are [key << 3s, (key + 1) << 3s), and sorted
+    // keys go by depth, then Morton order: a binary search per deeper depth.
+    const auto depthOf = [](uint64_t key) { return (63 - __builtin_clzll(key)) / 3; };
+    const int deepest = keys.empty() ? 0 : depthOf(keys.back());
     std::vector<LeafSample> out;
+    out.reserve(keys.size());
     for (const uint64_t key : keys) {
-        if (ancestors.count(key)) continue;
+        bool finer = false;
+        for (int s = 1; !finer && depthOf(key) + s <= deepest; ++s) {
+            const auto below = std::lower_bound(keys.begin(), keys.end(), key << (3 * s));
+            finer = below != keys.end() && *below < (key + 1) << (3 * s);
+        }
+        if (finer) continue;
         LeafSample s;
         s.cell = cellFromKey(key);
         out.push_back(s);

@@ -3,8 +3,10 @@
 #include "octex/paint_projection.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "octex/blend.h"
@@ -28,17 +30,44 @@ bool facesCamera(const Camera& camera, const CameraBasis& basis, const Vec3d& n,
     return camera.orthographic() ? dot(n, basis.forward) < 0.0 : dot(n, sub(p, camera.position)) < 0.0;
 }
 
+// projectPoint() with the camera's basis and half extents computed once, not
+// at every sample (recomputing them was a tenth of oct-paint-merge's CPU time
+// on the issue 14 bench): the same arithmetic as camera.cpp's, so the same
+// image points to the bit.
+class Projector {
+public:
+    explicit Projector(const Camera& camera) : m_camera(camera), m_basis(cameraBasis(camera)) {
+        constexpr double kPi = 3.14159265358979323846;
+        const double halfHeight = camera.orthoHeight ? *camera.orthoHeight / 2 : std::tan(camera.yfovDeg * kPi / 360.0);
+        m_half = {halfHeight, halfHeight * camera.width / camera.height};
+    }
+
+    const CameraBasis& basis() const { return m_basis; }
+
+    std::optional<ImagePoint> project(const Vec3d& p) const {
+        const Vec3d v = sub(p, m_camera.position);
+        const double depth = dot(v, m_basis.forward);
+        double sx = dot(v, m_basis.right), sy = dot(v, m_basis.upward);
+        if (!m_camera.orthoHeight) {
+            if (!(depth > 0)) return std::nullopt;
+            sx /= depth;
+            sy /= depth;
+        }
+        return ImagePoint{(sx / m_half[1] + 1) * m_camera.width / 2, (1 - sy / m_half[0]) * m_camera.height / 2, depth};
+    }
+
+private:
+    const Camera& m_camera;
+    CameraBasis m_basis;
+    std::array<double, 2> m_half{};
+};
+
 // The paint at surface points: the image through the camera where the camera sees them.
 class ProjectionSource : public ColorSource {
 public:
     ProjectionSource(const RenderScene& scene, const Camera& camera, const TextureMap& image,
                      const std::vector<PixelHit>& hits, const std::vector<PaintTriangle>& triangles)
-        : m_scene(scene),
-          m_camera(camera),
-          m_basis(cameraBasis(camera)),
-          m_image(image),
-          m_hits(hits),
-          m_triangles(triangles) {}
+        : m_scene(scene), m_camera(camera), m_projector(camera), m_image(image), m_hits(hits), m_triangles(triangles) {}
 
     void sample(const SurfaceSample* samples, size_t count, float* out) const override {
         uint64_t seen = 0, exact = 0;
@@ -51,8 +80,8 @@ public:
             for (int a = 0; a < 3; ++a)
                 p[size_t(a)] =
                     b[0] * t.posed[0][size_t(a)] + b[1] * t.posed[1][size_t(a)] + b[2] * t.posed[2][size_t(a)];
-            if (!facesCamera(m_camera, m_basis, t.normal, p)) continue;
-            const std::optional<ImagePoint> at = projectPoint(m_camera, p);
+            if (!facesCamera(m_camera, m_projector.basis(), t.normal, p)) continue;
+            const std::optional<ImagePoint> at = m_projector.project(p);
             if (!at || !(at->x >= 0.0 && at->x < m_camera.width && at->y >= 0.0 && at->y < m_camera.height)) continue;
             if (!hitsNearby(*at, t)) {
                 ++exact;
@@ -89,7 +118,7 @@ private:
 
     const RenderScene& m_scene;
     const Camera& m_camera;
-    const CameraBasis m_basis;
+    const Projector m_projector;
     const TextureMap& m_image;
     const std::vector<PixelHit>& m_hits;
     const std::vector<PaintTriangle>& m_triangles;
