@@ -1,8 +1,12 @@
 # Benchmarks (make bench). Speeds are reported as ratios to a baseline measured in the same run.
 # lookup_bench.cpp compares look-ups with OpenImageIO's TextureSystem, so it links OpenImageIO.
+# paint_merge_bench.cpp runs the tools (build/bin) as processes, and reads oct-paint-merge's --json.
 file(GLOB OCTEX_BENCH_SOURCES CONFIGURE_DEPENDS *.cpp)
 if(OCTEX_BENCH_SOURCES)
   add_executable(octex_bench ${OCTEX_BENCH_SOURCES})
-  target_link_libraries(octex_bench PRIVATE octex benchmark::benchmark TBB::tbb OpenImageIO::OpenImageIO octex_warnings)
-  target_compile_definitions(octex_bench PRIVATE OCTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(octex_bench PRIVATE octex benchmark::benchmark TBB::tbb OpenImageIO::OpenImageIO
+                                            nlohmann_json::nlohmann_json octex_warnings)
+  target_compile_definitions(octex_bench PRIVATE OCTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                 OCTEX_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  add_dependencies(octex_bench uv2oct oct-render oct-paint-merge)
 endif()
