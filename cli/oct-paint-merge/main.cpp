@@ -2,8 +2,8 @@
 // another texture, merged into an editing texture (.oct) (DESIGN.md §6; paper
 // §4): projectPaint (paint_projection.h) turns the painted image into a paint
 // octree at the rest position of the surface it was painted on, blendPaint
-// (blend.h) merges it keeping the texture's detail, and cullToSurface
-// (cull.h) drops the cells no surface of the model meets. With --layer the
+// (blend.h) merges it keeping the texture's detail and drops the cells it
+// made that no surface of the model meets (cullToSurface, cull.h). With --layer the
 // paint is another texture of the same layout and root cube. Appends a history
 // entry ("oct-paint-merge").
 #include <algorithm>
@@ -14,7 +14,6 @@
 
 #include "octex/blend.h"
 #include "octex/camera_file.h"
-#include "octex/cull.h"
 #include "octex/gltf_read.h"
 #include "octex/image_io.h"
 #include "octex/normal_texture.h"
@@ -103,7 +102,9 @@ int main(int argc, char** argv) {
     app.add_flag("--refine-visible", refineVisible,
                  "raise the texture's resolution over all the surface the camera sees, painted or not (paper 4.1 as "
                  "written; by default only under paint)");
-    app.add_flag("--no-cull", noCull, "keep the cells no surface of the model meets");
+    app.add_flag("--no-cull", noCull,
+                 "keep the cells the merge made that no surface of the model meets (refined cells off the surface "
+                 "keep the old colour, and look-ups beside them mix it in: for inspecting the refinement)");
     textureOutput.addCompressOption(app);
     textureInput.addMaxMemoryOption(app);
     app.add_flag("--allow-outside-paths", allowOutsidePaths,
@@ -123,8 +124,9 @@ int main(int argc, char** argv) {
         "  over      a.P + (1 - a).x        multiply  x.(1 - a + a.P)      add  x + a.P\n"
         "  replace   P where a > 0          erase     alpha (1 - a).A; without alpha, cells where a >= 1/2 go\n"
         "(a = paint alpha x --opacity). Paint where the texture has no cell makes one (over, add, replace;\n"
-        "without an alpha channel only where a >= 1/2). Then the cells no surface meets are culled\n"
-        "(--no-cull keeps them) and mip values recomputed where the input had them.\n"
+        "without an alpha channel only where a >= 1/2). Then the cells the merge made that no surface\n"
+        "meets are culled (--no-cull keeps them; the input's own cells stay: oct-cull culls those) and mip\n"
+        "values recomputed where the input had them.\n"
         "The paint image must be the camera's size and have alpha (exit 1 otherwise); a grey paint paints\n"
         "grey, a 16-bit or float one is read at its depth. A camera that sees none of the model is refused\n"
         "(exit 1: a camera of another model?); paint that lands on no visible surface leaves the texture\n"
@@ -238,16 +240,12 @@ int main(int argc, char** argv) {
         blend.mode = mode;
         blend.opacity = opacity;
         blend.limits = limits;
+        const std::vector<octex::RasterTriangle> surface =
+            model.empty() ? std::vector<octex::RasterTriangle>() : octex::restTriangles(scene);
+        if (!model.empty() && !noCull) blend.surface = &surface;
         octex::BlendReport blended;
         OCTEX_ASSIGN_OR_RETURN(octex::Octree tree, octex::blendPaint(texture, paint, blend, &blended));
-        phases["blend"] = phaseSeconds();
-        octex::CullReport culled;
-        if (!model.empty() && !noCull) {
-            octex::CullOptions cull;
-            cull.limits = limits;
-            OCTEX_ASSIGN_OR_RETURN(tree, octex::cullToSurface(tree, octex::restTriangles(scene), cull, &culled));
-        }
-        phases["cull"] = phaseSeconds();
+        phases["blend"] = phaseSeconds();  // with the cull
 
         octex::cli::Report metadata = octex::cli::Report::parse(file.metadata);
         octex::cli::Report settings = {{"mode", modeName}, {"opacity", opacity}};
@@ -290,7 +288,7 @@ int main(int argc, char** argv) {
                   {"removed", blended.removed},
                   {"held_blended", blended.heldBlended},
                   {"mip_values_recomputed", blended.mipValuesRecomputed}}},
-                {"culled_leaves", culled.leavesBefore - culled.leavesAfter},
+                {"culled_leaves", blended.culled},
                 {"leaves_before", texture.leafCount()},
                 {"leaves_after", tree.leafCount()},
                 {"bytes", bytes},

@@ -31,11 +31,11 @@
 //
 // Node values. A held value is a node's colour at its own level (DESIGN.md
 // §2, §3): every one, those refinement made (a refined leaf's old value)
-// included, is blended like a leaf with the paint's average over the node's
-// cell (the volume average of the premultiplied paint, an empty part counting
-// as none), so look-ups across a change of depth inside the paint see the
-// paint on both sides, and a node the paint does not reach keeps its value, so
-// refinement alone changes no look-up. Normal flags are the texture's, ORed with the paint's where the paint
+// included, is blended like a leaf with the paint over the surface below the
+// node (the average of the paint at the texture's leaves under it, each by its
+// volume, 0 where there is none), so look-ups across a change of depth inside
+// the paint see the paint on both sides, and a node the paint does not reach
+// keeps its value, so refinement alone changes no look-up. Normal flags are the texture's, ORed with the paint's where the paint
 // made new leaves; a mip value stays on every node whose leaves did not
 // change and is recomputed (nodeAverages(), mip.h) on the others, so a texture
 // with mip values comes out with mip values where it had them.
@@ -61,10 +61,12 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "octex/channels.h"
 #include "octex/octree.h"
 #include "octex/status.h"
+#include "octex/triangle_cells.h"
 
 namespace octex {
 
@@ -88,6 +90,14 @@ struct BlendOptions {
     BlendMode mode = BlendMode::Over;
     double opacity = 1.0;  ///< 0..1: multiplies the paint's alpha
     OctreeLimits limits;   ///< on every tree built
+    /// The surface (texture space), or nullptr. When given, the leaves the
+    /// merge makes that no triangle meets are culled (cullToSurface(), the
+    /// rule oct-cull uses; paper step 7): the texture's refined children
+    /// before the merge, so that held values average the paint over the
+    /// surface, and new leaves after it. The input's own leaves always stay.
+    /// Without it, held values average over the input's leaves and the
+    /// refined ones under paint.
+    const std::vector<RasterTriangle>* surface = nullptr;
 };
 
 struct BlendReport {
@@ -99,6 +109,7 @@ struct BlendReport {
     uint64_t added = 0;           ///< new leaves where the texture had none
     uint64_t removed = 0;         ///< leaves erased (Erase without an alpha channel)
     uint64_t heldBlended = 0;     ///< held values blended with the paint over their node
+    uint64_t culled = 0;          ///< leaves the merge made that no triangle of BlendOptions::surface meets
     uint64_t leavesBefore = 0, leavesAfter = 0;
     uint64_t mipValuesRecomputed = 0;
 };

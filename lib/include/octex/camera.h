@@ -101,6 +101,28 @@ struct ImagePoint {
 /// point, whatever its depth. Precondition: camera.validate() is ok.
 std::optional<ImagePoint> projectPoint(const Camera& camera, const std::array<double, 3>& p);
 
+/// A camera's basis and image extents computed once, for many rays or
+/// projections (the renderer, painting): ray() is primaryRay() and project()
+/// projectPoint(), bit for bit. Precondition: camera.validate() is ok; the
+/// camera must outlive the frame.
+class CameraFrame {
+public:
+    explicit CameraFrame(const Camera& camera);
+    const Camera& camera() const { return m_camera; }
+    const CameraBasis& basis() const { return m_basis; }
+    Ray ray(double x, double y) const;
+    std::optional<ImagePoint> project(const std::array<double, 3>& p) const;
+    /// The width of one pixel across the view at `distance` from the camera:
+    /// distance · 2·tan(yfov/2) / height for a perspective camera,
+    /// ortho_height / height for an orthographic one.
+    double pixelWidth(double distance) const;
+
+private:
+    const Camera& m_camera;
+    CameraBasis m_basis;
+    std::array<double, 2> m_half;  ///< the image's half-height and half-width on the unit plane (or ortho)
+};
+
 enum class View { Front, Back, Left, Right, Top, Bottom, Iso };
 
 /// "front", "back", "left", "right", "top", "bottom" or "iso" (lower case only);

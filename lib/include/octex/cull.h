@@ -43,12 +43,18 @@
 #include "octex/cell.h"
 #include "octex/octree.h"
 #include "octex/status.h"
+#include "octex/tree_edit.h"
 #include "octex/triangle_cells.h"
 
 namespace octex {
 
 struct CullOptions {
     OctreeLimits limits;  ///< on the rebuilt tree
+    /// Only the leaves this accepts may be removed (called once per leaf, on
+    /// the calling thread); the others are kept unseen, and triangles descend
+    /// only into nodes above a candidate. Empty: every leaf is a candidate.
+    /// (oct-paint-merge culls the leaves its merge made.)
+    LeafPredicate candidates;
     /// Called as triangles are done, from worker threads (so it must be
     /// thread-safe), with the triangles done so far and the total; may be empty.
     std::function<void(uint64_t done, uint64_t total)> progress;

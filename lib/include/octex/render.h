@@ -84,6 +84,7 @@ struct PixelHit {
     static constexpr uint32_t kNone = 0xffffffffu;
     uint32_t mesh = kNone;  ///< kNone where the ray hits nothing
     uint32_t triangle = 0;
+    float depth = 0.0f;  ///< the hit's distance along the camera's forward axis (ImagePoint::depth)
 };
 
 /// The floor of |cos θ| in the footprint: at most 4× stretch at grazing angles.
@@ -214,8 +215,8 @@ public:
     /// projectPoint()) hits nothing before reaching p, except that triangle.
     /// "Before" allows for the rounding of float rays: a hit within 1e-4 of
     /// the distance to p, plus 1e-6 of the scene's size, does not hide it.
-    /// Precondition: checkCamera(camera) is ok. Thread-safe.
-    bool sees(const Camera& camera, const ImagePoint& at, const std::array<double, 3>& p, uint32_t mesh,
+    /// Precondition: checkCamera() is ok for the frame's camera. Thread-safe.
+    bool sees(const CameraFrame& frame, const ImagePoint& at, const std::array<double, 3>& p, uint32_t mesh,
               uint32_t triangle) const;
 
 private:

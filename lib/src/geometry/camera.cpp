@@ -104,28 +104,38 @@ CameraBasis cameraBasis(const Camera& camera) {
     return b;
 }
 
-Ray primaryRay(const Camera& camera, double x, double y) {
-    const CameraBasis b = cameraBasis(camera);
-    const auto half = halfExtent(camera);
-    const double sx = (2 * x / camera.width - 1) * half[1];
-    const double sy = (1 - 2 * y / camera.height) * half[0];
-    const Vec3d offset = add(scale(b.right, sx), scale(b.upward, sy));
-    if (camera.orthoHeight) return {add(camera.position, offset), b.forward};
-    return {camera.position, normalize(add(b.forward, offset))};
+CameraFrame::CameraFrame(const Camera& camera)
+    : m_camera(camera), m_basis(cameraBasis(camera)), m_half(halfExtent(camera)) {}
+
+Ray CameraFrame::ray(double x, double y) const {
+    const double sx = (2 * x / m_camera.width - 1) * m_half[1];
+    const double sy = (1 - 2 * y / m_camera.height) * m_half[0];
+    const Vec3d offset = add(scale(m_basis.right, sx), scale(m_basis.upward, sy));
+    if (m_camera.orthoHeight) return {add(m_camera.position, offset), m_basis.forward};
+    return {m_camera.position, normalize(add(m_basis.forward, offset))};
 }
 
-std::optional<ImagePoint> projectPoint(const Camera& camera, const std::array<double, 3>& p) {
-    const CameraBasis b = cameraBasis(camera);
-    const auto half = halfExtent(camera);
-    const Vec3d v = sub(p, camera.position);
-    const double depth = dot(v, b.forward);
-    double sx = dot(v, b.right), sy = dot(v, b.upward);
-    if (!camera.orthoHeight) {
+std::optional<ImagePoint> CameraFrame::project(const std::array<double, 3>& p) const {
+    const Vec3d v = sub(p, m_camera.position);
+    const double depth = dot(v, m_basis.forward);
+    double sx = dot(v, m_basis.right), sy = dot(v, m_basis.upward);
+    if (!m_camera.orthoHeight) {
         if (!(depth > 0)) return std::nullopt;
         sx /= depth;
         sy /= depth;
     }
-    return ImagePoint{(sx / half[1] + 1) * camera.width / 2, (1 - sy / half[0]) * camera.height / 2, depth};
+    return ImagePoint{(sx / m_half[1] + 1) * m_camera.width / 2, (1 - sy / m_half[0]) * m_camera.height / 2, depth};
+}
+
+double CameraFrame::pixelWidth(double distance) const {
+    if (m_camera.orthoHeight) return *m_camera.orthoHeight / m_camera.height;
+    return 2.0 * std::tan(m_camera.yfovDeg * (kPi / 360.0)) / m_camera.height * distance;
+}
+
+Ray primaryRay(const Camera& camera, double x, double y) { return CameraFrame(camera).ray(x, y); }
+
+std::optional<ImagePoint> projectPoint(const Camera& camera, const std::array<double, 3>& p) {
+    return CameraFrame(camera).project(p);
 }
 
 Result<View> parseView(const std::string& name) {

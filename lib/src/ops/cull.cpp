@@ -22,7 +22,9 @@ constexpr double kDescentMargin = 1e-6;
 // Marks the leaves of a tree that triangles meet (cull.h's rule).
 class LeafMarker {
 public:
-    LeafMarker(const Octree& tree, std::vector<std::atomic<uint8_t>>& met) : m_tree(tree), m_met(met) {}
+    /// `open`: by node number, whether a triangle descends into the node (empty: every node).
+    LeafMarker(const Octree& tree, std::vector<std::atomic<uint8_t>>& met, const std::vector<uint8_t>& open)
+        : m_tree(tree), m_met(met), m_open(open) {}
 
     // `tri` in texture space.
     void mark(const RasterTriangle& tri) const {
@@ -43,8 +45,9 @@ private:
                 std::atomic<uint8_t>& met = m_met[m_tree.leafIndex(n, c)];
                 if (!met.load(std::memory_order_relaxed) && cellHoldsPart(tri, child))
                     met.store(1, std::memory_order_relaxed);
-            } else if (overlapsGrown(tri, child)) {
-                visit(m_tree.childNode(n, c), child, units);
+            } else if (const Octree::NodeIndex m = m_tree.childNode(n, c);
+                       (m_open.empty() || m_open[m]) && overlapsGrown(tri, child)) {
+                visit(m, child, units);
             }
         }
     }
@@ -60,7 +63,34 @@ private:
 
     const Octree& m_tree;
     std::vector<std::atomic<uint8_t>>& m_met;
+    const std::vector<uint8_t>& m_open;
 };
+
+// Marks the leaves `candidates` refuses as met, and returns by node number
+// whether a node has a candidate leaf below it.
+std::vector<uint8_t> markNonCandidates(const Octree& tree, const LeafPredicate& candidates,
+                                       std::vector<std::atomic<uint8_t>>& met) {
+    std::vector<uint8_t> open(tree.nodeCount(), 0);
+    const auto visit = [&](auto&& self, Octree::NodeIndex n, const CellCoord& cell) -> bool {
+        bool any = false;
+        for (int c = 0; c < 8; ++c) {
+            if (!(tree.childMask(n) >> c & 1u)) continue;
+            if (tree.leafMask(n) >> c & 1u) {
+                const uint32_t leaf = tree.leafIndex(n, c);
+                if (candidates(cell.child(c), tree.leafValue(leaf)))
+                    any = true;
+                else
+                    met[leaf].store(1, std::memory_order_relaxed);
+            } else {
+                any = self(self, tree.childNode(n, c), cell.child(c)) || any;
+            }
+        }
+        open[n] = any ? 1 : 0;
+        return any;
+    };
+    visit(visit, Octree::kRoot, CellCoord{});
+    return open;
+}
 
 // Gives the nodes of `tree` whose cellKey() is in `stale` the average of the
 // leaves below them (nodeAverages()); returns how many there were.
@@ -101,7 +131,9 @@ Result<Octree> cullToSurface(const Octree& tree, const std::vector<RasterTriangl
     // The leaves met, by leaf index: any triangle's mark counts, so the set
     // does not depend on the schedule.
     std::vector<std::atomic<uint8_t>> met(tree.leafCount());
-    const LeafMarker marker(tree, met);
+    const std::vector<uint8_t> open =
+        options.candidates ? markNonCandidates(tree, options.candidates, met) : std::vector<uint8_t>();
+    const LeafMarker marker(tree, met, open);
     std::atomic<uint64_t> done{0};
     tbb::parallel_for(tbb::blocked_range<size_t>(0, valid.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t v = r.begin(); v != r.end(); ++v) marker.mark(triangles[valid[v]]);

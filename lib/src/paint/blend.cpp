@@ -7,9 +7,12 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <unordered_map>
 #include <unordered_set>
 #include <vector>
 
+#include "octex/cull.h"
 #include "octex/mip.h"
 #include "octex/tree_edit.h"
 
@@ -41,28 +44,71 @@ PaintValue paintValue(const uint8_t* stored, float opacity) {
     return straightPaint(v, opacity);
 }
 
-// Every node's premultiplied paint averaged over its cell's volume (an empty
-// part counts as no paint), by node number.
-std::vector<std::array<float, 4>> volumeAverages(const Octree& paint) {
-    std::vector<std::array<float, 4>> averages(paint.nodeCount());
-    const auto average = [&](auto&& self, Octree::NodeIndex n) -> void {
-        std::array<float, 4> sum{};
-        for (int c = 0; c < 8; ++c) {
-            if (!(paint.childMask(n) >> c & 1u)) continue;
-            std::array<float, 4> child{};
-            if (paint.leafMask(n) >> c & 1u) {
-                decodeValue(paintLayout(), paint.leafValue(n, c), child.data());
-            } else {
-                const Octree::NodeIndex m = paint.childNode(n, c);
-                self(self, m);
-                child = averages[m];
-            }
-            for (int k = 0; k < 4; ++k) sum[size_t(k)] += child[size_t(k)];
+// The premultiplied paint at each of `leaves` (in their order): the value of
+// the paint leaf at its cell or above it, 0 where the paint has none.
+std::vector<std::array<float, 4>> paintAtLeaves(const Octree& paint, const std::vector<LeafSample>& leaves) {
+    std::vector<std::array<float, 4>> out(leaves.size());
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+            const Octree::Location at = paint.locate(leaves[i].cell);
+            if (at.kind == Octree::Location::Kind::Leaf)
+                decodeValue(paintLayout(), paint.leafValue(at.node, at.child), out[i].data());
         }
-        for (int k = 0; k < 4; ++k) averages[n][size_t(k)] = sum[size_t(k)] / 8.0f;
+    });
+    return out;
+}
+
+// Which of `leaves` (the refined texture's) stand for the surface: all of them
+// when it was culled to the surface; otherwise the input's own leaves and
+// those under paint (a refined child without paint may lie off the surface).
+std::vector<uint8_t> surfaceLeaves(const std::vector<LeafSample>& leaves,
+                                   const std::vector<std::array<float, 4>>& leafPaint, const LeafPredicate& made,
+                                   bool culled) {
+    std::vector<uint8_t> out(leaves.size(), 1);
+    if (culled) return out;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i)
+            out[i] = leafPaint[i][3] > 0.0f || !made(leaves[i].cell, leaves[i].value.data()) ? 1 : 0;
+    });
+    return out;
+}
+
+// For every node of `texture` with a held value, keyed by its cell, the
+// paint over the surface below it: the average of `leafPaint` (the paint at
+// each leaf, in depth-first leaf order) over the leaves `counted` marks, each
+// by its volume.
+std::unordered_map<uint64_t, std::array<float, 4>>
+paintUnderHeldValues(const Octree& texture, const std::vector<std::array<float, 4>>& leafPaint,
+                     const std::vector<uint8_t>& counted) {
+    struct Sum {
+        std::array<double, 4> paint{};
+        double volume = 0.0;
     };
-    average(average, Octree::kRoot);
-    return averages;
+    std::unordered_map<uint64_t, std::array<float, 4>> out;
+    size_t next = 0;  // the next leaf, in depth-first order
+    const auto visit = [&](auto&& self, Octree::NodeIndex n, const CellCoord& cell) -> Sum {
+        Sum sum;
+        for (int c = 0; c < 8; ++c) {
+            if (!(texture.childMask(n) >> c & 1u)) continue;
+            Sum child;
+            if (texture.leafMask(n) >> c & 1u) {
+                child.volume = counted[next] ? std::ldexp(1.0, -3 * (cell.depth + 1)) : 0.0;
+                for (int k = 0; k < 4; ++k) child.paint[size_t(k)] = double(leafPaint[next][size_t(k)]) * child.volume;
+                ++next;
+            } else {
+                child = self(self, texture.childNode(n, c), cell.child(c));
+            }
+            for (int k = 0; k < 4; ++k) sum.paint[size_t(k)] += child.paint[size_t(k)];
+            sum.volume += child.volume;
+        }
+        if (texture.hasHeldValue(n) && sum.volume > 0.0) {
+            std::array<float, 4>& average = out[cellKey(cell)];
+            for (int k = 0; k < 4; ++k) average[size_t(k)] = float(sum.paint[size_t(k)] / sum.volume);
+        }
+        return sum;
+    };
+    visit(visit, Octree::kRoot, CellCoord{});
+    return out;
 }
 
 // Blends paint into values of one texture layout (the table in blend.h).
@@ -248,8 +294,20 @@ Result<Octree> blendPaint(const Octree& texture, const Octree& paint, const Blen
 
     // Step 2: the texture refined where the paint, its boundary included, is finer.
     OCTEX_ASSIGN_OR_RETURN(const Octree deep, withMaxDepth(texture, maxDepth, limits));
-    OCTEX_ASSIGN_OR_RETURN(const Octree refinedTexture,
-                           refineWhereFiner(deep, bounded, {}, limits, &rep.textureRefined));
+    OCTEX_ASSIGN_OR_RETURN(Octree refinedTexture, refineWhereFiner(deep, bounded, {}, limits, &rep.textureRefined));
+    // The leaves the merge makes (the input's own stay), culled to the surface when it is given.
+    const LeafPredicate made = [&](const CellCoord& cell, const uint8_t*) {
+        const Octree::Location at = texture.locate(cell);
+        return !(at.kind == Kind::Leaf && at.cell == cell);
+    };
+    CullOptions cull;
+    cull.limits = limits;
+    cull.candidates = made;
+    if (options.surface != nullptr && rep.textureRefined > 0) {
+        CullReport culled;
+        OCTEX_ASSIGN_OR_RETURN(refinedTexture, cullToSurface(refinedTexture, *options.surface, cull, &culled));
+        rep.culled += culled.leavesBefore - culled.leavesAfter;
+    }
     // Step 3: the paint refined where the texture is finer. Not its boundary:
     // that would read as transparent paint off the surface too, where the
     // look-up finds no cell.
@@ -261,47 +319,46 @@ Result<Octree> blendPaint(const Octree& texture, const Octree& paint, const Blen
     const auto markChanged = [&](const CellCoord& cell) {
         for (uint64_t key = cellKey(cell) >> 3; changed.insert(key).second && key > 1;) key >>= 3;
     };
+    std::vector<LeafSample> textureLeaves = collectLeaves(refinedTexture);
+    const std::vector<std::array<float, 4>> leafPaint = paintAtLeaves(refinedPaint, textureLeaves);
     std::vector<LeafSample> leaves;
+    leaves.reserve(textureLeaves.size());
     const size_t bytes = texture.bytesPerValue();
-    for (LeafSample& s : collectLeaves(refinedTexture)) {
-        const Octree::Location at = refinedPaint.locate(s.cell);
-        if (at.kind == Kind::Leaf) {
-            const PaintValue p = paintValue(refinedPaint.leafValue(at.node, at.child), opacity);
-            if (p.alpha > 0.0f) {
-                std::array<uint8_t, 16> out{};
-                const bool kept = blender.blend(s.value.data(), p, out.data());
-                markChanged(s.cell);
-                if (!kept) {
-                    ++rep.removed;
-                    continue;
-                }
-                ++rep.blended;
-                std::copy(out.begin(), out.begin() + long(bytes), s.value.begin());
+    for (size_t i = 0; i < textureLeaves.size(); ++i) {
+        LeafSample& s = textureLeaves[i];
+        const PaintValue p = straightPaint(leafPaint[i], opacity);
+        if (p.alpha > 0.0f) {
+            std::array<uint8_t, 16> out{};
+            const bool kept = blender.blend(s.value.data(), p, out.data());
+            markChanged(s.cell);
+            if (!kept) {
+                ++rep.removed;
+                continue;
             }
+            ++rep.blended;
+            std::copy(out.begin(), out.begin() + long(bytes), s.value.begin());
         }
         leaves.push_back(s);
     }
     for (const LeafSample& s : collectLeaves(refinedPaint)) {
         if (refinedTexture.locate(s.cell).kind != Kind::Empty) continue;
-        LeafSample made = s;
-        made.value = {};
-        if (!blender.create(paintValue(s.value.data(), opacity), made.value.data())) continue;
+        LeafSample fresh = s;
+        fresh.value = {};
+        if (!blender.create(paintValue(s.value.data(), opacity), fresh.value.data())) continue;
         ++rep.added;
         markChanged(s.cell);
-        leaves.push_back(made);
+        leaves.push_back(fresh);
     }
 
-    // Held values: each node's coarse value, blended with the paint's average over its cell.
+    // Held values: each node's colour at its level, blended with the paint over the surface below it.
     NodeValues carried = collectNodeValues(refinedTexture);
-    const std::vector<std::array<float, 4>> paintAverages = volumeAverages(refinedPaint);
+    const std::unordered_map<uint64_t, std::array<float, 4>> heldPaint =
+        paintUnderHeldValues(refinedTexture, leafPaint,
+                             surfaceLeaves(textureLeaves, leafPaint, made, options.surface != nullptr));
     for (auto& [key, held] : carried.held) {
-        const Octree::Location at = refinedPaint.locate(cellFromKey(key));
-        std::array<float, 4> average{};
-        if (at.kind == Kind::Node)
-            average = paintAverages[at.node];
-        else if (at.kind == Kind::Leaf)
-            decodeValue(paintLayout(), refinedPaint.leafValue(at.node, at.child), average.data());
-        const PaintValue p = straightPaint(average, opacity);
+        const auto found = heldPaint.find(key);
+        if (found == heldPaint.end()) continue;
+        const PaintValue p = straightPaint(found->second, opacity);
         if (!(p.alpha > 0.0f)) continue;
         StoredValue out{};
         if (blender.blend(held.data(), p, out.data())) {
@@ -313,6 +370,11 @@ Result<Octree> blendPaint(const Octree& texture, const Octree& paint, const Blen
     for (const uint64_t key : changed) carried.mip.erase(key);
     OCTEX_ASSIGN_OR_RETURN(Octree merged, rebuildOctree(texture.layout(), texture.root(), maxDepth, std::move(leaves),
                                                         carried, limits));
+    if (options.surface != nullptr && rep.added > 0) {
+        CullReport culled;
+        OCTEX_ASSIGN_OR_RETURN(merged, cullToSurface(merged, *options.surface, cull, &culled));
+        rep.culled += culled.leavesBefore - culled.leavesAfter;
+    }
     if (hadMip) rep.mipValuesRecomputed = computeMipValues(merged);
     rep.leavesAfter = merged.leafCount();
     if (report != nullptr) *report = rep;

@@ -30,44 +30,18 @@ bool facesCamera(const Camera& camera, const CameraBasis& basis, const Vec3d& n,
     return camera.orthographic() ? dot(n, basis.forward) < 0.0 : dot(n, sub(p, camera.position)) < 0.0;
 }
 
-// projectPoint() with the camera's basis and half extents computed once, not
-// at every sample (recomputing them was a tenth of oct-paint-merge's CPU time
-// on the issue 14 bench): the same arithmetic as camera.cpp's, so the same
-// image points to the bit.
-class Projector {
-public:
-    explicit Projector(const Camera& camera) : m_camera(camera), m_basis(cameraBasis(camera)) {
-        constexpr double kPi = 3.14159265358979323846;
-        const double halfHeight = camera.orthoHeight ? *camera.orthoHeight / 2 : std::tan(camera.yfovDeg * kPi / 360.0);
-        m_half = {halfHeight, halfHeight * camera.width / camera.height};
-    }
-
-    const CameraBasis& basis() const { return m_basis; }
-
-    std::optional<ImagePoint> project(const Vec3d& p) const {
-        const Vec3d v = sub(p, m_camera.position);
-        const double depth = dot(v, m_basis.forward);
-        double sx = dot(v, m_basis.right), sy = dot(v, m_basis.upward);
-        if (!m_camera.orthoHeight) {
-            if (!(depth > 0)) return std::nullopt;
-            sx /= depth;
-            sy /= depth;
-        }
-        return ImagePoint{(sx / m_half[1] + 1) * m_camera.width / 2, (1 - sy / m_half[0]) * m_camera.height / 2, depth};
-    }
-
-private:
-    const Camera& m_camera;
-    CameraBasis m_basis;
-    std::array<double, 2> m_half{};
-};
-
 // The paint at surface points: the image through the camera where the camera sees them.
 class ProjectionSource : public ColorSource {
 public:
     ProjectionSource(const RenderScene& scene, const Camera& camera, const TextureMap& image,
                      const std::vector<PixelHit>& hits, const std::vector<PaintTriangle>& triangles)
-        : m_scene(scene), m_camera(camera), m_projector(camera), m_image(image), m_hits(hits), m_triangles(triangles) {}
+        : m_scene(scene),
+          m_camera(camera),
+          m_frame(camera),
+          m_image(image),
+          m_hits(hits),
+          m_triangles(triangles),
+          m_slack(1e-6 * length(scene.bounds().extent())) {}
 
     void sample(const SurfaceSample* samples, size_t count, float* out) const override {
         uint64_t seen = 0, exact = 0;
@@ -80,12 +54,12 @@ public:
             for (int a = 0; a < 3; ++a)
                 p[size_t(a)] =
                     b[0] * t.posed[0][size_t(a)] + b[1] * t.posed[1][size_t(a)] + b[2] * t.posed[2][size_t(a)];
-            if (!facesCamera(m_camera, m_projector.basis(), t.normal, p)) continue;
-            const std::optional<ImagePoint> at = m_projector.project(p);
+            if (!facesCamera(m_camera, m_frame.basis(), t.normal, p)) continue;
+            const std::optional<ImagePoint> at = m_frame.project(p);
             if (!at || !(at->x >= 0.0 && at->x < m_camera.width && at->y >= 0.0 && at->y < m_camera.height)) continue;
-            if (!hitsNearby(*at, t)) {
+            if (!seenNearby(*at, t)) {
                 ++exact;
-                if (!m_scene.sees(m_camera, *at, p, t.mesh, t.triangle)) continue;
+                if (!m_scene.sees(m_frame, *at, p, t.mesh, t.triangle)) continue;
             }
             ++seen;
             m_image.sampleBilinear(at->x / m_camera.width, at->y / m_camera.height, WrapMode::ClampToEdge,
@@ -104,24 +78,34 @@ public:
     uint64_t exact() const { return m_exact.load(); }
 
 private:
-    // Whether a pixel centre next to image point `at` sees triangle `t` first.
-    bool hitsNearby(const ImagePoint& at, const PaintTriangle& t) const {
+    // Whether the pixel centres around image point `at` show that the camera
+    // sees it: one of the four hits its triangle first, or none hits anything
+    // clearly nearer than it (by more than kNearerPixels pixel widths, so a
+    // neighbouring triangle of the same surface seen at a slant is not taken
+    // for an occluder). Otherwise a ray of its own decides.
+    bool seenNearby(const ImagePoint& at, const PaintTriangle& t) const {
         const int i0 = int(std::floor(at.x - 0.5)), j0 = int(std::floor(at.y - 0.5));
+        const double nearer = at.depth - kNearerPixels * m_frame.pixelWidth(at.depth) - m_slack;
+        bool occluded = false;
         for (int j = j0; j <= j0 + 1; ++j)
             for (int i = i0; i <= i0 + 1; ++i) {
                 if (i < 0 || j < 0 || i >= m_camera.width || j >= m_camera.height) continue;
                 const PixelHit& h = m_hits[size_t(j) * size_t(m_camera.width) + size_t(i)];
                 if (h.mesh == t.mesh && h.triangle == t.triangle) return true;
+                occluded = occluded || (h.mesh != PixelHit::kNone && double(h.depth) < nearer);
             }
-        return false;
+        return !occluded;
     }
+
+    static constexpr double kNearerPixels = 8.0;
 
     const RenderScene& m_scene;
     const Camera& m_camera;
-    const Projector m_projector;
+    const CameraFrame m_frame;
     const TextureMap& m_image;
     const std::vector<PixelHit>& m_hits;
     const std::vector<PaintTriangle>& m_triangles;
+    const double m_slack;  ///< float rounding of the hits' depths, in scene units
     mutable std::atomic<uint64_t> m_samples{0}, m_seen{0}, m_exact{0};
 };
 
@@ -161,12 +145,13 @@ Result<Octree> projectPaint(const RenderScene& scene, const Camera& camera, cons
     for (const PixelHit& h : hits) rep.pixelsOnModel += h.mesh != PixelHit::kNone ? 1 : 0;
     const PaintedPixels painted(image);
     rep.pixelsPainted = painted.count(0, 0, image.width, image.height);
+    if (rep.pixelsOnModel == 0 || (rep.pixelsPainted == 0 && !options.keepUnpainted)) {  // no surface gets paint
+        if (report != nullptr) *report = rep;
+        return Octree(paintLayout(), root, options.maxDepth);
+    }
 
     // The triangles to rasterize, their depths and their image points as UVs.
-    const CameraBasis basis = cameraBasis(camera);
-    const double pixelSpread =
-        camera.orthographic() ? 0.0 : 2.0 * std::tan(camera.yfovDeg * (3.14159265358979323846 / 360.0)) / camera.height;
-    const double pixelFixed = camera.orthographic() ? *camera.orthoHeight / camera.height : 0.0;
+    const CameraFrame frame(camera);
     RasterInput input;
     input.layout = paintLayout();
     input.root = root;
@@ -182,23 +167,24 @@ Result<Octree> projectPaint(const RenderScene& scene, const Camera& camera, cons
             const RasterTriangle rest{toDouble(mesh.rest[v[0]]), toDouble(mesh.rest[v[1]]), toDouble(mesh.rest[v[2]])};
             if (!isFinite(rest[0]) || !isFinite(rest[1]) || !isFinite(rest[2])) continue;
             pt.normal = cross(sub(pt.posed[1], pt.posed[0]), sub(pt.posed[2], pt.posed[0]));
-            bool faces = false, behind = false;
+            bool faces = false;
+            int behind = 0;
             double nearest = HUGE_VAL, x0 = HUGE_VAL, y0 = HUGE_VAL, x1 = -HUGE_VAL, y1 = -HUGE_VAL;
             std::array<std::array<double, 2>, 3> uvs{};
             for (int c = 0; c < 3; ++c) {
-                faces = faces || facesCamera(camera, basis, pt.normal, pt.posed[size_t(c)]);
-                const std::optional<ImagePoint> at = projectPoint(camera, pt.posed[size_t(c)]);
+                faces = faces || facesCamera(camera, frame.basis(), pt.normal, pt.posed[size_t(c)]);
+                const std::optional<ImagePoint> at = frame.project(pt.posed[size_t(c)]);
                 if (!at) {
-                    behind = true;
+                    ++behind;
                     continue;
                 }
                 uvs[size_t(c)] = {at->x, at->y};
                 nearest = std::min(nearest, at->depth);
                 x0 = std::min(x0, at->x), y0 = std::min(y0, at->y), x1 = std::max(x1, at->x), y1 = std::max(y1, at->y);
             }
-            if (!faces) continue;
-            if (behind) {  // across the camera's plane: the whole image, the finest samples and depth
-                x0 = y0 = -HUGE_VAL, x1 = y1 = HUGE_VAL, nearest = 0.0;
+            if (!faces || behind == 3) continue;
+            if (behind > 0) {  // across the camera's plane: the whole image, the finest samples
+                x0 = y0 = -HUGE_VAL, x1 = y1 = HUGE_VAL;
                 uvs = {{{0.0, 0.0}, {double(camera.width), 0.0}, {0.0, double(camera.height)}}};
             }
             const int ix0 = int(std::clamp(std::floor(x0) - 1.0, 0.0, double(camera.width)));
@@ -210,8 +196,8 @@ Result<Octree> projectPaint(const RenderScene& scene, const Camera& camera, cons
 
             const double posedArea = length(pt.normal);
             const double restArea = length(cross(sub(rest[1], rest[0]), sub(rest[2], rest[0])));
-            const double pixel = (pixelFixed + pixelSpread * std::max(nearest, 0.0)) *
-                                 (posedArea > 0.0 ? std::sqrt(restArea / posedArea) : 1.0);
+            const double pixel =
+                frame.pixelWidth(std::max(nearest, 0.0)) * (posedArea > 0.0 ? std::sqrt(restArea / posedArea) : 1.0);
             const double depth = pixel > 0.0 ? std::round(std::log2(root.edge / pixel)) : double(options.maxDepth);
             input.triangleDepths.push_back(uint8_t(std::clamp(depth, 1.0, double(options.maxDepth))));
             input.triangles.push_back(rest);
@@ -232,7 +218,7 @@ Result<Octree> projectPaint(const RenderScene& scene, const Camera& camera, cons
     input.color = &source;
     RasterOptions raster;
     raster.samplesPerEdge = 1;
-    raster.uvSpacing = 0.5;  // pixels: the UVs are image points
+    raster.uvSpacing = 1.0;  // pixels: the UVs are image points
     raster.maxSamplesPerEdge = 32;
     raster.limits = options.limits;
     raster.progress = options.progress;

@@ -145,10 +145,7 @@ Result<std::vector<float>> RenderScene::render(const Camera& camera, const Surfa
     const int width = camera.width, height = camera.height, spp = options.samplesPerPixel;
     const int strata = int(std::ceil(std::sqrt(double(spp))));
     const int tilesX = (width + kTile - 1) / kTile, tilesY = (height + kTile - 1) / kTile;
-    // A pixel's width across the ray: per unit of distance (perspective) or fixed (orthographic).
-    const double pixelSpread =
-        camera.orthographic() ? 0.0 : 2.0 * std::tan(camera.yfovDeg * (3.14159265358979323846 / 360.0)) / height;
-    const double pixelFixed = camera.orthographic() ? *camera.orthoHeight / height : 0.0;
+    const CameraFrame frame(camera);
     std::vector<float> image(size_t(width) * size_t(height) * 4, 0.0f);
     struct TileResult {
         Status status;
@@ -174,7 +171,7 @@ Result<std::vector<float>> RenderScene::render(const Camera& camera, const Surfa
                     const uint64_t h = mix((uint64_t(y) * uint64_t(width) + uint64_t(x)) * 1024u + uint64_t(n));
                     const double sx = x + (double(n % strata) + unitFloat(h)) / strata;
                     const double sy = y + (double(n / strata) + unitFloat(mix(h))) / strata;
-                    const Ray ray = primaryRay(camera, sx, sy);
+                    const Ray ray = frame.ray(sx, sy);
                     const RTCRayHit rh = traceRay(s.scene, rtc, ray);
                     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
 
@@ -203,7 +200,7 @@ Result<std::vector<float>> RenderScene::render(const Camera& camera, const Surfa
                     const Vec3d rest0 = toDouble(mesh.rest[tri[0]]);
                     const double restLen =
                         length(cross(sub(toDouble(mesh.rest[tri[1]]), rest0), sub(toDouble(mesh.rest[tri[2]]), rest0)));
-                    const double pixelWidth = pixelFixed + pixelSpread * double(rh.ray.tfar);
+                    const double pixelWidth = frame.pixelWidth(double(rh.ray.tfar));
                     hit.footprint = footprintWidth(pixelWidth, strata, len > 0.0 ? facing / len : 1.0, restLen, len);
 
                     float rgb[3];

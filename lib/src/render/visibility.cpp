@@ -18,21 +18,25 @@ Result<std::vector<PixelHit>> RenderScene::firstHits(const Camera& camera) const
     OCTEX_RETURN_IF_ERROR(checkCamera(camera));
     std::vector<PixelHit> hits(size_t(camera.width) * size_t(camera.height));
     const RTCScene scene = m_impl->scene;
+    const CameraFrame frame(camera);
     tbb::parallel_for(0, camera.height, [&](int y) {
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
         for (int x = 0; x < camera.width; ++x) {
-            const RTCRayHit rh = traceRay(scene, context, primaryRay(camera, x + 0.5, y + 0.5));
+            const Ray ray = frame.ray(x + 0.5, y + 0.5);
+            const RTCRayHit rh = traceRay(scene, context, ray);
             if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
-            hits[size_t(y) * size_t(camera.width) + size_t(x)] = {rh.hit.geomID, rh.hit.primID};
+            const double depth = double(rh.ray.tfar) * dot(ray.direction, frame.basis().forward) +
+                                 dot(sub(ray.origin, camera.position), frame.basis().forward);
+            hits[size_t(y) * size_t(camera.width) + size_t(x)] = {rh.hit.geomID, rh.hit.primID, float(depth)};
         }
     });
     return hits;
 }
 
-bool RenderScene::sees(const Camera& camera, const ImagePoint& at, const std::array<double, 3>& p, uint32_t mesh,
+bool RenderScene::sees(const CameraFrame& frame, const ImagePoint& at, const std::array<double, 3>& p, uint32_t mesh,
                        uint32_t triangle) const {
-    const Ray ray = primaryRay(camera, at.x, at.y);
+    const Ray ray = frame.ray(at.x, at.y);
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     const RTCRayHit rh = traceRay(m_impl->scene, context, ray);
