@@ -121,6 +121,7 @@ private:
     const Camera& m_camera;
     CameraBasis m_basis;
     std::array<double, 2> m_half;  ///< the image's half-height and half-width on the unit plane (or ortho)
+    double m_pixelSpread;          ///< a perspective pixel's width per unit of distance
 };
 
 enum class View { Front, Back, Left, Right, Top, Bottom, Iso };

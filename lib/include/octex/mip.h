@@ -38,6 +38,8 @@
 
 #include "octex/cell.h"
 
+#include <unordered_set>
+
 #include "octex/octree.h"
 
 namespace octex {
@@ -53,6 +55,11 @@ size_t computeMipValues(Octree& tree);
 /// `bytesPerValue()` bytes per node, indexed by node number. (`uv2oct
 /// --adaptive` uses it for the values of merged leaves and held values.)
 std::vector<uint8_t> nodeAverages(const Octree& tree);
+
+/// Gives the nodes whose cellKey() is in `nodeKeys` the average of the leaves
+/// below them (nodeAverages()) as mip value: the mip values of subtrees whose
+/// leaves changed (culling, painting). Returns how many nodes it set.
+size_t recomputeMipValues(Octree& tree, const std::unordered_set<uint64_t>& nodeKeys);
 
 /// ORs the normal flags up the tree, bottom-up: every node gets the OR of its
 /// interior children's flags (as set by this pass) and, when it has at least

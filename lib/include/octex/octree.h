@@ -27,6 +27,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <optional>
 #include <vector>
 
@@ -113,6 +114,11 @@ public:
     /// Sets node n's held / mip value (`bytesPerValue()` bytes), allocating the
     /// slot array on first use. Changes no cell, so node numbers stay valid.
     void setHeldValue(NodeIndex n, const uint8_t* value);
+    /// Replaces the stored value of a leaf (`bytesPerValue()` bytes). Changes
+    /// no cell; calls on different leaves may run concurrently.
+    void setLeafValue(uint32_t leaf, const uint8_t* value) {
+        std::memcpy(&m_leafValues[size_t(leaf) * m_bytesPerValue], value, m_bytesPerValue);
+    }
     void setMipValue(NodeIndex n, const uint8_t* value);
     /// Replaces node n's six normal flags (bits outside kNormalAll are
     /// ignored). Changes no cell or value, so no point look-up.

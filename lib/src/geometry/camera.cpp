@@ -105,7 +105,10 @@ CameraBasis cameraBasis(const Camera& camera) {
 }
 
 CameraFrame::CameraFrame(const Camera& camera)
-    : m_camera(camera), m_basis(cameraBasis(camera)), m_half(halfExtent(camera)) {}
+    : m_camera(camera),
+      m_basis(cameraBasis(camera)),
+      m_half(halfExtent(camera)),
+      m_pixelSpread(2.0 * std::tan(camera.yfovDeg * (kPi / 360.0)) / camera.height) {}
 
 Ray CameraFrame::ray(double x, double y) const {
     const double sx = (2 * x / m_camera.width - 1) * m_half[1];
@@ -129,7 +132,7 @@ std::optional<ImagePoint> CameraFrame::project(const std::array<double, 3>& p) c
 
 double CameraFrame::pixelWidth(double distance) const {
     if (m_camera.orthoHeight) return *m_camera.orthoHeight / m_camera.height;
-    return 2.0 * std::tan(m_camera.yfovDeg * (kPi / 360.0)) / m_camera.height * distance;
+    return m_pixelSpread * distance;
 }
 
 Ray primaryRay(const Camera& camera, double x, double y) { return CameraFrame(camera).ray(x, y); }

@@ -92,24 +92,6 @@ std::vector<uint8_t> markNonCandidates(const Octree& tree, const LeafPredicate& 
     return open;
 }
 
-// Gives the nodes of `tree` whose cellKey() is in `stale` the average of the
-// leaves below them (nodeAverages()); returns how many there were.
-uint64_t recomputeMipValues(Octree& tree, const std::unordered_set<uint64_t>& stale) {
-    struct Finder {
-        const std::unordered_set<uint64_t>& stale;
-        std::vector<Octree::NodeIndex> found;
-        void node(Octree::NodeIndex n, const CellCoord& cell) {
-            if (stale.count(cellKey(cell))) found.push_back(n);
-        }
-        void leaf(Octree::NodeIndex, int, const CellCoord&, const uint8_t*) {}
-    };
-    Finder finder{stale, {}};
-    tree.visitDepthFirst(finder);
-    const std::vector<uint8_t> averages = nodeAverages(tree);
-    for (Octree::NodeIndex n : finder.found) tree.setMipValue(n, &averages[n * tree.bytesPerValue()]);
-    return finder.found.size();
-}
-
 }  // namespace
 
 Result<Octree> cullToSurface(const Octree& tree, const std::vector<RasterTriangle>& triangles,

@@ -170,4 +170,23 @@ Minifiability minifiableNodes(const Octree& tree, double bleedTolerance) {
     return result;
 }
 
+size_t recomputeMipValues(Octree& tree, const std::unordered_set<uint64_t>& nodeKeys) {
+    if (nodeKeys.empty()) return 0;
+    struct Finder {
+        const Octree& tree;
+        const std::unordered_set<uint64_t>& keys;
+        std::vector<Octree::NodeIndex> found;
+        void node(Octree::NodeIndex n, const CellCoord& cell) {
+            if (keys.count(cellKey(cell))) found.push_back(n);
+        }
+        void leaf(Octree::NodeIndex, int, const CellCoord&, const uint8_t*) {}
+    };
+    Finder finder{tree, nodeKeys, {}};
+    tree.visitDepthFirst(finder);
+    if (finder.found.empty()) return 0;
+    const std::vector<uint8_t> averages = nodeAverages(tree);
+    for (Octree::NodeIndex n : finder.found) tree.setMipValue(n, &averages[n * tree.bytesPerValue()]);
+    return finder.found.size();
+}
+
 }  // namespace octex

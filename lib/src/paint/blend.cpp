@@ -44,9 +44,31 @@ PaintValue paintValue(const uint8_t* stored, float opacity) {
     return straightPaint(v, opacity);
 }
 
+// A leaf of a tree: its index and cell.
+struct LeafRef {
+    uint32_t index = 0;
+    CellCoord cell;
+};
+
+// Every leaf of `tree` in depth-first order (collectLeaves()'s).
+std::vector<LeafRef> leafRefs(const Octree& tree) {
+    struct Collector {
+        const Octree& tree;
+        std::vector<LeafRef> out;
+        void node(Octree::NodeIndex, const CellCoord&) {}
+        void leaf(Octree::NodeIndex n, int c, const CellCoord& cell, const uint8_t*) {
+            out.push_back({tree.leafIndex(n, c), cell});
+        }
+    };
+    Collector collector{tree, {}};
+    collector.out.reserve(tree.leafCount());
+    tree.visitDepthFirst(collector);
+    return std::move(collector.out);
+}
+
 // The premultiplied paint at each of `leaves` (in their order): the value of
 // the paint leaf at its cell or above it, 0 where the paint has none.
-std::vector<std::array<float, 4>> paintAtLeaves(const Octree& paint, const std::vector<LeafSample>& leaves) {
+std::vector<std::array<float, 4>> paintAtLeaves(const Octree& paint, const std::vector<LeafRef>& leaves) {
     std::vector<std::array<float, 4>> out(leaves.size());
     tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t i = r.begin(); i != r.end(); ++i) {
@@ -58,33 +80,53 @@ std::vector<std::array<float, 4>> paintAtLeaves(const Octree& paint, const std::
     return out;
 }
 
+// The leaves the paint makes where `texture` has no cell, in the paint's leaf order.
+template <class Blender>
+std::vector<LeafSample> newLeaves(const Octree& texture, const Octree& paint, const Blender& blender, float opacity) {
+    const std::vector<LeafSample> candidates = collectLeaves(paint);
+    std::vector<uint8_t> makes(candidates.size(), 0);
+    std::vector<LeafSample> made(candidates.size());
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, candidates.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+            if (texture.locate(candidates[i].cell).kind != Octree::Location::Kind::Empty) continue;
+            made[i] = candidates[i];
+            made[i].value = {};
+            makes[i] = blender.create(paintValue(candidates[i].value.data(), opacity), made[i].value.data());
+        }
+    });
+    std::vector<LeafSample> out;
+    for (size_t i = 0; i < candidates.size(); ++i)
+        if (makes[i]) out.push_back(made[i]);
+    return out;
+}
+
 // Which of `leaves` (the refined texture's) stand for the surface: all of them
 // when it was culled to the surface; otherwise the input's own leaves and
 // those under paint (a refined child without paint may lie off the surface).
-std::vector<uint8_t> surfaceLeaves(const std::vector<LeafSample>& leaves,
+std::vector<uint8_t> surfaceLeaves(const Octree& tree, const std::vector<LeafRef>& leaves,
                                    const std::vector<std::array<float, 4>>& leafPaint, const LeafPredicate& made,
                                    bool culled) {
     std::vector<uint8_t> out(leaves.size(), 1);
     if (culled) return out;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t i = r.begin(); i != r.end(); ++i)
-            out[i] = leafPaint[i][3] > 0.0f || !made(leaves[i].cell, leaves[i].value.data()) ? 1 : 0;
+            out[i] = leafPaint[i][3] > 0.0f || !made(leaves[i].cell, tree.leafValue(leaves[i].index)) ? 1 : 0;
     });
     return out;
 }
 
-// For every node of `texture` with a held value, keyed by its cell, the
+// For every node of `texture` with a held value, by node number, the
 // paint over the surface below it: the average of `leafPaint` (the paint at
 // each leaf, in depth-first leaf order) over the leaves `counted` marks, each
 // by its volume.
-std::unordered_map<uint64_t, std::array<float, 4>>
+std::vector<std::pair<Octree::NodeIndex, std::array<float, 4>>>
 paintUnderHeldValues(const Octree& texture, const std::vector<std::array<float, 4>>& leafPaint,
                      const std::vector<uint8_t>& counted) {
     struct Sum {
         std::array<double, 4> paint{};
         double volume = 0.0;
     };
-    std::unordered_map<uint64_t, std::array<float, 4>> out;
+    std::vector<std::pair<Octree::NodeIndex, std::array<float, 4>>> out;
     size_t next = 0;  // the next leaf, in depth-first order
     const auto visit = [&](auto&& self, Octree::NodeIndex n, const CellCoord& cell) -> Sum {
         Sum sum;
@@ -102,13 +144,21 @@ paintUnderHeldValues(const Octree& texture, const std::vector<std::array<float, 
             sum.volume += child.volume;
         }
         if (texture.hasHeldValue(n) && sum.volume > 0.0) {
-            std::array<float, 4>& average = out[cellKey(cell)];
+            std::array<float, 4> average{};
             for (int k = 0; k < 4; ++k) average[size_t(k)] = float(sum.paint[size_t(k)] / sum.volume);
+            out.emplace_back(n, average);
         }
         return sum;
     };
     visit(visit, Octree::kRoot, CellCoord{});
     return out;
+}
+
+// The depth of the shallowest leaf (kMaxDepth + 1 when there is none).
+int shallowestLeaf(const OctreeStats& stats) {
+    for (int d = 0; d <= kMaxDepth; ++d)
+        if (stats.leavesPerDepth[size_t(d)] > 0) return d;
+    return kMaxDepth + 1;
 }
 
 // Blends paint into values of one texture layout (the table in blend.h).
@@ -283,18 +333,22 @@ Result<Octree> blendPaint(const Octree& texture, const Octree& paint, const Blen
     rep.leavesBefore = texture.leafCount();
     rep.paintLeaves = paint.leafCount();
 
-    // Step 1: the boundary layer, in a copy of the paint that only step 2 reads.
+    // Steps 1 and 2 (the boundary layer, in a copy of the paint only step 2
+    // reads; the texture refined where paint or boundary is finer), skipped
+    // where no paint leaf is deeper than the texture's shallowest leaf.
+    const OctreeStats textureStats = texture.stats(), paintStats = paint.stats();
     OCTEX_ASSIGN_OR_RETURN(const Octree deepPaint, withMaxDepth(paint, maxDepth, limits));
-    std::vector<LeafSample> boundedLeaves = collectLeaves(deepPaint);
-    const std::vector<LeafSample> boundary = boundaryLayer(deepPaint, boundedLeaves);
-    rep.boundaryCells = boundary.size();
-    boundedLeaves.insert(boundedLeaves.end(), boundary.begin(), boundary.end());
-    OCTEX_ASSIGN_OR_RETURN(const Octree bounded, rebuildOctree(paint.layout(), paint.root(), maxDepth,
-                                                               std::move(boundedLeaves), NodeValues{}, limits));
-
-    // Step 2: the texture refined where the paint, its boundary included, is finer.
-    OCTEX_ASSIGN_OR_RETURN(const Octree deep, withMaxDepth(texture, maxDepth, limits));
-    OCTEX_ASSIGN_OR_RETURN(Octree refinedTexture, refineWhereFiner(deep, bounded, {}, limits, &rep.textureRefined));
+    OCTEX_ASSIGN_OR_RETURN(Octree refinedTexture, withMaxDepth(texture, maxDepth, limits));
+    if (paintStats.deepestLeaf > shallowestLeaf(textureStats)) {
+        std::vector<LeafSample> boundedLeaves = collectLeaves(deepPaint);
+        const std::vector<LeafSample> boundary = boundaryLayer(deepPaint, boundedLeaves);
+        rep.boundaryCells = boundary.size();
+        boundedLeaves.insert(boundedLeaves.end(), boundary.begin(), boundary.end());
+        OCTEX_ASSIGN_OR_RETURN(const Octree bounded, rebuildOctree(paint.layout(), paint.root(), maxDepth,
+                                                                   std::move(boundedLeaves), NodeValues{}, limits));
+        OCTEX_ASSIGN_OR_RETURN(refinedTexture,
+                               refineWhereFiner(std::move(refinedTexture), bounded, {}, limits, &rep.textureRefined));
+    }
     // The leaves the merge makes (the input's own stay), culled to the surface when it is given.
     const LeafPredicate made = [&](const CellCoord& cell, const uint8_t*) {
         const Octree::Location at = texture.locate(cell);
@@ -311,71 +365,76 @@ Result<Octree> blendPaint(const Octree& texture, const Octree& paint, const Blen
     // Step 3: the paint refined where the texture is finer. Not its boundary:
     // that would read as transparent paint off the surface too, where the
     // look-up finds no cell.
-    OCTEX_ASSIGN_OR_RETURN(const Octree refinedPaint,
-                           refineWhereFiner(deepPaint, refinedTexture, {}, limits, &rep.paintRefined));
+    Octree refinedPaint = deepPaint;
+    const int textureDeepest = std::max(textureStats.deepestLeaf, rep.textureRefined > 0 ? paintStats.deepestLeaf : -1);
+    if (textureDeepest > shallowestLeaf(paintStats)) {
+        OCTEX_ASSIGN_OR_RETURN(refinedPaint, refineWhereFiner(std::move(refinedPaint), refinedTexture, {}, limits,
+                                                              &rep.paintRefined));
+    }
 
-    // Step 4: the merge, each leaf blended once.
+    // Step 4: the merge, each leaf blended once: in place, unless leaves go or come.
+    Octree merged = std::move(refinedTexture);
+    const std::vector<LeafRef> refs = leafRefs(merged);
+    const std::vector<std::array<float, 4>> leafPaint = paintAtLeaves(refinedPaint, refs);
+    enum : uint8_t { kKept, kBlended, kRemoved };
+    std::vector<uint8_t> fate(refs.size(), kKept);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, refs.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+            const PaintValue p = straightPaint(leafPaint[i], opacity);
+            if (!(p.alpha > 0.0f)) continue;
+            StoredValue out{};
+            const bool kept = blender.blend(merged.leafValue(refs[i].index), p, out.data());
+            if (kept) merged.setLeafValue(refs[i].index, out.data());
+            fate[i] = kept ? kBlended : kRemoved;
+        }
+    });
     std::unordered_set<uint64_t> changed;  // nodes above a changed leaf
     const auto markChanged = [&](const CellCoord& cell) {
         for (uint64_t key = cellKey(cell) >> 3; changed.insert(key).second && key > 1;) key >>= 3;
     };
-    std::vector<LeafSample> textureLeaves = collectLeaves(refinedTexture);
-    const std::vector<std::array<float, 4>> leafPaint = paintAtLeaves(refinedPaint, textureLeaves);
-    std::vector<LeafSample> leaves;
-    leaves.reserve(textureLeaves.size());
-    const size_t bytes = texture.bytesPerValue();
-    for (size_t i = 0; i < textureLeaves.size(); ++i) {
-        LeafSample& s = textureLeaves[i];
-        const PaintValue p = straightPaint(leafPaint[i], opacity);
-        if (p.alpha > 0.0f) {
-            std::array<uint8_t, 16> out{};
-            const bool kept = blender.blend(s.value.data(), p, out.data());
-            markChanged(s.cell);
-            if (!kept) {
-                ++rep.removed;
-                continue;
-            }
-            ++rep.blended;
-            std::copy(out.begin(), out.begin() + long(bytes), s.value.begin());
-        }
-        leaves.push_back(s);
+    for (size_t i = 0; i < refs.size(); ++i) {
+        if (fate[i] == kKept) continue;
+        ++(fate[i] == kBlended ? rep.blended : rep.removed);
+        markChanged(refs[i].cell);
     }
-    for (const LeafSample& s : collectLeaves(refinedPaint)) {
-        if (refinedTexture.locate(s.cell).kind != Kind::Empty) continue;
-        LeafSample fresh = s;
-        fresh.value = {};
-        if (!blender.create(paintValue(s.value.data(), opacity), fresh.value.data())) continue;
-        ++rep.added;
-        markChanged(s.cell);
-        leaves.push_back(fresh);
-    }
-
     // Held values: each node's colour at its level, blended with the paint over the surface below it.
-    NodeValues carried = collectNodeValues(refinedTexture);
-    const std::unordered_map<uint64_t, std::array<float, 4>> heldPaint =
-        paintUnderHeldValues(refinedTexture, leafPaint,
-                             surfaceLeaves(textureLeaves, leafPaint, made, options.surface != nullptr));
-    for (auto& [key, held] : carried.held) {
-        const auto found = heldPaint.find(key);
-        if (found == heldPaint.end()) continue;
-        const PaintValue p = straightPaint(found->second, opacity);
+    const std::vector<uint8_t> counted = surfaceLeaves(merged, refs, leafPaint, made, options.surface != nullptr);
+    for (const auto& [node, average] : paintUnderHeldValues(merged, leafPaint, counted)) {
+        const PaintValue p = straightPaint(average, opacity);
         if (!(p.alpha > 0.0f)) continue;
         StoredValue out{};
-        if (blender.blend(held.data(), p, out.data())) {
-            held = out;
+        if (blender.blend(merged.heldValue(node), p, out.data())) {
+            merged.setHeldValue(node, out.data());
             ++rep.heldBlended;
         }
     }
+    // New leaves: paint where the texture has no cell.
+    const std::vector<LeafSample> fresh = newLeaves(merged, refinedPaint, blender, opacity);
+    rep.added = fresh.size();
+    for (const LeafSample& s : fresh) markChanged(s.cell);
+
     const bool hadMip = texture.stats().mipValues > 0;
-    for (const uint64_t key : changed) carried.mip.erase(key);
-    OCTEX_ASSIGN_OR_RETURN(Octree merged, rebuildOctree(texture.layout(), texture.root(), maxDepth, std::move(leaves),
-                                                        carried, limits));
-    if (options.surface != nullptr && rep.added > 0) {
-        CullReport culled;
-        OCTEX_ASSIGN_OR_RETURN(merged, cullToSurface(merged, *options.surface, cull, &culled));
-        rep.culled += culled.leavesBefore - culled.leavesAfter;
+    if (rep.removed > 0 || rep.added > 0) {
+        std::vector<LeafSample> leaves = collectLeaves(merged);  // the order of refs
+        size_t kept = 0;
+        for (size_t i = 0; i < leaves.size(); ++i)
+            if (fate[i] != kRemoved) leaves[kept++] = leaves[i];
+        leaves.resize(kept);
+        leaves.insert(leaves.end(), fresh.begin(), fresh.end());
+        NodeValues carried = collectNodeValues(merged);
+        for (const uint64_t key : changed) carried.mip.erase(key);
+        OCTEX_ASSIGN_OR_RETURN(merged, rebuildOctree(texture.layout(), texture.root(), maxDepth, std::move(leaves),
+                                                     carried, limits));
+        if (options.surface != nullptr && rep.added > 0) {
+            CullReport culled;
+            OCTEX_ASSIGN_OR_RETURN(merged, cullToSurface(merged, *options.surface, cull, &culled));
+            rep.culled += culled.leavesBefore - culled.leavesAfter;
+        }
     }
-    if (hadMip) rep.mipValuesRecomputed = computeMipValues(merged);
+    if (hadMip) {
+        rep.mipValuesRecomputed = recomputeMipValues(merged, changed);
+        rep.mipValuesRecomputed += computeMipValues(merged);  // nodes refinement made
+    }
     rep.leavesAfter = merged.leafCount();
     if (report != nullptr) *report = rep;
     return merged;

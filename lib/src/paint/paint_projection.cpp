@@ -57,7 +57,9 @@ public:
             if (!facesCamera(m_camera, m_frame.basis(), t.normal, p)) continue;
             const std::optional<ImagePoint> at = m_frame.project(p);
             if (!at || !(at->x >= 0.0 && at->x < m_camera.width && at->y >= 0.0 && at->y < m_camera.height)) continue;
-            if (!seenNearby(*at, t)) {
+            const Nearby around = nearby(*at, t);
+            if (around == Nearby::Hidden) continue;
+            if (around == Nearby::Unsure) {
                 ++exact;
                 if (!m_scene.sees(m_frame, *at, p, t.mesh, t.triangle)) continue;
             }
@@ -78,23 +80,26 @@ public:
     uint64_t exact() const { return m_exact.load(); }
 
 private:
-    // Whether the pixel centres around image point `at` show that the camera
-    // sees it: one of the four hits its triangle first, or none hits anything
-    // clearly nearer than it (by more than kNearerPixels pixel widths, so a
+    // What the pixel centres around image point `at` show: that the camera
+    // sees it (one of the four hits its triangle first, or none hits anything
+    // clearly nearer than it: by more than kNearerPixels pixel widths, so a
     // neighbouring triangle of the same surface seen at a slant is not taken
-    // for an occluder). Otherwise a ray of its own decides.
-    bool seenNearby(const ImagePoint& at, const PaintTriangle& t) const {
+    // for an occluder), that it is hidden (all of them hit something clearly
+    // nearer), or neither (then a ray of its own decides).
+    enum class Nearby { Seen, Hidden, Unsure };
+    Nearby nearby(const ImagePoint& at, const PaintTriangle& t) const {
         const int i0 = int(std::floor(at.x - 0.5)), j0 = int(std::floor(at.y - 0.5));
         const double nearer = at.depth - kNearerPixels * m_frame.pixelWidth(at.depth) - m_slack;
-        bool occluded = false;
+        int pixels = 0, occluded = 0;
         for (int j = j0; j <= j0 + 1; ++j)
             for (int i = i0; i <= i0 + 1; ++i) {
                 if (i < 0 || j < 0 || i >= m_camera.width || j >= m_camera.height) continue;
                 const PixelHit& h = m_hits[size_t(j) * size_t(m_camera.width) + size_t(i)];
-                if (h.mesh == t.mesh && h.triangle == t.triangle) return true;
-                occluded = occluded || (h.mesh != PixelHit::kNone && double(h.depth) < nearer);
+                if (h.mesh == t.mesh && h.triangle == t.triangle) return Nearby::Seen;
+                ++pixels;
+                occluded += h.mesh != PixelHit::kNone && double(h.depth) < nearer ? 1 : 0;
             }
-        return !occluded;
+        return occluded == 0 ? Nearby::Seen : occluded == pixels ? Nearby::Hidden : Nearby::Unsure;
     }
 
     static constexpr double kNearerPixels = 8.0;
