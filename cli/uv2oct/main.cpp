@@ -177,6 +177,14 @@ int main(int argc, char** argv) {
         ->check(octex::cli::finiteNumber(0.0))
         ->excludes(depthOption)
         ->capture_default_str();
+    int normalExtraDepth = octex::kNormalExtraDepth;
+    app.add_option("--normal-extra-depth", normalExtraDepth,
+                   "the automatic depth bakes a normal map's triangles this many levels deeper than their texels "
+                   "match (cells finer than the texels: lighting shows their detail), within --max-depth and "
+                   "--max-ratio-2d; in a set every role of those triangles (DESIGN.md section 7.2)")
+        ->check(CLI::Range(0, 4))
+        ->excludes(depthOption)
+        ->capture_default_str();
     std::string partsName = "material";
     app.add_option("--parts", partsName,
                    "group the triangles into parts moved apart in texture space, by material, glTF mesh or node "
@@ -209,6 +217,7 @@ int main(int argc, char** argv) {
         plan.maxDepth = maxDepth;
         plan.maxRatio2d = maxRatio2d;
         plan.localDepths = !oneDepth;
+        plan.normalExtraDepth = normalExtraDepth;
         OCTEX_ASSIGN_OR_RETURN(auto job, octex::prepareUvBake(scene, roles, depth, plan));
         const octex::DepthBudget& budget = job->budget;
         if (budget.capped())
@@ -362,7 +371,9 @@ int main(int argc, char** argv) {
                   {"capped", budget.capped()},
                   {"map_bytes", budget.mapBytes},
                   {"estimated_bytes", budget.estimatedBytes},
-                  {"wanted_bytes", budget.wantedBytes}}},
+                  {"wanted_bytes", budget.wantedBytes},
+                  {"normal_extra_depth", normalExtraDepth},
+                  {"extra_depth", budget.extraDepth}}},
                 {"median_texel", job->texelSize},
                 {"triangles", raster.triangles},
                 {"skipped",

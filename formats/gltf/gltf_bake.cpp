@@ -93,16 +93,17 @@ Result<Aabb> laidOutBounds(const GltfScene& scene, const TextureParts& parts) {
     return box;
 }
 
-// The automatic depths for a model of that bounds: the base depth matching
-// the median texel, and with local depths the deepest one a triangle's own
-// texels match, both capped by the plan's maxDepth; then, over the size
-// budget, the deepest depth lowered first (down to the base), then both.
-DepthBudget automaticDepth(const std::vector<BakeInput>& inputs, double texelSize, const Aabb& bounds,
-                           const UvBakePlan& plan, double mapBytes) {
+// The automatic depths for a model of that bounds, the inputs' texel depth
+// offsets as they are: the base depth matching the median texel, and with
+// local depths the deepest one a triangle's own texels match, both capped by
+// the plan's maxDepth; then, over the size budget, the deepest depth lowered
+// first (down to the base), then both.
+DepthBudget budgetedDepth(const std::vector<BakeInput>& inputs, const Aabb& bounds, const UvBakePlan& plan,
+                          double mapBytes) {
     DepthBudget b;
     b.mapBytes = mapBytes;
     const int cap = std::max(plan.maxDepth, 1);
-    b.baseDepth = std::min(depthMatchingTexels(texelSize, largestExtent(bounds)), cap);
+    b.baseDepth = std::min(depthMatchingTexels(medianTexelSize(inputs), largestExtent(bounds)), cap);
     const auto trial = [&](int base, int deepest) {
         std::vector<BakeInput> t = inputs;
         for (BakeInput& in : t) {
@@ -124,6 +125,43 @@ DepthBudget automaticDepth(const std::vector<BakeInput>& inputs, double texelSiz
             b.estimatedBytes = bytesAt(b.baseDepth, b.chosenDepth);
         }
     return b;
+}
+
+// The inputs with their texel depth offsets at most `extra`.
+std::vector<BakeInput> withExtraDepth(std::vector<BakeInput> inputs, int extra) {
+    for (BakeInput& in : inputs) in.texelDepthOffset = std::min(in.texelDepthOffset, extra);
+    return inputs;
+}
+
+// The automatic depths (DESIGN.md §7.2): budgetedDepth with the normal maps'
+// extra levels (the inputs' texelDepthOffset) as asked; when the budget
+// lowers that, also with one extra level fewer each time down to none, and
+// of these the one whose coarsest leaves are deepest (the base depth), then
+// the largest estimate, then the most extra levels. So the budget spends
+// itself first on the surface the coarsest cells cover, and a model whose
+// local depths already fit keeps them rather than trading them for one
+// depth everywhere.
+DepthBudget automaticDepth(const std::vector<BakeInput>& inputs, const Aabb& bounds, const UvBakePlan& plan,
+                           double mapBytes) {
+    int asked = 0;
+    for (const BakeInput& in : inputs) asked = std::max(asked, in.texelDepthOffset);
+    DepthBudget best;
+    for (int extra = asked; extra >= 0; --extra) {
+        DepthBudget b = budgetedDepth(withExtraDepth(inputs, extra), bounds, plan, mapBytes);
+        b.extraDepth = extra;
+        const bool lowered = b.capped();
+        if (extra == asked) {
+            best = b;
+        } else {
+            b.wantedDepth = best.wantedDepth;  // what the rule asks for is the full extra levels'
+            b.wantedBytes = best.wantedBytes;
+            if (b.baseDepth > best.baseDepth ||
+                (b.baseDepth == best.baseDepth && b.estimatedBytes > best.estimatedBytes))
+                best = b;
+        }
+        if (!lowered) break;  // fewer extra levels would only be coarser
+    }
+    return best;
 }
 
 // kPartGapCells cells of `depth` with the root cube around `bounds`.
@@ -287,6 +325,7 @@ Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, const std::ve
     for (GltfMapRole role : roles) {
         job->mapNames.emplace_back();
         OCTEX_ASSIGN_OR_RETURN(BakeInput in, roleInput(scene, role, surfaceOf, decoder, job->mapNames.back()));
+        if (in.normals) in.texelDepthOffset = std::max(plan.normalExtraDepth, 0);
         job->inputs.push_back(std::move(in));
     }
     std::vector<BakeInput>& inputs = job->inputs;
@@ -299,7 +338,7 @@ Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, const std::ve
     const double mapBytes = decoder.mapBytes();
     // The parts' gap is in cells of the base depth: the coarsest leaves a part has.
     const auto chosenDepth = [&](const Aabb& bounds) {
-        return depth > 0 ? depth : automaticDepth(inputs, job->texelSize, bounds, plan, mapBytes).baseDepth;
+        return depth > 0 ? depth : automaticDepth(inputs, bounds, plan, mapBytes).baseDepth;
     };
     int chosen = chosenDepth(scene.bounds);
     if (parts != PartGrouping::None) {
@@ -317,8 +356,9 @@ Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, const std::ve
     job->matchedDepth = depthMatchingTexels(job->texelSize, largestExtent(scene.bounds));
     int baseDepth = depth, localDepthLimit = 0;
     if (depth == 0) {
-        job->budget = automaticDepth(inputs, job->texelSize, scene.bounds, plan, mapBytes);
+        job->budget = automaticDepth(inputs, scene.bounds, plan, mapBytes);
         baseDepth = job->budget.baseDepth;
+        for (BakeInput& in : inputs) in.texelDepthOffset = std::min(in.texelDepthOffset, job->budget.extraDepth);
         if (job->budget.chosenDepth > baseDepth) localDepthLimit = job->budget.chosenDepth;
     }
     for (BakeInput& in : inputs) {

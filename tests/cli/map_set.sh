@@ -63,7 +63,10 @@ grep -q '{role}' "$tmp/err" || fail "the refusal does not name {role}: $(cat "$t
 # its cells, unless the size budget (both textures against both maps) caps it.
 "$bin/uv2oct" "$tmp/plane.gltf" --map baseColor,normal --max-ratio-2d 0 --parts none -o "$tmp/fine.{role}.oct" -q
 "$bin/oct-info" "$tmp/fine.baseColor.oct" >"$tmp/info.fine"
-[ "$(leaves "$tmp/info.fine")" = "$(leaves "$tmp/piped")" ] || fail "an uncapped set does not take the finest map's cells"
+# (uncapped alone too: the normal map's extra levels, DESIGN.md §7.2, fit no budget of 2)
+"$bin/uv2oct" "$tmp/plane.gltf" --map normal --max-ratio-2d 0 --parts none -o - -q | "$bin/oct-info" - \
+    >"$tmp/piped.fine" || fail "--map normal --max-ratio-2d 0 -o - does not pipe"
+[ "$(leaves "$tmp/info.fine")" = "$(leaves "$tmp/piped.fine")" ] || fail "an uncapped set does not take the finest map's cells"
 [ "$(leaves "$tmp/info.normal")" -le "$(leaves "$tmp/piped")" ] || fail "the capped set is finer than its finest map"
 
 # The set against its maps; a set with no file.

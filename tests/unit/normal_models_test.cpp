@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "octex/gltf_bake.h"
 #include "octex/gltf_read.h"
 #include "octex/image_io.h"
 #include "octex/normal_map.h"
@@ -192,6 +193,36 @@ TEST(NormalModels, MapTangentsAndNormalsGiveTheAnalyticNormals) {
         EXPECT_GT(compared, 2500) << kind;
         EXPECT_GT(inBumps, 200) << kind;
     }
+}
+
+// The depth rule for normal maps through prepareUvBake (UvBakePlan::normalExtraDepth,
+// DESIGN.md §7.2): kNormalExtraDepth levels deeper than the texel rule without a
+// budget; a budget that only the texel rule fits takes the extra levels back.
+TEST(NormalModels, NormalMapsAreBakedDeeperWithinTheBudget) {
+    SKIP_WITHOUT_PYTHON();
+    ScratchDir dir;
+    const auto budgetOf = [&](int extra, double ratio) {
+        Result<GltfScene> scene = generateAndLoad(dir, "plane");
+        EXPECT_TRUE(scene.isOk()) << scene.status().message();
+        UvBakePlan plan;
+        plan.normalExtraDepth = extra;
+        plan.maxRatio2d = ratio;
+        Result<std::unique_ptr<UvBakeJob>> job = prepareUvBake(scene.value(), GltfMapRole::Normal, 0, plan);
+        EXPECT_TRUE(job.isOk()) << job.status().message();
+        EXPECT_EQ(deepestDepth((*job)->inputs), (*job)->budget.chosenDepth);
+        return (*job)->budget;
+    };
+    const DepthBudget texels = budgetOf(0, 0.0), normal = budgetOf(kNormalExtraDepth, 0.0);
+    EXPECT_FALSE(normal.capped());
+    EXPECT_EQ(normal.extraDepth, kNormalExtraDepth);
+    EXPECT_EQ(normal.baseDepth, texels.baseDepth + kNormalExtraDepth);
+    EXPECT_EQ(normal.chosenDepth, texels.chosenDepth + kNormalExtraDepth);
+    // A budget just above the texel rule's estimate: its depths, not shallower.
+    const DepthBudget fitted = budgetOf(kNormalExtraDepth, 1.01 * texels.estimatedBytes / texels.mapBytes);
+    EXPECT_TRUE(fitted.capped());
+    EXPECT_EQ(fitted.baseDepth, texels.baseDepth);
+    EXPECT_EQ(fitted.chosenDepth, texels.chosenDepth);
+    EXPECT_LE(fitted.estimatedBytes, 1.01 * texels.estimatedBytes);
 }
 
 }  // namespace

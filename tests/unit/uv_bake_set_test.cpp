@@ -178,4 +178,63 @@ TEST(UvBakeNormals, NormalScaleTiltsAndMaterialsWithoutAMapGiveTheSurfaceNormal)
     EXPECT_NEAR(flat[2], 1.0, 1e-4);
 }
 
+// The depth rule for normal maps (BakeInput::texelDepthOffset, kNormalExtraDepth,
+// DESIGN.md §7.2): their triangles are matched kNormalExtraDepth levels deeper
+// than their texels, and so the Smooth look-up keeps texel-scale detail that
+// it blurs away at the depth the texels match.
+TEST(UvBakeNormals, NormalMapsAreBakedDeeperThanTheirTexelsMatch) {
+    ASSERT_GE(kNormalExtraDepth, 1);
+    const Quad q;
+    // Bumps of 4 and 6 texels' period on a 64² map: detail near the texels' scale.
+    constexpr int kSize = 64;
+    const TextureMap map = mapOf(kSize, [](double u, double v) {
+        const V3 n{0.5 * std::sin(2 * kPi * kSize / 4 * u), 0.5 * std::cos(2 * kPi * kSize / 6 * v), 1.0};
+        const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        return std::array<float, 4>{float(0.5 * (n[0] / l + 1)), float(0.5 * (n[1] / l + 1)),
+                                    float(0.5 * (n[2] / l + 1)), 1};
+    });
+    const ChannelLayout layout{3, SampleType::U16, ColorSpace::Data, Role::Other, false};
+    // The depth each rule picks for the quad (extent 1), with local depths up to kMaxDepth.
+    const auto bakeAtRule = [&](int offset) {
+        BakeInput in = inputOf(q, map, layout, 1);
+        in.normals = true;
+        in.texelDepthOffset = offset;
+        const int depth = depthMatchingTexels(medianTexelSize(in), 1.0);
+        BakeInput at = inputOf(q, map, layout, depth, kMaxDepth);
+        at.normals = true;
+        at.texelDepthOffset = offset;
+        return at;
+    };
+    const BakeInput texels = bakeAtRule(0), normal = bakeAtRule(kNormalExtraDepth);
+    EXPECT_NEAR(medianTexelSize(normal), std::ldexp(medianTexelSize(texels), -kNormalExtraDepth), 1e-12);
+    EXPECT_EQ(deepestDepth(normal), deepestDepth(texels) + kNormalExtraDepth);
+    for (uint8_t d : triangleDepths(normal)) EXPECT_EQ(int(d), normal.depth);
+
+    // The mean angle between the Smooth look-up and the map read bilinearly, as a --uv render reads it.
+    const auto meanError = [&](const BakeInput& in) {
+        const Result<Octree> tree = bakeUvMaps(in);
+        EXPECT_TRUE(tree) << tree.status().message();
+        const OctreeAccess access(*tree);
+        Sampler sampler(access);
+        double sum = 0.0;
+        int count = 0;
+        for (int i = 0; i < 97; ++i)
+            for (int j = 0; j < 97; ++j) {
+                const double x = 0.1 + 0.8 * i / 96.0, y = 0.1 + 0.8 * j / 96.0;
+                float stored[3], texel[4];
+                EXPECT_TRUE(sampler.sample({x, y, 0.0}, Filter::Smooth, stored).ok());
+                const std::array<float, 3> n = unbiasNormal(stored);
+                map.sampleBilinear(x, y, WrapMode::Repeat, WrapMode::Repeat, texel);
+                const V3 want = tangentToTextureNormal(texel, 1.0, {0, 0, 1}, {1, 0, 0, -1});
+                const double c = n[0] * want[0] + n[1] * want[1] + n[2] * want[2];
+                sum += std::acos(std::min(1.0, c)) * 180.0 / kPi;
+                ++count;
+            }
+        return sum / count;
+    };
+    const double atTexels = meanError(texels), atRule = meanError(normal);
+    EXPECT_GT(atTexels, 5.0);  // the old rule: cells of the texels' size blur the bumps
+    EXPECT_LT(atRule, 3.0) << "at the texels' depth " << atTexels;
+}
+
 }  // namespace

@@ -37,6 +37,14 @@ struct UvBakePlan {
     /// sample, each distinct map once): the deepest local depth is lowered
     /// first, down to the base depth, then both. 0: no budget.
     double maxRatio2d = kDefaultMaxRatio2d;
+    /// The normal role's texels are matched this many levels deeper
+    /// (BakeInput::texelDepthOffset; `uv2oct --normal-extra-depth`), within
+    /// maxDepth and the budget. Where the budget lowers the depths, each
+    /// smaller number of extra levels down to 0 is budgeted too, and the one
+    /// whose base depth is deepest wins, then the largest estimate (DESIGN.md
+    /// §7.2; DepthBudget::extraDepth). In a set the roles share cells, so a
+    /// triangle with a normal map takes that depth in every texture.
+    int normalExtraDepth = kNormalExtraDepth;
 };
 
 /// What the budget did to the automatic depth.
@@ -47,6 +55,9 @@ struct DepthBudget {
     double estimatedBytes = 0.0;  ///< the estimate at the chosen depth
     double wantedBytes = 0.0;     ///< the estimate at the wanted depth
     double mapBytes = 0.0;        ///< the maps' raw size
+    /// The normal maps' extra levels taken (UvBakePlan::normalExtraDepth, or
+    /// fewer where the budget preferred that; 0 without a normal role).
+    int extraDepth = 0;
     bool capped() const { return chosenDepth < wantedDepth; }
 };
 
@@ -59,8 +70,9 @@ struct UvBakeJob {
     std::vector<std::unique_ptr<DecodedMap>> maps;  ///< the distinct images used, decoded (once per decoding)
     /// Per role, the maps it reads: file name, or "image N (embedded)".
     std::vector<std::vector<std::string>> mapNames;
-    double texelSize = 0.0;  ///< medianTexelSize() of the inputs
-    int matchedDepth = 0;    ///< depthMatchingTexels() of it
+    /// medianTexelSize() of the inputs, normal maps at the plan's full extra levels
+    double texelSize = 0.0;
+    int matchedDepth = 0;  ///< depthMatchingTexels() of it
     /// The first role's input (the only one of a one-role job).
     BakeInput& input() { return inputs[0]; }
     const BakeInput& input() const { return inputs[0]; }

@@ -84,11 +84,26 @@ struct BakeInput {
     /// The maps are tangent-space normal maps (the layout: 3 data channels):
     /// see Normal maps at the top of this file.
     bool normals = false;
+    /// The depth rule matches this input's texels this many levels deeper: a
+    /// texel of its maps counts as 2^-texelDepthOffset of its edge
+    /// (medianTexelSize, triangleDepths, so estimateLeaves). Normal maps:
+    /// kNormalExtraDepth (DESIGN.md §7.2), others 0.
+    int texelDepthOffset = 0;
 };
 
+/// How many levels deeper than its texels match a normal map is baked by
+/// default (BakeInput::texelDepthOffset, `uv2oct --normal-extra-depth`).
+/// Lighting shows a normal map's texel-scale detail directly, and the Smooth
+/// look-up over cell averages of edge h passes a frequency f about as
+/// sinc⁴(f·h) (the cell's box and the quadratic B-spline's sinc³): at the
+/// texels' Nyquist frequency 1/(2t) that keeps 16% at h = t, 66% at t/2 and
+/// 90% at t/4. Measured on the shared models: DESIGN.md §7.2.
+inline constexpr int kNormalExtraDepth = 2;
+
 /// The area-weighted median edge of a texel on the surface: per triangle with
-/// a map, sqrt(area in texture space / (area in UV · width · height)), weighted
-/// by the triangle's area. 0 when no triangle has a map with UV area.
+/// a map, sqrt(area in texture space / (area in UV · width · height)) ·
+/// 2^-texelDepthOffset, weighted by the triangle's area. 0 when no triangle
+/// has a map with UV area.
 double medianTexelSize(const BakeInput& input);
 /// For several textures of one model: per triangle the finest texel of any
 /// of the inputs' maps on it (the inputs have the same primitives).
@@ -101,7 +116,8 @@ int depthMatchingTexels(double texelSize, double extent);
 
 /// Local depths: the depth of each triangle of the input, in primitive and
 /// triangle order, the depth whose cell edge in input.root is nearest, in
-/// log2, to the edge of a texel of its own map on it (ties go deeper),
+/// log2, to the edge of a texel of its own map on it (times
+/// 2^-texelDepthOffset: normal maps are matched deeper; ties go deeper),
 /// clamped to depth..localDepthLimit; `depth` for a triangle without a map or
 /// without UV area. Empty when localDepthLimit <= depth (one depth).
 std::vector<uint8_t> triangleDepths(const BakeInput& input);

@@ -20,7 +20,8 @@ std::array<double, 2> uvOf(const BakePrimitive& p, uint32_t vertex) {
 }
 
 // The edge of a texel of the triangle's map on its surface,
-// sqrt(area / (UV area · width · height)); 0 without a map or UV area.
+// sqrt(area / (UV area · width · height)), as the depth rule counts it
+// (2^-texelDepthOffset of it); 0 without a map or UV area.
 double triangleTexelSize(const BakeInput& input, const BakePrimitive& p, const std::array<uint32_t, 3>& t) {
     const TextureMap* map = input.materials[size_t(p.material)].map;
     if (!map || !p.uvs) return 0.0;
@@ -29,7 +30,7 @@ double triangleTexelSize(const BakeInput& input, const BakePrimitive& p, const s
     const double uvArea = 0.5 * std::abs((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]));
     const double texels = uvArea * map->width * map->height;
     if (!(area > 0.0) || !(texels > 0.0) || !std::isfinite(area / texels)) return 0.0;
-    return std::sqrt(area / texels);
+    return std::ldexp(std::sqrt(area / texels), -input.texelDepthOffset);
 }
 
 // The tree's depth for these triangle depths (none: every triangle at `depth`).
