@@ -220,15 +220,24 @@ int main(int argc, char** argv) {
         plan.normalExtraDepth = normalExtraDepth;
         OCTEX_ASSIGN_OR_RETURN(auto job, octex::prepareUvBake(scene, roles, depth, plan));
         const octex::DepthBudget& budget = job->budget;
-        if (budget.capped())
-            ctx.warn(model + ": the size budget (--max-ratio-2d " + shortNumber(maxRatio2d) + ") caps the depth at " +
-                     std::to_string(budget.chosenDepth) + ": depth " + std::to_string(budget.wantedDepth) +
-                     (budget.baseDepth < budget.chosenDepth
-                          ? " (local depths from " + std::to_string(budget.baseDepth) + ")"
-                          : "") +
-                     " would take about " + megabytes(budget.wantedBytes) + ", against " + megabytes(budget.mapBytes) +
-                     " of maps (about " + megabytes(budget.estimatedBytes) +
-                     " now; --depth or --max-ratio-2d 0 to go deeper)");
+        if (budget.capped()) {
+            const std::string line =
+                model + ": the size budget (--max-ratio-2d " + shortNumber(maxRatio2d) + ") caps the depth at " +
+                std::to_string(budget.chosenDepth) + ": depth " + std::to_string(budget.wantedDepth) +
+                (budget.baseDepth < budget.chosenDepth ? " (local depths from " + std::to_string(budget.baseDepth) + ")"
+                                                       : "") +
+                (budget.wantedDepth > budget.texelDepth
+                     ? " (normal maps " + std::to_string(normalExtraDepth) + " levels deeper than their texels)"
+                     : "") +
+                " would take about " + megabytes(budget.wantedBytes) + ", against " + megabytes(budget.mapBytes) +
+                " of maps (about " + megabytes(budget.estimatedBytes) +
+                " now; --depth or --max-ratio-2d 0 to go deeper)";
+            // A warning when the texels themselves ask for more; only the normal maps' extra levels: with -v.
+            if (budget.chosenDepth < budget.texelDepth)
+                ctx.warn(line);
+            else
+                ctx.info(line);
+        }
         for (octex::BakeInput& in : job->inputs) in.conflictTolerance = tolerance;
         if (const int deepest = octex::deepestDepth(job->inputs); fit && deepest != job->input().depth)
             return octex::Status(octex::Errc::Usage,
@@ -373,7 +382,8 @@ int main(int argc, char** argv) {
                   {"estimated_bytes", budget.estimatedBytes},
                   {"wanted_bytes", budget.wantedBytes},
                   {"normal_extra_depth", normalExtraDepth},
-                  {"extra_depth", budget.extraDepth}}},
+                  {"extra_depth", budget.extraDepth},
+                  {"texel_depth", budget.texelDepth}}},
                 {"median_texel", job->texelSize},
                 {"triangles", raster.triangles},
                 {"skipped",

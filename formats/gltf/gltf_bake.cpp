@@ -161,6 +161,10 @@ DepthBudget automaticDepth(const std::vector<BakeInput>& inputs, const Aabb& bou
         }
         if (!lowered) break;  // fewer extra levels would only be coarser
     }
+    UvBakePlan unbudgeted = plan;  // what the texels alone ask for
+    unbudgeted.maxRatio2d = 0.0;
+    best.texelDepth = asked == 0 ? best.wantedDepth
+                                 : budgetedDepth(withExtraDepth(inputs, 0), bounds, unbudgeted, mapBytes).wantedDepth;
     return best;
 }
 

@@ -58,6 +58,10 @@ struct DepthBudget {
     /// The normal maps' extra levels taken (UvBakePlan::normalExtraDepth, or
     /// fewer where the budget preferred that; 0 without a normal role).
     int extraDepth = 0;
+    /// The deepest depth the texels ask for without the extra levels (after
+    /// maxDepth): the budget takes the depth below the texels' own when
+    /// chosenDepth is below it.
+    int texelDepth = 0;
     bool capped() const { return chosenDepth < wantedDepth; }
 };
 
