@@ -204,6 +204,10 @@ int main(int argc, char** argv) {
                                       "--shading lambert, lit with the shading normals of its own normal maps)");
     texOpt->excludes(uvOpt);
     setOpt->excludes(uvOpt);
+    bool white = false;
+    app.add_flag("--white", white,
+                 "shade every hit white, whatever the colour source: with --shading lambert the image is the "
+                 "lighting alone (a normal texture's shading against, with --uv, the model's own normal maps')");
     app.add_option("-o,--output", output, "image to write: .png (8-bit sRGB) or .exr (half, linear)")
         ->required()
         ->check(CLI::Validator(
@@ -351,6 +355,7 @@ int main(int argc, char** argv) {
         if (normalAccess && lambert) {
             OCTEX_ASSIGN_OR_RETURN(normals, octex::makeOctreeNormalShader(*normalAccess, filter));
         }
+        if (white) shader = std::make_unique<WhiteShader>();
 
         octex::Camera camera;
         if (!cameraPath.empty()) {
@@ -436,7 +441,7 @@ int main(int argc, char** argv) {
 
         octex::cli::Report report;
         report["model"] = model;
-        report["shading_source"] = uv ? "uv" : "texture";
+        report["shading_source"] = white ? "white" : uv ? "uv" : "texture";
         if (!uv) {
             if (access) report["texture"] = chosen.colour;
             report["filter"] = octex::toString(filter);

@@ -179,6 +179,25 @@ done
 "$bin/oct-diff" "$tmp/plane_lit.png" "$tmp/mirrored_lit.png" --max-rmse 0.0178 >"$tmp/mirror.txt" ||
   { cat "$tmp/mirror.txt" >&2; fail "the mirrored UV island is lit unlike the plane"; }
 
+# ---- --white: the lighting alone -----------------------------------------------------
+# Unlit, every covered pixel is white; lit, the --uv render with --white differs from the
+# one with the model's colour (so the colour really was dropped) and matches the octree's
+# within 30 dB (RMSE 0.0316: white light is stricter than the 35 dB with the plane's dark
+# colour above; measured 31.9 dB).
+"$bin/oct-render" -q "$tmp/plane.gltf" --uv --white --view iso --size 64x64 --spp 1 -o "$tmp/white.png"
+oiiotool "$tmp/white.png" --ch "R=1.0,G=1.0,B=1.0,A" -d uint8 -o "$tmp/white_ref.png"
+"$bin/oct-diff" "$tmp/white.png" "$tmp/white_ref.png" --max-rmse 0 >/dev/null ||
+  fail "--white --shading unlit is not white where the model is"
+"$bin/oct-render" -q "$tmp/plane.gltf" --uv --white --shading lambert --view iso --size 256x256 --spp 4 \
+  -o "$tmp/plane_uv_white.png"
+"$bin/oct-render" -q "$tmp/plane.gltf" --texture "normal=$tmp/plane.normal.oct" --white --shading lambert --view iso \
+  --size 256x256 --spp 4 --filter point -o "$tmp/plane_oct_white.png"
+"$bin/oct-diff" "$tmp/plane_oct_white.png" "$tmp/plane_uv_white.png" --max-rmse 0.0316 >"$tmp/white.txt" ||
+  { cat "$tmp/white.txt" >&2; fail "--white: the octree normals' lighting vs --uv under 30 dB"; }
+if "$bin/oct-diff" "$tmp/plane_uv_white.png" "$tmp/plane_uv.png" --max-rmse 0.01 >/dev/null; then
+  fail "--white --uv looks like the render with the model's colour"
+fi
+
 # ---- end to end: uv2oct's normal texture against the model's own normal map --------
 # --filter point: --uv looks its maps up at points too (no MIP mapping). 35 dB: RMSE 0.0178.
 model=../shared/assets/WaterBottle/WaterBottle.gltf
