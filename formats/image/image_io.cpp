@@ -12,6 +12,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -212,13 +213,24 @@ Result<DecodedMap> decodeMap(OpenedImage opened, const std::string& name, bool s
     const bool hasAlpha = n == 2 || n == 4;
     const int colour = hasAlpha ? n - 1 : n;
     const bool decode = srgb && !out.isFloat;
+    // 8-bit samples take 256 values: their sRGB decoding from a table, made of
+    // the very floats OIIO converted the codes to (so the same bits as decoding each).
+    std::array<float, 256> table{};
+    const bool tabled = decode && spec.format == OIIO::TypeDesc::UINT8;
+    if (tabled) {
+        std::array<uint8_t, 256> codes{};
+        for (int c = 0; c < 256; ++c) codes[size_t(c)] = uint8_t(c);
+        OIIO::convert_pixel_values(OIIO::TypeDesc::UINT8, codes.data(), OIIO::TypeDesc::FLOAT, table.data(), 256);
+        for (float& v : table) v = srgbToLinear(v);
+    }
+    const auto linear = [&](float v) {
+        if (tabled) return table[size_t(std::lround(v * 255.0f))];
+        return decode ? srgbToLinear(v) : v;
+    };
     for (size_t t = 0; t < size_t(map.width) * size_t(map.height); ++t) {
         const float* src = &file[t * size_t(n)];
         float* dst = &map.texels[t * 4];
-        for (int c = 0; c < 3; ++c) {
-            const float v = src[colour == 1 ? 0 : std::min(c, colour - 1)];
-            dst[c] = decode ? srgbToLinear(v) : v;
-        }
+        for (int c = 0; c < 3; ++c) dst[c] = linear(src[colour == 1 ? 0 : std::min(c, colour - 1)]);
         dst[3] = hasAlpha ? src[n - 1] : 1.0f;
     }
     return out;
