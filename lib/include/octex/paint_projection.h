@@ -13,9 +13,15 @@
 //  - its triangle faces the camera there (the posed triangle's counter-
 //    clockwise normal points toward the camera: back faces get none, even on
 //    a double-sided material, whose other side is the same texture);
-//  - the camera sees it: a ray through one of the four pixel centres around
-//    its image point hits its triangle first (RenderScene::firstHits), or
-//    else the ray through its image point reaches it (RenderScene::sees).
+//  - the camera sees it. The rays through the four pixel centres around its
+//    image point (RenderScene::firstHits, one ray per pixel) decide when they
+//    can: seen when one of them hits its triangle first, or none hits
+//    anything clearly nearer (by more than 8 pixel widths at its depth, so
+//    the next triangle of the same surface seen at a slant is no occluder);
+//    hidden when all of them hit something clearly nearer. Otherwise the ray
+//    through its own image point decides (RenderScene::sees). So an occluder
+//    narrower than a pixel between pixel centres may be missed, as the image
+//    itself could not show it.
 // There is no grazing-angle fade: a surface seen at any angle takes the paint
 // as it was painted.
 //
@@ -24,13 +30,16 @@
 // the depth whose cell edge is nearest, in log scale, to the width of one
 // pixel on it in texture space (the pixel's width at its corner nearest the
 // camera, times sqrt(rest area / posed area)), clamped to
-// 1..ProjectionOptions::maxDepth; samples lie at most half a pixel apart in
-// the image (the rasterizer's UV spacing, with the triangle's image points as
-// its UVs), each reading the image bilinearly, so a cell averages the paint
-// over its footprint. A cell's value is the area average of the premultiplied
+// 1..ProjectionOptions::maxDepth; samples lie at most a pixel apart in the
+// image (the rasterizer's UV spacing, with the triangle's image points as its
+// UVs), each reading the image bilinearly (a tent two pixels wide, so the
+// samples' tents leave no pixel out), so a cell averages the paint over its
+// footprint. A triangle across the camera's plane is sampled as finely as the
+// rasterizer allows; one wholly behind it is skipped. A cell's value is the area average of the premultiplied
 // paint (colour times alpha, then alpha; 0 where a point gets no paint) in
 // paintLayout(). Only triangles whose image box holds a pixel of alpha > 0
-// are rasterized, and cells of alpha 0 are dropped, unless keepUnpainted.
+// are rasterized, and cells of alpha 0 are dropped, unless keepUnpainted;
+// nothing is rasterized when no pixel sees the model.
 //
 // Determinism: the same bytes whatever the thread count (the rasterizer's
 // guarantee; the visibility tests are pure functions of the point).
