@@ -10,6 +10,7 @@ set(OCTEX_CORE_SUBSYSTEMS
   render    # the one Embree user: ray-traced frames of a textured model, visibility
   paint     # painting: paint projected from an image onto the surface, blended into a texture
   assets    # generated inputs: the sample asset, procedural textures
+  atlas     # UV atlases: charts of a mesh, their parameterization
 )
 set(OCTEX_CORE_SOURCES)
 foreach(subsystem ${OCTEX_CORE_SUBSYSTEMS})
