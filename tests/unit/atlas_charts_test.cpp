@@ -127,7 +127,7 @@ TEST(AtlasCharts, SphereChartsKeepTheAngleBound) {
 TEST(AtlasCharts, CylinderSidesAndCaps) {
     const Mesh m = atlas_test::cylinder(48, 12, 3.0);
     const ChartSegmentation seg = segment(m);
-    expectValidCharts(seg, m.triangles.size(), {}, 60.0);
+    expectValidCharts(seg, m.triangles.size(), {}, ChartOptions{}.maxNormalAngleDegrees);
     // The caps are flat: each one chart of 48 triangles.
     int caps = 0;
     for (const Chart& c : seg.charts)
@@ -137,7 +137,7 @@ TEST(AtlasCharts, CylinderSidesAndCaps) {
             EXPECT_EQ(c.maxNormalAngleDegrees, 0.0);
         }
     EXPECT_EQ(caps, 2);
-    EXPECT_GE(seg.charts.size(), 5u);  // the side needs 3 at least (360° / 120°)
+    EXPECT_GE(seg.charts.size(), 5u);  // the side needs 3 at least (360° / 150°)
 }
 
 TEST(AtlasCharts, CompactnessBoundsLongCharts) {
@@ -154,7 +154,9 @@ TEST(AtlasCharts, CompactnessBoundsLongCharts) {
     ChartOptions loose;
     loose.maxCompactness = 1e9;
     EXPECT_EQ(segment(m, loose).charts.size(), 1u);
-    const ChartSegmentation seg = segment(m);
+    ChartOptions bounded;
+    bounded.maxCompactness = 6.0;
+    const ChartSegmentation seg = segment(m, bounded);
     EXPECT_GE(seg.charts.size(), 3u);  // (2L + 2)^2 / (4 pi L) <= 6 holds for L up to 16.8
     expectValidCharts(seg, m.triangles.size(), {}, 1e-9);
     for (const Chart& c : seg.charts) EXPECT_LE(c.perimeter * c.perimeter / (4.0 * atlas_test::kPi * c.area), 6.0);
@@ -164,7 +166,8 @@ TEST(AtlasCharts, TriangleSoup) {
     std::vector<uint32_t> degenerate;
     const Mesh m = atlas_test::soup(degenerate);
     const ChartSegmentation seg = segment(m);
-    expectValidCharts(seg, m.triangles.size(), {degenerate.begin(), degenerate.end()}, 60.0);
+    expectValidCharts(seg, m.triangles.size(), {degenerate.begin(), degenerate.end()},
+                      ChartOptions{}.maxNormalAngleDegrees);
     EXPECT_GE(seg.nonManifoldEdges, 2u);  // the fin and the reversed copy's edges
     // The reversed copy (just before the NaN triangle) is not in the chart of the triangle it covers.
     const size_t reversed = m.triangles.size() - 2;

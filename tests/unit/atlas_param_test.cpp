@@ -160,7 +160,7 @@ TEST(AtlasParam, SphereHasBoundedStretch) {
         EXPECT_LE(a.param.maxStretch, maxStretch);
         EXPECT_EQ(a.param.charts.size(), a.seg.charts.size() + a.param.splits);
         if (maxStretch < 1.02) {
-            EXPECT_GT(a.param.splits, 0u);  // a 60° cap stretches more than 1 %
+            EXPECT_GT(a.param.splits, 0u);  // a 75° cap stretches more than 1 %
         }
     }
 }

@@ -29,9 +29,23 @@
 //    grow by the join (so a chart of slivers can start);
 //  - the chart stays edge-manifold and oriented: no edge gets a third triangle
 //    of the chart, and a neighbour is refused across an edge that both
-//    triangles run in the same direction (wound the other way).
+//    triangles run in the same direction (wound the other way);
+//  - no crease: the neighbour's normal is within maxNormalAngleDegrees of the
+//    normal of every chart triangle it shares an edge with (so a cube's faces
+//    stay apart at any bound below 90°, although two of them would fit a mean
+//    normal within 45°).
 // A neighbour refused is not tried again for that chart. Growth ends when no
 // neighbour is left; the next seed starts the next chart.
+//
+// The merge. Greedy growth leaves slivers between the charts it grew first.
+// So once every triangle is in a chart, the charts are taken by increasing
+// area (ties: the lower number), each merged into the neighbouring chart with
+// the longest shared boundary (ties: the lower number) for which the union
+// keeps the rules above: every triangle within the bound of the union's mean
+// normal, edge-manifold, oriented, no crease on the shared edges, and a
+// compactness at most maxCompactness or at most the larger chart's. A chart
+// merged into gets the union's mean normal and takes part again as the larger
+// chart; the charts left are numbered in the order of their first triangle's chart.
 //
 // Determinism: the result depends only on the arguments; the segmentation is
 // sequential (no threads), in an order fixed by the indices above.
@@ -51,9 +65,9 @@ struct ChartOptions {
     /// The largest angle between a triangle's normal and its chart's mean normal.
     /// In (0, 180); below 90 keeps every chart free of flips under projection
     /// onto its mean plane (atlas_param.h relies on it for its fallback).
-    double maxNormalAngleDegrees = 60.0;
+    double maxNormalAngleDegrees = 75.0;
     /// The largest perimeter² / (4π · area) of a chart (see the growth rule); >= 1.
-    double maxCompactness = 6.0;
+    double maxCompactness = 8.0;
     /// Vertices closer than this times the bounding-box diagonal are welded; >= 0.
     double weldRelativeTolerance = 1e-6;
     /// Triangles of at most this area times the squared diagonal are degenerate; >= 0.
@@ -81,6 +95,7 @@ struct ChartSegmentation {
     std::vector<int32_t> chartOf;
     uint64_t degenerateTriangles = 0;
     uint64_t nonManifoldEdges = 0;  ///< welded edges with three triangles or more
+    uint64_t mergedCharts = 0;      ///< charts merged into a neighbour after the growth
 };
 
 /// The unit normal of a triangle, or zeros when it has no area.

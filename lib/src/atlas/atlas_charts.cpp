@@ -213,9 +213,11 @@ Result<ChartSegmentation> segmentCharts(const std::vector<std::array<float, 3>>&
     std::vector<int32_t> edgeStamp(edgeCount, -1), triedStamp(n, -1);
     std::vector<uint8_t> edgeUses(edgeCount, 0);
     std::vector<uint32_t> edgeFrom(edgeCount, 0);  // the start vertex of the edge in the chart's first triangle on it
+    std::vector<uint32_t> edgeTriangle(edgeCount, 0);  // that triangle
     const double cosMax = std::cos(options.maxNormalAngleDegrees * kPi / 180.0);
     const double maxAngle = options.maxNormalAngleDegrees;
 
+    std::vector<Vec3d> sums;                        // per chart: the area-weighted sum of its unit normals
     using Candidate = std::pair<double, uint32_t>;  // (squared distance from the seed's centroid, triangle)
     for (uint32_t seed : seeds) {
         if (seg.chartOf[seed] >= 0) continue;
@@ -239,6 +241,7 @@ Result<ChartSegmentation> segmentCharts(const std::vector<std::array<float, 3>>&
                 const uint32_t e = edges.edgeOf[t][k];
                 const uint8_t uses = edgeStamp[e] == id ? edgeUses[e] : 0;
                 if (uses >= 2 || (uses == 1 && edgeFrom[e] == tri[k])) refused = true;
+                if (uses == 1 && dot(seg.triangleNormals[edgeTriangle[e]], nt) < cosMax) refused = true;  // a crease
                 perimeter += uses == 0 ? edges.length[e] : -edges.length[e];
             }
             if (refused) continue;
@@ -272,6 +275,7 @@ Result<ChartSegmentation> segmentCharts(const std::vector<std::array<float, 3>>&
                     edgeStamp[e] = id;
                     edgeUses[e] = 1;
                     edgeFrom[e] = tri[k];
+                    edgeTriangle[e] = t;
                 } else {
                     edgeUses[e] = 2;
                 }
@@ -297,11 +301,106 @@ Result<ChartSegmentation> segmentCharts(const std::vector<std::array<float, 3>>&
             }
         }
         chart.meanNormal = mean;
-        double worst = 1.0;
-        for (uint32_t m : chart.triangles) worst = std::min(worst, dot(seg.triangleNormals[m], mean));
-        chart.maxNormalAngleDegrees = degreesOfCosine(worst);
+        sums.push_back(sum);
         seg.charts.push_back(std::move(chart));
     }
+
+    // The merge: smallest chart first (ties: the lower number), into the
+    // neighbour with the longest shared boundary that takes it.
+    std::vector<uint32_t> order(seg.charts.size());
+    for (size_t c = 0; c < order.size(); ++c) order[c] = uint32_t(c);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](uint32_t a, uint32_t b) { return seg.charts[a].area < seg.charts[b].area; });
+    std::vector<char> gone(seg.charts.size(), 0);
+    for (uint32_t small : order) {
+        if (gone[small]) continue;
+        Chart& from = seg.charts[small];
+        // Shared boundary lengths per neighbouring chart, and the edges each would make bad.
+        std::vector<std::pair<int32_t, double>> shared;  // (chart, length), sorted by chart
+        std::vector<int32_t> refused;
+        for (uint32_t t : from.triangles)
+            for (size_t k = 0; k < 3; ++k) {
+                const uint32_t e = edges.edgeOf[t][k];
+                const uint32_t begin = edges.first[e], end = edges.first[e + 1];
+                for (uint32_t i = begin; i < end; ++i) {
+                    const int32_t other = seg.chartOf[edges.triangles[i]];
+                    if (other < 0 || other == int32_t(small)) continue;
+                    bool seen = false;  // each neighbouring chart once per edge
+                    for (uint32_t j = begin; j < i; ++j) seen = seen || seg.chartOf[edges.triangles[j]] == other;
+                    if (seen) continue;
+                    shared.push_back({other, edges.length[e]});
+                    // The union must stay edge-manifold and oriented on e.
+                    int uses = 0;
+                    bool sameDirection = false;  // or a crease
+                    for (uint32_t j = begin; j < end; ++j) {
+                        const uint32_t u = edges.triangles[j];
+                        if (seg.chartOf[u] == int32_t(small)) ++uses;
+                        if (seg.chartOf[u] != other) continue;
+                        ++uses;
+                        if (dot(seg.triangleNormals[u], seg.triangleNormals[t]) < cosMax)
+                            sameDirection = true;  // a crease
+                        for (size_t l = 0; l < 3; ++l)
+                            if (edges.edgeOf[u][l] == e && seg.weldedTriangles[u][l] == seg.weldedTriangles[t][k])
+                                sameDirection = true;
+                    }
+                    if (uses > 2 || sameDirection) refused.push_back(other);
+                }
+            }
+        std::sort(shared.begin(), shared.end());
+        std::vector<std::pair<double, int32_t>> candidates;  // (-length, chart)
+        for (size_t i = 0; i < shared.size();) {
+            size_t j = i;
+            double total = 0.0;
+            for (; j < shared.size() && shared[j].first == shared[i].first; ++j) total += shared[j].second;
+            if (std::find(refused.begin(), refused.end(), shared[i].first) == refused.end())
+                candidates.push_back({-total, shared[i].first});
+            i = j;
+        }
+        std::sort(candidates.begin(), candidates.end());
+        for (const auto& candidate : candidates) {
+            const uint32_t into = uint32_t(candidate.second);
+            Chart& to = seg.charts[into];
+            const Vec3d unionSum = added(sums[small], sums[into]);
+            const double unionLength = length(unionSum);
+            if (!(unionLength > 0.0)) continue;
+            const Vec3d mean = scaled(unionSum, 1.0 / unionLength);
+            double worst = 1.0;
+            for (uint32_t m : from.triangles) worst = std::min(worst, dot(seg.triangleNormals[m], mean));
+            for (uint32_t m : to.triangles) worst = std::min(worst, dot(seg.triangleNormals[m], mean));
+            if (worst < cosMax) continue;
+            const double perimeter = std::max(0.0, from.perimeter + to.perimeter + 2.0 * candidate.first);
+            const double unionArea = from.area + to.area;
+            const double compactness = perimeter * perimeter / (4.0 * kPi * unionArea);
+            const double before = to.perimeter * to.perimeter / (4.0 * kPi * to.area);
+            if (compactness > options.maxCompactness && compactness > before) continue;
+            for (uint32_t m : from.triangles) seg.chartOf[m] = int32_t(into);
+            to.triangles.insert(to.triangles.end(), from.triangles.begin(), from.triangles.end());
+            to.area = unionArea;
+            to.perimeter = perimeter;
+            to.meanNormal = mean;
+            sums[into] = unionSum;
+            from.triangles.clear();
+            gone[small] = 1;
+            ++seg.mergedCharts;
+            break;
+        }
+    }
+
+    // Renumber the charts left, in order; their largest angles.
+    std::vector<Chart> kept;
+    std::vector<int32_t> number(seg.charts.size(), -1);
+    for (size_t c = 0; c < seg.charts.size(); ++c) {
+        if (gone[c]) continue;
+        number[c] = int32_t(kept.size());
+        Chart& chart = seg.charts[c];
+        double worst = 1.0;
+        for (uint32_t m : chart.triangles) worst = std::min(worst, dot(seg.triangleNormals[m], chart.meanNormal));
+        chart.maxNormalAngleDegrees = degreesOfCosine(worst);
+        kept.push_back(std::move(chart));
+    }
+    for (int32_t& c : seg.chartOf)
+        if (c >= 0) c = number[size_t(c)];
+    seg.charts = std::move(kept);
     return seg;
 }
 
