@@ -140,7 +140,7 @@ inline Mesh crumpled(int n, double amplitude, uint32_t seed) {
 }
 
 /// The soup: a sphere whose every triangle has its own three vertices, plus
-/// zero-area triangles (a repeated vertex, three collinear points), a
+/// zero-area triangles (a repeated vertex, three collinear points, a sliver), a
 /// T-junction (a strip beside the sphere whose one long edge meets two short
 /// ones), a non-manifold fin (three triangles on one edge), a triangle wound
 /// the other way, and one with a NaN corner. `degenerate` gets the indices of
@@ -162,6 +162,10 @@ inline Mesh soup(std::vector<uint32_t>& degenerate) {
     const uint32_t c0 = m.add(3.0, 0.0, 0.0), c1 = m.add(3.5, 0.0, 0.0), c2 = m.add(4.0, 0.0, 0.0);
     degenerate.push_back(uint32_t(m.triangles.size()));
     m.triangles.push_back({c0, c1, c2});
+    // A sliver of area 5e-14, below minRelativeArea (1e-14) times the squared diagonal (about 60).
+    const uint32_t s0 = m.add(5.0, 0.0, 0.0), s1 = m.add(6.0, 0.0, 0.0), s2 = m.add(5.5, 1e-13, 0.0);
+    degenerate.push_back(uint32_t(m.triangles.size()));
+    m.triangles.push_back({s0, s1, s2});
     // A T-junction: (q0, q2) is one edge below, (q0, mid) and (mid, q2) two above.
     const uint32_t q0 = m.add(3.0, 2.0, 0.0), q1 = m.add(4.0, 2.0, 0.0), q2 = m.add(4.0, 3.0, 0.0);
     const uint32_t mid = m.add(3.5, 2.5, 0.0), q3 = m.add(3.0, 3.0, 0.0);
