@@ -43,9 +43,10 @@
 // the longest shared boundary (ties: the lower number) for which the union
 // keeps the rules above: every triangle within the bound of the union's mean
 // normal, edge-manifold, oriented, no crease on the shared edges, and a
-// compactness at most maxCompactness or at most the larger chart's. A chart
-// merged into gets the union's mean normal and takes part again as the larger
-// chart; the charts left are numbered in the order of their first triangle's chart.
+// compactness at most maxCompactness or at most the larger chart's (the angle
+// checked with the charts' bounds first, recounted only when they refuse, as in
+// the growth). A chart merged into gets the union's mean normal and may take
+// more charts later; the charts left keep the order they were grown in.
 //
 // Determinism: the result depends only on the arguments; the segmentation is
 // sequential (no threads), in an order fixed by the indices above.

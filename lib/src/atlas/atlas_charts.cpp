@@ -218,6 +218,7 @@ Result<ChartSegmentation> segmentCharts(const std::vector<std::array<float, 3>>&
     const double maxAngle = options.maxNormalAngleDegrees;
 
     std::vector<Vec3d> sums;                        // per chart: the area-weighted sum of its unit normals
+    std::vector<double> bounds;                     // per chart: at least its largest angle to its mean normal
     using Candidate = std::pair<double, uint32_t>;  // (squared distance from the seed's centroid, triangle)
     for (uint32_t seed : seeds) {
         if (seg.chartOf[seed] >= 0) continue;
@@ -302,6 +303,7 @@ Result<ChartSegmentation> segmentCharts(const std::vector<std::array<float, 3>>&
         }
         chart.meanNormal = mean;
         sums.push_back(sum);
+        bounds.push_back(bound);
         seg.charts.push_back(std::move(chart));
     }
 
@@ -364,10 +366,16 @@ Result<ChartSegmentation> segmentCharts(const std::vector<std::array<float, 3>>&
             const double unionLength = length(unionSum);
             if (!(unionLength > 0.0)) continue;
             const Vec3d mean = scaled(unionSum, 1.0 / unionLength);
-            double worst = 1.0;
-            for (uint32_t m : from.triangles) worst = std::min(worst, dot(seg.triangleNormals[m], mean));
-            for (uint32_t m : to.triangles) worst = std::min(worst, dot(seg.triangleNormals[m], mean));
-            if (worst < cosMax) continue;
+            // The bound as in the growth (each chart's bound plus the turn of its mean), recounted when it refuses.
+            double unionBound = std::max(bounds[small] + angleDegrees(from.meanNormal, mean),
+                                         bounds[into] + angleDegrees(to.meanNormal, mean));
+            if (unionBound > maxAngle) {
+                double worst = 1.0;
+                for (uint32_t m : from.triangles) worst = std::min(worst, dot(seg.triangleNormals[m], mean));
+                for (uint32_t m : to.triangles) worst = std::min(worst, dot(seg.triangleNormals[m], mean));
+                if (worst < cosMax) continue;
+                unionBound = std::min(degreesOfCosine(worst), maxAngle);
+            }
             const double perimeter = std::max(0.0, from.perimeter + to.perimeter + 2.0 * candidate.first);
             const double unionArea = from.area + to.area;
             const double compactness = perimeter * perimeter / (4.0 * kPi * unionArea);
@@ -379,6 +387,7 @@ Result<ChartSegmentation> segmentCharts(const std::vector<std::array<float, 3>>&
             to.perimeter = perimeter;
             to.meanNormal = mean;
             sums[into] = unionSum;
+            bounds[into] = unionBound;
             from.triangles.clear();
             gone[small] = 1;
             ++seg.mergedCharts;
