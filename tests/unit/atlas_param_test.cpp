@@ -238,26 +238,36 @@ TEST(AtlasParam, FlightHelmet) {
         for (const auto& t : p.mesh.triangles) m.triangles.push_back({base + t[0], base + t[1], base + t[2]});
     }
     ASSERT_EQ(m.triangles.size(), 94722u);
-    const auto start = std::chrono::steady_clock::now();
-    Result<ChartSegmentation> s = segmentCharts(m.positions, m.triangles);
-    ASSERT_TRUE(s.isOk()) << s.status().message();
-    const auto segmented = std::chrono::steady_clock::now();
-    Result<Parameterization> p = parameterizeCharts(*s);
-    ASSERT_TRUE(p.isOk()) << p.status().message();
-    const auto done = std::chrono::steady_clock::now();
-    const Atlas a{std::move(s).value(), std::move(p).value()};
-    const size_t flipped = expectValidAtlas(a, m.triangles.size(), ParamOptions{}.maxStretch);
-    const double segmentSeconds = std::chrono::duration<double>(segmented - start).count();
-    const double paramSeconds = std::chrono::duration<double>(done - segmented).count();
-    std::cout << "FlightHelmet: " << m.triangles.size() << " triangles, " << a.seg.degenerateTriangles
-              << " degenerate, " << a.seg.nonManifoldEdges << " non-manifold edges; " << a.seg.charts.size()
-              << " charts grown in " << segmentSeconds << " s; " << a.param.charts.size() << " charts ("
-              << a.param.planarCharts << " planar, " << a.param.lscmCharts << " LSCM, " << a.param.splits << " splits, "
-              << a.param.refusedLscmFlips << " LSCM maps refused for flips, " << a.param.refusedStretch
-              << " maps refused for stretch) in " << paramSeconds << " s; stretch max " << a.param.maxStretch
-              << ", mean " << a.param.meanStretch << "; flipped UV triangles: " << flipped << "\n";
-    RecordProperty("charts", int(a.param.charts.size()));
-    EXPECT_EQ(flipped, 0u);
+    // The defaults, then a near-90° bound with a tight stretch (larger, more curved charts: the
+    // flip and stretch splits at work on real data).
+    for (const double angle : {ChartOptions{}.maxNormalAngleDegrees, 89.0}) {
+        ChartOptions chartOptions;
+        chartOptions.maxNormalAngleDegrees = angle;
+        ParamOptions paramOptions;
+        paramOptions.maxStretch = angle > 80.0 ? 1.1 : ParamOptions{}.maxStretch;
+        SCOPED_TRACE(angle);
+        const auto start = std::chrono::steady_clock::now();
+        Result<ChartSegmentation> s = segmentCharts(m.positions, m.triangles, chartOptions);
+        ASSERT_TRUE(s.isOk()) << s.status().message();
+        const auto segmented = std::chrono::steady_clock::now();
+        Result<Parameterization> p = parameterizeCharts(*s, paramOptions);
+        ASSERT_TRUE(p.isOk()) << p.status().message();
+        const auto done = std::chrono::steady_clock::now();
+        const Atlas a{std::move(s).value(), std::move(p).value()};
+        const size_t flipped = expectValidAtlas(a, m.triangles.size(), paramOptions.maxStretch);
+        const double segmentSeconds = std::chrono::duration<double>(segmented - start).count();
+        const double paramSeconds = std::chrono::duration<double>(done - segmented).count();
+        std::cout << "FlightHelmet at " << angle << "°, max stretch " << paramOptions.maxStretch << ": "
+                  << m.triangles.size() << " triangles, " << a.seg.degenerateTriangles << " degenerate, "
+                  << a.seg.nonManifoldEdges << " non-manifold edges; " << a.seg.charts.size() << " charts grown ("
+                  << a.seg.mergedCharts << " merged) in " << segmentSeconds << " s; " << a.param.charts.size()
+                  << " charts (" << a.param.planarCharts << " planar, " << a.param.lscmCharts << " LSCM, "
+                  << a.param.splits << " splits, " << a.param.refusedLscmFlips << " LSCM maps refused for flips, "
+                  << a.param.refusedStretch << " maps refused for stretch) in " << paramSeconds << " s; stretch max "
+                  << a.param.maxStretch << ", mean " << a.param.meanStretch << "; flipped UV triangles: " << flipped
+                  << "\n";
+        EXPECT_EQ(flipped, 0u);
+    }
 }
 
 }  // namespace
