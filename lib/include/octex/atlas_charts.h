@@ -43,7 +43,7 @@
 // the longest shared boundary (ties: the lower number) for which the union
 // keeps the rules above: every triangle within the bound of the union's mean
 // normal, edge-manifold, oriented, no crease on the shared edges, and a
-// compactness at most maxCompactness or at most the larger chart's (the angle
+// compactness at most maxCompactness or at most that of the chart merged into (the angle
 // checked with the charts' bounds first, recounted only when they refuse, as in
 // the growth). A chart merged into gets the union's mean normal and may take
 // more charts later; the charts left keep the order they were grown in.
@@ -65,7 +65,7 @@ namespace octex {
 struct ChartOptions {
     /// The largest angle between a triangle's normal and its chart's mean normal.
     /// In (0, 180); below 90 keeps every chart free of flips under projection
-    /// onto its mean plane (atlas_param.h relies on it for its fallback).
+    /// onto its mean plane (atlas_param.h's fallback).
     double maxNormalAngleDegrees = 75.0;
     /// The largest perimeter² / (4π · area) of a chart (see the growth rule); >= 1.
     double maxCompactness = 8.0;
@@ -77,7 +77,8 @@ struct ChartOptions {
 
 /// One chart: connected triangles (by edges) of one orientation.
 struct Chart {
-    std::vector<uint32_t> triangles;     ///< input triangle indices, in the order they joined (the seed first)
+    /// Input triangle indices, in the order they joined (the seed first; a merged chart's after).
+    std::vector<uint32_t> triangles;
     Vec3d meanNormal{{0.0, 0.0, 0.0}};   ///< unit length: the area-weighted mean of the unit normals
     double area = 0.0;                   ///< in the positions' units squared
     double perimeter = 0.0;              ///< the length of its boundary edges
@@ -107,7 +108,7 @@ double angleDegrees(const Vec3d& a, const Vec3d& b);
 
 /// The charts of the triangles over `positions`, by the rules above.
 /// InvalidArgument for an index out of range, more than 2^31 - 1 triangles or
-/// 2^32 - 1 vertices, or an option outside its range.
+/// 2^32 - 2 vertices, or an option outside its range.
 Result<ChartSegmentation> segmentCharts(const std::vector<std::array<float, 3>>& positions,
                                         const std::vector<std::array<uint32_t, 3>>& triangles,
                                         const ChartOptions& options = {});

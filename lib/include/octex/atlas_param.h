@@ -36,9 +36,12 @@
 // triangle farthest from that one seed a two-source Dijkstra over the chart's
 // edge adjacency (edge weight: the distance of the two centroids; ties by
 // triangle index), each triangle going to the nearer seed; both halves are
-// connected. A chart of one triangle is always mapped by its planar
-// projection, which never flips and has stretch 1: so the splitting ends and
-// the output has no flipped triangle, whatever the input.
+// connected; each half is projected along its own mean normal. A chart of
+// one triangle is always mapped by its planar projection, which never flips
+// and has stretch 1: so the splitting ends and the output has no flipped
+// triangle, whatever the input. Not checked: a chart whose UV triangles
+// overlap without flipping (folding over itself in the plane), which the
+// packing step has yet to look for.
 //
 // Determinism: the result depends only on the arguments; charts are mapped
 // in parallel (oneTBB) but each independently, and gathered in chart order:
