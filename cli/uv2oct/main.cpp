@@ -197,7 +197,7 @@ int main(int argc, char** argv) {
                  "fit the leaf values so the smooth look-up reproduces the map over the surface (least squares, "
                  "a sharper texture at the same leaves: +2.5 to +5.4 dB on the charts) instead of each cell's "
                  "average; off by default, since it loses on some models (WaterBottle -1.8, SheenCloth -2.6 dB; "
-                 "DESIGN.md section 7) and costs up to 14x the time; one-depth bakes only (--one-depth or --depth)");
+                 "DESIGN.md section 7) and costs up to 14x the time; local depths are fitted with their held values");
 
     bool allowOutsidePaths = false;
     app.add_flag("--allow-outside-paths", allowOutsidePaths,
@@ -239,11 +239,6 @@ int main(int argc, char** argv) {
                 ctx.info(line);
         }
         for (octex::BakeInput& in : job->inputs) in.conflictTolerance = tolerance;
-        if (const int deepest = octex::deepestDepth(job->inputs); fit && deepest != job->input().depth)
-            return octex::Status(octex::Errc::Usage,
-                                 model + ": --fit needs leaves of one depth, and its texels ask for depths " +
-                                     std::to_string(job->input().depth) + ".." + std::to_string(deepest) +
-                                     " (local depths): add --one-depth or --depth N");
         // Opened once the model's files are known, before the work: an output
         // that would replace one of them is refused at once.
         std::vector<std::unique_ptr<octex::cli::AtomicOutput>> outs;
@@ -336,10 +331,10 @@ int main(int argc, char** argv) {
                                         {"levels", levels}, {"nodes", s.nodes},     {"leaves", s.leaves},
                                         {"bytes", bytes}};
             if (fit)
-                entry["fit"] = {{"samples", fitted.samples},       {"dropped_samples", fitted.droppedSamples},
-                                {"iterations", fitted.iterations}, {"residual", fitted.residual},
-                                {"clamped", fitted.clamped},       {"error_before", fitted.errorBefore},
-                                {"error_after", fitted.errorAfter}};
+                entry["fit"] = {{"samples", fitted.samples},        {"dropped_samples", fitted.droppedSamples},
+                                {"iterations", fitted.iterations},  {"residual", fitted.residual},
+                                {"clamped", fitted.clamped},        {"error_before", fitted.errorBefore},
+                                {"error_after", fitted.errorAfter}, {"held_values", fitted.heldValues}};
             if (adaptive) {
                 octex::cli::Report merges = octex::cli::Report::array();
                 for (const octex::AdaptiveLevel& l : merged.levels)

@@ -232,6 +232,24 @@ print(f"fit --depth 7: {f['leaves']} leaves, {r['samples']} samples, {r['iterati
       f"error {r['error_before']:.3g} -> {r['error_after']:.3g}")
 PY
 
+# --fit with the default local depths: a mixed-depth tree with held values is
+# fitted (no longer refused): the same cells as without, the same bytes for
+# any --threads, a lower error at the samples.
+uv "$tmp/s.gltf" -o "$tmp/l1.oct" --fit --threads 1 --json >"$tmp/l.json" 2>"$tmp/err" ||
+    fail "--fit, local depths: $(cat "$tmp/err")"
+uv "$tmp/s.gltf" -o "$tmp/l2.oct" --fit --threads 2 2>/dev/null || fail "--fit, local depths, --threads 2"
+cmp -s "$tmp/l1.oct" "$tmp/l2.oct" || fail "--fit, local depths: --threads 1 and 2 differ"
+uv "$tmp/s.gltf" -o "$tmp/ln.oct" --json >"$tmp/ln.json" 2>/dev/null || fail "local depths without --fit"
+python3 - "$tmp/l.json" "$tmp/ln.json" <<'PY' || fail "--fit, local depths: report: $(cat "$tmp/l.json")"
+import json, sys
+f, nf = (json.load(open(p)) for p in sys.argv[1:3])
+assert f["leaves"] == nf["leaves"] and f["nodes"] == nf["nodes"], (f["leaves"], nf["leaves"])
+r = f["fit"]
+assert r["error_after"] < r["error_before"], r
+print(f"fit, local depths: {f['leaves']} leaves, {r['samples']} samples, {r['iterations']} iterations, "
+      f"error {r['error_before']:.3g} -> {r['error_after']:.3g}")
+PY
+
 # Every model of ../shared/assets: --depth 8 and --match-texels. Models that
 # take too long for the suite (Release, 2 cores: SheenCloth ~100 s at depth 8
 # and ~200 s at depth 12; Avocado, WaterBottle ~10 s, CesiumMan, NegativeScaleTest

@@ -209,7 +209,20 @@ TEST(UvFit, RefusesTreesItCannotFit) {
     const Job job(quad(), checker(64, 4), 6);
     Result<Octree> baked = bakeUvMaps(job.input);
     ASSERT_TRUE(baked.isOk()) << baked.status().message();
-    // A leaf one level up: mixed depths.
+    // Another input's depth (and so root cube).
+    Job other(quad(), checker(64, 4), 5);
+    EXPECT_FALSE(fitUvMaps(baked.value(), other.input).isOk());
+    FitOptions bad;
+    bad.lambda = 0.0;
+    EXPECT_FALSE(fitUvMaps(baked.value(), job.input, bad).isOk());
+}
+
+TEST(UvFit, FitsATreeOfMixedDepths) {
+    // A leaf one level up among the one-depth bake's leaves: no longer refused, fitted with the
+    // look-up's own stencils (SmoothStoredStencil), the cells kept.
+    const Job job(quad(), checker(64, 4), 6);
+    Result<Octree> baked = bakeUvMaps(job.input);
+    ASSERT_TRUE(baked.isOk()) << baked.status().message();
     std::vector<LeafSample> leaves = collectLeaves(baked.value());
     std::vector<LeafSample> mixed;
     const CellCoord merged = leaves[0].cell.parent();
@@ -220,14 +233,104 @@ TEST(UvFit, RefusesTreesItCannotFit) {
     mixed.push_back(up);
     Result<Octree> tree = buildOctree(baked.value().layout(), baked.value().root(), 6, mixed);
     ASSERT_TRUE(tree.isOk()) << tree.status().message();
-    Result<Octree> fitted = fitUvMaps(tree.value(), job.input);
-    ASSERT_FALSE(fitted.isOk());
-    EXPECT_EQ(fitted.status().code(), Errc::InvalidArgument);
-    EXPECT_NE(fitted.status().message().find("one-depth"), std::string::npos) << fitted.status().message();
-    // Another input's depth.
-    Job other(quad(), checker(64, 4), 5);
-    EXPECT_FALSE(fitUvMaps(baked.value(), other.input).isOk());
-    FitOptions bad;
-    bad.lambda = 0.0;
-    EXPECT_FALSE(fitUvMaps(baked.value(), job.input, bad).isOk());
+    FitReport report;
+    Result<Octree> fitted = fitUvMaps(tree.value(), job.input, {}, &report);
+    ASSERT_TRUE(fitted.isOk()) << fitted.status().message();
+    EXPECT_EQ(cellsOf(fitted.value()), cellsOf(tree.value()));
+    EXPECT_LT(report.errorAfter, report.errorBefore);
+}
+
+namespace {
+
+// A checker quad and, against its edge, a small quad showing the whole map again: its
+// texels are about 3 levels finer, so local depths bake it deeper, with held
+// values where the depths meet.
+struct LocalJob {
+    TriangleMesh body, feature;
+    TextureMap map;
+    BakeInput input;
+    LocalJob() : map(checker(256, 6)) {
+        body.positions = {{0, 0, 0.5f}, {1, 0, 0.5f}, {1, 0.8f, 0.5f}, {0, 0.8f, 0.5f}};
+        body.triangles = {{0, 1, 2}, {0, 2, 3}};
+        body.uvs = {{0, 0}, {0.25f, 0}, {0.25f, 0.25f}, {0, 0.25f}};
+        feature.positions = {{0.4f, 0.8f, 0.5f}, {0.52f, 0.8f, 0.5f}, {0.52f, 0.92f, 0.5f}, {0.4f, 0.92f, 0.5f}};
+        feature.triangles = {{0, 1, 2}, {0, 2, 3}};
+        feature.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+        BakeMaterial material;
+        material.map = &map;
+        input.materials.push_back(material);
+        input.primitives.push_back({&body, &body.uvs, {}, 0});
+        input.primitives.push_back({&feature, &feature.uvs, {}, 0});
+        input.primitives.back().surface = 1;
+        input.layout = ChannelLayout{};
+        input.layout.space = ColorSpace::Srgb;
+        input.depth = depthMatchingTexels(medianTexelSize(input), 1.0);
+        input.root = RootCube::around({0.0, 0.0, 0.5}, {1.0, 0.92, 0.5}, input.depth);
+        input.localDepthLimit = input.depth + 4;
+    }
+};
+
+// lookupError over both quads.
+double localError(const Octree& tree, const LocalJob& job) {
+    const std::vector<SurfacePoint> points = sampleSurfaces({&job.body, &job.feature}, 40000, 9);
+    const OctreeAccess access(tree);
+    Sampler sampler(access);
+    double sum = 0.0;
+    size_t n = 0;
+    for (const SurfacePoint& p : points) {
+        const TriangleMesh& mesh = p.mesh == 0 ? job.body : job.feature;
+        const auto& t = mesh.triangles[p.triangle];
+        double u = 0.0, v = 0.0;
+        for (int c = 0; c < 3; ++c) {
+            u += p.weights[size_t(c)] * double(mesh.uvs[t[size_t(c)]][0]);
+            v += p.weights[size_t(c)] * double(mesh.uvs[t[size_t(c)]][1]);
+        }
+        float want[4], got[4];
+        job.map.sampleBilinear(u, v, WrapMode::Repeat, WrapMode::Repeat, want);
+        EXPECT_TRUE(sampler.sample(p.position, Filter::Smooth, got).isOk());
+        if (std::isnan(got[0])) continue;
+        for (int c = 0; c < 3; ++c) {
+            const double e = double(linearToSrgb(std::clamp(got[c], 0.0f, 1.0f))) -
+                             double(linearToSrgb(std::clamp(want[c], 0.0f, 1.0f)));
+            sum += e * e;
+        }
+        n += 3;
+    }
+    return n ? sum / double(n) : 0.0;
+}
+
+}  // namespace
+
+TEST(UvFit, LocalDepthsAreFittedWithTheirHeldValues) {
+    const LocalJob job;
+    ASSERT_GT(deepestDepth(job.input), job.input.depth + 1);
+    Result<Octree> baked = bakeUvMaps(job.input);
+    ASSERT_TRUE(baked.isOk()) << baked.status().message();
+    const OctreeStats stats = baked.value().stats();
+    ASSERT_GT(stats.heldValues, 0u);
+    FitReport report;
+    Result<Octree> fitted = fitUvMaps(baked.value(), job.input, {}, &report);
+    ASSERT_TRUE(fitted.isOk()) << fitted.status().message();
+    EXPECT_EQ(cellsOf(fitted.value()), cellsOf(baked.value()));
+    EXPECT_EQ(report.heldValues, stats.heldValues);
+    EXPECT_EQ(fitted.value().stats().heldValues, stats.heldValues);
+    EXPECT_LT(report.errorAfter, 0.8 * report.errorBefore) << report.errorBefore << " → " << report.errorAfter;
+    const double before = localError(baked.value(), job), after = localError(fitted.value(), job);
+    std::printf(
+        "local depths %d..%d: %llu leaves, %llu held values, %llu samples, %d iterations; look-up PSNR "
+        "%.2f → %.2f dB\n",
+        job.input.depth, deepestDepth(job.input), (unsigned long long)report.leaves,
+        (unsigned long long)report.heldValues, (unsigned long long)report.samples, report.iterations, psnr(before),
+        psnr(after));
+    EXPECT_GT(psnr(after), psnr(before) + 1.0);
+
+    // The same bytes for any thread count.
+    for (int threads : {1, 3}) {
+        tbb::task_arena arena(threads);
+        arena.execute([&] {
+            Result<Octree> again = fitUvMaps(baked.value(), job.input);
+            ASSERT_TRUE(again.isOk()) << again.status().message();
+            EXPECT_EQ(again.value(), fitted.value()) << threads << " threads";
+        });
+    }
 }

@@ -200,6 +200,53 @@ struct SmoothStencil {
 /// outside the cube or not finite. Thread-safe (a pure function).
 bool smoothStencilAt(const RootCube& root, int depth, const std::array<double, 3>& p, SmoothStencil& out);
 
+/// One stored value of an in-memory tree and its weight in a look-up
+/// (SmoothStoredStencil).
+struct StoredWeight {
+    /// A leaf's index in the tree's leaf values (Octree::leafValue(uint32_t),
+    /// below leafCount()), or leafCount() + n for the held value of node n.
+    uint32_t value = 0;
+    double weight = 0.0;
+};
+
+/// The Smooth look-up of an in-memory tree of any depths, as a linear
+/// combination of its stored values (leaf values and held values): what
+/// fitted values (uv_fit.h) solve for on mixed-depth trees.
+///
+/// The look-up's coverage does not depend on the values (a leaf or held
+/// value has coverage 1, an empty cell or a node without one 0, a virtual
+/// cell the refinement of its parents'), so with the tree's shape fixed the
+/// look-up at p is Σ_i φ_i x_i over the decoded stored values x_i. This runs
+/// the look-up's own descent (the step tables of lib/src/lookup, so the
+/// refinement weights of refinement.h, and the finish's stencilWeights) with
+/// each cell carried symbolically: a sparse combination of stored values and
+/// its coverage; a virtual cell is the refinement of its parents'
+/// combinations. Applied to the stored values, the weights give
+/// Sampler::sample(p, Filter::Smooth) within float rounding (the look-up sums
+/// in single precision, this in double; tests/unit/stored_stencil_test.cpp).
+///
+/// It keeps the levels of its last descent, as the look-up does, so
+/// neighbouring points in turn are cheap; the result for a point does not
+/// depend on the points before it. One object per thread; the tree must
+/// outlive it, unchanged.
+class SmoothStoredStencil {
+public:
+    explicit SmoothStoredStencil(const Octree& tree);
+    ~SmoothStoredStencil();
+    SmoothStoredStencil(const SmoothStoredStencil&) = delete;
+    SmoothStoredStencil& operator=(const SmoothStoredStencil&) = delete;
+
+    /// The stored values the Smooth look-up at p (texture space) reads and
+    /// their weights φ, sorted by value, each > 0, normalised to sum to 1 (the
+    /// division by the coverage). False, with `out` empty, where the look-up
+    /// has no colour (outside the cube, not finite, or coverage 0).
+    bool stencil(const std::array<double, 3>& p, std::vector<StoredWeight>& out);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> m_impl;
+};
+
 /// Counts of the work done, for benchmarks and tests.
 struct SamplerStats {
     uint64_t lookups = 0;

@@ -1,4 +1,4 @@
-// Fitted values (`uv2oct --fit`, DESIGN.md §7): leaf values whose Smooth
+// Fitted values (`uv2oct --fit`, DESIGN.md §7): leaf (and held) values whose Smooth
 // look-up best reproduces the maps over the surface, instead of each cell's
 // average.
 //
@@ -40,10 +40,24 @@
 // for f16) and encoded with encodeValue(). The leaves, the tree's shape and
 // its normal flags do not change.
 //
-// The tree. Every leaf must lie at the tree's maximum depth and no node may
-// hold a value (a bake straight from bakeUvMaps): InvalidArgument otherwise.
-// Mixed-depth trees (local depths, --adaptive's output) are not fitted yet:
-// fit the uniform bake, then merge (uv2oct --fit --adaptive does).
+// The tree. A one-depth bake straight from bakeUvMaps (every leaf at the
+// input's depth, no held values) takes the path above: each sample sees the
+// 27 leaves of smoothStencilAt. Any other tree of the input (local depths,
+// whose nodes beside shallower leaves hold values; --adaptive's output) is
+// fitted with the look-up's own stencil at each sample (SmoothStoredStencil,
+// lookup.h): the descent carried symbolically, so a sample near a change of
+// depth sees the leaves and held values its virtual cells refine from, with
+// the weights the look-up gives them. The unknowns are then every leaf value
+// and every held value: a held value is read by the look-up only (the
+// virtual cells beside a change of depth refine from it), so it is a B-spline
+// coefficient like a leaf's, and holding it at its average would leave the
+// coarse side of every change of depth as soft as before; λ keeps one that
+// few samples see near its average. Samples are spaced, and α measured, in
+// cells of the depth their triangle was baked at (triangleDepths()), so λ
+// weighs the same against a leaf of any depth. The rows of the normal
+// equations are gathered from the samples that see each unknown, in sample
+// order. InvalidArgument for a tree of another layout or root cube, or
+// shallower than the input's depth.
 //
 // Cost. Memory, released on return: the leaves' neighbour table (112 bytes
 // per leaf), the samples (136 bytes each, about samplesPerCell per leaf), the
@@ -53,6 +67,11 @@
 // they are built), and a few vectors per channel: the peak was measured at
 // about 1.3 kB per leaf over the bake's with one matrix (TextureTransformTest,
 // 157 k leaves: 154 → 355 MB), not yet with three. Time: DESIGN.md §7.
+// Mixed depths: the samples (64 bytes each), their stencils (8 bytes per
+// weight, 27 or more per sample), the inverted index (8 bytes per weight), a
+// dense row per thread (8 bytes per unknown per matrix) and the normal
+// matrices: measured on the sample asset (1.08 M leaves, three matrices) at
+// 3.2–3.4 GB peak against 0.34 GB for the bake, about 2.8 kB per leaf.
 //
 // Determinism: the result depends only on the tree, the input and the
 // options, bit for bit, for any thread count: parallel work writes fixed
@@ -86,7 +105,8 @@ struct FitOptions {
 
 struct FitReport {
     uint64_t leaves = 0;
-    uint64_t samples = 0;  ///< surface samples used
+    uint64_t heldValues = 0;  ///< held values fitted (mixed-depth trees only)
+    uint64_t samples = 0;     ///< surface samples used
     uint64_t droppedSamples =
         0;                  ///< samples whose own cell is not a leaf (on a cell face the bake gave the other side)
     int iterations = 0;     ///< the most any channel took
@@ -101,9 +121,8 @@ struct FitReport {
 
 /// `baked` with its leaf values fitted to `input`'s maps (see the top of this
 /// file); `baked` must be bakeUvMaps(input)'s result (same layout, cube and
-/// depth). InvalidArgument for a tree that is not one-depth without held
-/// values, an input that does not match it, or bad options; the errors of
-/// bakeTriangles' checks (uv_bake.h's) otherwise.
+/// depths). InvalidArgument for an input that does not match it, or bad
+/// options; the errors of bakeTriangles' checks (uv_bake.h's) otherwise.
 Result<Octree> fitUvMaps(const Octree& baked, const BakeInput& input, const FitOptions& options = {},
                          FitReport* report = nullptr);
 

@@ -2,6 +2,7 @@
 #include "octex/uv_fit.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <Eigen/IterativeLinearSolvers>
@@ -82,19 +83,22 @@ private:
     std::vector<uint32_t> m_neighbours;
 };
 
-Status checkTree(const Octree& tree, const BakeInput& input) {
-    if (tree.layout() != input.layout || tree.maxDepth() != input.depth || tree.root() != input.root)
+Status checkInput(const Octree& tree, const BakeInput& input) {
+    if (tree.layout() != input.layout || tree.maxDepth() < input.depth || tree.root() != input.root)
         return invalidArgument("fit: the tree is not the bake of this input (layout, root cube or depth differ)");
+    return Status::ok();
+}
+
+// Whether the tree is one-depth at the input's depth without held values (a
+// one-depth bake straight from bakeUvMaps): the 27-leaf path.
+bool isOneDepthBake(const Octree& tree, const BakeInput& input) {
+    if (tree.maxDepth() != input.depth) return false;
     const OctreeStats stats = tree.stats();
     for (int d = 0; d < tree.maxDepth(); ++d)
-        if (stats.leavesPerDepth[size_t(d)] > 0)
-            return invalidArgument("fit: leaves at depth " + std::to_string(d) + " above the tree's depth " +
-                                   std::to_string(tree.maxDepth()) +
-                                   ": only one-depth trees are fitted (fit the bake, then merge)");
+        if (stats.leavesPerDepth[size_t(d)] > 0) return false;
     for (Octree::NodeIndex n = 0; n < Octree::NodeIndex(tree.nodeCount()); ++n)
-        if (tree.hasHeldValue(n))
-            return invalidArgument("fit: the tree has held values: only a bake straight from bakeUvMaps is fitted");
-    return Status::ok();
+        if (tree.hasHeldValue(n)) return false;
+    return true;
 }
 
 // The samples of one triangle: n × n centroids of congruent sub-triangles (as
@@ -203,6 +207,372 @@ struct RowChunk {
     std::vector<int> rowEntries;
 };
 
+// The normal matrices from their row chunks (freed as they are copied), and
+// one conjugate-gradient solve per channel started from the averages.
+Status solveNormalEquations(std::vector<RowChunk>& chunks, size_t count, int matrices, int channels,
+                            const std::vector<double>& rhs, const std::vector<double>& average,
+                            const FitOptions& options, std::vector<double>& fitted, std::vector<int>& iterations,
+                            std::vector<double>& residual) {
+    using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
+    const Eigen::Index size = Eigen::Index(count);
+    std::vector<Matrix> normal;
+    {
+        size_t nonZeros = 0;
+        for (const RowChunk& c : chunks) nonZeros += c.columns.size();
+        if (nonZeros >= size_t(INT_MAX))
+            return limitExceeded("fit: the normal matrix has too many entries (" + std::to_string(nonZeros) + ")");
+        for (int mat = 0; mat < matrices; ++mat) {
+            Matrix& m = normal.emplace_back(size, size);
+            m.resizeNonZeros(Eigen::Index(nonZeros));
+            int* outer = m.outerIndexPtr();
+            size_t at = 0, row = 0;
+            outer[0] = 0;
+            for (RowChunk& c : chunks) {
+                std::copy(c.columns.begin(), c.columns.end(), m.innerIndexPtr() + at);
+                std::copy(c.values[mat].begin(), c.values[mat].end(), m.valuePtr() + at);
+                at += c.columns.size();
+                for (int entries : c.rowEntries) {
+                    outer[row + 1] = outer[row] + entries;
+                    ++row;
+                }
+                std::vector<double>().swap(c.values[mat]);
+            }
+        }
+        std::vector<RowChunk>().swap(chunks);
+    }
+
+    fitted.assign(average.size(), 0.0);
+    iterations.assign(size_t(channels), 0);
+    residual.assign(size_t(channels), 0.0);
+    tbb::parallel_for(0, channels, [&](int ch) {
+        Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper> cg;
+        cg.setTolerance(options.tolerance);
+        cg.setMaxIterations(options.maxIterations);
+        cg.compute(normal[size_t(matrices > 1 ? ch : 0)]);
+        Eigen::VectorXd b(size), guess(size);
+        for (size_t u = 0; u < count; ++u) {
+            b[Eigen::Index(u)] = rhs[size_t(channels) * u + size_t(ch)];
+            guess[Eigen::Index(u)] = average[size_t(channels) * u + size_t(ch)];
+        }
+        const Eigen::VectorXd x = cg.solveWithGuess(b, guess);
+        iterations[size_t(ch)] = int(cg.iterations());
+        residual[size_t(ch)] = cg.error();
+        for (size_t u = 0; u < count; ++u) fitted[size_t(channels) * u + size_t(ch)] = x[Eigen::Index(u)];
+    });
+    return Status::ok();
+}
+
+// x clamped to the sample type's range ([0, 1] for integers, ±65504 for
+// f16), or `average` where x is not finite.
+double clampToSampleType(const ChannelLayout& layout, double x, double average) {
+    const double lo = layout.type == SampleType::U8 || layout.type == SampleType::U16 ? 0.0 : -65504.0;
+    const double hi = layout.type == SampleType::U8 || layout.type == SampleType::U16 ? 1.0 : 65504.0;
+    return std::isfinite(x) ? std::clamp(x, lo, hi) : average;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Mixed depths (local depths, held values): the unknowns are every leaf value
+// and every held value, and each sample's stencil is the look-up's own
+// (SmoothStoredStencil, lookup.h): a sparse combination of them.
+
+// One surface sample of the mixed-depth fit: its terms [first, first + count)
+// (count 0: dropped), area and colour.
+struct MixedSample {
+    uint64_t first;
+    uint32_t count;
+    float alpha;
+    float colour[4];
+    double weight[4];  // residualWeight() per channel
+};
+
+struct MixedTerm {
+    uint32_t unknown;
+    float phi;
+};
+
+constexpr size_t kTrianglesPerChunk = 64;
+
+// Σ α w (Σ φ v − g)² / Σ α over the channels, for values v (unknown-major).
+double mixedError(const std::vector<MixedSample>& samples, const std::vector<MixedTerm>& terms,
+                  const std::vector<double>& values, int channels) {
+    const size_t chunks = (samples.size() + kSamplesPerChunk - 1) / kSamplesPerChunk;
+    std::vector<double> error(chunks, 0.0), weight(chunks, 0.0);
+    tbb::parallel_for(size_t(0), chunks, [&](size_t chunk) {
+        const size_t end = std::min(samples.size(), (chunk + 1) * kSamplesPerChunk);
+        for (size_t q = chunk * kSamplesPerChunk; q < end; ++q) {
+            const MixedSample& s = samples[q];
+            if (s.count == 0) continue;
+            for (int c = 0; c < channels; ++c) {
+                double v = 0.0;
+                for (uint64_t t = s.first; t < s.first + s.count; ++t)
+                    v += double(terms[t].phi) * values[size_t(channels) * terms[t].unknown + size_t(c)];
+                const double e = v - double(s.colour[c]);
+                error[chunk] += double(s.alpha) * s.weight[c] * e * e;
+            }
+            weight[chunk] += double(s.alpha);
+        }
+    });
+    double e = 0.0, w = 0.0;
+    for (size_t chunk = 0; chunk < chunks; ++chunk) {
+        e += error[chunk];
+        w += weight[chunk];
+    }
+    return w > 0.0 ? e / w : 0.0;
+}
+
+// Per thread: a dense row of the normal matrices and which columns it touches.
+struct RowScratch {
+    std::vector<double> acc[4];
+    std::vector<uint32_t> stamp;
+    std::vector<uint32_t> touched;
+};
+
+Result<Octree> fitMixedDepths(const Octree& baked, const BakeInput& input, const FitOptions& options,
+                              FitReport* report) {
+    OCTEX_ASSIGN_OR_RETURN(const detail::BakeTriangles tris, detail::bakeTriangles(input));
+    const ChannelLayout& layout = baked.layout();
+    const int channels = layout.channels;
+
+    // The unknowns: the leaves in the tree's leaf order, then the held values in node order.
+    const size_t leafCount = baked.leafCount();
+    std::vector<uint32_t> heldUnknown(baked.nodeCount(), kNone);
+    std::vector<Octree::NodeIndex> heldNode;
+    for (Octree::NodeIndex n = 0; n < Octree::NodeIndex(baked.nodeCount()); ++n)
+        if (baked.hasHeldValue(n)) {
+            heldUnknown[n] = uint32_t(leafCount + heldNode.size());
+            heldNode.push_back(n);
+        }
+    const size_t unknowns = leafCount + heldNode.size();
+    const bool encoded = options.encodedError && layout.space == ColorSpace::Srgb;
+    if (unknowns + baked.nodeCount() >= size_t(INT_MAX) / 125)
+        return limitExceeded("fit: " + std::to_string(unknowns) + " values are more than the fit handles");
+    std::vector<double> average(unknowns * size_t(channels));
+    for (size_t u = 0; u < unknowns; ++u) {
+        float v[4];
+        decodeValue(layout, u < leafCount ? baked.leafValue(uint32_t(u)) : baked.heldValue(heldNode[u - leafCount]), v);
+        for (int c = 0; c < channels; ++c) average[size_t(channels) * u + size_t(c)] = double(v[c]);
+    }
+
+    // Samples: n per edge of each triangle, n² ≈ samplesPerCell · area / cell²,
+    // the cell of the depth the triangle was baked at; α in that cell's units.
+    const std::vector<uint8_t> depths = triangleDepths(input);
+    std::vector<int> perEdge(tris.triangles.size(), 0);
+    std::vector<double> cellOf(tris.triangles.size(), 0.0);
+    for (size_t t = 0; t < tris.triangles.size(); ++t) {
+        const RasterTriangle& tri = tris.triangles[t];
+        bool finite = isFinite(tri[0]) && isFinite(tri[1]) && isFinite(tri[2]);
+        for (const auto& uv : tris.cornerUvs[t]) finite = finite && std::isfinite(uv[0]) && std::isfinite(uv[1]);
+        const double area = finite ? triangleArea(tri[0], tri[1], tri[2]) : 0.0;
+        const int depth = std::min(depths.empty() ? input.depth : int(depths[t]), baked.maxDepth());
+        cellOf[t] = input.root.cellEdge(depth);
+        if (area > 0.0 && std::isfinite(area))
+            perEdge[t] = int(std::clamp(std::ceil(std::sqrt(options.samplesPerCell * area) / cellOf[t]), 1.0, 32768.0));
+    }
+    uint64_t sampleCount = 0;
+    for (int n : perEdge) sampleCount += uint64_t(n) * uint64_t(n);
+    if (sampleCount >= uint64_t(UINT32_MAX) || sampleCount * sizeof(MixedSample) > OctreeLimits{}.maxMemoryBytes)
+        return limitExceeded("fit: " + std::to_string(sampleCount) + " surface samples are more than the fit handles");
+
+    // Per chunk of triangles (fixed bounds), its samples and their terms, concatenated in order.
+    const size_t triChunks = (tris.triangles.size() + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
+    std::vector<std::vector<MixedSample>> chunkSamples(triChunks);
+    std::vector<std::vector<MixedTerm>> chunkTerms(triChunks);
+    {
+        const detail::MaterialColorSource colour({&input}, {&tris});
+        tbb::parallel_for(size_t(0), triChunks, [&](size_t chunk) {
+            SmoothStoredStencil stencils(baked);
+            std::vector<StoredWeight> stencil;
+            std::vector<SurfaceSample> scratch;
+            std::vector<float> colours;
+            std::vector<MixedSample>& out = chunkSamples[chunk];
+            std::vector<MixedTerm>& terms = chunkTerms[chunk];
+            const size_t end = std::min(tris.triangles.size(), (chunk + 1) * kTrianglesPerChunk);
+            for (size_t t = chunk * kTrianglesPerChunk; t < end; ++t) {
+                const int n = perEdge[t];
+                if (n == 0) continue;
+                const RasterTriangle& tri = tris.triangles[t];
+                const double alpha =
+                    triangleArea(tri[0], tri[1], tri[2]) / (double(n) * double(n) * cellOf[t] * cellOf[t]);
+                const double inv = 1.0 / double(n);
+                scratch.clear();
+                auto add = [&](double ps, double pt) {
+                    SurfaceSample s;
+                    s.triangle = uint32_t(t);
+                    s.bary = {1.0 - ps - pt, ps, pt};
+                    for (int a = 0; a < 3; ++a)
+                        s.position[size_t(a)] = s.bary[0] * tri[0][size_t(a)] + s.bary[1] * tri[1][size_t(a)] +
+                                                s.bary[2] * tri[2][size_t(a)];
+                    scratch.push_back(s);
+                };
+                for (int i = 0; i < n; ++i)
+                    for (int j = 0; i + j < n; ++j) {
+                        add((i + 1.0 / 3.0) * inv, (j + 1.0 / 3.0) * inv);
+                        if (i + j <= n - 2) add((i + 2.0 / 3.0) * inv, (j + 2.0 / 3.0) * inv);
+                    }
+                colours.assign(4 * scratch.size(), 0.0f);
+                colour.sample(scratch.data(), scratch.size(), colours.data());
+                for (size_t q = 0; q < scratch.size(); ++q) {
+                    MixedSample s{};
+                    s.first = terms.size();
+                    s.alpha = float(alpha);
+                    for (int c = 0; c < 4; ++c) s.colour[c] = colours[4 * q + size_t(c)];
+                    for (int c = 0; c < channels; ++c) s.weight[c] = residualWeight(layout, encoded, c, s.colour[c]);
+                    // Dropped: a point whose own cell is not inside a leaf (on a cell face the bake gave the
+                    // other side), or where the look-up has no colour.
+                    const auto own = baked.locate(scratch[q].position, baked.maxDepth());
+                    if (own && own->kind == Octree::Location::Kind::Leaf &&
+                        stencils.stencil(scratch[q].position, stencil)) {
+                        for (const StoredWeight& w : stencil) {
+                            const uint32_t u = w.value < leafCount ? w.value : heldUnknown[w.value - leafCount];
+                            terms.push_back({u, float(w.weight)});
+                        }
+                        s.count = uint32_t(terms.size() - s.first);
+                    }
+                    out.push_back(s);
+                }
+            }
+        });
+    }
+    std::vector<MixedSample> samples;
+    std::vector<MixedTerm> terms;
+    {
+        size_t ns = 0, nt = 0;
+        for (size_t c = 0; c < triChunks; ++c) {
+            ns += chunkSamples[c].size();
+            nt += chunkTerms[c].size();
+        }
+        if (nt >= size_t(UINT32_MAX))
+            return limitExceeded("fit: " + std::to_string(nt) + " stencil weights are more than the fit handles");
+        samples.reserve(ns);
+        terms.reserve(nt);
+        for (size_t c = 0; c < triChunks; ++c) {
+            const uint64_t offset = terms.size();
+            for (MixedSample s : chunkSamples[c]) {
+                s.first += offset;
+                samples.push_back(s);
+            }
+            terms.insert(terms.end(), chunkTerms[c].begin(), chunkTerms[c].end());
+            std::vector<MixedSample>().swap(chunkSamples[c]);
+            std::vector<MixedTerm>().swap(chunkTerms[c]);
+        }
+    }
+
+    // Which samples see each unknown (sample, term), in sample order: a counting sort.
+    std::vector<uint32_t> seenFirst(unknowns + 1, 0);
+    uint64_t dropped = 0;
+    for (const MixedSample& s : samples) {
+        if (s.count == 0) ++dropped;
+        for (uint64_t t = s.first; t < s.first + s.count; ++t) ++seenFirst[terms[t].unknown + 1];
+    }
+    for (size_t u = 0; u < unknowns; ++u) seenFirst[u + 1] += seenFirst[u];
+    std::vector<std::pair<uint32_t, uint32_t>> seen(seenFirst.back());
+    {
+        std::vector<uint32_t> next(seenFirst.begin(), seenFirst.end() - 1);
+        for (size_t q = 0; q < samples.size(); ++q)
+            for (uint64_t t = samples[q].first; t < samples[q].first + samples[q].count; ++t)
+                seen[next[terms[t].unknown]++] = {uint32_t(q), uint32_t(t)};
+    }
+
+    // The normal equations, row by row: row u sums, over the samples that see
+    // u in sample order, α w φ_u φ_m into column m of each unknown m they see.
+    const int matrices = encoded ? channels : 1;
+    const size_t rowChunks = (unknowns + kRowsPerChunk - 1) / kRowsPerChunk;
+    std::vector<RowChunk> chunks(rowChunks);
+    std::vector<double> rhs(unknowns * size_t(channels));
+    tbb::enumerable_thread_specific<RowScratch> scratches;
+    tbb::parallel_for(size_t(0), rowChunks, [&](size_t chunk) {
+        RowScratch& scratch = scratches.local();
+        if (scratch.stamp.empty()) {
+            for (int mat = 0; mat < matrices; ++mat) scratch.acc[mat].assign(unknowns, 0.0);
+            scratch.stamp.assign(unknowns, kNone);
+        }
+        RowChunk& out = chunks[chunk];
+        const size_t end = std::min(unknowns, (chunk + 1) * kRowsPerChunk);
+        for (size_t row = chunk * kRowsPerChunk; row < end; ++row) {
+            const uint32_t u = uint32_t(row);
+            scratch.touched.clear();
+            auto touch = [&](uint32_t m) {
+                if (scratch.stamp[m] != u) {
+                    scratch.stamp[m] = u;
+                    scratch.touched.push_back(m);
+                }
+            };
+            double b[4] = {0, 0, 0, 0};
+            for (uint32_t e = seenFirst[u]; e < seenFirst[u + 1]; ++e) {
+                const MixedSample& s = samples[seen[e].first];
+                const double w = double(s.alpha) * double(terms[seen[e].second].phi);
+                double wc[4] = {0, 0, 0, 0};
+                for (int ch = 0; ch < channels; ++ch) {
+                    wc[ch] = w * s.weight[ch];
+                    b[ch] += wc[ch] * double(s.colour[ch]);
+                }
+                for (uint64_t t = s.first; t < s.first + s.count; ++t) {
+                    const uint32_t m = terms[t].unknown;
+                    touch(m);
+                    for (int mat = 0; mat < matrices; ++mat) scratch.acc[mat][m] += wc[mat] * double(terms[t].phi);
+                }
+            }
+            touch(u);
+            for (int mat = 0; mat < matrices; ++mat) scratch.acc[mat][u] += options.lambda;
+            for (int ch = 0; ch < channels; ++ch)
+                rhs[size_t(channels) * u + size_t(ch)] =
+                    b[ch] + options.lambda * average[size_t(channels) * u + size_t(ch)];
+            std::sort(scratch.touched.begin(), scratch.touched.end());
+            for (uint32_t m : scratch.touched) {
+                out.columns.push_back(int(m));
+                for (int mat = 0; mat < matrices; ++mat) {
+                    out.values[mat].push_back(scratch.acc[mat][m]);
+                    scratch.acc[mat][m] = 0.0;
+                }
+            }
+            out.rowEntries.push_back(int(scratch.touched.size()));
+        }
+    });
+    scratches.clear();
+    std::vector<std::pair<uint32_t, uint32_t>>().swap(seen);
+    std::vector<uint32_t>().swap(seenFirst);
+
+    std::vector<double> fitted;
+    std::vector<int> iterations;
+    std::vector<double> residual;
+    OCTEX_RETURN_IF_ERROR(solveNormalEquations(chunks, unknowns, matrices, channels, rhs, average, options, fitted,
+                                               iterations, residual));
+
+    // Clamp, encode into a copy of the tree (same shape), and the error of the values as stored.
+    Octree tree = baked;
+    uint64_t clamped = 0;
+    std::vector<double> stored(fitted.size());
+    for (size_t u = 0; u < unknowns; ++u) {
+        float v[4];
+        for (int c = 0; c < channels; ++c) {
+            const double x = fitted[size_t(channels) * u + size_t(c)];
+            const double y = clampToSampleType(layout, x, average[size_t(channels) * u + size_t(c)]);
+            if (y != x) ++clamped;
+            v[c] = float(y);
+        }
+        StoredValue value{};
+        encodeValue(layout, v, value.data());
+        if (u < leafCount)
+            tree.setLeafValue(uint32_t(u), value.data());
+        else
+            tree.setHeldValue(heldNode[u - leafCount], value.data());
+        decodeValue(layout, value.data(), v);
+        for (int c = 0; c < channels; ++c) stored[size_t(channels) * u + size_t(c)] = double(v[c]);
+    }
+    if (report) {
+        report->leaves = leafCount;
+        report->heldValues = heldNode.size();
+        report->samples = samples.size() - dropped;
+        report->droppedSamples = dropped;
+        report->iterations = *std::max_element(iterations.begin(), iterations.end());
+        report->residual = *std::max_element(residual.begin(), residual.end());
+        report->clamped = clamped;
+        report->errorBefore = mixedError(samples, terms, average, channels);
+        report->errorAfter = mixedError(samples, terms, stored, channels);
+    }
+    return tree;
+}
+
 }  // namespace
 
 Result<Octree> fitUvMaps(const Octree& baked, const BakeInput& input, const FitOptions& options, FitReport* report) {
@@ -212,7 +582,8 @@ Result<Octree> fitUvMaps(const Octree& baked, const BakeInput& input, const FitO
         return invalidArgument("fit: samplesPerCell must be in (0, 1024]");
     if (!(options.tolerance > 0.0) || options.maxIterations < 1)
         return invalidArgument("fit: tolerance must be > 0 and maxIterations >= 1");
-    OCTEX_RETURN_IF_ERROR(checkTree(baked, input));
+    OCTEX_RETURN_IF_ERROR(checkInput(baked, input));
+    if (!isOneDepthBake(baked, input)) return fitMixedDepths(baked, input, options, report);
     OCTEX_ASSIGN_OR_RETURN(const detail::BakeTriangles tris, detail::bakeTriangles(input));
     const ChannelLayout& layout = baked.layout();
     const int channels = layout.channels;
@@ -345,64 +716,20 @@ Result<Octree> fitUvMaps(const Octree& baked, const BakeInput& input, const FitO
     std::vector<uint32_t>().swap(byLeaf);
     std::vector<uint32_t>().swap(leafFirst);
 
-    using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
-    const Eigen::Index size = Eigen::Index(leafCount);
-    std::vector<Matrix> normal;
-    {
-        size_t nonZeros = 0;
-        for (const RowChunk& c : chunks) nonZeros += c.columns.size();
-        if (nonZeros >= size_t(INT_MAX))
-            return limitExceeded("fit: the normal matrix has too many entries (" + std::to_string(nonZeros) + ")");
-        for (int mat = 0; mat < matrices; ++mat) {
-            Matrix& m = normal.emplace_back(size, size);
-            m.resizeNonZeros(Eigen::Index(nonZeros));
-            int* outer = m.outerIndexPtr();
-            size_t at = 0, row = 0;
-            outer[0] = 0;
-            for (RowChunk& c : chunks) {
-                std::copy(c.columns.begin(), c.columns.end(), m.innerIndexPtr() + at);
-                std::copy(c.values[mat].begin(), c.values[mat].end(), m.valuePtr() + at);
-                at += c.columns.size();
-                for (int entries : c.rowEntries) {
-                    outer[row + 1] = outer[row] + entries;
-                    ++row;
-                }
-                std::vector<double>().swap(c.values[mat]);
-            }
-        }
-        std::vector<RowChunk>().swap(chunks);
-    }
-
-    // One conjugate-gradient solve per channel, started from the averages.
-    std::vector<double> fitted(average.size());
-    std::vector<int> iterations(size_t(channels), 0);
-    std::vector<double> residual(size_t(channels), 0.0);
-    tbb::parallel_for(0, channels, [&](int ch) {
-        Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper> cg;
-        cg.setTolerance(options.tolerance);
-        cg.setMaxIterations(options.maxIterations);
-        cg.compute(normal[size_t(matrices > 1 ? ch : 0)]);
-        Eigen::VectorXd b(size), guess(size);
-        for (size_t u = 0; u < leafCount; ++u) {
-            b[Eigen::Index(u)] = rhs[size_t(channels) * u + size_t(ch)];
-            guess[Eigen::Index(u)] = average[size_t(channels) * u + size_t(ch)];
-        }
-        const Eigen::VectorXd x = cg.solveWithGuess(b, guess);
-        iterations[size_t(ch)] = int(cg.iterations());
-        residual[size_t(ch)] = cg.error();
-        for (size_t u = 0; u < leafCount; ++u) fitted[size_t(channels) * u + size_t(ch)] = x[Eigen::Index(u)];
-    });
+    std::vector<double> fitted;
+    std::vector<int> iterations;
+    std::vector<double> residual;
+    OCTEX_RETURN_IF_ERROR(solveNormalEquations(chunks, leafCount, matrices, channels, rhs, average, options, fitted,
+                                               iterations, residual));
 
     // Clamp, encode, and the error of the values as stored.
-    const double lo = layout.type == SampleType::U8 || layout.type == SampleType::U16 ? 0.0 : -65504.0;
-    const double hi = layout.type == SampleType::U8 || layout.type == SampleType::U16 ? 1.0 : 65504.0;
     uint64_t clamped = 0;
     std::vector<double> stored(fitted.size());
     for (uint32_t u = 0; u < leafCount; ++u) {
         float v[4];
         for (int c = 0; c < channels; ++c) {
             const double x = fitted[size_t(channels) * u + size_t(c)];
-            const double y = std::isfinite(x) ? std::clamp(x, lo, hi) : average[size_t(channels) * u + size_t(c)];
+            const double y = clampToSampleType(layout, x, average[size_t(channels) * u + size_t(c)]);
             if (y != x) ++clamped;
             v[c] = float(y);
         }
