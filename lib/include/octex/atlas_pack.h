@@ -1,0 +1,85 @@
+// Atlas packing (issue 15, DESIGN.md §8; oct2atlas's third step): the charts
+// of a parameterization (atlas_param.h) scaled to one texel density, rotated
+// for fit and placed without overlap, each inside a gutter of its own, in one
+// or more square maps.
+//
+// Texel space. A map is `size` × `size` texels; texel (i, j) covers
+// [i, i + 1) × [j, j + 1), x to the right, y down from the top row (glTF's
+// v = 0 is the top: a glTF UV is the texel position divided by size). A
+// chart's UV (ChartUv::uvs, surface units, v up) goes to texel space by a
+// rotation about the origin, the scale texelsPerUnit, a flip of v (y = -v,
+// so a chart counter-clockwise with v up is seen unmirrored in the image)
+// and a translation: orientation and angles are kept, the chart is not
+// mirrored.
+//
+// Footprint and gutter. A chart's footprint is the set of texels its
+// triangles overlap (a texel square meeting a triangle, edges included, even
+// a triangle of no texel's centre). Its gutter is every texel within
+// `padding` texels of the footprint (Chebyshev distance, so the 8-neighbours
+// at 1) and not in it. The footprint and gutter of two charts never share a
+// texel, so each texel of a map belongs to at most one chart, and a chart
+// stays `padding` texels clear of a map's edge too.
+//
+// Rotation. Each chart is turned to the smallest-area rectangle around its
+// convex hull (rotating calipers), then by the multiple of 90° that the
+// placement finds best.
+//
+// Placement. Charts are placed one at a time, largest first by footprint
+// (ties: the lower chart number), each at the first position in scan order
+// (top to bottom, then left to right) of the first map where its footprint
+// with gutter overlaps nothing placed yet; a chart that fits no map opens a
+// new one. The result depends only on the arguments.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "octex/atlas_param.h"
+#include "octex/status.h"
+
+namespace octex {
+
+struct PackOptions {
+    /// Texels per unit of surface length (> 0), or 0: the largest density at
+    /// which every chart fits one map of `size` texels (then `size` > 0).
+    double texelsPerUnit = 0.0;
+    /// The maps' edge in texels (> 2 · padding), or 0: the smallest edge, a
+    /// multiple of 4, that holds every chart in one map at texelsPerUnit, up
+    /// to maxSize; beyond it, maps of maxSize, as many as needed.
+    uint32_t size = 0;
+    /// The gutter's width in texels (see the top of this file).
+    uint32_t padding = 2;
+    /// The largest automatic edge.
+    uint32_t maxSize = 8192;
+};
+
+/// One chart in the maps.
+struct PackedChart {
+    uint32_t map = 0;  ///< which map it is in
+    /// Per chart vertex (ChartUv::uvs' order): its texel-space position.
+    std::vector<std::array<double, 2>> texels;
+    double rotationRadians = 0.0;  ///< the rotation applied to its UVs before the scale
+    /// The bounding box of its footprint and gutter, in texels: [x0, x1) × [y0, y1).
+    std::array<uint32_t, 4> box{{0, 0, 0, 0}};
+    uint64_t footprintTexels = 0;  ///< texels in its footprint (without the gutter)
+};
+
+struct Packing {
+    uint32_t size = 0;      ///< every map's edge in texels
+    uint32_t mapCount = 0;  ///< >= 1 when there is a chart
+    double texelsPerUnit = 0.0;
+    std::vector<PackedChart> charts;  ///< one per Parameterization::charts, same order
+    uint64_t footprintTexels = 0;     ///< over all charts
+    /// footprintTexels / (mapCount · size²): the share of the maps' texels inside a chart.
+    double utilization = 0.0;
+};
+
+/// The charts of `param` packed by the rules above.
+/// InvalidArgument: no chart; texelsPerUnit not finite or negative; both
+/// texelsPerUnit and size 0; size not above 2 · padding; maxSize below 4;
+/// a chart larger than one map at the given density (naming it and the size
+/// it needs).
+Result<Packing> packCharts(const Parameterization& param, const PackOptions& options);
+
+}  // namespace octex
