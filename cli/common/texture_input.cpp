@@ -1,8 +1,14 @@
 // A tool's texture input: '-' or a path, by the conventions of every input.
 #include "octex_cli/texture_input.h"
 
+#include <utility>
+#include <vector>
+
 #include "octex/normal_texture.h"
+#include "octex/stream.h"
+#include "octex/texture_file.h"
 #include "octex_cli/bleed_tolerance.h"
+#include "octex_cli/exit_codes.h"
 
 namespace octex::cli {
 
@@ -68,6 +74,17 @@ Result<OctFile> readOctTexture(InputStream& in, const TextureInputOptions& optio
     auto file = readOct(in, options.openOptions().oct);
     if (!file) return file.status().withContext(in.name());
     return file;
+}
+
+Result<OctFile> readEditingTexture(const Context& ctx, InputStream& in, const TextureInputOptions& options) {
+    std::vector<uint8_t> head(8);
+    OCTEX_ASSIGN_OR_RETURN(const size_t got, readUpTo(in, head.data(), head.size()));
+    head.resize(got);
+    if (textureFormatOfMagic(head.data(), head.size()) == TextureFormat::Octr)
+        return usageError(in.name() + ": " + ctx.toolName() +
+                          " edits .oct files; unpack the .octr first (oct-pack --unpack)");
+    PrefixedInputStream stream(std::move(head), in);
+    return readOctTexture(stream, options);
 }
 
 Result<std::unique_ptr<OctrFile>> openOctrTexture(Context& ctx, const std::string& path,

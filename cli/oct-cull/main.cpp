@@ -17,8 +17,6 @@
 #include "octex/gltf_read.h"
 #include "octex/oct_file.h"
 #include "octex/scene_geometry.h"
-#include "octex/stream.h"
-#include "octex/texture_file.h"
 #include "octex_cli/command.h"
 #include "octex_cli/history.h"
 #include "octex_cli/json_report.h"
@@ -58,13 +56,6 @@ int main(int argc, char** argv) {
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         const auto start = std::chrono::steady_clock::now();
         OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(input));
-        std::vector<uint8_t> head(8);
-        OCTEX_ASSIGN_OR_RETURN(const size_t got, octex::readUpTo(*in, head.data(), head.size()));
-        head.resize(got);
-        if (octex::textureFormatOfMagic(head.data(), head.size()) == octex::TextureFormat::Octr)
-            return octex::cli::usageError(in->name() +
-                                          ": oct-cull edits .oct files; unpack the .octr first (oct-pack --unpack)");
-
         octex::GltfLoadOptions loadOptions;
         loadOptions.allowOutsidePaths = allowOutsidePaths;
         OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadGltfScene(model, loadOptions));
@@ -73,8 +64,7 @@ int main(int argc, char** argv) {
         // Opened once the model's files are known, before the work: an output
         // that would replace one of them is refused at once.
         OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, true));
-        octex::PrefixedInputStream stream(std::move(head), *in);
-        OCTEX_ASSIGN_OR_RETURN(octex::OctFile file, octex::cli::readOctTexture(stream, textureInput));
+        OCTEX_ASSIGN_OR_RETURN(octex::OctFile file, octex::cli::readEditingTexture(ctx, *in, textureInput));
         OCTEX_RETURN_IF_ERROR(octex::cli::moveIntoTextureSpace(file.metadata, in->name(), scene, model));
 
         const std::vector<octex::RasterTriangle> triangles = octex::restTriangles(scene);

@@ -31,19 +31,6 @@
 
 namespace {
 
-/// Reads an editing texture from `in`, refusing a .octr (with `what` naming it).
-octex::Result<octex::OctFile> readEditingTexture(octex::InputStream& in, const std::string& name,
-                                                 const octex::cli::TextureInputOptions& options) {
-    std::vector<uint8_t> head(8);
-    OCTEX_ASSIGN_OR_RETURN(const size_t got, octex::readUpTo(in, head.data(), head.size()));
-    head.resize(got);
-    if (octex::textureFormatOfMagic(head.data(), head.size()) == octex::TextureFormat::Octr)
-        return octex::cli::usageError(name +
-                                      ": oct-paint-merge edits .oct files; unpack the .octr first (oct-pack --unpack)");
-    octex::PrefixedInputStream stream(std::move(head), in);
-    return octex::cli::readOctTexture(stream, options);
-}
-
 /// The paint image, decoded as the texture's values are (sRGB colour to
 /// linear for an sRGB texture, else as stored), with straight alpha.
 octex::Result<octex::TextureMap> readPaint(const std::string& path, const octex::ChannelLayout& layout,
@@ -176,7 +163,7 @@ int main(int argc, char** argv) {
         // Opened once every input is known, before the work: an output that
         // would replace one of them is refused at once.
         OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(output, true));
-        OCTEX_ASSIGN_OR_RETURN(octex::OctFile file, readEditingTexture(*in, in->name(), textureInput));
+        OCTEX_ASSIGN_OR_RETURN(octex::OctFile file, octex::cli::readEditingTexture(ctx, *in, textureInput));
         const octex::Octree& texture = file.tree;
         OCTEX_ASSIGN_OR_RETURN(const bool isNormal, octex::isNormalTexture(file.metadata, texture.layout()));
         if (isNormal) return octex::invalidData(in->name() + ": a normal texture: painting normals is not supported");
@@ -224,7 +211,7 @@ int main(int argc, char** argv) {
         } else {
             OCTEX_ASSIGN_OR_RETURN(auto layerIn, ctx.openInput(layerPath));
             OCTEX_ASSIGN_OR_RETURN(const octex::OctFile layer,
-                                   readEditingTexture(*layerIn, layerIn->name(), textureInput));
+                                   octex::cli::readEditingTexture(ctx, *layerIn, textureInput));
             if (layer.tree.layout() != texture.layout())
                 return octex::invalidData(layerIn->name() + ": its channel layout differs from " + in->name() +
                                           "'s: layers must have the same layout");

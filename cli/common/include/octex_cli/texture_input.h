@@ -75,6 +75,11 @@ void reportMinification(const TextureFile& texture, Report& report);
 /// that a clash or a missing folder fails before the work (DESIGN.md §11).
 Result<OctFile> readOctTexture(InputStream& in, const TextureInputOptions& options);
 
+/// readOctTexture for a tool that edits the tree: a .octr (by its magic) is
+/// refused first, Usage "NAME: TOOL edits .oct files; unpack the .octr first
+/// (oct-pack --unpack)".
+Result<OctFile> readEditingTexture(const Context& ctx, InputStream& in, const TextureInputOptions& options);
+
 /// Opens the .octr `path` names ("-" = stdin, read whole under
 /// --max-memory-mb): the errors of Context::openInput and OctrFile.
 Result<std::unique_ptr<OctrFile>> openOctrTexture(Context& ctx, const std::string& path,
