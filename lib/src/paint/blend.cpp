@@ -80,8 +80,66 @@ std::vector<std::array<float, 4>> paintAtLeaves(const Octree& paint, const std::
     return out;
 }
 
+// Blends paint into values of one texture layout (the table in blend.h).
+class Blender {
+public:
+    Blender(const ChannelLayout& layout, BlendMode mode)
+        : m_layout(layout), m_mode(mode), m_colours(layout.channels - (layout.hasAlpha ? 1 : 0)) {}
+
+    bool hasColour() const { return m_colours > 0; }
+
+    // The texture leaf `under` blended with `paint` into `out`; false when the leaf goes.
+    bool blend(const uint8_t* under, const PaintValue& paint, uint8_t* out) const {
+        float x[4];
+        decodeValue(m_layout, under, x);
+        const float a = paint.alpha;
+        float& alpha = x[m_layout.channels - 1];
+        for (int c = 0; c < m_colours; ++c) {
+            const float p = paintChannel(paint, c);
+            switch (m_mode) {
+                case BlendMode::Over: x[c] = a * p + (1.0f - a) * x[c]; break;
+                case BlendMode::Multiply: x[c] = x[c] * (1.0f - a + a * p); break;
+                case BlendMode::Add: x[c] = x[c] + a * p; break;
+                case BlendMode::Replace:
+                    if (a > 0.0f) x[c] = p;
+                    break;
+                case BlendMode::Erase: break;
+            }
+        }
+        if (m_layout.hasAlpha) {
+            if (m_mode == BlendMode::Over) alpha = a + (1.0f - a) * alpha;
+            if (m_mode == BlendMode::Replace && a > 0.0f) alpha = a;
+            if (m_mode == BlendMode::Erase) alpha = (1.0f - a) * alpha;
+        } else if (m_mode == BlendMode::Erase && a >= kNewLeafAlpha) {
+            return false;
+        }
+        encodeValue(m_layout, x, out);
+        return true;
+    }
+
+    // A new leaf of paint where the texture has none; false where it makes none.
+    bool create(const PaintValue& paint, uint8_t* out) const {
+        const bool makes = m_mode == BlendMode::Over || m_mode == BlendMode::Add || m_mode == BlendMode::Replace;
+        if (!makes || !(paint.alpha > 0.0f) || (!m_layout.hasAlpha && paint.alpha < kNewLeafAlpha)) return false;
+        float x[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+        for (int c = 0; c < m_colours; ++c) x[c] = paintChannel(paint, c);
+        if (m_layout.hasAlpha) x[m_layout.channels - 1] = paint.alpha;
+        encodeValue(m_layout, x, out);
+        return true;
+    }
+
+private:
+    float paintChannel(const PaintValue& paint, int c) const {
+        if (m_colours == 1) return 0.2126f * paint.colour[0] + 0.7152f * paint.colour[1] + 0.0722f * paint.colour[2];
+        return paint.colour[size_t(std::min(c, 2))];
+    }
+
+    const ChannelLayout& m_layout;
+    BlendMode m_mode;
+    int m_colours;
+};
+
 // The leaves the paint makes where `texture` has no cell, in the paint's leaf order.
-template <class Blender>
 std::vector<LeafSample> newLeaves(const Octree& texture, const Octree& paint, const Blender& blender, float opacity) {
     const std::vector<LeafSample> candidates = collectLeaves(paint);
     std::vector<uint8_t> makes(candidates.size(), 0);
@@ -160,65 +218,6 @@ int shallowestLeaf(const OctreeStats& stats) {
         if (stats.leavesPerDepth[size_t(d)] > 0) return d;
     return kMaxDepth + 1;
 }
-
-// Blends paint into values of one texture layout (the table in blend.h).
-class Blender {
-public:
-    Blender(const ChannelLayout& layout, BlendMode mode)
-        : m_layout(layout), m_mode(mode), m_colours(layout.channels - (layout.hasAlpha ? 1 : 0)) {}
-
-    bool hasColour() const { return m_colours > 0; }
-
-    // The texture leaf `under` blended with `paint` into `out`; false when the leaf goes.
-    bool blend(const uint8_t* under, const PaintValue& paint, uint8_t* out) const {
-        float x[4];
-        decodeValue(m_layout, under, x);
-        const float a = paint.alpha;
-        float& alpha = x[m_layout.channels - 1];
-        for (int c = 0; c < m_colours; ++c) {
-            const float p = paintChannel(paint, c);
-            switch (m_mode) {
-                case BlendMode::Over: x[c] = a * p + (1.0f - a) * x[c]; break;
-                case BlendMode::Multiply: x[c] = x[c] * (1.0f - a + a * p); break;
-                case BlendMode::Add: x[c] = x[c] + a * p; break;
-                case BlendMode::Replace:
-                    if (a > 0.0f) x[c] = p;
-                    break;
-                case BlendMode::Erase: break;
-            }
-        }
-        if (m_layout.hasAlpha) {
-            if (m_mode == BlendMode::Over) alpha = a + (1.0f - a) * alpha;
-            if (m_mode == BlendMode::Replace && a > 0.0f) alpha = a;
-            if (m_mode == BlendMode::Erase) alpha = (1.0f - a) * alpha;
-        } else if (m_mode == BlendMode::Erase && a >= kNewLeafAlpha) {
-            return false;
-        }
-        encodeValue(m_layout, x, out);
-        return true;
-    }
-
-    // A new leaf of paint where the texture has none; false where it makes none.
-    bool create(const PaintValue& paint, uint8_t* out) const {
-        const bool makes = m_mode == BlendMode::Over || m_mode == BlendMode::Add || m_mode == BlendMode::Replace;
-        if (!makes || !(paint.alpha > 0.0f) || (!m_layout.hasAlpha && paint.alpha < kNewLeafAlpha)) return false;
-        float x[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-        for (int c = 0; c < m_colours; ++c) x[c] = paintChannel(paint, c);
-        if (m_layout.hasAlpha) x[m_layout.channels - 1] = paint.alpha;
-        encodeValue(m_layout, x, out);
-        return true;
-    }
-
-private:
-    float paintChannel(const PaintValue& paint, int c) const {
-        if (m_colours == 1) return 0.2126f * paint.colour[0] + 0.7152f * paint.colour[1] + 0.0722f * paint.colour[2];
-        return paint.colour[size_t(std::min(c, 2))];
-    }
-
-    const ChannelLayout& m_layout;
-    BlendMode m_mode;
-    int m_colours;
-};
 
 // Whether `cell` is empty in `paint` (paint.locate(cell).kind == Empty), for a
 // cell of the depth of `leaf`, a leaf of `paint` whose ancestors at depths
