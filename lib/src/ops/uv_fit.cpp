@@ -169,27 +169,15 @@ double residualWeight(const ChannelLayout& layout, bool encoded, int c, float g)
     return slope * slope;
 }
 
-// Σ α w (Σ φ v − g)² / Σ α over the channels (w: residualWeight), for values v (leaf-major, `channels` each).
-double dataError(const std::vector<Sample>& samples, const std::vector<double>& values, const ChannelLayout& layout,
-                 bool encoded, const LeafIndex& leaves) {
-    const int channels = layout.channels;
-    const size_t chunks = (samples.size() + kSamplesPerChunk - 1) / kSamplesPerChunk;
+// Σ error / Σ weight of what add(q, error, weight) adds for samples q in
+// [0, count), summed in fixed chunks of samples (the same sum whatever the threads).
+template <typename AddSample>
+double chunkedMeanError(size_t count, AddSample&& add) {
+    const size_t chunks = (count + kSamplesPerChunk - 1) / kSamplesPerChunk;
     std::vector<double> error(chunks, 0.0), weight(chunks, 0.0);
     tbb::parallel_for(size_t(0), chunks, [&](size_t chunk) {
-        const size_t end = std::min(samples.size(), (chunk + 1) * kSamplesPerChunk);
-        for (size_t q = chunk * kSamplesPerChunk; q < end; ++q) {
-            const Sample& s = samples[q];
-            if (s.leaf == kNone) continue;
-            for (int c = 0; c < channels; ++c) {
-                double v = 0.0;
-                for (int n = 0; n < 27; ++n)
-                    if (s.present >> n & 1u)
-                        v += double(s.phi[n]) * values[size_t(channels) * leaves.neighbour(s.leaf, n) + size_t(c)];
-                const double e = v - double(s.colour[c]);
-                error[chunk] += double(s.alpha) * residualWeight(layout, encoded, c, s.colour[c]) * e * e;
-            }
-            weight[chunk] += double(s.alpha);
-        }
+        const size_t end = std::min(count, (chunk + 1) * kSamplesPerChunk);
+        for (size_t q = chunk * kSamplesPerChunk; q < end; ++q) add(q, error[chunk], weight[chunk]);
     });
     double e = 0.0, w = 0.0;
     for (size_t chunk = 0; chunk < chunks; ++chunk) {
@@ -197,6 +185,25 @@ double dataError(const std::vector<Sample>& samples, const std::vector<double>& 
         w += weight[chunk];
     }
     return w > 0.0 ? e / w : 0.0;
+}
+
+// Σ α w (Σ φ v − g)² / Σ α over the channels (w: residualWeight), for values v (leaf-major, `channels` each).
+double dataError(const std::vector<Sample>& samples, const std::vector<double>& values, const ChannelLayout& layout,
+                 bool encoded, const LeafIndex& leaves) {
+    const int channels = layout.channels;
+    return chunkedMeanError(samples.size(), [&](size_t q, double& error, double& weight) {
+        const Sample& s = samples[q];
+        if (s.leaf == kNone) return;
+        for (int c = 0; c < channels; ++c) {
+            double v = 0.0;
+            for (int n = 0; n < 27; ++n)
+                if (s.present >> n & 1u)
+                    v += double(s.phi[n]) * values[size_t(channels) * leaves.neighbour(s.leaf, n) + size_t(c)];
+            const double e = v - double(s.colour[c]);
+            error += double(s.alpha) * residualWeight(layout, encoded, c, s.colour[c]) * e * e;
+        }
+        weight += double(s.alpha);
+    });
 }
 
 // One chunk of rows of the normal matrices (one per weighting, see
@@ -295,29 +302,18 @@ constexpr size_t kTrianglesPerChunk = 64;
 // Σ α w (Σ φ v − g)² / Σ α over the channels, for values v (unknown-major).
 double mixedError(const std::vector<MixedSample>& samples, const std::vector<MixedTerm>& terms,
                   const std::vector<double>& values, int channels) {
-    const size_t chunks = (samples.size() + kSamplesPerChunk - 1) / kSamplesPerChunk;
-    std::vector<double> error(chunks, 0.0), weight(chunks, 0.0);
-    tbb::parallel_for(size_t(0), chunks, [&](size_t chunk) {
-        const size_t end = std::min(samples.size(), (chunk + 1) * kSamplesPerChunk);
-        for (size_t q = chunk * kSamplesPerChunk; q < end; ++q) {
-            const MixedSample& s = samples[q];
-            if (s.count == 0) continue;
-            for (int c = 0; c < channels; ++c) {
-                double v = 0.0;
-                for (uint64_t t = s.first; t < s.first + s.count; ++t)
-                    v += double(terms[t].phi) * values[size_t(channels) * terms[t].unknown + size_t(c)];
-                const double e = v - double(s.colour[c]);
-                error[chunk] += double(s.alpha) * s.weight[c] * e * e;
-            }
-            weight[chunk] += double(s.alpha);
+    return chunkedMeanError(samples.size(), [&](size_t q, double& error, double& weight) {
+        const MixedSample& s = samples[q];
+        if (s.count == 0) return;
+        for (int c = 0; c < channels; ++c) {
+            double v = 0.0;
+            for (uint64_t t = s.first; t < s.first + s.count; ++t)
+                v += double(terms[t].phi) * values[size_t(channels) * terms[t].unknown + size_t(c)];
+            const double e = v - double(s.colour[c]);
+            error += double(s.alpha) * s.weight[c] * e * e;
         }
+        weight += double(s.alpha);
     });
-    double e = 0.0, w = 0.0;
-    for (size_t chunk = 0; chunk < chunks; ++chunk) {
-        e += error[chunk];
-        w += weight[chunk];
-    }
-    return w > 0.0 ? e / w : 0.0;
 }
 
 // Per thread: a dense row of the normal matrices and which columns it touches.
