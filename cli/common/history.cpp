@@ -1,6 +1,8 @@
 // appendHistory: one more entry in a texture's "history".
 #include "octex_cli/history.h"
 
+#include <filesystem>
+
 #include "octex/versions.h"
 
 namespace octex::cli {
@@ -12,6 +14,11 @@ Status appendHistory(const Context& ctx, Report& metadata, Report settings) {
     if (!history.is_array()) return invalidData("metadata \"history\" is not an array");
     history.push_back({{"tool", ctx.toolName()}, {"version", octexVersion()}, {"settings", std::move(settings)}});
     return Status::ok();
+}
+
+Report meshSettings(const std::string& modelPath, const GltfScene& scene) {
+    return {{"asset", std::filesystem::path(modelPath).filename().string()},
+            {"mesh_fingerprint", scene.meshFingerprint}};
 }
 
 }  // namespace octex::cli

@@ -9,7 +9,6 @@
 // as ready to pack as the input). Appends a history entry ("oct-cull").
 #include <algorithm>
 #include <chrono>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -84,9 +83,7 @@ int main(int argc, char** argv) {
                      "another model?)");
 
         octex::cli::Report metadata = octex::cli::Report::parse(file.metadata);
-        const octex::cli::Report settings = {{"mesh",
-                                              {{"asset", std::filesystem::path(model).filename().string()},
-                                               {"mesh_fingerprint", scene.meshFingerprint}}}};
+        const octex::cli::Report settings = {{"mesh", octex::cli::meshSettings(model, scene)}};
         OCTEX_RETURN_IF_ERROR(octex::cli::appendHistory(ctx, metadata, settings));
         OCTEX_ASSIGN_OR_RETURN(const uint64_t bytes,
                                octex::cli::writeOctTexture(*out, tree, metadata.dump(), textureOutput));

@@ -227,9 +227,10 @@ int main(int argc, char** argv) {
         blend.mode = mode;
         blend.opacity = opacity;
         blend.limits = limits;
+        const bool cull = !model.empty() && !noCull;
         const std::vector<octex::RasterTriangle> surface =
-            model.empty() ? std::vector<octex::RasterTriangle>() : octex::restTriangles(scene);
-        if (!model.empty() && !noCull) blend.surface = &surface;
+            cull ? octex::restTriangles(scene) : std::vector<octex::RasterTriangle>();
+        if (cull) blend.surface = &surface;
         octex::BlendReport blended;
         OCTEX_ASSIGN_OR_RETURN(octex::Octree tree, octex::blendPaint(texture, paint, blend, &blended));
         phases["blend"] = phaseSeconds();  // with the cull
@@ -245,9 +246,7 @@ int main(int argc, char** argv) {
         } else {
             settings["layer"] = std::filesystem::path(layerPath).filename().string();
         }
-        if (!model.empty())
-            settings["mesh"] = {{"asset", std::filesystem::path(model).filename().string()},
-                                {"mesh_fingerprint", scene.meshFingerprint}};
+        if (!model.empty()) settings["mesh"] = octex::cli::meshSettings(model, scene);
         if (noCull) settings["cull"] = false;
         OCTEX_RETURN_IF_ERROR(octex::cli::appendHistory(ctx, metadata, settings));
         OCTEX_ASSIGN_OR_RETURN(const uint64_t bytes,

@@ -2,6 +2,9 @@
 // per tool that made or changed the texture, oldest first.
 #pragma once
 
+#include <string>
+
+#include "octex/gltf_read.h"
 #include "octex/status.h"
 #include "octex_cli/context.h"
 #include "octex_cli/json_report.h"
@@ -14,5 +17,9 @@ namespace octex::cli {
 /// when there is none. InvalidData when metadata is not an object or its
 /// "history" is not an array.
 Status appendHistory(const Context& ctx, Report& metadata, Report settings);
+
+/// A history entry's record of the model a tool edited with:
+/// {"asset": its file name, "mesh_fingerprint": GltfScene::meshFingerprint}.
+Report meshSettings(const std::string& modelPath, const GltfScene& scene);
 
 }  // namespace octex::cli
