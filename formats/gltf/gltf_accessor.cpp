@@ -127,61 +127,107 @@ const char* componentName(int type) {
     }
 }
 
-}  // namespace
+/// Where an accessor's elements lie, every count checked against its bytes.
+struct LocatedAccessor {
+    const tinygltf::Accessor* accessor = nullptr;
+    int components = 0;
+    size_t elementSize = 0;
+    std::optional<ViewSpan> dense;  ///< none: all zeros before the sparse values
+    size_t sparseCount = 0;
+    std::optional<ViewSpan> sparseIndices, sparseValues;
+};
 
-Result<Values> readAccessor(const tinygltf::Model& model, int index, const std::string& context) {
-    const std::string what = context + "accessor " + std::to_string(index);
+Result<LocatedAccessor> locateAccessor(const tinygltf::Model& model, int index, const std::string& what) {
     if (index < 0 || static_cast<size_t>(index) >= model.accessors.size()) return invalidData(what + " does not exist");
-    const tinygltf::Accessor& acc = model.accessors[static_cast<size_t>(index)];
-    const int comps = componentCount(acc.type);
-    const size_t elementSize = static_cast<size_t>(componentSize(acc.componentType)) * static_cast<size_t>(comps);
-    if (elementSize == 0) return invalidData(what + ": unknown type or component type");
+    LocatedAccessor l;
+    l.accessor = &model.accessors[static_cast<size_t>(index)];
+    const tinygltf::Accessor& acc = *l.accessor;
+    l.components = componentCount(acc.type);
+    l.elementSize = static_cast<size_t>(componentSize(acc.componentType)) * static_cast<size_t>(l.components);
+    if (l.elementSize == 0) return invalidData(what + ": unknown type or component type");
     if (acc.count > (size_t{1} << 32))
         return invalidData(what + ": count " + std::to_string(acc.count) + " is too large");
     // Every count is checked against the bytes backing it before anything is allocated.
-    std::optional<ViewSpan> dense;
     if (acc.bufferView >= 0) {
-        OCTEX_ASSIGN_OR_RETURN(dense, locate(model, acc.bufferView, acc.byteOffset, acc.count, elementSize, what));
-    } else if (acc.count > bufferBytes(model) / elementSize) {
+        OCTEX_ASSIGN_OR_RETURN(l.dense, locate(model, acc.bufferView, acc.byteOffset, acc.count, l.elementSize, what));
+    } else if (acc.count > bufferBytes(model) / l.elementSize) {
         return invalidData(what + ": " + std::to_string(acc.count) + " elements without a buffer view exceed the " +
                            std::to_string(bufferBytes(model)) + " bytes of the file's buffers");
     }
-    std::optional<ViewSpan> sparseIndices, sparseValues;
-    const size_t sparseCount = acc.sparse.isSparse ? static_cast<size_t>(std::max(acc.sparse.count, 0)) : 0;
     if (acc.sparse.isSparse) {
-        if (sparseCount > acc.count)
-            return invalidData(what + ": " + std::to_string(sparseCount) + " sparse elements exceed its count " +
+        l.sparseCount = static_cast<size_t>(std::max(acc.sparse.count, 0));
+        if (l.sparseCount > acc.count)
+            return invalidData(what + ": " + std::to_string(l.sparseCount) + " sparse elements exceed its count " +
                                std::to_string(acc.count));
         const size_t indexSize = static_cast<size_t>(componentSize(acc.sparse.indices.componentType));
         if (indexSize == 0) return invalidData(what + " sparse indices: unknown component type");
-        OCTEX_ASSIGN_OR_RETURN(sparseIndices, locate(model, acc.sparse.indices.bufferView,
-                                                     static_cast<size_t>(std::max(acc.sparse.indices.byteOffset, 0)),
-                                                     sparseCount, indexSize, what + " sparse indices"));
-        OCTEX_ASSIGN_OR_RETURN(sparseValues, locate(model, acc.sparse.values.bufferView,
-                                                    static_cast<size_t>(std::max(acc.sparse.values.byteOffset, 0)),
-                                                    sparseCount, elementSize, what + " sparse values"));
+        OCTEX_ASSIGN_OR_RETURN(l.sparseIndices, locate(model, acc.sparse.indices.bufferView,
+                                                       static_cast<size_t>(std::max(acc.sparse.indices.byteOffset, 0)),
+                                                       l.sparseCount, indexSize, what + " sparse indices"));
+        OCTEX_ASSIGN_OR_RETURN(l.sparseValues, locate(model, acc.sparse.values.bufferView,
+                                                      static_cast<size_t>(std::max(acc.sparse.values.byteOffset, 0)),
+                                                      l.sparseCount, l.elementSize, what + " sparse values"));
     }
+    return l;
+}
 
+/// The elements the sparse values replace, each checked to be one of the accessor's.
+Result<std::vector<size_t>> sparseTargets(const LocatedAccessor& l, const std::string& what) {
+    std::vector<double> idx(l.sparseCount);
+    readSpan(*l.sparseIndices, l.sparseCount, l.accessor->sparse.indices.componentType, 1, false, idx.data());
+    std::vector<size_t> targets(l.sparseCount);
+    for (size_t i = 0; i < l.sparseCount; ++i) {
+        if (!(idx[i] >= 0 && idx[i] < static_cast<double>(l.accessor->count)))
+            return invalidData(what + ": sparse index " + std::to_string(idx[i]) + " out of range");
+        targets[i] = static_cast<size_t>(idx[i]);
+    }
+    return targets;
+}
+
+}  // namespace
+
+double storedComponent(const unsigned char* p, int componentType) { return readComponent(p, componentType, false); }
+
+Result<Values> readAccessor(const tinygltf::Model& model, int index, const std::string& context) {
+    const std::string what = context + "accessor " + std::to_string(index);
+    OCTEX_ASSIGN_OR_RETURN(const LocatedAccessor l, locateAccessor(model, index, what));
+    const tinygltf::Accessor& acc = *l.accessor;
+    const int comps = l.components;
     Values v;
     v.count = acc.count;
     v.components = comps;
     v.data.assign(acc.count * static_cast<size_t>(comps), 0.0);
-    if (dense) readSpan(*dense, acc.count, acc.componentType, comps, acc.normalized, v.data.data());
+    if (l.dense) readSpan(*l.dense, acc.count, acc.componentType, comps, acc.normalized, v.data.data());
     if (acc.sparse.isSparse) {
-        std::vector<double> idx(sparseCount), vals(sparseCount * static_cast<size_t>(comps));
-        readSpan(*sparseIndices, sparseCount, acc.sparse.indices.componentType, 1, false, idx.data());
-        readSpan(*sparseValues, sparseCount, acc.componentType, comps, acc.normalized, vals.data());
-        for (size_t i = 0; i < sparseCount; ++i) {
-            const double target = idx[i];
-            if (!(target >= 0 && target < static_cast<double>(acc.count)))
-                return invalidData(what + ": sparse index " + std::to_string(target) + " out of range");
-            const size_t t = static_cast<size_t>(target);
+        OCTEX_ASSIGN_OR_RETURN(const std::vector<size_t> targets, sparseTargets(l, what));
+        std::vector<double> vals(l.sparseCount * static_cast<size_t>(comps));
+        readSpan(*l.sparseValues, l.sparseCount, acc.componentType, comps, acc.normalized, vals.data());
+        for (size_t i = 0; i < l.sparseCount; ++i)
             for (int c = 0; c < comps; ++c)
-                v.data[t * static_cast<size_t>(comps) + static_cast<size_t>(c)] =
+                v.data[targets[i] * static_cast<size_t>(comps) + static_cast<size_t>(c)] =
                     vals[i * static_cast<size_t>(comps) + static_cast<size_t>(c)];
-        }
     }
     return v;
+}
+
+Result<Elements> readAccessorElements(const tinygltf::Model& model, int index, const std::string& context) {
+    const std::string what = context + "accessor " + std::to_string(index);
+    OCTEX_ASSIGN_OR_RETURN(const LocatedAccessor l, locateAccessor(model, index, what));
+    const tinygltf::Accessor& acc = *l.accessor;
+    Elements e;
+    e.count = acc.count;
+    e.elementSize = l.elementSize;
+    e.bytes.assign(acc.count * l.elementSize, 0);
+    if (l.dense)
+        for (size_t i = 0; i < acc.count; ++i)
+            std::copy_n(l.dense->first + i * l.dense->stride, l.elementSize, e.bytes.data() + i * l.elementSize);
+    if (acc.sparse.isSparse) {
+        OCTEX_ASSIGN_OR_RETURN(const std::vector<size_t> targets, sparseTargets(l, what));
+        for (size_t i = 0; i < l.sparseCount; ++i)
+            std::copy_n(l.sparseValues->first + i * l.sparseValues->stride, l.elementSize,
+                        e.bytes.data() + targets[i] * l.elementSize);
+    }
+    return e;
 }
 
 Status checkAttributeFormat(const tinygltf::Model& model, int index, const std::string& semantic, bool meshQuantization,

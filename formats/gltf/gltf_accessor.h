@@ -32,6 +32,22 @@ struct Values {
 /// small file cannot make the reader allocate much more than its own size.
 Result<Values> readAccessor(const tinygltf::Model& model, int index, const std::string& context);
 
+/// An accessor's elements as stored (component type and normalization
+/// kept), `elementSize` bytes each, tightly packed.
+struct Elements {
+    std::vector<unsigned char> bytes;
+    size_t count = 0;
+    size_t elementSize = 0;
+};
+
+/// Accessor `index`'s elements as stored, sparse substitution applied, with
+/// readAccessor's checks and errors.
+Result<Elements> readAccessorElements(const tinygltf::Model& model, int index, const std::string& context);
+
+/// The component of type `componentType` (a glTF component type enum) at
+/// `p`, as stored: a normalized integer is not mapped.
+double storedComponent(const unsigned char* p, int componentType);
+
 /// Checks that accessor `index`, read as the vertex attribute `semantic`, has
 /// a format glTF 2.0 allows for it (octex reads POSITION, NORMAL, TANGENT,
 /// TEXCOORD_n, JOINTS_0, WEIGHTS_0; others pass):

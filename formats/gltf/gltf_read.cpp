@@ -1,14 +1,14 @@
 // The tinygltf reader adapter (DESIGN.md §10: tinygltf types stay in formats/gltf).
 #include "octex/gltf_read.h"
 
-#include "../image/regular_file.h"
 #include "gltf_accessor.h"
 #include "gltf_file_access.h"
+#include "gltf_model_load.h"
 #include "gltf_pose.h"
 #include "gltf_tangents.h"
 #include "gltf_transform.h"
+#include "gltf_triangles.h"
 #include "gltf_uri.h"
-#include "gltf_validate.h"
 
 #include <tiny_gltf.h>
 #include <xxhash.h>
@@ -16,13 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <exception>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
-#include <limits>
 #include <map>
-#include <sstream>
 
 namespace octex {
 
@@ -52,32 +46,7 @@ uint64_t GltfScene::triangleCount() const {
 
 namespace {
 
-namespace fs = std::filesystem;
 using namespace gltf_detail;
-
-/// tinygltf's messages are multi-line: one line, separated by "; ".
-std::string oneLine(const std::string& text) {
-    std::string out;
-    std::istringstream in(text);
-    std::string line;
-    while (std::getline(in, line)) {
-        while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
-        if (line.empty()) continue;
-        if (!out.empty()) out += "; ";
-        out += line;
-    }
-    return out.empty() ? "malformed glTF" : out;
-}
-
-/// Keeps the encoded bytes of embedded images (no URI), decodes nothing.
-bool keepEncodedImage(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
-                      const unsigned char* bytes, int size, void*) {
-    if (image->uri.empty() && bytes && size > 0) {
-        image->image.assign(bytes, bytes + size);
-        image->as_is = true;
-    }
-    return true;
-}
 
 double numberAt(const tinygltf::Value& v, int i, double fallback) {
     if (!v.IsArray() || i >= static_cast<int>(v.ArrayLen())) return fallback;
@@ -211,44 +180,7 @@ public:
         if (prim.material >= static_cast<int>(m_scene.materials.size()))
             return invalidData(ctx + ": material " + std::to_string(prim.material) + " does not exist");
 
-        // Vertex indices of the primitive's corners, in the primitive's order.
-        std::vector<uint32_t> corners;
-        if (prim.indices >= 0) {
-            OCTEX_ASSIGN_OR_RETURN(Values idx, readAccessor(m_model, prim.indices, actx + "indices: "));
-            const int ct = m_model.accessors[static_cast<size_t>(prim.indices)].componentType;
-            if (idx.components != 1 ||
-                (ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-                 ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
-                return invalidData(ctx + ": indices are not unsigned integer scalars");
-            corners.resize(idx.count);
-            for (size_t i = 0; i < idx.count; ++i) {
-                const double v = idx.data[i];
-                if (v >= static_cast<double>(n))
-                    return invalidData(ctx + ": index " + std::to_string(static_cast<uint64_t>(v)) + " is past the " +
-                                       std::to_string(n) + " vertices");
-                corners[i] = static_cast<uint32_t>(v);
-            }
-        } else {
-            corners.resize(n);
-            for (size_t i = 0; i < n; ++i) corners[i] = static_cast<uint32_t>(i);
-        }
-        std::vector<std::array<uint32_t, 3>> tris;
-        if (mode == TINYGLTF_MODE_TRIANGLES) {
-            tris.reserve(corners.size() / 3);
-            for (size_t i = 0; i + 2 < corners.size(); i += 3)
-                tris.push_back({{corners[i], corners[i + 1], corners[i + 2]}});
-        } else {
-            for (size_t i = 0; i + 2 < corners.size(); ++i) {
-                std::array<uint32_t, 3> t;
-                if (mode == TINYGLTF_MODE_TRIANGLE_STRIP)
-                    t = (i % 2 == 0) ? std::array<uint32_t, 3>{{corners[i], corners[i + 1], corners[i + 2]}}
-                                     : std::array<uint32_t, 3>{{corners[i + 1], corners[i], corners[i + 2]}};
-                else
-                    t = {{corners[i + 1], corners[i + 2], corners[0]}};
-                if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;  // strip restarts
-                tris.push_back(t);
-            }
-        }
+        OCTEX_ASSIGN_OR_RETURN(TriangleList tris, fileTriangles(m_model, prim, n, ctx));
         if (tris.empty()) {
             ++m_scene.skippedPrimitives;
             return Status::ok();
@@ -551,40 +483,14 @@ std::vector<std::string> filesOf(const std::string& path, const tinygltf::Model&
 }
 
 Result<GltfScene> load(const std::string& path, const GltfLoadOptions& options) {
-    OCTEX_RETURN_IF_ERROR(detail::requireRegularFile(path));
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return ioError("cannot open the file");
-    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) return ioError("cannot read the file");
-    if (bytes.size() > std::numeric_limits<unsigned int>::max()) return invalidData("file is too large");
-    OCTEX_RETURN_IF_ERROR(validateGltf(bytes, options.allowOutsidePaths));
-
     ModelFileAccess access;
-    access.baseDir = fs::path(path).parent_path().string();
-    const std::string& baseDir = access.baseDir;
-    tinygltf::TinyGLTF loader;
-    loader.SetImageLoader(keepEncodedImage, nullptr);
-    loader.SetFsCallbacks(confinedFileCallbacks(access));
     tinygltf::Model model;
-    std::string err, warn;
-    bool ok = false;
-    const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
-    try {
-        // No base directory: the callbacks resolve every name against the model's folder.
-        if (glb)
-            ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()),
-                                             "");
-        else
-            ok = loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
-                                            static_cast<unsigned int>(bytes.size()), "");
-    } catch (const std::exception& e) {
-        return invalidData(std::string("malformed glTF: ") + e.what());
-    }
-    if (!access.refused) return access.refused;
-    if (!ok) return invalidData(oneLine(err.empty() ? warn : err));
+    OCTEX_RETURN_IF_ERROR(loadTinyGltfModel(path, options.allowOutsidePaths, access, model));
+    const std::string& baseDir = access.baseDir;
 
     GltfScene scene;
     scene.path = path;
+    scene.allowOutsidePaths = options.allowOutsidePaths;
     scene.files = filesOf(path, model, access);
     for (size_t i = 0; i < model.materials.size(); ++i) {
         OCTEX_ASSIGN_OR_RETURN(GltfMaterial m, material(model, baseDir, i));

@@ -1,17 +1,12 @@
 // The tinygltf writer adapter (DESIGN.md §10: tinygltf types stay in formats/gltf).
 #include "octex/gltf_write.h"
 
-#include <unistd.h>
-
 #include <tiny_gltf.h>
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <system_error>
 #include <vector>
 
+#include "gltf_output_files.h"
 #include "octex/image_io.h"
 #include "octex/versions.h"
 
@@ -19,34 +14,7 @@ namespace octex {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// Percent-encodes everything but RFC 3986's unreserved characters, so a file
-/// name is a valid relative URI reference (tinygltf decodes it when loading).
-std::string encodeUri(const std::string& name) {
-    static const char kHex[] = "0123456789ABCDEF";
-    std::string out;
-    for (unsigned char c : name) {
-        if ((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '.' ||
-            c == '_' || c == '~') {
-            out += static_cast<char>(c);
-        } else {
-            out += '%';
-            out += kHex[c >> 4];
-            out += kHex[c & 15];
-        }
-    }
-    return out;
-}
-
-/// Removes the temporary directory and whatever is left in it.
-struct TempDir {
-    std::string path;
-    ~TempDir() {
-        if (path.empty()) return;
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-};
+using namespace gltf_detail;
 
 template <typename T>
 size_t appendBytes(std::vector<unsigned char>& buffer, const std::vector<T>& items) {
@@ -77,19 +45,6 @@ int addAccessor(tinygltf::Model& model, size_t offset, size_t length, int target
     accessor.type = type;
     model.accessors.push_back(accessor);
     return static_cast<int>(model.accessors.size() - 1);
-}
-
-Result<uintmax_t> fileSize(const std::string& path) {
-    std::error_code ec;
-    uintmax_t size = fs::file_size(path, ec);
-    if (ec) return ioError(path + ": cannot write: " + ec.message());
-    return size;
-}
-
-Status moveInto(const std::string& from, const std::string& to) {
-    if (std::rename(from.c_str(), to.c_str()) != 0)
-        return ioError(to + ": cannot rename the temporary file: " + std::strerror(errno));
-    return Status::ok();
 }
 
 }  // namespace
@@ -190,15 +145,10 @@ Status writeGltf(const TriangleMesh& mesh, const Image& baseColor, const std::st
     model.materials.push_back(material);
 
     // ---- The files: all in a temporary directory beside the output, then renamed. ----
-    std::string pattern = dir + "/." + gltfName + ".tmp." + std::to_string(static_cast<long>(::getpid())) + ".XXXXXX";
-    std::vector<char> temp(pattern.begin(), pattern.end());
-    temp.push_back('\0');
-    if (!::mkdtemp(temp.data()))
-        return ioError(gltfPath + ": cannot create a temporary directory: " + std::strerror(errno));
-    TempDir tempDir{temp.data()};
-    const std::string tempGltf = tempDir.path + "/" + gltfName;
-    const std::string tempBin = tempDir.path + "/" + model.buffers[0].uri;  // tinygltf saves it under its URI
-    const std::string tempPng = tempDir.path + "/" + pngName;
+    OCTEX_ASSIGN_OR_RETURN(const TempDir tempDir, TempDir::create(dir, gltfName, gltfPath));
+    const std::string tempGltf = tempDir.file(gltfName);
+    const std::string tempBin = tempDir.file(model.buffers[0].uri);  // tinygltf saves it under its URI
+    const std::string tempPng = tempDir.file(pngName);
 
     OCTEX_RETURN_IF_ERROR(writeImage(baseColor, tempPng).withContext(gltfPath));
 
@@ -208,9 +158,9 @@ Status writeGltf(const TriangleMesh& mesh, const Image& baseColor, const std::st
                                      /*prettyPrint=*/true, /*writeBinary=*/false))
         return ioError(gltfPath + ": cannot write the glTF files");
     // tinygltf does not report failed writes (a full disk): check what landed.
-    OCTEX_ASSIGN_OR_RETURN(uintmax_t binSize, fileSize(tempBin));
+    OCTEX_ASSIGN_OR_RETURN(const uintmax_t binSize, writtenSize(tempBin, dir + "/" + binName));
     if (binSize != bufferBytes) return ioError(dir + "/" + binName + ": cannot write: the file is incomplete");
-    OCTEX_ASSIGN_OR_RETURN(uintmax_t gltfSize, fileSize(tempGltf));
+    OCTEX_ASSIGN_OR_RETURN(const uintmax_t gltfSize, writtenSize(tempGltf, gltfPath));
     if (gltfSize == 0) return ioError(gltfPath + ": cannot write: the file is incomplete");
 
     OCTEX_RETURN_IF_ERROR(moveInto(tempBin, dir + "/" + binName));

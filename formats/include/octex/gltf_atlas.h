@@ -57,13 +57,23 @@ struct AtlasMapFile {
 ///    prepareUvBake), sampled LINEAR_MIPMAP_LINEAR / LINEAR, CLAMP_TO_EDGE;
 ///  - the atlas maps as files beside a .gltf (NAME_atlas0.png, ...) or
 ///    inside a .glb; buffers of a .gltf in NAME.bin.
+/// Every buffer of the source is copied into the output's one buffer (a .glb
+/// holds only one) and the rebuilt primitives' data appended: the source
+/// primitives' old accessors stay, unreferenced. The source's image files
+/// are copied into that buffer too (buffer views with their MIME type), so
+/// the output is whole without the source's folder; data URIs stay.
 /// Everything is written in a temporary folder beside `outPath` and renamed
 /// into place (the .gltf or .glb last), so a failure leaves no partial output.
 /// Errors, one line naming the file:
 ///  - InvalidArgument: primitives not one per scene primitive, a vertex or map
-///    index out of range, a triangle count differing from the primitive's, an
-///    empty or directory output path.
-///  - InvalidData: the source file cannot be read again as it was loaded.
+///    index out of range, a triangle count differing from the primitive's, a
+///    triangle corner copying another vertex than the primitive's triangle
+///    has there, a UV not finite, a map empty or of a MIME type other than
+///    image/png, image/jpeg or image/x-exr, an empty or directory output path.
+///  - InvalidData: the source file cannot be read again as it was loaded (by
+///    the rules of loadGltfScene, GltfScene::allowOutsidePaths), or no longer
+///    holds the primitives loaded from it; an image file of the source cannot
+///    be read, or is neither PNG nor JPEG and has no mimeType.
 ///  - Io: a file cannot be created or written.
 Status writeAtlasGltf(const GltfScene& scene, const std::vector<AtlasPrimitiveUvs>& primitives,
                       const std::vector<AtlasMapFile>& maps, GltfMapRole role, const std::string& outPath);

@@ -143,6 +143,9 @@ struct GltfScene {
     std::vector<GltfPrimitive> primitives;
     std::vector<GltfMaterial> materials;  ///< every material of the file, by glTF index
     std::string path;                     ///< the file loaded
+    /// As loaded (GltfLoadOptions::allowOutsidePaths): writeAtlasGltf reads
+    /// the file again by the same rule.
+    bool allowOutsidePaths = false;
     /// Every file the load read or references, each once: `path` first, then
     /// the external buffers read, then every image file the model names
     /// (whether a material uses it or not, read or not), as resolved paths
