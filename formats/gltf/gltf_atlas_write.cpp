@@ -92,7 +92,7 @@ Status checkPrimitive(const GltfPrimitive& p, const AtlasPrimitiveUvs& a, size_t
 }
 
 Status checkArguments(const GltfScene& scene, const std::vector<AtlasPrimitiveUvs>& primitives,
-                      const std::vector<AtlasMapFile>& maps, const std::string& outPath) {
+                      const std::vector<AtlasMapFile>& maps, const std::string& outPath, bool glb) {
     OCTEX_RETURN_IF_ERROR(checkGltfOutputPath(outPath));
     std::error_code ec;
     if (fs::is_directory(outPath, ec)) return invalidArgument(outPath + ": is a directory, not a glTF file path");
@@ -104,6 +104,10 @@ Status checkArguments(const GltfScene& scene, const std::vector<AtlasPrimitiveUv
             return invalidArgument(outPath + ": atlas map " + std::to_string(m) + " has MIME type '" +
                                    maps[m].mimeType + "', not image/png, image/jpeg or image/x-exr");
         if (maps[m].bytes.empty()) return invalidArgument(outPath + ": atlas map " + std::to_string(m) + " is empty");
+        if (glb && maps[m].mimeType == "image/x-exr")
+            return invalidArgument(outPath + ": atlas map " + std::to_string(m) +
+                                   " is an EXR, which a .glb cannot hold (glTF images are PNG or JPEG): "
+                                   "write a .gltf, the EXR beside it");
     }
     for (size_t i = 0; i < primitives.size(); ++i)
         OCTEX_RETURN_IF_ERROR(checkPrimitive(scene.primitives[i], primitives[i], maps.size(),
@@ -527,12 +531,12 @@ Status writeGlbFile(const tinygltf::Model& model, const TempDir& temp, const std
 
 Status writeAtlasGltf(const GltfScene& scene, const std::vector<AtlasPrimitiveUvs>& primitives,
                       const std::vector<AtlasMapFile>& maps, GltfMapRole role, const std::string& outPath) {
-    OCTEX_RETURN_IF_ERROR(checkArguments(scene, primitives, maps, outPath));
     const fs::path out(outPath);
+    const bool glb = lowercase(out.extension().string()) == ".glb";
+    OCTEX_RETURN_IF_ERROR(checkArguments(scene, primitives, maps, outPath, glb));
     const std::string outName = out.filename().string();
     const std::string stem = out.stem().string();
     const std::string dir = out.has_parent_path() ? out.parent_path().string() : std::string(".");
-    const bool glb = lowercase(out.extension().string()) == ".glb";
 
     ModelFileAccess access;
     tinygltf::Model source;

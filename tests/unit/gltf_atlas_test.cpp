@@ -362,6 +362,14 @@ TEST(GltfAtlas, BadArgumentsAreRefusedAndWriteNothing) {
     bad = good;
     bad[0].uvs[0][0] = std::nanf("");
     expectRefused(bad, outPath, Errc::InvalidArgument, "not finite");
+    {
+        std::vector<AtlasMapFile> exr = maps;
+        exr[1].mimeType = "image/x-exr";
+        const Status s = writeAtlasGltf(scene, good, exr, GltfMapRole::BaseColor, dir.file("out.glb"));
+        EXPECT_EQ(s.code(), Errc::InvalidArgument) << s.message();
+        EXPECT_NE(s.message().find("EXR"), std::string::npos) << s.message();
+        EXPECT_EQ(dir.entries(), before);
+    }
     expectRefused(good, "", Errc::InvalidArgument, "path");
     expectRefused(good, dir.path, Errc::InvalidArgument, "directory");
     expectRefused(good, dir.file("missing/out.glb"), Errc::Io, "missing/out.glb");

@@ -37,7 +37,12 @@ struct AtlasPrimitiveUvs {
 /// One baked atlas map, already encoded.
 struct AtlasMapFile {
     std::vector<uint8_t> bytes;
-    std::string mimeType;  ///< "image/png" (or what the writer documents for other formats)
+    /// "image/png", "image/jpeg", or "image/x-exr": glTF core images are PNG
+    /// or JPEG; an EXR is written as a file beside a .gltf with no mimeType,
+    /// which the Khronos glTF-Validator passes with one warning
+    /// (IMAGE_UNRECOGNIZED_FORMAT; with the mimeType, or inside a .glb, it is
+    /// an error, TEXTURE_INVALID_IMAGE_MIME_TYPE), so a .glb refuses it.
+    std::string mimeType;
 };
 
 /// Writes `scene`'s file again to `outPath` (.gltf, or .glb by its extension,
@@ -69,7 +74,8 @@ struct AtlasMapFile {
 ///    index out of range, a triangle count differing from the primitive's, a
 ///    triangle corner copying another vertex than the primitive's triangle
 ///    has there, a UV not finite, a map empty or of a MIME type other than
-///    image/png, image/jpeg or image/x-exr, an empty or directory output path.
+///    image/png, image/jpeg or image/x-exr, an EXR map for a .glb, an empty
+///    or directory output path.
 ///  - InvalidData: the source file cannot be read again as it was loaded (by
 ///    the rules of loadGltfScene, GltfScene::allowOutsidePaths), or no longer
 ///    holds the primitives loaded from it; an image file of the source cannot
