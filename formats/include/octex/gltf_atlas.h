@@ -37,7 +37,12 @@ struct AtlasPrimitiveUvs {
 /// One baked atlas map, already encoded.
 struct AtlasMapFile {
     std::vector<uint8_t> bytes;
-    std::string mimeType;  ///< "image/png" (or what the writer documents for other formats)
+    /// "image/png", "image/jpeg", or "image/x-exr": glTF core images are PNG
+    /// or JPEG; an EXR is written as a file beside a .gltf with no mimeType,
+    /// which the Khronos glTF-Validator passes with one warning
+    /// (IMAGE_UNRECOGNIZED_FORMAT; with the mimeType, or inside a .glb, it is
+    /// an error, TEXTURE_INVALID_IMAGE_MIME_TYPE), so a .glb refuses it.
+    std::string mimeType;
 };
 
 /// Writes `scene`'s file again to `outPath` (.gltf, or .glb by its extension,
@@ -57,13 +62,24 @@ struct AtlasMapFile {
 ///    prepareUvBake), sampled LINEAR_MIPMAP_LINEAR / LINEAR, CLAMP_TO_EDGE;
 ///  - the atlas maps as files beside a .gltf (NAME_atlas0.png, ...) or
 ///    inside a .glb; buffers of a .gltf in NAME.bin.
+/// Every buffer of the source is copied into the output's one buffer (a .glb
+/// holds only one) and the rebuilt primitives' data appended: the source
+/// primitives' old accessors stay, unreferenced. The source's image files
+/// are copied into that buffer too (buffer views with their MIME type), so
+/// the output is whole without the source's folder; data URIs stay.
 /// Everything is written in a temporary folder beside `outPath` and renamed
 /// into place (the .gltf or .glb last), so a failure leaves no partial output.
 /// Errors, one line naming the file:
 ///  - InvalidArgument: primitives not one per scene primitive, a vertex or map
-///    index out of range, a triangle count differing from the primitive's, an
-///    empty or directory output path.
-///  - InvalidData: the source file cannot be read again as it was loaded.
+///    index out of range, a triangle count differing from the primitive's, a
+///    triangle corner copying another vertex than the primitive's triangle
+///    has there, a UV not finite, a map empty or of a MIME type other than
+///    image/png, image/jpeg or image/x-exr, an EXR map for a .glb, an empty
+///    or directory output path.
+///  - InvalidData: the source file cannot be read again as it was loaded (by
+///    the rules of loadGltfScene, GltfScene::allowOutsidePaths), or no longer
+///    holds the primitives loaded from it; an image file of the source cannot
+///    be read, or is neither PNG nor JPEG and has no mimeType.
 ///  - Io: a file cannot be created or written.
 Status writeAtlasGltf(const GltfScene& scene, const std::vector<AtlasPrimitiveUvs>& primitives,
                       const std::vector<AtlasMapFile>& maps, GltfMapRole role, const std::string& outPath);
