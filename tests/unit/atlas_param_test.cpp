@@ -183,6 +183,88 @@ TEST(AtlasParam, NoFlipsOnACrumpledSheet) {
     std::cout << "crumpled sheets: " << refused << " LSCM maps refused for flips\n";
 }
 
+// Whether two UV triangles' interiors meet by more than `tolerance`, by brute force
+// (separating axes over the six edge normals).
+bool uvInteriorsMeet(const std::array<std::array<double, 2>, 3>& a, const std::array<std::array<double, 2>, 3>& b,
+                     double tolerance) {
+    for (const auto& t : {a, b})
+        for (size_t e = 0; e < 3; ++e) {
+            const double nx = t[e][1] - t[(e + 1) % 3][1], ny = t[(e + 1) % 3][0] - t[e][0];
+            const double len = std::hypot(nx, ny);
+            double aLo = INFINITY, aHi = -INFINITY, bLo = INFINITY, bHi = -INFINITY;
+            for (size_t k = 0; k < 3; ++k) {
+                aLo = std::min(aLo, (nx * a[k][0] + ny * a[k][1]) / len);
+                aHi = std::max(aHi, (nx * a[k][0] + ny * a[k][1]) / len);
+                bLo = std::min(bLo, (nx * b[k][0] + ny * b[k][1]) / len);
+                bHi = std::max(bHi, (nx * b[k][0] + ny * b[k][1]) / len);
+            }
+            if (aHi - bLo <= tolerance || bHi - aLo <= tolerance) return false;
+        }
+    return true;
+}
+
+// Pairs of triangles of one chart whose UVs overlap, over every pair.
+size_t overlappingPairs(const ChartUv& c) {
+    size_t pairs = 0;
+    const double tolerance = 1e-7 * std::max(c.extent[0], c.extent[1]);
+    const auto corners = [&](size_t i) {
+        return std::array<std::array<double, 2>, 3>{c.uvs[c.corners[i][0]], c.uvs[c.corners[i][1]],
+                                                    c.uvs[c.corners[i][2]]};
+    };
+    for (size_t i = 0; i < c.corners.size(); ++i)
+        for (size_t j = i + 1; j < c.corners.size(); ++j) pairs += uvInteriorsMeet(corners(i), corners(j), tolerance);
+    return pairs;
+}
+
+// A spiral ramp of 1.5 turns, radii 1 to 2, rising `pitch` a turn: nearly
+// flat for a small pitch, so projected, and its projection overlaps itself
+// after a turn without flipping.
+Mesh spiralRamp(double pitch) {
+    Mesh m;
+    const int steps = 90;
+    for (int i = 0; i <= steps; ++i) {
+        const double turns = 1.5 * i / steps, angle = 2.0 * atlas_test::kPi * turns;
+        for (const double r : {1.0, 2.0}) m.add(r * std::cos(angle), r * std::sin(angle), pitch * turns);
+    }
+    for (uint32_t i = 0; i < uint32_t(steps); ++i) {
+        const uint32_t a = 2 * i, b = 2 * i + 2, c = 2 * i + 3, d = 2 * i + 1;  // inner, inner next, outer next, outer
+        m.triangles.push_back({a, c, b});
+        m.triangles.push_back({a, d, c});
+    }
+    return m;
+}
+
+TEST(AtlasParam, FoldingChartsAreSplit) {
+    ChartOptions charts;
+    charts.maxCompactness = 1e9;  // the whole ramp one chart
+    for (const double pitch : {0.3, 3.0}) {
+        SCOPED_TRACE(pitch);
+        const Mesh m = spiralRamp(pitch);
+        const Atlas a = build(m, charts);
+        ASSERT_EQ(a.seg.charts.size(), 1u);
+        expectValidAtlas(a, m.triangles.size(), ParamOptions{}.maxStretch);
+        size_t pairs = 0;
+        for (const ChartUv& c : a.param.charts) pairs += overlappingPairs(c);
+        EXPECT_EQ(pairs, 0u);
+        std::cout << "spiral ramp, pitch " << pitch << ": " << a.param.charts.size() << " charts ("
+                  << a.param.planarCharts << " planar), " << a.param.refusedOverlaps << " maps refused for overlaps, "
+                  << a.param.splits << " splits\n";
+        if (pitch < 1.0) {
+            EXPECT_GE(a.param.refusedOverlaps, 1u);  // the projection of the whole ramp overlaps
+            EXPECT_GE(a.param.splits, 1u);
+        }
+    }
+    // The ramp does fold without flipping: its projection along z (its mean normal) as one chart.
+    const Mesh m = spiralRamp(0.3);
+    ChartUv projected;
+    for (const auto& p : m.positions) projected.uvs.push_back({p[0] + 2.0, p[1] + 2.0});
+    projected.corners = m.triangles;
+    projected.extent = {4.0, 4.0};
+    for (const auto& t : m.triangles)
+        EXPECT_GT(signedUvArea(projected.uvs[t[0]], projected.uvs[t[1]], projected.uvs[t[2]]), 0.0);
+    EXPECT_GT(overlappingPairs(projected), 0u);
+}
+
 TEST(AtlasParam, TriangleSoup) {
     std::vector<uint32_t> degenerate;
     const Mesh m = atlas_test::soup(degenerate);
@@ -263,9 +345,9 @@ TEST(AtlasParam, FlightHelmet) {
                   << a.seg.mergedCharts << " merged) in " << segmentSeconds << " s; " << a.param.charts.size()
                   << " charts (" << a.param.planarCharts << " planar, " << a.param.lscmCharts << " LSCM, "
                   << a.param.splits << " splits, " << a.param.refusedLscmFlips << " LSCM maps refused for flips, "
-                  << a.param.refusedStretch << " maps refused for stretch) in " << paramSeconds << " s; stretch max "
-                  << a.param.maxStretch << ", mean " << a.param.meanStretch << "; flipped UV triangles: " << flipped
-                  << "\n";
+                  << a.param.refusedStretch << " maps refused for stretch, " << a.param.refusedOverlaps
+                  << " for overlaps) in " << paramSeconds << " s; stretch max " << a.param.maxStretch << ", mean "
+                  << a.param.meanStretch << "; flipped UV triangles: " << flipped << "\n";
         EXPECT_EQ(flipped, 0u);
     }
 }

@@ -27,8 +27,13 @@
 // Flips and stretch, the rule. A triangle is flipped when its signed UV area
 // (u1 - u0)(v2 - v0) - (u2 - u0)(v1 - v0) is not positive (corners in the
 // mesh's order; counter-clockwise in (u, v) with v up, so glTF's v-down image
-// shows it mirrored, consistently over all charts). A map is accepted when no
-// triangle flips and its stretch is at most maxStretch. When the chart's map
+// shows it mirrored, consistently over all charts). Two triangles overlap when
+// their UV interiors meet (by more than 1e-9 times the chart's extent, so
+// triangles sharing an edge or a vertex and touching only there do not): a
+// chart folding over itself in the plane without flipping, as the projection
+// of a spiral ramp does. A map is accepted when no triangle flips, its stretch
+// is at most maxStretch and no two of its triangles overlap (checked last,
+// over a uniform grid of about one triangle per cell). When the chart's map
 // (planar or LSCM) is refused, its planar projection is tried instead (the
 // fallback of a non-flat chart); when that is refused too, the chart is split
 // in two and each half is mapped by the same rule. The split: the triangle
@@ -38,10 +43,8 @@
 // triangle index), each triangle going to the nearer seed; both halves are
 // connected; each half is projected along its own mean normal. A chart of
 // one triangle is always mapped by its planar projection, which never flips
-// and has stretch 1: so the splitting ends and the output has no flipped
-// triangle, whatever the input. Not checked: a chart whose UV triangles
-// overlap without flipping (folding over itself in the plane), which the
-// packing step has yet to look for.
+// and has stretch 1: so the splitting ends and the output has no flipped or
+// overlapping triangle, whatever the input.
 //
 // Determinism: the result depends only on the arguments; charts are mapped
 // in parallel (oneTBB) but each independently, and gathered in chart order:
@@ -96,6 +99,7 @@ struct Parameterization {
     uint64_t splits = 0;            ///< charts split in two (each adds one chart)
     uint64_t refusedLscmFlips = 0;  ///< LSCM maps refused for a flipped triangle (or a failed solve)
     uint64_t refusedStretch = 0;    ///< maps refused for stretch over the bound
+    uint64_t refusedOverlaps = 0;   ///< maps refused for UV triangles overlapping (folding over)
     double maxStretch = 1.0;        ///< over the charts
     double meanStretch = 1.0;       ///< the root of the area-weighted mean of the charts' squared stretch
 };

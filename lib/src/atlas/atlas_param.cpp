@@ -86,6 +86,85 @@ private:
             ++counts.refusedStretch;
             return false;
         }
+        if (foldsOver(m.uv)) {
+            ++counts.refusedOverlaps;
+            return false;
+        }
+        return true;
+    }
+
+    // Whether two UV triangles' interiors meet (by more than a rounding
+    // tolerance): a uniform grid over the chart's UVs, about one triangle per
+    // cell, each pair of triangles sharing cells tested once (in the cell of
+    // the low corner of their boxes' intersection) by separating axes.
+    static bool foldsOver(const ChartUv& uv) {
+        const size_t count = uv.corners.size();
+        if (count < 2) return false;
+        const double tolerance = 1e-9 * std::max(uv.extent[0], uv.extent[1]);
+        const double cell = std::max(std::sqrt(uv.extent[0] * uv.extent[1] / double(count)),
+                                     std::max(uv.extent[0], uv.extent[1]) / 4096.0);
+        if (!(cell > 0.0)) return false;
+        const auto cellOf = [&](double x, size_t axis) {
+            return std::min(size_t(x / cell), size_t(uv.extent[axis] / cell));
+        };
+        const size_t columns = cellOf(uv.extent[0], 0) + 1, rows = cellOf(uv.extent[1], 1) + 1;
+        std::vector<std::array<Uv, 2>> box(count);
+        std::vector<uint32_t> start(columns * rows + 1, 0), entries;
+        for (int pass = 0; pass < 2; ++pass) {
+            for (size_t t = 0; t < count; ++t) {
+                const auto& c = uv.corners[t];
+                const Uv &a = uv.uvs[c[0]], &b = uv.uvs[c[1]], &d = uv.uvs[c[2]];
+                box[t][0] = {std::min({a[0], b[0], d[0]}), std::min({a[1], b[1], d[1]})};
+                box[t][1] = {std::max({a[0], b[0], d[0]}), std::max({a[1], b[1], d[1]})};
+                for (size_t y = cellOf(box[t][0][1], 1); y <= cellOf(box[t][1][1], 1); ++y)
+                    for (size_t x = cellOf(box[t][0][0], 0); x <= cellOf(box[t][1][0], 0); ++x) {
+                        if (pass == 0)
+                            ++start[y * columns + x + 1];
+                        else
+                            entries[start[y * columns + x]++] = uint32_t(t);
+                    }
+            }
+            if (pass == 0) {
+                for (size_t i = 1; i < start.size(); ++i) start[i] += start[i - 1];
+                entries.resize(start.back());
+            } else {  // the fill moved each start to the next cell's
+                for (size_t i = start.size() - 1; i > 0; --i) start[i] = start[i - 1];
+                start[0] = 0;
+            }
+        }
+        for (size_t y = 0; y < rows; ++y)
+            for (size_t x = 0; x < columns; ++x)
+                for (uint32_t i = start[y * columns + x]; i < start[y * columns + x + 1]; ++i)
+                    for (uint32_t j = i + 1; j < start[y * columns + x + 1]; ++j) {
+                        const auto &p = box[entries[i]], &q = box[entries[j]];
+                        const double lowX = std::max(p[0][0], q[0][0]), lowY = std::max(p[0][1], q[0][1]);
+                        if (lowX > std::min(p[1][0], q[1][0]) || lowY > std::min(p[1][1], q[1][1])) continue;
+                        if (cellOf(lowX, 0) != x || cellOf(lowY, 1) != y) continue;
+                        if (interiorsMeet(uv, entries[i], entries[j], tolerance)) return true;
+                    }
+        return false;
+    }
+
+    // Separating axes: the six edge normals; touching (within the tolerance) is not meeting.
+    static bool interiorsMeet(const ChartUv& uv, uint32_t s, uint32_t t, double tolerance) {
+        const std::array<Uv, 3> a{uv.uvs[uv.corners[s][0]], uv.uvs[uv.corners[s][1]], uv.uvs[uv.corners[s][2]]};
+        const std::array<Uv, 3> b{uv.uvs[uv.corners[t][0]], uv.uvs[uv.corners[t][1]], uv.uvs[uv.corners[t][2]]};
+        for (const auto* triangle : {&a, &b})
+            for (size_t e = 0; e < 3; ++e) {
+                const Uv& p = (*triangle)[e];
+                const Uv& q = (*triangle)[(e + 1) % 3];
+                const double len = std::hypot(q[0] - p[0], q[1] - p[1]);
+                const Uv n{{(p[1] - q[1]) / len, (q[0] - p[0]) / len}};
+                double aLo = std::numeric_limits<double>::infinity(), aHi = -aLo, bLo = aLo, bHi = -aLo;
+                for (size_t k = 0; k < 3; ++k) {
+                    const double pa = n[0] * a[k][0] + n[1] * a[k][1], pb = n[0] * b[k][0] + n[1] * b[k][1];
+                    aLo = std::min(aLo, pa);
+                    aHi = std::max(aHi, pa);
+                    bLo = std::min(bLo, pb);
+                    bHi = std::max(bHi, pb);
+                }
+                if (aHi - bLo <= tolerance || bHi - aLo <= tolerance) return false;
+            }
         return true;
     }
 
@@ -418,6 +497,7 @@ Result<Parameterization> parameterizeCharts(const ChartSegmentation& segmentatio
         out.splits += counts[c].splits;
         out.refusedLscmFlips += counts[c].refusedLscmFlips;
         out.refusedStretch += counts[c].refusedStretch;
+        out.refusedOverlaps += counts[c].refusedOverlaps;
         for (ChartUv& uv : mapped[c]) {
             for (uint32_t t : uv.triangles) out.chartOf[t] = int32_t(out.charts.size());
             out.maxStretch = std::max(out.maxStretch, uv.stretch);
