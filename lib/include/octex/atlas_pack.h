@@ -26,9 +26,25 @@
 //
 // Placement. Charts are placed one at a time, largest first by footprint
 // (ties: the lower chart number), each at the first position in scan order
-// (top to bottom, then left to right) of the first map where its footprint
-// with gutter overlaps nothing placed yet; a chart that fits no map opens a
-// new one. The result depends only on the arguments.
+// (top to bottom, then left to right, of the top-left corner of its box) of
+// the first map where its footprint with gutter overlaps nothing placed yet;
+// of the four quarter turns the one placed first in that order (ties: the
+// smaller turn). A chart that fits no map opens a new one. Each map is a bit
+// per texel; candidate positions come from a pyramid of free squares (sides
+// 2^j) matched to a solid square of the chart's mask, each tested run by run.
+//
+// Searches. With texelsPerUnit 0 the density is searched down from an upper
+// bound (the maps' area over the charts', the longest chart side) by steps of
+// 15 % until everything fits one map, then bisected until the densities that
+// fit and fail are within 1/1024 of each other: the packing returned is the
+// one found at the largest density that fitted. With size 0 the edge is
+// searched alike over multiples of 4 (up from the larger of the widest chart
+// and the square root of the footprints' and gutters' texels, by about 6 %,
+// then bisected to 4 texels). Both assume the fit is monotone, which the
+// greedy placement nearly is.
+//
+// The result depends only on the arguments (rasterizing is parallel, the
+// placement sequential). Thread safety: no state is kept.
 #pragma once
 
 #include <array>
@@ -60,7 +76,7 @@ struct PackedChart {
     /// Per chart vertex (ChartUv::uvs' order): its texel-space position.
     std::vector<std::array<double, 2>> texels;
     double rotationRadians = 0.0;  ///< the rotation applied to its UVs before the scale
-    /// The bounding box of its footprint and gutter, in texels: [x0, x1) × [y0, y1).
+    /// The bounding box of its footprint and gutter, in texels: {x0, y0, x1, y1} for [x0, x1) × [y0, y1).
     std::array<uint32_t, 4> box{{0, 0, 0, 0}};
     uint64_t footprintTexels = 0;  ///< texels in its footprint (without the gutter)
 };
@@ -76,10 +92,12 @@ struct Packing {
 };
 
 /// The charts of `param` packed by the rules above.
-/// InvalidArgument: no chart; texelsPerUnit not finite or negative; both
+/// InvalidArgument: no chart; a chart without a triangle, with a corner out
+/// of range or a UV not finite; texelsPerUnit not finite or negative; both
 /// texelsPerUnit and size 0; size not above 2 · padding; maxSize below 4;
-/// a chart larger than one map at the given density (naming it and the size
-/// it needs).
+/// size or maxSize above 65536; a chart larger than one map at the given
+/// density (naming it and the size it needs); with texelsPerUnit 0, charts
+/// too many to fit one map of `size` at any density.
 Result<Packing> packCharts(const Parameterization& param, const PackOptions& options);
 
 }  // namespace octex
