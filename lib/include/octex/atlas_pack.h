@@ -30,13 +30,14 @@
 // the first map where its footprint with gutter overlaps nothing placed yet;
 // of the four quarter turns the one placed first in that order (ties: the
 // smaller turn). A chart that fits no map opens a new one. Each map is a bit
-// per texel; candidate positions come from a pyramid of free squares (sides
-// 2^j) matched to a solid square of the chart's mask, each tested run by run.
+// per texel; candidate positions come from a pyramid of free squares (sides 1
+// to 16, then four a doubling) matched to the largest solid square centred in
+// the chart's mask, each tested run by run.
 //
 // Searches. With texelsPerUnit 0 the density is searched down from an upper
 // bound (the maps' area over the charts', the longest chart side) by steps of
 // 15 % until everything fits one map, then bisected until the densities that
-// fit and fail are within 1/1024 of each other: the packing returned is the
+// fit and fail are within 1/256 of each other: the packing returned is the
 // one found at the largest density that fitted. With size 0 the edge is
 // searched alike over multiples of 4 (up from the larger of the widest chart
 // and the square root of the footprints' and gutters' texels, by about 6 %,

@@ -22,7 +22,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kSlack = 1e-7;
 constexpr uint32_t kLargestEdge = 65536;
 /// The density search stops when the densities that fit and fail are this close (relative).
-constexpr double kDensityTolerance = 1.0 / 1024.0;
+constexpr double kDensityTolerance = 1.0 / 256.0;
 
 double turn(const Point& o, const Point& a, const Point& b) {
     return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
@@ -84,6 +84,16 @@ double smallestRectangleRotation(const std::vector<Point>& hull) {
     return -bestAngle;
 }
 
+// The sides of the free squares a map keeps, level by level: 1 to 16, then
+// four a doubling (20, 24, 28, 32, 40, ...) up to 65536; each at most twice
+// the one below it.
+constexpr uint32_t kSquareLevels = 64;
+uint32_t squareSide(uint32_t level) {
+    if (level < 16) return level + 1;
+    const uint32_t octave = (level - 16) / 4, step = (level - 16) % 4;
+    return (16u << octave) + (4u << octave) * (step + 1);
+}
+
 // Bit rows: bit x of a row is bit x % 64 of its word x / 64.
 uint32_t wordsFor(uint32_t bits) { return (bits + 63) / 64; }
 
@@ -126,8 +136,8 @@ struct Mask {
     std::vector<uint32_t> rowStart;  // height + 1 offsets into runs
     std::vector<Run> runs;
     uint32_t keyRow = 0, keyLength = 0;  // the row with the longest run, and its length
-    // A solid square of side 2^level in the mask (top-left texel at row,
-    // column): the largest centred in it, else its first footprint texel.
+    // A solid square of side squareSide(level) in the mask (top-left texel at
+    // row, column): the largest centred in it, else its first footprint texel.
     struct Square {
         uint32_t level = 0, row = 0, column = 0;
     };
@@ -248,8 +258,8 @@ Mask rasterize(const ChartUv& chart, const std::vector<Point>& p, const std::arr
         }
     }
     m.rowStart.push_back(uint32_t(m.runs.size()));
-    for (uint32_t level = 16; level-- > 0;) {
-        const uint32_t side = 1u << level;
+    for (uint32_t level = kSquareLevels; level-- > 0;) {
+        const uint32_t side = squareSide(level);
         if (side > m.width || side > m.height) continue;
         const uint32_t row = (m.height - side) / 2, column = (m.width - side) / 2;
         bool solid = true;
@@ -273,8 +283,9 @@ struct Position {
 };
 
 // One map's occupancy as free bits (set: free; the bits past the edge are
-// clear), and per level j of a pyramid the free squares of side 2^j: bit
-// (x, y) set when every texel of [x, x + 2^j) × [y, y + 2^j) is free. A
+// clear), and per level j of a pyramid the free squares of side s =
+// squareSide(j): bit (x, y) set when every texel of [x, x + s) × [y, y + s)
+// is free. A
 // square level is built from the one below it the first time a mask asks for
 // it, then kept exact as charts are placed, over the placed box only.
 class Map {
@@ -320,13 +331,13 @@ public:
         const uint32_t wordFirst = at.x / 64, wordLast = (at.x + mask.width - 1) / 64;
         for (uint32_t y = at.y; y < at.y + mask.height; ++y) refreshSquares(0, y, wordFirst, wordLast);
         for (size_t j = 1; j < m_levels.size(); ++j) {
-            const uint32_t side = 1u << j, half = side / 2;
+            const uint32_t side = squareSide(uint32_t(j)), lower = side - squareSide(uint32_t(j - 1));
             const uint32_t yFirst = at.y >= side - 1 ? at.y - (side - 1) : 0;
             for (uint32_t y = yFirst; y < at.y + mask.height; ++y) {
                 uint64_t* out = &m_levels[j].rows[size_t(y) * m_words];
                 const uint64_t* a = &m_levels[j - 1].rows[size_t(y) * m_words];
                 for (uint32_t w = wordFirst; w <= wordLast; ++w)
-                    out[w] = y + half < m_size ? a[w] & a[size_t(half) * m_words + w] : 0;
+                    out[w] = y + side <= m_size ? a[w] & a[size_t(lower) * m_words + w] : 0;
             }
             const uint32_t squareFirst = (at.x >= side - 1 ? at.x - (side - 1) : 0) / 64;
             for (uint32_t y = yFirst; y < at.y + mask.height; ++y) refreshSquares(j, y, squareFirst, wordLast);
@@ -335,23 +346,24 @@ public:
 
 private:
     struct Level {
-        std::vector<uint64_t> rows;      // bit (x, y): [x] × [y, y + 2^j) free
-        std::vector<uint64_t> squares;   // bit (x, y): [x, x + 2^j) × [y, y + 2^j) free
+        std::vector<uint64_t> rows;      // bit (x, y): [x] × [y, y + s) free
+        std::vector<uint64_t> squares;   // bit (x, y): [x, x + s) × [y, y + s) free
         std::vector<uint32_t> rowCount;  // squares per row
     };
 
     const Level& squareLevel(uint32_t j) {
         while (m_levels.size() <= j) {
+            // Rows [y, y + s) free: those of the level below at y and at y + s - its side.
             const size_t below = m_levels.size() - 1;
-            const uint32_t half = 1u << below;
+            const uint32_t side = squareSide(uint32_t(below + 1)), lower = side - squareSide(uint32_t(below));
             Level level;
             level.rows.assign(size_t(m_words) * m_size, 0);
             level.squares.assign(size_t(m_words) * m_size, 0);
             level.rowCount.assign(m_size, 0);
-            for (uint32_t y = 0; y + half < m_size; ++y)
+            for (uint32_t y = 0; y + side <= m_size; ++y)
                 for (uint32_t w = 0; w < m_words; ++w)
                     level.rows[size_t(y) * m_words + w] = m_levels[below].rows[size_t(y) * m_words + w] &
-                                                          m_levels[below].rows[size_t(y + half) * m_words + w];
+                                                          m_levels[below].rows[size_t(y + lower) * m_words + w];
             m_levels.push_back(std::move(level));
             for (uint32_t y = 0; y < m_size; ++y) refreshSquares(m_levels.size() - 1, y, 0, m_words - 1);
         }
@@ -359,16 +371,17 @@ private:
     }
 
     // Level j's squares of row y over words [first, last], from its rows: bit x
-    // set when bits x .. x + 2^j - 1 are, by doubling.
+    // set when bits x .. x + s - 1 are (runs doubled, then one overlapping step).
     void refreshSquares(size_t j, uint32_t y, uint32_t first, uint32_t last) {
         Level& level = m_levels[j];
         const uint64_t* in = &level.rows[size_t(y) * m_words];
         uint64_t* out = &level.squares[size_t(y) * m_words];
-        const uint32_t side = 1u << j;
+        const uint32_t side = squareSide(uint32_t(j));
         const uint32_t reach = std::min(m_words - 1, last + (side + 63) / 64);
         m_scratch.assign(in + first, in + reach + 1);
-        for (uint32_t length = 1; length < side; length *= 2) {
-            const uint32_t skip = length >> 6, shift = length & 63;
+        for (uint32_t length = 1; length < side;) {
+            const uint32_t step = std::min(length, side - length), skip = step >> 6, shift = step & 63;
+            length += step;
             for (size_t w = 0; w < m_scratch.size(); ++w) {
                 const uint64_t at = w + skip < m_scratch.size() ? m_scratch[w + skip] : 0;
                 const uint64_t ahead = w + skip + 1 < m_scratch.size() ? m_scratch[w + skip + 1] : 0;
