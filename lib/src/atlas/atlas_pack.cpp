@@ -135,7 +135,6 @@ struct Mask {
     uint32_t width = 0, height = 0;  // footprint's span + 2 · padding
     std::vector<uint32_t> rowStart;  // height + 1 offsets into runs
     std::vector<Run> runs;
-    uint32_t keyRow = 0, keyLength = 0;  // the row with the longest run, and its length
     // A solid square of side squareSide(level) in the mask (top-left texel at
     // row, column): the largest centred in it, else its first footprint texel.
     struct Square {
@@ -250,10 +249,6 @@ Mask rasterize(const ChartUv& chart, const std::vector<Point>& p, const std::arr
         for (uint32_t from = findBit(row, 0, m.width, true); from < m.width;) {
             const uint32_t to = findBit(row, from, m.width, false);
             m.runs.push_back({from, to});
-            if (to - from > m.keyLength) {
-                m.keyLength = to - from;
-                m.keyRow = r;
-            }
             from = findBit(row, to, m.width, true);
         }
     }
@@ -313,7 +308,7 @@ public:
             const uint64_t* squares = &level.squares[size_t(r) * m_words];
             for (uint32_t b = findBit(squares, mask.square.column, end, true); b < end;) {
                 const uint32_t x = b - mask.square.column;
-                const uint32_t next = collision(mask, x, y);
+                const uint32_t next = collision(mask, x, y, end - mask.square.column);
                 if (next == x) return Position{y, x};
                 b = findBit(squares, next + mask.square.column, end, true);
             }
@@ -396,20 +391,21 @@ private:
     }
 
     // x when the mask at (x, y) overlaps nothing, else the first x' > x where
-    // the run found taken is free (m_size when there is none).
-    uint32_t collision(const Mask& mask, uint32_t x, uint32_t y) const {
+    // the run found taken is free (xEnd when there is none before it). Rows
+    // from the outside in: the centre's square is free already.
+    uint32_t collision(const Mask& mask, uint32_t x, uint32_t y, uint32_t xEnd) const {
         const std::vector<uint64_t>& free = m_levels[0].rows;
         for (uint32_t i = 0; i < mask.height; ++i) {
-            const uint32_t r = i == 0 ? mask.keyRow : (i <= mask.keyRow ? i - 1 : i);
+            const uint32_t r = i % 2 == 0 ? i / 2 : mask.height - 1 - i / 2;
             const uint64_t* bits = &free[size_t(y + r) * m_words];
             for (uint32_t k = mask.rowStart[r]; k < mask.rowStart[r + 1]; ++k) {
                 const uint32_t from = x + mask.runs[k][0], to = x + mask.runs[k][1];
                 const uint32_t taken = findBit(bits, from, to, false);
                 if (taken == to) continue;
-                const uint32_t length = mask.runs[k][1] - mask.runs[k][0];
+                const uint32_t length = mask.runs[k][1] - mask.runs[k][0], last = xEnd + mask.runs[k][0];
                 for (uint32_t at = taken;;) {
-                    const uint32_t start = findBit(bits, at, m_size, true);
-                    if (start == m_size) return m_size;
+                    const uint32_t start = findBit(bits, at, last, true);
+                    if (start == last) return xEnd;
                     at = findBit(bits, start, m_size, false);
                     if (at - start >= length) return start - mask.runs[k][0];
                 }
