@@ -17,6 +17,8 @@
 
 BUILD          ?= build
 BUILD_SANITIZE ?= build-sanitize
+# Test tools that are not Debian packages (scripts/install-test-tools.sh): the glTF-Validator.
+TEST_TOOLS     ?= $(abspath $(BUILD))/test-tools
 PREFIX         ?= /usr/local
 JOBS           ?= $(shell nproc 2>/dev/null || echo 2)
 CTEST_JOBS     ?= 2
@@ -63,9 +65,11 @@ all: build
 
 deps:
 	@bash scripts/install-deps.sh
+	@bash scripts/install-test-tools.sh $(TEST_TOOLS)
 
 configure: deps
-	$(CMAKE) -S . -B $(BUILD) -G "$(GENERATOR)" -DCMAKE_BUILD_TYPE=Release -DOCTEX_WERROR=ON $(CMAKE_ARGS)
+	$(CMAKE) -S . -B $(BUILD) -G "$(GENERATOR)" -DCMAKE_BUILD_TYPE=Release -DOCTEX_WERROR=ON \
+	  -DOCTEX_TEST_TOOLS_DIR=$(TEST_TOOLS) $(CMAKE_ARGS)
 
 build: configure
 	$(CMAKE) --build $(BUILD) -j $(JOBS)
@@ -86,7 +90,7 @@ bench: build
 
 test-sanitize: deps
 	$(CMAKE) -S . -B $(BUILD_SANITIZE) -G "$(GENERATOR)" -DCMAKE_BUILD_TYPE=Debug \
-	  -DOCTEX_SANITIZE=address,undefined -DOCTEX_BUILD_BENCH=OFF $(CMAKE_ARGS)
+	  -DOCTEX_SANITIZE=address,undefined -DOCTEX_BUILD_BENCH=OFF -DOCTEX_TEST_TOOLS_DIR=$(TEST_TOOLS) $(CMAKE_ARGS)
 	$(CMAKE) --build $(BUILD_SANITIZE) -j $(JOBS)
 	$(call run_ctest,$(BUILD_SANITIZE),$(SANITIZE_ENV))
 

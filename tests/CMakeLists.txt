@@ -5,8 +5,12 @@ add_executable(octex_unit_tests ${OCTEX_UNIT_TESTS})
 target_link_libraries(octex_unit_tests PRIVATE octex GTest::gtest_main TBB::tbb PkgConfig::XXHASH octex_warnings)
 target_compile_definitions(octex_unit_tests PRIVATE
   OCTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}" OCTEX_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+# Test tools that are not Debian packages (scripts/install-test-tools.sh, run by make deps);
+# a test skips what is missing there, with a message.
+set(OCTEX_TEST_TOOLS_DIR "${PROJECT_BINARY_DIR}/test-tools" CACHE PATH "test tools installed by make deps")
+set(OCTEX_TEST_ENVIRONMENT "OCTEX_GLTF_VALIDATOR=${OCTEX_TEST_TOOLS_DIR}/node_modules/gltf-validator")
 gtest_discover_tests(octex_unit_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-  DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
+  DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300 ENVIRONMENT "${OCTEX_TEST_ENVIRONMENT}")
 
 # The fixture of the shared command-line conventions (tests/cli/common_conventions.sh,
 # signals.sh): a tool over cli/common that is not installed, beside the tools.
@@ -20,6 +24,7 @@ foreach(script ${OCTEX_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli.${name} COMMAND bash ${script} ${PROJECT_BINARY_DIR}/bin
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.${name} PROPERTIES ENVIRONMENT "${OCTEX_TEST_ENVIRONMENT}")
   # Sanitizer builds start each tool slowly: the rejection loops need the headroom, and a
   # Debug ASan build runs the work itself 10-20x slower (cli.same_bytes' three adaptive
   # merges took over 1200 s there, 55 s in Release).

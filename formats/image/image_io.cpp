@@ -89,6 +89,42 @@ Result<std::vector<uint8_t>> encodeImage(const Image& image, const std::string& 
 
 Status writeImage(const Image& image, const std::string& path) { return writeEncoded(path, encodeImage(image, path)); }
 
+Result<std::vector<uint8_t>> encodeMapImage(const std::string& name, int width, int height, int channels,
+                                            const float* values, int srgbChannels, bool sixteenBit) {
+    if (width <= 0 || height <= 0 || channels < 1 || channels > 4 || srgbChannels < 0 || srgbChannels > channels)
+        return invalidArgument(name + ": a map of " + std::to_string(width) + "x" + std::to_string(height) + ", " +
+                               std::to_string(channels) + " channels (" + std::to_string(srgbChannels) +
+                               " sRGB) cannot be encoded");
+    const size_t samples = size_t(width) * size_t(height) * size_t(channels);
+    const std::string ext = lowerExtension(name);
+    if (ext == "png") {
+        const float top = sixteenBit ? 65535.0f : 255.0f;
+        std::vector<uint16_t> wide(sixteenBit ? samples : 0);
+        std::vector<uint8_t> narrow(sixteenBit ? 0 : samples);
+        for (size_t i = 0; i < samples; ++i) {
+            const float v =
+                int(i % size_t(channels)) < srgbChannels ? linearToSrgb(unitClamp(values[i])) : unitClamp(values[i]);
+            const long q = std::lround(unitClamp(v) * top);
+            if (sixteenBit)
+                wide[i] = uint16_t(q);
+            else
+                narrow[i] = uint8_t(q);
+        }
+        const OIIO::TypeDesc type = sixteenBit ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8;
+        OIIO::ImageSpec spec(width, height, channels, type);
+        if (srgbChannels > 0) spec.attribute("oiio:ColorSpace", "sRGB");
+        spec.attribute("oiio:UnassociatedAlpha", 1);  // straight alpha: write the samples as they are
+        return encode(name, spec, type,
+                      sixteenBit ? static_cast<const void*>(wide.data()) : static_cast<const void*>(narrow.data()));
+    }
+    if (ext == "exr") {
+        OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::HALF);
+        spec.attribute("oiio:ColorSpace", "lin_rec709");
+        return encode(name, spec, OIIO::TypeDesc::FLOAT, values);
+    }
+    return invalidArgument(name + ": cannot write a map with this file name (.png or .exr)");
+}
+
 bool isRenderImageName(const std::string& name) {
     const std::string ext = lowerExtension(name);
     return ext == "png" || ext == "exr";

@@ -29,6 +29,19 @@ Result<std::vector<uint8_t>> encodeImage(const Image& image, const std::string& 
 ///  - Io: the file cannot be created or written (a full disk included).
 Status writeImage(const Image& image, const std::string& path);
 
+/// Encodes a map of linear values (width × height texels of `channels`
+/// floats each, row 0 at the top; oct2atlas's baked atlas) in the format the
+/// extension of `name` names (any case):
+///  - ".png": 8-bit samples (16-bit with `sixteenBit`), the first
+///    `srgbChannels` channels sRGB-encoded and the others (data, alpha) as
+///    they are, clamped to [0, 1] and rounded (NaN as 0); tagged sRGB when
+///    srgbChannels > 0. Alpha is straight, as glTF's.
+///  - ".exr": half floats, every channel as it is (linear light).
+/// InvalidArgument naming `name`: another extension, channels outside 1..4,
+/// srgbChannels outside 0..channels, or a size not positive.
+Result<std::vector<uint8_t>> encodeMapImage(const std::string& name, int width, int height, int channels,
+                                            const float* values, int srgbChannels, bool sixteenBit = false);
+
 /// Whether encodeRenderImage() takes this name: it ends in ".png" or ".exr",
 /// in any case.
 bool isRenderImageName(const std::string& name);

@@ -24,15 +24,30 @@
 // convex hull (rotating calipers), then by the multiple of 90° that the
 // placement finds best.
 //
-// Placement. Charts are placed one at a time, largest first by footprint
-// (ties: the lower chart number), each at the first position in scan order
-// (top to bottom, then left to right, of the top-left corner of its box) of
-// the first map where its footprint with gutter overlaps nothing placed yet;
-// of the four quarter turns the one placed first in that order (ties: the
-// smaller turn). A chart that fits no map opens a new one. Each map is a bit
-// per texel; candidate positions come from a pyramid of free squares (sides 1
-// to 16, then four a doubling) matched to the largest solid square centred in
-// the chart's mask, each tested run by run.
+// Placement. Charts are placed one at a time, each in the first map where
+// it fits (a chart that fits none opens a new one), by two rules:
+//  - large charts, whose mask (footprint with gutter) spans more than 96 × 96
+//    texels of its box, come first, by their box's shorter side (longest
+//    first, ties: the larger footprint, then the lower chart number), each
+//    dropped onto the map's skyline (per column, the row below which
+//    everything is free): at the lowest position where every column of its
+//    mask lies below the skyline, the leftmost of those, columns tried every
+//    max(1, width / 8) texels and then one by one around the best; of the
+//    four quarter turns the one whose mask ends highest (ties: the smaller
+//    turn). What lies under a dropped chart's overhangs is left for the small
+//    charts;
+//  - the small charts follow, largest footprint first (ties: the lower chart
+//    number), each at the first position in scan order (top to bottom, then
+//    left to right, of the top-left corner of its box) where its mask
+//    overlaps nothing placed yet, holes under the skyline included; of the
+//    four quarter turns the one placed first in that order (ties: the smaller
+//    turn). Each map is a bit per texel; candidate positions come from a
+//    pyramid of free squares (sides 1 to 16, then four a doubling) matched to
+//    the largest solid square centred in the chart's mask, each tested run by
+//    run.
+// The skyline keeps large charts fast to place (first fit over a filling map
+// tests millions of positions); first fit packs the many small charts into
+// what is left (FlightHelmet: utilization 0.72 at its finest cell's density).
 //
 // Searches. With texelsPerUnit 0 the density is searched down from an upper
 // bound (the maps' area over the charts', the longest chart side) by steps of
@@ -41,7 +56,7 @@
 // one found at the largest density that fitted. With size 0 the edge is
 // searched alike over multiples of 4 (up from the larger of the widest chart
 // and the square root of the footprints' and gutters' texels, by about 6 %,
-// then bisected to 4 texels). Both assume the fit is monotone, which the
+// then bisected to 4 texels or 1/128 of the size). Both assume the fit is monotone, which the
 // greedy placement nearly is.
 //
 // The result depends only on the arguments (rasterizing is parallel, the
@@ -85,6 +100,7 @@ struct PackedChart {
 struct Packing {
     uint32_t size = 0;      ///< every map's edge in texels
     uint32_t mapCount = 0;  ///< >= 1 when there is a chart
+    uint32_t padding = 0;   ///< the gutter's width the charts were packed with
     double texelsPerUnit = 0.0;
     std::vector<PackedChart> charts;  ///< one per Parameterization::charts, same order
     uint64_t footprintTexels = 0;     ///< over all charts

@@ -104,7 +104,7 @@ struct Parameterization {
     double meanStretch = 1.0;       ///< the root of the area-weighted mean of the charts' squared stretch
 };
 
-/// The signed area of UV triangle (a, b, c): positive when counter-clockwise.
+/// Twice the signed area of UV triangle (a, b, c): positive when counter-clockwise.
 double signedUvArea(const std::array<double, 2>& a, const std::array<double, 2>& b, const std::array<double, 2>& c);
 
 /// The singular values σ1 >= σ2 of the Jacobian of the affine map from UV

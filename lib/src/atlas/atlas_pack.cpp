@@ -20,6 +20,18 @@ constexpr double kPi = 3.14159265358979323846;
 /// Footprints are grown by this many texels, so that rounding in the final
 /// translation never moves a triangle onto a texel its footprint lacks.
 constexpr double kSlack = 1e-7;
+
+// The automatic size is bisected until the sizes that fit and fail are
+// within 1 / kSizeTolerance of it (or 4 texels).
+constexpr uint32_t kSizeTolerance = 128;
+
+// A skyline drop tries every width / kSkylineSteps columns first.
+constexpr uint32_t kSkylineSteps = 8;
+
+// Charts whose mask (footprint and gutter) spans more texels than this are
+// placed on the skyline, the others first-fit (atlas_pack.h).
+constexpr uint64_t kLargeMaskTexels = 96 * 96;
+
 constexpr uint32_t kLargestEdge = 65536;
 /// The density search stops when the densities that fit and fail are this close (relative).
 constexpr double kDensityTolerance = 1.0 / 256.0;
@@ -142,6 +154,9 @@ struct Mask {
     };
     Square square;
     uint64_t footprint = 0;  // texels in the footprint
+    // Per column: the first row the mask covers and the one after its last
+    // (top == height: an empty column), for the skyline.
+    std::vector<uint32_t> top, bottom;
 };
 
 // The chart's UVs turned by its smallest rectangle and with v flipped: the
@@ -253,6 +268,14 @@ Mask rasterize(const ChartUv& chart, const std::vector<Point>& p, const std::arr
         }
     }
     m.rowStart.push_back(uint32_t(m.runs.size()));
+    m.top.assign(m.width, m.height);
+    m.bottom.assign(m.width, 0);
+    for (uint32_t r = 0; r < m.height; ++r)
+        for (uint32_t k = m.rowStart[r]; k < m.rowStart[r + 1]; ++k)
+            for (uint32_t x = m.runs[k][0]; x < m.runs[k][1]; ++x) {
+                m.top[x] = std::min(m.top[x], r);
+                m.bottom[x] = r + 1;
+            }
     for (uint32_t level = kSquareLevels; level-- > 0;) {
         const uint32_t side = squareSide(level);
         if (side > m.width || side > m.height) continue;
@@ -292,6 +315,36 @@ public:
         free.squares = free.rows;
         free.rowCount.assign(size, size);
         m_levels.push_back(std::move(free));
+        m_sky.assign(size, 0);
+    }
+
+    // The skyline position of `mask`: the lowest place (by its bottom row,
+    // then the leftmost) where it rests on what is placed, every column at
+    // or below the skyline (each column of the map free from its skyline
+    // down). Columns are tried every max(1, width / 8) texels, then one by
+    // one around the best of those.
+    std::optional<Position> drop(const Mask& mask) const {
+        if (mask.width > m_size || mask.height > m_size) return std::nullopt;
+        const uint32_t last = m_size - mask.width, step = std::max<uint32_t>(1, mask.width / kSkylineSteps);
+        auto restsAt = [&](uint32_t x) {
+            uint32_t y = 0;
+            for (uint32_t c = 0; c < mask.width; ++c)
+                if (mask.top[c] < mask.height && m_sky[x + c] > mask.top[c])
+                    y = std::max(y, m_sky[x + c] - mask.top[c]);
+            return y;
+        };
+        std::optional<Position> best;
+        auto consider = [&](uint32_t x) {
+            const uint32_t y = restsAt(x);
+            if (y + mask.height > m_size) return;
+            if (!best || y < best->y || (y == best->y && x < best->x)) best = Position{y, x};
+        };
+        for (uint32_t x = 0; x <= last; x += step) consider(x);
+        if (best && step > 1) {
+            const uint32_t around = best->x, first = around >= step ? around - step + 1 : 0;
+            for (uint32_t x = first; x <= std::min(last, around + step - 1); ++x) consider(x);
+        }
+        return best;
     }
 
     // The first position in scan order before `limit` where `mask` overlaps
@@ -317,6 +370,8 @@ public:
     }
 
     void place(const Mask& mask, const Position& at) {
+        for (uint32_t c = 0; c < mask.width; ++c)
+            if (mask.top[c] < mask.height) m_sky[at.x + c] = std::max(m_sky[at.x + c], at.y + mask.bottom[c]);
         Level& free = m_levels[0];
         for (uint32_t r = 0; r < mask.height; ++r) {
             uint64_t* bits = &free.rows[size_t(at.y + r) * m_words];
@@ -416,6 +471,7 @@ private:
 
     uint32_t m_size, m_words;
     std::vector<Level> m_levels;  // m_levels[0].rows: the free texels
+    std::vector<uint32_t> m_sky;  // per column: every row from it down is free
     std::vector<uint64_t> m_scratch;
 };
 
@@ -446,8 +502,13 @@ struct Placement {
 std::optional<std::vector<Placement>> place(const Masks& masks, uint32_t size, size_t maxMaps) {
     std::vector<uint32_t> order(masks.size());
     for (uint32_t c = 0; c < order.size(); ++c) order[c] = c;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](uint32_t a, uint32_t b) { return masks[a][0].footprint > masks[b][0].footprint; });
+    auto large = [&](uint32_t c) { return masks[c][0].width * uint64_t(masks[c][0].height) > kLargeMaskTexels; };
+    auto shortSide = [&](uint32_t c) { return std::min(masks[c][0].width, masks[c][0].height); };
+    std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+        if (large(a) != large(b)) return large(a);
+        if (large(a) && shortSide(a) != shortSide(b)) return shortSide(a) > shortSide(b);
+        return masks[a][0].footprint > masks[b][0].footprint;
+    });
     std::vector<Map> maps;
     std::vector<Placement> placements(masks.size());
     for (const uint32_t c : order) {
@@ -459,10 +520,12 @@ std::optional<std::vector<Placement>> place(const Masks& masks, uint32_t size, s
             }
             std::optional<Position> best;
             int bestTurns = 0;
+            const bool onSkyline = large(c);
             for (int k = 0; k < 4; ++k) {
+                const Mask& mask = masks[c][size_t(k)];
                 const std::optional<Position> at =
-                    maps[m].firstFit(masks[c][size_t(k)], best ? *best : Position{size, 0});
-                if (at) {
+                    onSkyline ? maps[m].drop(mask) : maps[m].firstFit(mask, best ? *best : Position{size, 0});
+                if (at && (!best || !onSkyline || at->y + mask.height < best->y + masks[c][size_t(bestTurns)].height)) {
                     best = at;
                     bestTurns = k;
                 }
@@ -533,6 +596,7 @@ Result<Packing> packCharts(const Parameterization& param, const PackOptions& opt
     }
 
     Packing out;
+    out.padding = padding;
     Masks masks;
     std::optional<std::vector<Placement>> placements;
     if (options.texelsPerUnit > 0.0) {
@@ -578,7 +642,7 @@ Result<Packing> packCharts(const Parameterization& param, const PackOptions& opt
                     size = std::min(largest, std::max(size + 4, (uint32_t(size * 1.06) + 3) / 4 * 4));
                 }
             }
-            while (fits != 0 && fits - fails > 4) {
+            while (fits != 0 && fits - fails > std::max<uint32_t>(4, fits / kSizeTolerance)) {
                 const uint32_t size = (fails / 4 + fits / 4) / 2 * 4;
                 std::optional<std::vector<Placement>> trial = place(masks, size, 1);
                 if (trial) {
