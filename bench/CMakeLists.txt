@@ -1,6 +1,6 @@
 # Benchmarks (make bench). Speeds are reported as ratios to a baseline measured in the same run.
 # lookup_bench.cpp compares look-ups with OpenImageIO's TextureSystem, so it links OpenImageIO.
-# paint_merge_bench.cpp runs the tools (build/bin) as processes, and reads oct-paint-merge's --json.
+# paint_merge_bench.cpp and atlas_bench.cpp run the tools (build/bin) as processes (tool_process.h) and read their --json.
 file(GLOB OCTEX_BENCH_SOURCES CONFIGURE_DEPENDS *.cpp)
 if(OCTEX_BENCH_SOURCES)
   add_executable(octex_bench ${OCTEX_BENCH_SOURCES})
@@ -8,5 +8,5 @@ if(OCTEX_BENCH_SOURCES)
                                             nlohmann_json::nlohmann_json octex_warnings)
   target_compile_definitions(octex_bench PRIVATE OCTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                  OCTEX_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  add_dependencies(octex_bench uv2oct oct-render oct-paint-merge)
+  add_dependencies(octex_bench uv2oct oct-render oct-paint-merge oct2atlas)
 endif()

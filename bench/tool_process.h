@@ -1,0 +1,80 @@
+// Running a tool of build/bin as a process, for the benchmarks that time the
+// tools as a user runs them (paint_merge_bench.cpp, atlas_bench.cpp): its
+// wall and CPU seconds, peak resident set and stdout.
+#pragma once
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+extern char** environ;
+
+namespace octex::bench {
+
+struct Run {
+    std::string error;  ///< empty when the process ran and exited 0
+    double seconds = 0.0, cpuSeconds = 0.0;
+    double peakBytes = 0.0;
+    std::string out;  ///< its stdout
+};
+
+inline std::string readAll(const std::filesystem::path& path) {
+    std::ifstream f(path);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+/// Runs `args` (args[0] the program) with stdout and stderr to files in `dir`:
+/// its wall seconds, CPU seconds and peak resident set.
+inline Run runProcess(const std::vector<std::string>& args, const std::filesystem::path& dir) {
+    Run run;
+    const std::filesystem::path outPath = dir / "stdout.txt", errPath = dir / "stderr.txt";
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, outPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&actions, 2, errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const auto t0 = std::chrono::steady_clock::now();
+    pid_t pid = 0;
+    const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (spawned != 0) {
+        run.error = "cannot run " + args[0];
+        return run;
+    }
+    int status = 0;
+    struct rusage usage {};
+    if (wait4(pid, &status, 0, &usage) != pid) {
+        run.error = "wait4 failed for " + args[0];
+        return run;
+    }
+    run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    run.cpuSeconds = double(usage.ru_utime.tv_sec) + 1e-6 * double(usage.ru_utime.tv_usec) +
+                     double(usage.ru_stime.tv_sec) + 1e-6 * double(usage.ru_stime.tv_usec);
+    run.peakBytes = double(usage.ru_maxrss) * 1024.0;  // Linux: kilobytes
+    run.out = readAll(outPath);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        std::string err = readAll(errPath);
+        if (err.size() > 400) err = err.substr(err.size() - 400);
+        run.error = std::filesystem::path(args[0]).filename().string() + " failed (status " + std::to_string(status) +
+                    "): " + err;
+    }
+    return run;
+}
+
+/// The path of a tool in the build's bin folder.
+inline std::string tool(const std::string& name) { return std::string(OCTEX_BINARY_DIR) + "/bin/" + name; }
+
+}  // namespace octex::bench
