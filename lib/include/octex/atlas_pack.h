@@ -56,7 +56,8 @@
 // one found at the largest density that fitted. With size 0 the edge is
 // searched alike over multiples of 4 (up from the larger of the widest chart
 // and the square root of the footprints' and gutters' texels, by about 6 %,
-// then bisected to 4 texels or 1/128 of the size). Both assume the fit is monotone, which the
+// then cut in thirds, the two inner sizes packed at once, until the sizes
+// that fit and fail are within 4 texels or 1/128 of the size). Both assume the fit is monotone, which the
 // greedy placement nearly is.
 //
 // The result depends only on the arguments (rasterizing is parallel, the

@@ -642,14 +642,23 @@ Result<Packing> packCharts(const Parameterization& param, const PackOptions& opt
                     size = std::min(largest, std::max(size + 4, (uint32_t(size * 1.06) + 3) / 4 * 4));
                 }
             }
+            // Two sizes a third and two thirds of the way in at once (the same
+            // result on any number of threads: both are always tried).
             while (fits != 0 && fits - fails > std::max<uint32_t>(4, fits / kSizeTolerance)) {
-                const uint32_t size = (fails / 4 + fits / 4) / 2 * 4;
-                std::optional<std::vector<Placement>> trial = place(masks, size, 1);
-                if (trial) {
-                    fits = size;
-                    placements = std::move(trial);
+                const uint32_t third = std::max<uint32_t>(1, (fits - fails) / 12);
+                const uint32_t sizes[2] = {std::min(fits - 4, fails + 4 * third),
+                                           std::min(fits - 4, std::max(fails + 4, fits - 4 * third))};
+                std::optional<std::vector<Placement>> trials[2];
+                tbb::parallel_for(0, 2, [&](int i) { trials[i] = place(masks, sizes[i], 1); });
+                if (trials[0]) {
+                    fits = sizes[0];
+                    placements = std::move(trials[0]);
+                } else if (trials[1]) {
+                    fails = sizes[0];
+                    fits = sizes[1];
+                    placements = std::move(trials[1]);
                 } else {
-                    fails = size;
+                    fails = std::max(sizes[0], sizes[1]);
                 }
             }
             out.size = fits != 0 ? fits : options.maxSize;
