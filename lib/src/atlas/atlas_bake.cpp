@@ -240,16 +240,18 @@ ChartReads ChartBaker::reads(uint32_t c) const {
     std::vector<int32_t> inside(texels, -1);
     for (uint32_t k = 0; k < maps.size(); ++k) {
         bool outsideBox = false;
-        atlas::forEachTexelMet(maps[k].texel, [&](int64_t x, int64_t y) {
-            if (x < x0 || y < y0 || x >= int64_t(box[2]) || y >= int64_t(box[3])) {
+        atlas::forEachTexelRow(maps[k].texel, [&](int64_t y, int64_t xFirst, int64_t xLast) {
+            if (y < y0 || xFirst < x0 || y >= int64_t(box[3]) || xLast >= int64_t(box[2])) {
                 outsideBox = true;
                 return;
             }
-            const uint32_t i = uint32_t(size_t(y - y0) * width + size_t(x - x0));
-            met.push_back({i, k});
-            if (inside[i] >= 0) return;
-            const Barycentric b = maps[k].barycentric({{double(x) + 0.5, double(y) + 0.5}});
-            if (b[0] >= 0.0 && b[1] >= 0.0 && b[2] >= 0.0) inside[i] = int32_t(k);
+            for (int64_t x = xFirst; x <= xLast; ++x) {
+                const uint32_t i = uint32_t(size_t(y - y0) * width + size_t(x - x0));
+                met.push_back({i, k});
+                if (inside[i] >= 0) continue;
+                const Barycentric b = maps[k].barycentric({{double(x) + 0.5, double(y) + 0.5}});
+                if (b[0] >= 0.0 && b[1] >= 0.0 && b[2] >= 0.0) inside[i] = int32_t(k);
+            }
         });
         if (outsideBox) {
             out.status =

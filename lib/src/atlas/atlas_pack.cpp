@@ -11,6 +11,8 @@
 #include <string>
 #include <utility>
 
+#include "texel_raster.h"
+
 namespace octex {
 
 namespace {
@@ -19,7 +21,6 @@ using Point = std::array<double, 2>;
 constexpr double kPi = 3.14159265358979323846;
 /// Footprints are grown by this many texels, so that rounding in the final
 /// translation never moves a triangle onto a texel its footprint lacks.
-constexpr double kSlack = 1e-7;
 
 // The automatic size is bisected until the sizes that fit and fail are
 // within 1 / kSizeTolerance of it (or 4 texels).
@@ -187,7 +188,7 @@ std::vector<Point> spanPositions(const ChartShape& shape, double density, int qu
     Point shift{};
     for (size_t a = 0; a < 2; ++a) {
         const double extent = hi[a] - lo[a];
-        span[a] = uint32_t(std::floor(extent + 4.0 * kSlack)) + 1;
+        span[a] = uint32_t(std::floor(extent + 4.0 * atlas::kTexelSlack)) + 1;
         shift[a] = 0.5 * (double(span[a]) - extent) - lo[a];
     }
     for (Point& q : p) q = {q[0] + shift[0], q[1] + shift[1]};
@@ -195,50 +196,20 @@ std::vector<Point> spanPositions(const ChartShape& shape, double density, int qu
 }
 
 // The footprint of the chart's triangles over `span` (closed texel squares
-// meeting a triangle, grown by kSlack), dilated by `padding`.
+// meeting a triangle, grown by atlas::kTexelSlack: texel_raster.h), dilated by
+// `padding`.
 Mask rasterize(const ChartUv& chart, const std::vector<Point>& p, const std::array<uint32_t, 2>& span,
                uint32_t padding) {
     const uint32_t width = span[0], height = span[1];
     const uint32_t words = wordsFor(width);
     std::vector<uint64_t> bits(size_t(words) * height, 0);
-    for (const auto& c : chart.corners) {
-        const Point& a = p[c[0]];
-        const Point& b = p[c[1]];
-        const Point& d = p[c[2]];
-        const double yMin = std::min({a[1], b[1], d[1]}) - kSlack, yMax = std::max({a[1], b[1], d[1]}) + kSlack;
-        const int64_t rowFirst = std::max<int64_t>(0, int64_t(std::ceil(yMin)) - 1);
-        const int64_t rowLast = std::min<int64_t>(int64_t(height) - 1, int64_t(std::floor(yMax)));
-        for (int64_t j = rowFirst; j <= rowLast; ++j) {
-            // The x-extent of the triangle inside the slab [j, j + 1] (grown): its edges clipped to it.
-            const double s0 = double(j) - kSlack, s1 = double(j + 1) + kSlack;
-            double xMin = std::numeric_limits<double>::infinity(), xMax = -xMin;
-            const Point* corner[3] = {&a, &b, &d};
-            for (size_t e = 0; e < 3; ++e) {
-                const Point& u = *corner[e];
-                const Point& v = *corner[(e + 1) % 3];
-                double t0 = 0.0, t1 = 1.0;
-                const double dy = v[1] - u[1];
-                if (dy == 0.0) {
-                    if (u[1] < s0 || u[1] > s1) continue;
-                } else {
-                    double ta = (s0 - u[1]) / dy, tb = (s1 - u[1]) / dy;
-                    if (ta > tb) std::swap(ta, tb);
-                    t0 = std::max(t0, ta);
-                    t1 = std::min(t1, tb);
-                    if (t0 > t1) continue;
-                }
-                for (const double t : {t0, t1}) {
-                    const double x = u[0] + t * (v[0] - u[0]);
-                    xMin = std::min(xMin, x);
-                    xMax = std::max(xMax, x);
-                }
-            }
-            if (!(xMin <= xMax)) continue;
-            const int64_t first = std::max<int64_t>(0, int64_t(std::ceil(xMin - kSlack)) - 1);
-            const int64_t last = std::min<int64_t>(int64_t(width) - 1, int64_t(std::floor(xMax + kSlack)));
+    for (const auto& c : chart.corners)
+        atlas::forEachTexelRow({{p[c[0]], p[c[1]], p[c[2]]}}, [&](int64_t j, int64_t first, int64_t last) {
+            if (j < 0 || j >= int64_t(height)) return;
+            first = std::max<int64_t>(0, first);
+            last = std::min<int64_t>(int64_t(width) - 1, last);
             if (first <= last) setBits(&bits[size_t(j) * words], uint32_t(first), uint32_t(last + 1));
-        }
-    }
+        });
 
     Mask m;
     m.width = width + 2 * padding;

@@ -1,52 +1,61 @@
-// The texels a triangle overlaps in texel space: a chart's footprint
-// (atlas_pack.h) is the union over its triangles. Internal to lib/src/atlas.
+// The texels a triangle meets in texel space: a chart's footprint
+// (atlas_pack.h) is the union over its triangles. The one rule the packing
+// and the bake share. Internal to lib/src/atlas.
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 namespace octex::atlas {
 
 using TexelPoint = std::array<double, 2>;
 using TexelTriangle = std::array<TexelPoint, 3>;
 
-/// Whether triangle `t` and the closed square of texel (x, y),
-/// [x, x + 1] × [y, y + 1], meet (separating axes: the triangle's three edge
-/// normals, the two axes being the caller's bounding box; touching is meeting).
-inline bool triangleMeetsTexel(const TexelTriangle& t, int64_t x, int64_t y) {
-    const double x0 = double(x), y0 = double(y), x1 = x0 + 1.0, y1 = y0 + 1.0;
-    for (int e = 0; e < 3; ++e) {
-        const TexelPoint& a = t[size_t(e)];
-        const TexelPoint& b = t[size_t((e + 1) % 3)];
-        const TexelPoint& c = t[size_t((e + 2) % 3)];
-        // The edge's normal, pointing to the side of the third corner.
-        double nx = a[1] - b[1], ny = b[0] - a[0];
-        const double side = nx * (c[0] - a[0]) + ny * (c[1] - a[1]);
-        if (side == 0.0) continue;  // no area: the bounding box alone decides
-        if (side < 0.0) nx = -nx, ny = -ny;
-        const double limit = nx * a[0] + ny * a[1];
-        // The square's corner farthest along the normal.
-        const double far = std::max(nx * x0, nx * x1) + std::max(ny * y0, ny * y1);
-        if (far < limit) return false;
-    }
-    return true;
-}
+/// How far texel squares are grown against rounding, in texels.
+constexpr double kTexelSlack = 1e-7;
 
-/// Calls visit(x, y) for every texel that triangle `t` meets, row by row
-/// (y, then x increasing), within its bounding box.
+/// Calls visit(y, xFirst, xLast) for every row y (in increasing order) in
+/// which triangle `t` meets texels xFirst..xLast: the closed squares
+/// [x, x + 1] × [y, y + 1], grown by kTexelSlack, that meet it (a corner on
+/// a texel boundary meets the texels on both sides). Rows and columns may be
+/// negative or past a map: the caller clips them.
 template <typename Visit>
-void forEachTexelMet(const TexelTriangle& t, Visit&& visit) {
-    const double minX = std::min({t[0][0], t[1][0], t[2][0]});
-    const double maxX = std::max({t[0][0], t[1][0], t[2][0]});
-    const double minY = std::min({t[0][1], t[1][1], t[2][1]});
-    const double maxY = std::max({t[0][1], t[1][1], t[2][1]});
-    const int64_t xa = int64_t(std::ceil(minX)) - 1, xb = int64_t(std::floor(maxX));
-    const int64_t ya = int64_t(std::ceil(minY)) - 1, yb = int64_t(std::floor(maxY));
-    for (int64_t y = ya; y <= yb; ++y)
-        for (int64_t x = xa; x <= xb; ++x)
-            if (triangleMeetsTexel(t, x, y)) visit(x, y);
+void forEachTexelRow(const TexelTriangle& t, Visit&& visit) {
+    const double yMin = std::min({t[0][1], t[1][1], t[2][1]}) - kTexelSlack;
+    const double yMax = std::max({t[0][1], t[1][1], t[2][1]}) + kTexelSlack;
+    const int64_t rowFirst = int64_t(std::ceil(yMin)) - 1, rowLast = int64_t(std::floor(yMax));
+    for (int64_t j = rowFirst; j <= rowLast; ++j) {
+        // The x-extent of the triangle inside the slab [j, j + 1] (grown): its edges clipped to it.
+        const double s0 = double(j) - kTexelSlack, s1 = double(j + 1) + kTexelSlack;
+        double xMin = std::numeric_limits<double>::infinity(), xMax = -xMin;
+        for (size_t e = 0; e < 3; ++e) {
+            const TexelPoint& u = t[e];
+            const TexelPoint& v = t[(e + 1) % 3];
+            double t0 = 0.0, t1 = 1.0;
+            const double dy = v[1] - u[1];
+            if (dy == 0.0) {
+                if (u[1] < s0 || u[1] > s1) continue;
+            } else {
+                double ta = (s0 - u[1]) / dy, tb = (s1 - u[1]) / dy;
+                if (ta > tb) std::swap(ta, tb);
+                t0 = std::max(t0, ta);
+                t1 = std::min(t1, tb);
+                if (t0 > t1) continue;
+            }
+            for (const double s : {t0, t1}) {
+                const double x = u[0] + s * (v[0] - u[0]);
+                xMin = std::min(xMin, x);
+                xMax = std::max(xMax, x);
+            }
+        }
+        if (!(xMin <= xMax)) continue;
+        const int64_t first = int64_t(std::ceil(xMin - kTexelSlack)) - 1;
+        const int64_t last = int64_t(std::floor(xMax + kTexelSlack));
+        if (first <= last) visit(j, first, last);
+    }
 }
 
 }  // namespace octex::atlas
