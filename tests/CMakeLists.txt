@@ -9,8 +9,15 @@ target_compile_definitions(octex_unit_tests PRIVATE
 # a test skips what is missing there, with a message.
 set(OCTEX_TEST_TOOLS_DIR "${PROJECT_BINARY_DIR}/test-tools" CACHE PATH "test tools installed by make deps")
 set(OCTEX_TEST_ENVIRONMENT "OCTEX_GLTF_VALIDATOR=${OCTEX_TEST_TOOLS_DIR}/node_modules/gltf-validator")
+# A Debug ASan build runs the asset tests 10-20x slower (Adaptive.WaterBottle and three
+# UvBakeMaps tests passed 300 s there): the sanitizer build gets the headroom.
+if(OCTEX_SANITIZE)
+  set(OCTEX_UNIT_TEST_TIMEOUT 3600)
+else()
+  set(OCTEX_UNIT_TEST_TIMEOUT 300)
+endif()
 gtest_discover_tests(octex_unit_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-  DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300 ENVIRONMENT "${OCTEX_TEST_ENVIRONMENT}")
+  DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT ${OCTEX_UNIT_TEST_TIMEOUT} ENVIRONMENT "${OCTEX_TEST_ENVIRONMENT}")
 
 # The fixture of the shared command-line conventions (tests/cli/common_conventions.sh,
 # signals.sh): a tool over cli/common that is not installed, beside the tools.
