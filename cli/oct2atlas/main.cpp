@@ -100,6 +100,13 @@ int main(int argc, char** argv) {
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         const auto start = std::chrono::steady_clock::now();
+        auto lapStart = start;
+        auto lap = [&] {  // seconds since the last lap
+            const auto now = std::chrono::steady_clock::now();
+            const double seconds = std::chrono::duration<double>(now - lapStart).count();
+            lapStart = now;
+            return seconds;
+        };
         if (sizeOpt->count() && 2 * uint64_t(padding) >= size)
             return octex::cli::usageError("--padding " + std::to_string(padding) + " leaves no room in maps of " +
                                           std::to_string(size) + " texels");
@@ -138,18 +145,22 @@ int main(int argc, char** argv) {
         options.pack.texelsPerUnit = texelsPerUnit > 0.0 ? texelsPerUnit
                                      : sizeOpt->count()  ? 0.0
                                                          : 1.0 / info.root.cellEdge(info.maxDepth);
+        const double readSeconds = lap();  // the model and the texture (its mip values in memory)
         OCTEX_ASSIGN_OR_RETURN(const octex::SceneMesh mesh, octex::sceneMesh(scene));
         OCTEX_ASSIGN_OR_RETURN(const octex::Atlas atlas, octex::makeAtlas(mesh.positions, mesh.triangles, options));
         const octex::Packing& packing = atlas.packing;
+        lap();  // makeAtlas times its own phases
 
-        const auto bakeStart = std::chrono::steady_clock::now();
-        octex::cli::Progress progress = ctx.progress("baking", 0);
+        uint64_t boxTexels = 0;  // what bakeAtlas reports its progress in
+        for (const octex::PackedChart& c : packing.charts)
+            boxTexels += uint64_t(c.box[2] - c.box[0]) * (c.box[3] - c.box[1]);
+        octex::cli::Progress progress = ctx.progress("baking", boxTexels);
         octex::AtlasBakeOptions bakeOptions;
         bakeOptions.progress = [&](uint64_t done, uint64_t) { progress.update(done); };
         OCTEX_ASSIGN_OR_RETURN(const octex::AtlasBake bake,
                                octex::bakeAtlas(*texture, atlas.segmentation, atlas.param, packing, bakeOptions));
         progress.finish();
-        const double bakeSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - bakeStart).count();
+        const double bakeSeconds = lap();
         const double uncolouredShare = bake.surfaceArea > 0.0 ? bake.uncolouredArea / bake.surfaceArea : 0.0;
         if (bake.uncolouredTexels > 0)
             ctx.warn(model + ": " + std::to_string(uncolouredShare * 100.0).substr(0, 5) +
@@ -167,8 +178,10 @@ int main(int argc, char** argv) {
                                                          bake.maps[m].data(), srgbChannels, sixteenBit));
             maps.push_back({std::move(bytes), format == "png" ? "image/png" : "image/x-exr"});
         }
+        const double encodeSeconds = lap();
         const std::vector<octex::AtlasPrimitiveUvs> uvs = octex::atlasPrimitiveUvs(scene, mesh, atlas);
         OCTEX_RETURN_IF_ERROR(octex::writeAtlasGltf(scene, uvs, maps, role, output));
+        const double writeSeconds = lap();
 
         const octex::TexelDensitySpread spread = octex::texelDensitySpread(atlas);
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -198,10 +211,13 @@ int main(int argc, char** argv) {
                 {"gutter_texels", bake.gutterTexels},
                 {"uncoloured_share", uncolouredShare},
                 {"phase_seconds",
-                 {{"charts", atlas.seconds[0]},
+                 {{"read", readSeconds},
+                  {"charts", atlas.seconds[0]},
                   {"maps", atlas.seconds[1]},
                   {"packing", atlas.seconds[2]},
-                  {"bake", bakeSeconds}}},
+                  {"bake", bakeSeconds},
+                  {"encode", encodeSeconds},
+                  {"write", writeSeconds}}},
                 {"seconds", seconds}};
             octex::cli::printJsonReport(ctx, report);
         }
