@@ -641,33 +641,27 @@ Result<Packing> packCharts(const Parameterization& param, const PackOptions& opt
         const double byArea = double(out.size) / std::sqrt(totalArea);
         const double bySide = double(out.size - 2 * padding) / longestSide * (1.0 - 1e-9);
         double density = std::min(byArea, bySide), fails = 0.0, fits = 0.0;
-        while (fits == 0.0) {
-            Masks trialMasks = rasterizeAll(param, shapes, density, padding);
+        // Packs at `density`; keeps the packing and records the density as fitting when it fits.
+        auto tryDensity = [&](double d) {
+            Masks trialMasks = rasterizeAll(param, shapes, d, padding);
             std::optional<std::vector<Placement>> trial = place(trialMasks, out.size, 1);
-            if (trial) {
-                fits = density;
-                masks = std::move(trialMasks);
-                placements = std::move(trial);
-            } else {
-                if (longestSide * density < 1.0)
-                    return invalidArgument("pack: the " + std::to_string(shapes.size()) + " charts fit one map of " +
-                                           std::to_string(out.size) + " texels with a padding of " +
-                                           std::to_string(padding) + " at no density");
-                fails = density;
-                density *= 0.85;
-            }
+            if (!trial) return false;
+            fits = d;
+            masks = std::move(trialMasks);
+            placements = std::move(trial);
+            return true;
+        };
+        while (!tryDensity(density)) {
+            if (longestSide * density < 1.0)
+                return invalidArgument("pack: the " + std::to_string(shapes.size()) + " charts fit one map of " +
+                                       std::to_string(out.size) + " texels with a padding of " +
+                                       std::to_string(padding) + " at no density");
+            fails = density;
+            density *= 0.85;
         }
         while (fails != 0.0 && fails > fits * (1.0 + kDensityTolerance)) {
             density = std::sqrt(fits * fails);
-            Masks trialMasks = rasterizeAll(param, shapes, density, padding);
-            std::optional<std::vector<Placement>> trial = place(trialMasks, out.size, 1);
-            if (trial) {
-                fits = density;
-                masks = std::move(trialMasks);
-                placements = std::move(trial);
-            } else {
-                fails = density;
-            }
+            if (!tryDensity(density)) fails = density;
         }
         out.texelsPerUnit = fits;
     }
