@@ -9,7 +9,6 @@
 // the map size and utilization (the goal: at least 0.70).
 // Skipped with a message when ../shared/assets/FlightHelmet is absent.
 #include <benchmark/benchmark.h>
-#include <stdlib.h>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -28,26 +27,14 @@ constexpr double kGoalSeconds = 10.0;
 
 std::string modelPath() { return std::string(OCTEX_SOURCE_DIR) + "/../shared/assets/FlightHelmet/FlightHelmet.gltf"; }
 
-struct AtlasSetup {
-    std::string skip;
-    fs::path dir;
-
-    ~AtlasSetup() {
-        if (!dir.empty()) {
-            std::error_code ec;
-            fs::remove_all(dir, ec);
-        }
-    }
-};
+using AtlasSetup = octex::bench::ToolBenchSetup;
 
 void build(AtlasSetup& s) {
     if (!fs::exists(modelPath()))
         return void(s.skip = "FlightHelmet is absent (" + modelPath() + "): oct2atlas benchmarks skipped");
     for (const char* name : {"uv2oct", "oct2atlas"})
         if (!fs::exists(tool(name))) return void(s.skip = tool(name) + " is missing: build the tools first");
-    char pattern[] = "/tmp/octex-atlas-bench.XXXXXX";
-    if (!::mkdtemp(pattern)) return void(s.skip = "cannot create a temporary folder");
-    s.dir = pattern;
+    if (!s.makeDir("octex-atlas-bench")) return;
     const Run run = runProcess({tool("uv2oct"), modelPath(), "-o", (s.dir / "T.oct").string(), "-q"}, s.dir);
     if (!run.error.empty()) s.skip = run.error;
 }

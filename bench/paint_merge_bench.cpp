@@ -16,7 +16,6 @@
 // The machine may be shared: cpu_seconds is the steadier figure.
 // Skipped with a message when ../shared/assets/WaterBottle is absent.
 #include <benchmark/benchmark.h>
-#include <stdlib.h>
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -42,17 +41,7 @@ constexpr double kGoalBytes = 1024.0 * 1024.0 * 1024.0;
 
 std::string modelPath() { return std::string(OCTEX_SOURCE_DIR) + "/../shared/assets/WaterBottle/WaterBottle.gltf"; }
 
-struct PaintSetup {
-    std::string skip;
-    fs::path dir;
-
-    ~PaintSetup() {
-        if (!dir.empty()) {
-            std::error_code ec;
-            fs::remove_all(dir, ec);
-        }
-    }
-};
+using PaintSetup = octex::bench::ToolBenchSetup;
 
 /// The paint: a 50% blue wash over the image, opaque red, green and yellow boxes on the bottle.
 std::string writePaint(const fs::path& path) {
@@ -73,9 +62,7 @@ void build(PaintSetup& s) {
         return void(s.skip = "WaterBottle is absent (" + modelPath() + "): paint-merge benchmarks skipped");
     for (const char* name : {"uv2oct", "oct-render", "oct-paint-merge"})
         if (!fs::exists(tool(name))) return void(s.skip = tool(name) + " is missing: build the tools first");
-    char pattern[] = "/tmp/octex-paint-bench.XXXXXX";
-    if (!::mkdtemp(pattern)) return void(s.skip = "cannot create a temporary folder");
-    s.dir = pattern;
+    if (!s.makeDir("octex-paint-bench")) return;
     const std::string texture = (s.dir / "T.oct").string();
     Run run = runProcess({tool("uv2oct"), modelPath(), "--depth", std::to_string(kDepth), "-o", texture, "-q"}, s.dir);
     if (!run.error.empty()) return void(s.skip = run.error);

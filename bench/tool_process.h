@@ -5,6 +5,7 @@
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <stdlib.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -73,6 +74,30 @@ inline Run runProcess(const std::vector<std::string>& args, const std::filesyste
     }
     return run;
 }
+
+/// A benchmark's inputs, made once: a scratch folder removed at exit, or the
+/// reason the rows are skipped.
+struct ToolBenchSetup {
+    std::string skip;
+    std::filesystem::path dir;
+
+    /// Creates the scratch folder /tmp/PREFIX.XXXXXX; false (and `skip` set) when it cannot.
+    bool makeDir(const std::string& prefix) {
+        std::string pattern = "/tmp/" + prefix + ".XXXXXX";
+        if (!::mkdtemp(pattern.data())) {
+            skip = "cannot create a temporary folder";
+            return false;
+        }
+        dir = pattern;
+        return true;
+    }
+    ~ToolBenchSetup() {
+        if (!dir.empty()) {
+            std::error_code ec;
+            std::filesystem::remove_all(dir, ec);
+        }
+    }
+};
 
 /// The path of a tool in the build's bin folder.
 inline std::string tool(const std::string& name) { return std::string(OCTEX_BINARY_DIR) + "/bin/" + name; }
