@@ -277,6 +277,21 @@ double clampToSampleType(const ChannelLayout& layout, double x, double average) 
     return std::isfinite(x) ? std::clamp(x, lo, hi) : average;
 }
 
+// Unknown u's fitted values clamped to the sample type (toward its average)
+// into v: how many of them the clamping changed.
+uint64_t clampFitted(const ChannelLayout& layout, const std::vector<double>& fitted, const std::vector<double>& average,
+                     size_t u, float* v) {
+    const int channels = layout.channels;
+    uint64_t changed = 0;
+    for (int c = 0; c < channels; ++c) {
+        const double x = fitted[size_t(channels) * u + size_t(c)];
+        const double y = clampToSampleType(layout, x, average[size_t(channels) * u + size_t(c)]);
+        if (y != x) ++changed;
+        v[c] = float(y);
+    }
+    return changed;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Mixed depths (local depths, held values): the unknowns are every leaf value
 // and every held value, and each sample's stencil is the look-up's own
@@ -540,12 +555,7 @@ Result<Octree> fitMixedDepths(const Octree& baked, const BakeInput& input, const
     std::vector<double> stored(fitted.size());
     for (size_t u = 0; u < unknowns; ++u) {
         float v[4];
-        for (int c = 0; c < channels; ++c) {
-            const double x = fitted[size_t(channels) * u + size_t(c)];
-            const double y = clampToSampleType(layout, x, average[size_t(channels) * u + size_t(c)]);
-            if (y != x) ++clamped;
-            v[c] = float(y);
-        }
+        clamped += clampFitted(layout, fitted, average, u, v);
         StoredValue value{};
         encodeValue(layout, v, value.data());
         if (u < leafCount)
@@ -723,12 +733,7 @@ Result<Octree> fitUvMaps(const Octree& baked, const BakeInput& input, const FitO
     std::vector<double> stored(fitted.size());
     for (uint32_t u = 0; u < leafCount; ++u) {
         float v[4];
-        for (int c = 0; c < channels; ++c) {
-            const double x = fitted[size_t(channels) * u + size_t(c)];
-            const double y = clampToSampleType(layout, x, average[size_t(channels) * u + size_t(c)]);
-            if (y != x) ++clamped;
-            v[c] = float(y);
-        }
+        clamped += clampFitted(layout, fitted, average, u, v);
         LeafSample& leaf = collected[leaves.collected(u)];
         encodeValue(layout, v, leaf.value.data());
         decodeValue(layout, leaf.value.data(), v);
