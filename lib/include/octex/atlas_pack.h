@@ -26,7 +26,7 @@
 //
 // Placement. Charts are placed one at a time, each in the first map where
 // it fits (a chart that fits none opens a new one), by two rules:
-//  - large charts, whose mask (footprint with gutter) spans more than 96 × 96
+//  - large charts, whose mask (footprint with gutter) spans more than 112 × 112
 //    texels of its box, come first, by their box's shorter side (longest
 //    first, ties: the larger footprint, then the lower chart number), each
 //    dropped onto the map's skyline (per column, the row below which
@@ -42,23 +42,30 @@
 //    overlaps nothing placed yet, holes under the skyline included; of the
 //    four quarter turns the one placed first in that order (ties: the smaller
 //    turn). Each map is a bit per texel; candidate positions come from a
-//    pyramid of free squares (sides 1 to 16, then four a doubling) matched to
-//    the largest solid square centred in the chart's mask, each tested run by
-//    run.
+//    pyramid of free squares (sides 1 to 16, then four a doubling): a
+//    position is tested run by run only where the map has free squares under
+//    the largest solid square centred in the chart's mask and under the
+//    largest in each of the mask's outer thirds. The four turns are searched
+//    at once.
 // The skyline keeps large charts fast to place (first fit over a filling map
 // tests millions of positions); first fit packs the many small charts into
-// what is left (FlightHelmet: utilization 0.72 at its finest cell's density).
+// what is left (FlightHelmet: utilization 0.79 at its finest cell's density).
 //
 // Searches. With texelsPerUnit 0 the density is searched down from an upper
 // bound (the maps' area over the charts', the longest chart side) by steps of
 // 15 % until everything fits one map, then bisected until the densities that
 // fit and fail are within 1/256 of each other: the packing returned is the
 // one found at the largest density that fitted. With size 0 the edge is
-// searched alike over multiples of 4 (up from the larger of the widest chart
-// and the square root of the footprints' and gutters' texels, by about 6 %,
-// then cut in thirds, the two inner sizes packed at once, until the sizes
-// that fit and fail are within 4 texels or 1/128 of the size). Both assume the fit is monotone, which the
-// greedy placement nearly is.
+// searched alike over multiples of 4 twice: first the smallest at which the
+// large charts alone fit (up from the larger of the widest chart and the
+// square root of the footprints' and gutters' texels, by about 6 %, then cut
+// in thirds, the two inner sizes packed at once, until the sizes that fit
+// and fail are within 4 texels or 1/128 of the size), then from there the
+// smallest at which everything fits (up by about 1.5 %, then cut alike).
+// Placing the large charts is quick, and a map too small for them is too
+// small for all: most sizes are refused without placing the small charts.
+// Both searches assume the fit is monotone, which the greedy placement
+// nearly is.
 //
 // The result depends only on the arguments (rasterizing is parallel, the
 // placement sequential). Thread safety: no state is kept.

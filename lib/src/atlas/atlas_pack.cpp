@@ -31,7 +31,10 @@ constexpr uint32_t kSkylineSteps = 8;
 
 // Charts whose mask (footprint and gutter) spans more texels than this are
 // placed on the skyline, the others first-fit (atlas_pack.h).
-constexpr uint64_t kLargeMaskTexels = 96 * 96;
+constexpr uint64_t kLargeMaskTexels = 112 * 112;
+// Masks up to this many texels get the outer squares (Mask::squares): every
+// one first fit can place, in any of its four turns.
+constexpr uint64_t kOuterSquaresTexels = 4 * kLargeMaskTexels;
 
 constexpr uint32_t kLargestEdge = 65536;
 /// The density search stops when the densities that fit and fail are this close (relative).
@@ -148,12 +151,15 @@ struct Mask {
     uint32_t width = 0, height = 0;  // footprint's span + 2 · padding
     std::vector<uint32_t> rowStart;  // height + 1 offsets into runs
     std::vector<Run> runs;
-    // A solid square of side squareSide(level) in the mask (top-left texel at
-    // row, column): the largest centred in it, else its first footprint texel.
+    // Solid squares of side squareSide(level) in the mask (top-left texel at
+    // row, column) that a position's free squares must hold before its runs
+    // are tested: first the largest centred in it (else its first footprint
+    // texel), then, for masks first fit places, the largest in each of its
+    // outer thirds (top, bottom, left, right) where it is larger than 1.
     struct Square {
         uint32_t level = 0, row = 0, column = 0;
     };
-    Square square;
+    std::vector<Square> squares;
     uint64_t footprint = 0;  // texels in the footprint
     // Per column: the first row the mask covers and the one after its last
     // (top == height: an empty column), for the skyline.
@@ -195,6 +201,50 @@ std::vector<Point> spanPositions(const ChartShape& shape, double density, int qu
     return p;
 }
 
+// The level of the largest square side at most `side`.
+uint32_t levelAtMost(uint32_t side) {
+    uint32_t level = 0;
+    while (level + 1 < kSquareLevels && squareSide(level + 1) <= side) ++level;
+    return level;
+}
+
+// Adds to m.squares the largest solid square with its top-left texel in each
+// outer third of the mask (`bits`: its texels, `words` a row), the first in
+// scan order among equals, where larger than one texel and not one already
+// there.
+void addOuterSquares(const std::vector<uint64_t>& bits, uint32_t words, Mask& m) {
+    const uint32_t w = m.width, h = m.height;
+    // side[r][c]: the largest solid square with its top-left texel at (r, c).
+    std::vector<uint32_t> side(size_t(w + 1) * (h + 1), 0);
+    const auto at = [&](uint32_t r, uint32_t c) -> uint32_t& { return side[size_t(r) * (w + 1) + c]; };
+    for (uint32_t r = h; r-- > 0;)
+        for (uint32_t c = w; c-- > 0;)
+            if ((bits[size_t(r) * words + c / 64] >> (c % 64)) & 1)
+                at(r, c) = 1 + std::min({at(r + 1, c), at(r, c + 1), at(r + 1, c + 1)});
+    const std::array<std::array<uint32_t, 4>, 4> thirds{{
+        {{0, std::max(1u, h / 3), 0, w}},      // top: rows [0, h/3), all columns
+        {{h - std::max(1u, h / 3), h, 0, w}},  // bottom
+        {{0, h, 0, std::max(1u, w / 3)}},      // left
+        {{0, h, w - std::max(1u, w / 3), w}},  // right
+    }};
+    for (const auto& third : thirds) {
+        Mask::Square best;
+        uint32_t bestSide = 0;
+        for (uint32_t r = third[0]; r < third[1]; ++r)
+            for (uint32_t c = third[2]; c < third[3]; ++c)
+                if (at(r, c) > bestSide) {
+                    bestSide = at(r, c);
+                    best = {0, r, c};
+                }
+        if (bestSide < 2) continue;
+        best.level = levelAtMost(bestSide);
+        const bool known = std::any_of(m.squares.begin(), m.squares.end(), [&](const Mask::Square& q) {
+            return q.level == best.level && q.row == best.row && q.column == best.column;
+        });
+        if (!known) m.squares.push_back(best);
+    }
+}
+
 // The footprint of the chart's triangles over `span` (closed texel squares
 // meeting a triangle, grown by atlas::kTexelSlack: texel_raster.h), dilated by
 // `padding`.
@@ -216,12 +266,13 @@ Mask rasterize(const ChartUv& chart, const std::vector<Point>& p, const std::arr
     m.height = height + 2 * padding;
     const uint32_t maskWords = wordsFor(m.width);
     std::vector<uint64_t> dilated(size_t(maskWords) * m.height, 0);
+    Mask::Square first;
     for (uint32_t j = 0; j < height; ++j) {
         const uint64_t* row = &bits[size_t(j) * words];
         for (uint32_t from = findBit(row, 0, width, true); from < width;) {
             const uint32_t to = findBit(row, from, width, false);
             m.footprint += to - from;
-            if (m.footprint == to - from) m.square = {0, j + padding, from + padding};  // the first run
+            if (m.footprint == to - from) first = {0, j + padding, from + padding};  // the first run
             // Footprint column x is mask column x + padding; its gutter reaches padding either way.
             for (uint32_t r = j; r <= j + 2 * padding; ++r)
                 setBits(&dilated[size_t(r) * maskWords], from, to + 2 * padding);
@@ -247,6 +298,7 @@ Mask rasterize(const ChartUv& chart, const std::vector<Point>& p, const std::arr
                 m.top[x] = std::min(m.top[x], r);
                 m.bottom[x] = r + 1;
             }
+    m.squares.push_back(first);
     for (uint32_t level = kSquareLevels; level-- > 0;) {
         const uint32_t side = squareSide(level);
         if (side > m.width || side > m.height) continue;
@@ -259,10 +311,11 @@ Mask rasterize(const ChartUv& chart, const std::vector<Point>& p, const std::arr
             solid = covered;
         }
         if (solid) {
-            m.square = {level, row, column};
+            m.squares[0] = {level, row, column};
             break;
         }
     }
+    if (uint64_t(m.width) * m.height <= kOuterSquaresTexels) addOuterSquares(dilated, maskWords, m);
     return m;
 }
 
@@ -319,22 +372,41 @@ public:
     }
 
     // The first position in scan order before `limit` where `mask` overlaps
-    // nothing: the positions where the mask's square is free, in scan order,
-    // each tested run by run.
-    std::optional<Position> firstFit(const Mask& mask, const Position& limit) {
+    // nothing: the positions where every square of the mask is free, in scan
+    // order, each tested run by run. After prepare(mask); concurrent calls
+    // are safe.
+    // The square levels firstFit(mask, ...) reads, built.
+    void prepare(const Mask& mask) {
+        for (const Mask::Square& q : mask.squares) squareLevel(q.level);
+    }
+
+    std::optional<Position> firstFit(const Mask& mask, const Position& limit) const {
         if (mask.width > m_size || mask.height > m_size) return std::nullopt;
-        const Level& level = squareLevel(mask.square.level);
         const uint32_t yLast = std::min(m_size - mask.height, limit.y), xLast = m_size - mask.width;
         for (uint32_t y = 0; y <= yLast; ++y) {
-            const uint32_t r = y + mask.square.row;
-            if (level.rowCount[r] == 0) continue;
-            const uint32_t end = (y == limit.y ? std::min(limit.x, xLast + 1) : xLast + 1) + mask.square.column;
-            const uint64_t* squares = &level.squares[size_t(r) * m_words];
-            for (uint32_t b = findBit(squares, mask.square.column, end, true); b < end;) {
-                const uint32_t x = b - mask.square.column;
-                const uint32_t next = collision(mask, x, y, end - mask.square.column);
+            // The candidates are found along the square with the fewest free in its row.
+            const Mask::Square* scarcest = &mask.squares[0];
+            for (const Mask::Square& q : mask.squares)
+                if (m_levels[q.level].rowCount[y + q.row] < m_levels[scarcest->level].rowCount[y + scarcest->row])
+                    scarcest = &q;
+            if (m_levels[scarcest->level].rowCount[y + scarcest->row] == 0) continue;
+            const uint32_t end = y == limit.y ? std::min(limit.x, xLast + 1) : xLast + 1;  // x < end
+            const uint64_t* along = &m_levels[scarcest->level].squares[size_t(y + scarcest->row) * m_words];
+            for (uint32_t x = 0; x < end;) {
+                x = findBit(along, x + scarcest->column, end + scarcest->column, true) - scarcest->column;
+                if (x == end) break;
+                // Bit i: every square free with the mask at x + i.
+                uint64_t free = end - x >= 64 ? ~uint64_t(0) : (uint64_t(1) << (end - x)) - 1;
+                for (const Mask::Square& q : mask.squares)
+                    free &= bitsFrom(&m_levels[q.level].squares[size_t(y + q.row) * m_words], x + q.column);
+                if (free == 0) {
+                    x += 64;
+                    continue;
+                }
+                x += uint32_t(__builtin_ctzll(free));
+                const uint32_t next = collision(mask, x, y, end);
                 if (next == x) return Position{y, x};
-                b = findBit(squares, next + mask.square.column, end, true);
+                x = next;
             }
         }
         return std::nullopt;
@@ -440,6 +512,14 @@ private:
         return x;
     }
 
+    // The 64 bits of a row of the map from bit `from` (bits past the row clear).
+    uint64_t bitsFrom(const uint64_t* row, uint32_t from) const {
+        const uint32_t word = from >> 6, shift = from & 63;
+        if (word >= m_words) return 0;
+        const uint64_t low = row[word] >> shift;
+        return shift == 0 || word + 1 >= m_words ? low : low | (row[word + 1] << (64 - shift));
+    }
+
     uint32_t m_size, m_words;
     std::vector<Level> m_levels;  // m_levels[0].rows: the free texels
     std::vector<uint32_t> m_sky;  // per column: every row from it down is free
@@ -468,9 +548,10 @@ struct Placement {
     int quarterTurns = 0;
 };
 
-// The charts placed by the rule of atlas_pack.h into maps of `size`, at most
-// `maxMaps` of them; nothing when a chart fits none.
-std::optional<std::vector<Placement>> place(const Masks& masks, uint32_t size, size_t maxMaps) {
+// The charts (only the large ones with `largeOnly`) placed by the rule of
+// atlas_pack.h into maps of `size`, at most `maxMaps` of them; nothing when a
+// chart fits none.
+std::optional<std::vector<Placement>> place(const Masks& masks, uint32_t size, size_t maxMaps, bool largeOnly = false) {
     std::vector<uint32_t> order(masks.size());
     for (uint32_t c = 0; c < order.size(); ++c) order[c] = c;
     auto large = [&](uint32_t c) { return masks[c][0].width * uint64_t(masks[c][0].height) > kLargeMaskTexels; };
@@ -483,6 +564,7 @@ std::optional<std::vector<Placement>> place(const Masks& masks, uint32_t size, s
     std::vector<Map> maps;
     std::vector<Placement> placements(masks.size());
     for (const uint32_t c : order) {
+        if (largeOnly && !large(c)) break;  // the large come first
         for (uint32_t m = 0;; ++m) {
             const bool opened = m == maps.size();
             if (opened) {
@@ -491,15 +573,27 @@ std::optional<std::vector<Placement>> place(const Masks& masks, uint32_t size, s
             }
             std::optional<Position> best;
             int bestTurns = 0;
-            const bool onSkyline = large(c);
-            for (int k = 0; k < 4; ++k) {
-                const Mask& mask = masks[c][size_t(k)];
-                const std::optional<Position> at =
-                    onSkyline ? maps[m].drop(mask) : maps[m].firstFit(mask, best ? *best : Position{size, 0});
-                if (at && (!best || !onSkyline || at->y + mask.height < best->y + masks[c][size_t(bestTurns)].height)) {
-                    best = at;
-                    bestTurns = k;
+            if (large(c)) {
+                for (int k = 0; k < 4; ++k) {
+                    const Mask& mask = masks[c][size_t(k)];
+                    const std::optional<Position> at = maps[m].drop(mask);
+                    if (at && (!best || at->y + mask.height < best->y + masks[c][size_t(bestTurns)].height)) {
+                        best = at;
+                        bestTurns = k;
+                    }
                 }
+            } else {
+                // The four turns searched at once; the first position wins, then the smaller turn.
+                std::array<std::optional<Position>, 4> at;
+                for (const Mask& mask : masks[c]) maps[m].prepare(mask);
+                tbb::parallel_for(0, 4, [&](int k) {
+                    at[size_t(k)] = maps[m].firstFit(masks[c][size_t(k)], {size, 0});
+                });
+                for (int k = 0; k < 4; ++k)
+                    if (at[size_t(k)] && (!best || *at[size_t(k)] < *best)) {
+                        best = at[size_t(k)];
+                        bestTurns = k;
+                    }
             }
             if (best) {
                 maps[m].place(masks[c][size_t(bestTurns)], *best);
@@ -510,6 +604,51 @@ std::optional<std::vector<Placement>> place(const Masks& masks, uint32_t size, s
         }
     }
     return placements;
+}
+
+struct SizeSearch {
+    uint32_t fails = 0, fits = 0;                      // fits 0: even the largest size fails
+    std::optional<std::vector<Placement>> placements;  // at `fits`
+};
+
+// The smallest multiple of 4 above `fails` and at most `largest` at which
+// the charts (the large ones with `largeOnly`) fit one map: up from `from` by
+// the factor `step` (at least 4 texels) until one does, then two sizes a
+// third and two thirds of the way in packed at once (the same result on any
+// number of threads: both are always tried) until the sizes that fit and
+// fail are within 4 texels or 1 / kSizeTolerance of the size.
+SizeSearch smallestSize(const Masks& masks, bool largeOnly, uint32_t fails, uint32_t from, uint32_t largest,
+                        double step) {
+    SizeSearch out;
+    out.fails = fails;
+    for (uint32_t size = from; size <= largest;) {
+        out.placements = place(masks, size, 1, largeOnly);
+        if (out.placements) {
+            out.fits = size;
+            break;
+        }
+        out.fails = size;
+        if (size == largest) break;
+        size = std::min(largest, std::max(size + 4, (uint32_t(size * step) + 3) / 4 * 4));
+    }
+    while (out.fits != 0 && out.fits - out.fails > std::max<uint32_t>(4, out.fits / kSizeTolerance)) {
+        const uint32_t third = std::max<uint32_t>(1, (out.fits - out.fails) / 12);
+        const uint32_t sizes[2] = {std::min(out.fits - 4, out.fails + 4 * third),
+                                   std::min(out.fits - 4, std::max(out.fails + 4, out.fits - 4 * third))};
+        std::optional<std::vector<Placement>> trials[2];
+        tbb::parallel_for(0, 2, [&](int i) { trials[i] = place(masks, sizes[i], 1, largeOnly); });
+        if (trials[0]) {
+            out.fits = sizes[0];
+            out.placements = std::move(trials[0]);
+        } else if (trials[1]) {
+            out.fails = sizes[0];
+            out.fits = sizes[1];
+            out.placements = std::move(trials[1]);
+        } else {
+            out.fails = std::max(sizes[0], sizes[1]);
+        }
+    }
+    return out;
 }
 
 }  // namespace
@@ -596,42 +735,17 @@ Result<Packing> packCharts(const Parameterization& param, const PackOptions& opt
             out.size = options.size;
             placements = place(masks, out.size, masks.size());
         } else {
-            // The smallest multiple of 4 that holds everything in one map: up by about 6 % from a
-            // size no smaller one can (the widest mask, the masks' area) until one does, then
-            // bisection; when even the largest fails, maps of maxSize.
+            // The smallest multiple of 4 at which the large charts alone fit one map (cheap: they
+            // are few), from a size no smaller one can (the widest mask, the masks' area); then the
+            // smallest at which everything does, from there.
             const uint32_t largest = options.maxSize / 4 * 4;
             const uint32_t lower =
                 (std::max<uint32_t>(widest, uint32_t(std::ceil(std::sqrt(double(maskTexels))))) + 3) / 4 * 4;
-            uint32_t fails = lower - 4, fits = 0;
-            for (uint32_t size = lower; fits == 0 && size <= largest;) {
-                placements = place(masks, size, 1);
-                if (placements) {
-                    fits = size;
-                } else {
-                    fails = size;
-                    if (size == largest) break;
-                    size = std::min(largest, std::max(size + 4, (uint32_t(size * 1.06) + 3) / 4 * 4));
-                }
-            }
-            // Two sizes a third and two thirds of the way in at once (the same
-            // result on any number of threads: both are always tried).
-            while (fits != 0 && fits - fails > std::max<uint32_t>(4, fits / kSizeTolerance)) {
-                const uint32_t third = std::max<uint32_t>(1, (fits - fails) / 12);
-                const uint32_t sizes[2] = {std::min(fits - 4, fails + 4 * third),
-                                           std::min(fits - 4, std::max(fails + 4, fits - 4 * third))};
-                std::optional<std::vector<Placement>> trials[2];
-                tbb::parallel_for(0, 2, [&](int i) { trials[i] = place(masks, sizes[i], 1); });
-                if (trials[0]) {
-                    fits = sizes[0];
-                    placements = std::move(trials[0]);
-                } else if (trials[1]) {
-                    fails = sizes[0];
-                    fits = sizes[1];
-                    placements = std::move(trials[1]);
-                } else {
-                    fails = std::max(sizes[0], sizes[1]);
-                }
-            }
+            const SizeSearch large = smallestSize(masks, true, lower - 4, lower, largest, 1.06);
+            SizeSearch all;
+            if (large.fits != 0) all = smallestSize(masks, false, large.fails, large.fits, largest, 1.015);
+            const uint32_t fits = all.fits;
+            placements = std::move(all.placements);
             out.size = fits != 0 ? fits : options.maxSize;
             if (fits == 0) placements = place(masks, out.size, masks.size());
         }
