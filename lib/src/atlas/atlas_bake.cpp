@@ -259,10 +259,15 @@ ChartReads ChartBaker::reads(uint32_t c) const {
             return out;
         }
     }
-    std::sort(met.begin(), met.end());
+    // By texel, each texel's triangles in increasing order (a counting sort: met is in triangle order).
     std::vector<uint32_t> metStart(texels + 1, 0);
     for (const auto& [i, k] : met) ++metStart[i + 1];
     for (size_t i = 0; i < texels; ++i) metStart[i + 1] += metStart[i];
+    std::vector<uint32_t> metTriangles(met.size());
+    {
+        std::vector<uint32_t> fill(metStart.begin(), metStart.end() - 1);
+        for (const auto& [i, k] : met) metTriangles[fill[i]++] = k;
+    }
 
     // Rings: 0 in the footprint, r for a texel r texels (Chebyshev) from it, up to the padding.
     constexpr uint32_t kFar = std::numeric_limits<uint32_t>::max();
@@ -290,16 +295,20 @@ ChartReads ChartBaker::reads(uint32_t c) const {
     // ring: candidates are the triangles meeting its 3×3 neighbourhood and the
     // nearest triangles of its neighbours one ring in.
     std::vector<int32_t> nearest(inside);
-    std::vector<uint32_t> order(texels);
-    for (uint32_t i = 0; i < texels; ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return ring[a] < ring[b]; });
+    // The texels within the padding by ring, in row order within a ring (a counting sort).
+    std::vector<uint32_t> ringStart(size_t(m_packing.padding) + 2, 0);
+    for (uint32_t r : ring)
+        if (r != kFar) ++ringStart[size_t(r) + 1];
+    for (size_t r = 1; r < ringStart.size(); ++r) ringStart[r] += ringStart[r - 1];
+    std::vector<uint32_t> order(ringStart.back());
+    for (uint32_t i = 0; i < texels; ++i)
+        if (ring[i] != kFar) order[ringStart[ring[i]]++] = i;
     std::vector<uint32_t> centres(maps.size(), 0);
     for (int32_t k : inside)
         if (k >= 0) ++centres[size_t(k)];
     std::vector<uint32_t> candidates;
     out.reads.reserve(texels);
     for (uint32_t i : order) {
-        if (ring[i] == kFar) break;
         const int64_t x = i % width, y = i / width;
         TexelRead read;
         read.map = packed.map;
@@ -319,7 +328,7 @@ ChartReads ChartBaker::reads(uint32_t c) const {
                 const int64_t nx = x + dx, ny = y + dy;
                 if (nx < 0 || ny < 0 || nx >= int64_t(width) || ny >= int64_t(height)) continue;
                 const uint32_t j = uint32_t(size_t(ny) * width + size_t(nx));
-                for (uint32_t e = metStart[j]; e < metStart[j + 1]; ++e) candidates.push_back(met[e].second);
+                for (uint32_t e = metStart[j]; e < metStart[j + 1]; ++e) candidates.push_back(metTriangles[e]);
                 if (ring[j] < ring[i] && nearest[j] >= 0) candidates.push_back(uint32_t(nearest[j]));
             }
         if (candidates.empty()) continue;  // cannot happen: every ring touches the one before
@@ -335,10 +344,7 @@ ChartReads ChartBaker::reads(uint32_t c) const {
         read.point = outsidePoint(c, maps[bestTriangle], bestTriangle, best, centre);
         out.reads.push_back(read);
     }
-    // Back to row order, so the look-ups come coherent.
-    std::sort(out.reads.begin(), out.reads.end(),
-              [](const TexelRead& a, const TexelRead& b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
-    return out;
+    return out;  // in ring order: sampleBatch visits the points in an order of its own
 }
 
 Status checkInputs(const ChartSegmentation& s, const Parameterization& param, const Packing& packing,
