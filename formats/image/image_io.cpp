@@ -10,6 +10,7 @@
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
@@ -72,6 +73,9 @@ std::string lowerExtension(const std::string& path) {
     return ext;
 }
 
+constexpr int kMapPngLevel = 5;
+constexpr int kMapPngFilterUp = 0x20;  // libpng's PNG_FILTER_UP
+
 // A finite value clamped to [0, 1]; NaN becomes 0.
 float unitClamp(float v) { return v > 0.0f ? std::min(v, 1.0f) : 0.0f; }
 
@@ -101,19 +105,26 @@ Result<std::vector<uint8_t>> encodeMapImage(const std::string& name, int width, 
         const float top = sixteenBit ? 65535.0f : 255.0f;
         std::vector<uint16_t> wide(sixteenBit ? samples : 0);
         std::vector<uint8_t> narrow(sixteenBit ? 0 : samples);
-        for (size_t i = 0; i < samples; ++i) {
-            const float v =
-                int(i % size_t(channels)) < srgbChannels ? linearToSrgb(unitClamp(values[i])) : unitClamp(values[i]);
-            const long q = std::lround(unitClamp(v) * top);
-            if (sixteenBit)
-                wide[i] = uint16_t(q);
-            else
-                narrow[i] = uint8_t(q);
-        }
+        const size_t rowSamples = size_t(width) * size_t(channels);
+        tbb::parallel_for(size_t(0), size_t(height), [&](size_t row) {
+            for (size_t i = row * rowSamples; i < (row + 1) * rowSamples; ++i) {
+                const float v = int(i % size_t(channels)) < srgbChannels ? linearToSrgb(unitClamp(values[i]))
+                                                                         : unitClamp(values[i]);
+                const long q = std::lround(unitClamp(v) * top);
+                if (sixteenBit)
+                    wide[i] = uint16_t(q);
+                else
+                    narrow[i] = uint8_t(q);
+            }
+        });
         const OIIO::TypeDesc type = sixteenBit ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8;
         OIIO::ImageSpec spec(width, height, channels, type);
         if (srgbChannels > 0) spec.attribute("oiio:ColorSpace", "sRGB");
         spec.attribute("oiio:UnassociatedAlpha", 1);  // straight alpha: write the samples as they are
+        // zlib level 5 and every row filtered Up: on FlightHelmet's atlas half the time of
+        // libpng's defaults (level 6, a filter chosen per row) for a file 0.5 % larger.
+        spec.attribute("png:compressionLevel", kMapPngLevel);
+        spec.attribute("png:filter", kMapPngFilterUp);
         return encode(name, spec, type,
                       sixteenBit ? static_cast<const void*>(wide.data()) : static_cast<const void*>(narrow.data()));
     }

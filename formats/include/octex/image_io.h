@@ -35,7 +35,8 @@ Status writeImage(const Image& image, const std::string& path);
 ///  - ".png": 8-bit samples (16-bit with `sixteenBit`), the first
 ///    `srgbChannels` channels sRGB-encoded and the others (data, alpha) as
 ///    they are, clamped to [0, 1] and rounded (NaN as 0); tagged sRGB when
-///    srgbChannels > 0. Alpha is straight, as glTF's.
+///    srgbChannels > 0. Alpha is straight, as glTF's. Deflated at zlib
+///    level 5, every row with the Up filter (a map's rows are alike).
 ///  - ".exr": half floats, every channel as it is (linear light).
 /// InvalidArgument naming `name`: another extension, channels outside 1..4,
 /// srgbChannels outside 0..channels, or a size not positive.
