@@ -7,6 +7,16 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(TinyGLTF CONFIG REQUIRED)
 find_package(embree 3 CONFIG REQUIRED)  # target `embree` (no namespace)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # header-only: lib's fitted values (uv_fit.cpp)
+# OpenSubdiv (lib/src/subdiv only, target octex_subdiv): Debian's CMake config names static
+# libraries the package does not ship, so the shared library is found directly.
+find_path(OPENSUBDIV_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)
+find_library(OPENSUBDIV_CPU_LIBRARY osdCPU REQUIRED)
+if(NOT TARGET OpenSubdiv::osdCPU)
+  add_library(OpenSubdiv::osdCPU SHARED IMPORTED)
+  set_target_properties(OpenSubdiv::osdCPU PROPERTIES IMPORTED_LOCATION "${OPENSUBDIV_CPU_LIBRARY}"
+    INTERFACE_INCLUDE_DIRECTORIES "${OPENSUBDIV_INCLUDE_DIR}")
+endif()
+find_package(tinyobjloader CONFIG REQUIRED)  # formats/obj only
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 

@@ -1,7 +1,7 @@
 # make install: the libraries, their public headers, the tools, and an exported
 # CMake package, so other programs can find_package(octex) and link octex::octex.
 include(CMakePackageConfigHelpers)
-install(TARGETS octex_core octex EXPORT octexTargets
+install(TARGETS octex_core octex_subdiv octex EXPORT octexTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

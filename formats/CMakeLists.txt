@@ -10,5 +10,6 @@ target_include_directories(octex PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(octex
   PUBLIC octex_core
+  PRIVATE octex_subdiv tinyobjloader::tinyobjloader
   PRIVATE zstd::libzstd_shared PkgConfig::XXHASH nlohmann_json::nlohmann_json
           TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO TBB::tbb $<BUILD_INTERFACE:octex_warnings>)

@@ -31,3 +31,11 @@ target_include_directories(octex_core PUBLIC
 # Eigen is header-only and used inside lib/src only: a build-time dependency, not an installed one.
 target_link_libraries(octex_core PRIVATE Imath::Imath TBB::tbb embree $<BUILD_INTERFACE:Eigen3::Eigen>
   $<BUILD_INTERFACE:octex_warnings>)
+
+# octex_subdiv: subdivision surfaces (DESIGN.md §9), the one OpenSubdiv user, in a target of its
+# own so that octex_core does not depend on OpenSubdiv.
+file(GLOB OCTEX_SUBDIV_SOURCES CONFIGURE_DEPENDS src/subdiv/*.cpp)
+add_library(octex_subdiv ${OCTEX_SUBDIV_SOURCES})
+add_library(octex::subdiv ALIAS octex_subdiv)
+set_target_properties(octex_subdiv PROPERTIES EXPORT_NAME subdiv OUTPUT_NAME octex_subdiv)
+target_link_libraries(octex_subdiv PUBLIC octex_core PRIVATE OpenSubdiv::osdCPU $<BUILD_INTERFACE:octex_warnings>)

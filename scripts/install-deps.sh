@@ -7,7 +7,7 @@ packages=(
   cmake ninja-build g++ make pkg-config
   libopenimageio-dev openimageio-tools libopenexr-dev
   libtinygltf-dev libstb-dev nlohmann-json3-dev
-  libosd-dev libembree-dev libtbb-dev
+  libosd-dev libembree-dev libtbb-dev libtinyobjloader-dev
   libcli11-dev libzstd-dev libxxhash-dev libimath-dev
   libeigen3-dev
   libgtest-dev libbenchmark-dev

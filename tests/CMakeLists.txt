@@ -2,7 +2,7 @@
 include(GoogleTest)
 file(GLOB OCTEX_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(octex_unit_tests ${OCTEX_UNIT_TESTS})
-target_link_libraries(octex_unit_tests PRIVATE octex GTest::gtest_main TBB::tbb PkgConfig::XXHASH octex_warnings)
+target_link_libraries(octex_unit_tests PRIVATE octex octex_subdiv GTest::gtest_main TBB::tbb PkgConfig::XXHASH octex_warnings)
 target_compile_definitions(octex_unit_tests PRIVATE
   OCTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}" OCTEX_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
 # Test tools that are not Debian packages (scripts/install-test-tools.sh, run by make deps);
