@@ -39,15 +39,8 @@ void build(AtlasSetup& s) {
     if (!run.error.empty()) s.skip = run.error;
 }
 
-const AtlasSetup& setup() {
-    static AtlasSetup s;
-    static const bool built = (build(s), true);
-    (void)built;
-    return s;
-}
-
 void atlas(benchmark::State& state) {
-    const AtlasSetup& s = setup();
+    const AtlasSetup& s = octex::bench::sharedSetup<build>();
     if (!s.skip.empty()) return state.SkipWithError(s.skip.c_str());
     for (auto _ : state) {
         const Run run = runProcess({tool("oct2atlas"), (s.dir / "T.oct").string(), "--mesh", modelPath(), "-o",

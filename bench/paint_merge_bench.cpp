@@ -74,15 +74,8 @@ void build(PaintSetup& s) {
     if (std::string e = writePaint(s.dir / "paint.png"); !e.empty()) return void(s.skip = e);
 }
 
-const PaintSetup& setup() {
-    static PaintSetup s;
-    static const bool built = (build(s), true);
-    (void)built;
-    return s;
-}
-
 void paintMerge(benchmark::State& state) {
-    const PaintSetup& s = setup();
+    const PaintSetup& s = octex::bench::sharedSetup<build>();
     if (!s.skip.empty()) return state.SkipWithError(s.skip.c_str());
     for (auto _ : state) {
         const Run run =

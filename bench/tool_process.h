@@ -99,6 +99,16 @@ struct ToolBenchSetup {
     }
 };
 
+/// The setup `build` makes, made the first time a row asks for it and shared
+/// by the rows of one benchmark (one per `build` function).
+template <void (*build)(ToolBenchSetup&)>
+const ToolBenchSetup& sharedSetup() {
+    static ToolBenchSetup s;
+    static const bool built = (build(s), true);
+    (void)built;
+    return s;
+}
+
 /// The path of a tool in the build's bin folder.
 inline std::string tool(const std::string& name) { return std::string(OCTEX_BINARY_DIR) + "/bin/" + name; }
 

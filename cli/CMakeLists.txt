@@ -3,7 +3,7 @@
 file(GLOB OCTEX_CLI_COMMON_SOURCES CONFIGURE_DEPENDS common/*.cpp)
 add_library(octex_cli STATIC ${OCTEX_CLI_COMMON_SOURCES})
 target_include_directories(octex_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
-target_link_libraries(octex_cli PUBLIC octex CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(octex_cli PUBLIC octex octex_subdiv CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE TBB::tbb octex_warnings)
 
 # Every cli/<tool>/main.cpp is a tool named <tool>.

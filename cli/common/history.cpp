@@ -17,8 +17,17 @@ Status appendHistory(const Context& ctx, Report& metadata, Report settings) {
 }
 
 Report meshSettings(const std::string& modelPath, const GltfScene& scene) {
-    return {{"asset", std::filesystem::path(modelPath).filename().string()},
-            {"mesh_fingerprint", scene.meshFingerprint}};
+    Report settings = {{"asset", std::filesystem::path(modelPath).filename().string()},
+                       {"mesh_fingerprint", scene.meshFingerprint}};
+    if (scene.subdividedPrimitives > 0) settings["subdivision"] = subdivisionSettings(scene);
+    return settings;
+}
+
+Report subdivisionSettings(const GltfScene& scene) {
+    return {{"scheme", scene.subdivision.scheme ? toString(*scene.subdivision.scheme) : "by the meshes' extras"},
+            {"level", scene.subdivision.level},
+            {"limit", scene.subdivision.limit},
+            {"primitives", scene.subdividedPrimitives}};
 }
 
 }  // namespace octex::cli

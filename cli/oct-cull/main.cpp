@@ -16,9 +16,11 @@
 #include "octex/gltf_read.h"
 #include "octex/oct_file.h"
 #include "octex/scene_geometry.h"
+#include "octex/scene_read.h"
 #include "octex_cli/command.h"
 #include "octex_cli/history.h"
 #include "octex_cli/json_report.h"
+#include "octex_cli/model_flags.h"
 #include "octex_cli/texture_input.h"
 #include "octex_cli/texture_output.h"
 
@@ -29,7 +31,7 @@ int main(int argc, char** argv) {
     cmd.addThreads();
     cmd.addJson();
     std::string input, model, output;
-    bool allowOutsidePaths = false;
+    octex::cli::ModelFlags modelFlags;
     octex::cli::TextureInputOptions textureInput;
     octex::cli::TextureOutputOptions textureOutput;
     CLI::App& app = cmd.app();
@@ -38,8 +40,7 @@ int main(int argc, char** argv) {
     app.add_option("-o,--output", output, "texture to write (.oct, '-' = stdout)")->required();
     textureOutput.addCompressOption(app);
     textureInput.addMaxMemoryOption(app);
-    app.add_flag("--allow-outside-paths", allowOutsidePaths,
-                 "read buffers the model names outside its folder (absolute or ../ URIs; refused by default)");
+    modelFlags.add(app);
     app.footer(
         "A leaf is kept when a triangle of the model (at its rest pose, moved into the\n"
         "texture's space by the parts its metadata records) has part of its area in the\n"
@@ -55,9 +56,8 @@ int main(int argc, char** argv) {
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         const auto start = std::chrono::steady_clock::now();
         OCTEX_ASSIGN_OR_RETURN(auto in, ctx.openInput(input));
-        octex::GltfLoadOptions loadOptions;
-        loadOptions.allowOutsidePaths = allowOutsidePaths;
-        OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadGltfScene(model, loadOptions));
+        octex::GltfLoadOptions loadOptions = modelFlags.loadOptions();
+        OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadScene(model, loadOptions));
         for (const std::string& file : scene.files) ctx.noteInput(file);  // the model and its buffers
         if (scene.triangleCount() == 0) return octex::invalidData(model + ": the model has no triangles");
         // Opened once the model's files are known, before the work: an output

@@ -25,10 +25,12 @@
 #include "octex/image_io.h"
 #include "octex/lookup.h"
 #include "octex/normal_map.h"
+#include "octex/scene_read.h"
 #include "octex/surface_sampling.h"
 #include "octex/texture_file.h"
 #include "octex_cli/command.h"
 #include "octex_cli/json_report.h"
+#include "octex_cli/model_flags.h"
 #include "octex_cli/number_check.h"
 #include "octex_cli/texture_input.h"
 
@@ -144,7 +146,7 @@ void placeSamples(const octex::GltfScene& space, const std::vector<octex::Surfac
 
 octex::Result<Report> diffTextureFiles(octex::cli::Context& ctx, const std::string& a, const std::string& b,
                                        const std::string& meshPath, uint64_t points, uint64_t seed, double threshold,
-                                       bool allowOutsidePaths) {
+                                       const octex::GltfLoadOptions& loadOptions) {
     OCTEX_ASSIGN_OR_RETURN(const auto ta, octex::cli::openTexture(ctx, a));
     OCTEX_ASSIGN_OR_RETURN(const auto tb, octex::cli::openTexture(ctx, b));
     const octex::ChannelLayout& la = ta->info().layout;
@@ -161,9 +163,7 @@ octex::Result<Report> diffTextureFiles(octex::cli::Context& ctx, const std::stri
                                   octex::toString(lb.role) + " differs from " + a + "'s " +
                                   std::to_string(la.channels) + "x" + octex::toString(la.type) + " " +
                                   octex::toString(la.space) + " " + octex::toString(la.role));
-    octex::GltfLoadOptions loadOptions;
-    loadOptions.allowOutsidePaths = allowOutsidePaths;
-    OCTEX_ASSIGN_OR_RETURN(const octex::GltfScene scene, octex::loadGltfScene(meshPath, loadOptions));
+    OCTEX_ASSIGN_OR_RETURN(const octex::GltfScene scene, octex::loadScene(meshPath, loadOptions));
     // The points are spread over the rest surface and placed in each texture's
     // own space (its parts): the same surface points, whatever the layouts.
     octex::GltfScene inA = scene, inB = scene;
@@ -264,10 +264,8 @@ int main(int argc, char** argv) {
     app.add_option("B", b, "second image, or texture (.oct/.octr, '-' = stdin) with --mesh")->required();
     CLI::Option* meshOpt =
         app.add_option("--mesh", mesh, "compare two textures at points on this model's rest surface (glTF/glb)");
-    bool allowOutsidePaths = false;
-    app.add_flag("--allow-outside-paths", allowOutsidePaths,
-                 "read buffers and maps the model names outside its folder (absolute or ../ URIs; refused by default)")
-        ->needs(meshOpt);
+    octex::cli::ModelFlags modelFlags;
+    modelFlags.add(app, true, meshOpt);
     app.add_option("--points", points, "surface points to compare textures at")
         ->check(CLI::Range(uint64_t(1), uint64_t(1) << 40))
         ->capture_default_str();
@@ -302,8 +300,8 @@ int main(int argc, char** argv) {
             }
             OCTEX_ASSIGN_OR_RETURN(report, diffImageFiles(ctx, a, b, threshold));
         } else {
-            OCTEX_ASSIGN_OR_RETURN(report,
-                                   diffTextureFiles(ctx, a, b, mesh, points, seed, threshold, allowOutsidePaths));
+            OCTEX_ASSIGN_OR_RETURN(report, diffTextureFiles(ctx, a, b, mesh, points, seed, threshold,
+                                                            modelFlags.loadOptions()));
         }
         if (!report.contains("rmse")) {  // normal textures: angles
             if (maxRmse >= 0.0)

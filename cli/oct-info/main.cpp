@@ -22,12 +22,14 @@
 #include "octex/normal_texture.h"
 #include "octex/oct_file.h"
 #include "octex/octr_file.h"
+#include "octex/scene_read.h"
 #include "octex/texture_file.h"
 #include "octex/texture_parts.h"
 #include "octex/versions.h"
 #include "octex_cli/bleed_tolerance.h"
 #include "octex_cli/command.h"
 #include "octex_cli/json_report.h"
+#include "octex_cli/model_flags.h"
 #include "octex_cli/number_check.h"
 #include "octex_cli/texture_set.h"
 
@@ -232,11 +234,9 @@ std::string baseName(const std::string& path) {
 /// (uv2oct --map all): "maps" names the roles, "textures" lists each file and
 /// every image the roles that use it.
 octex::Result<Report> compare2d(const std::vector<Compared>& textures, const std::string& modelPath,
-                                bool allowOutsidePaths) {
+                                const octex::GltfLoadOptions& loadOptions) {
     const bool set = textures.size() > 1;
-    octex::GltfLoadOptions loadOptions;
-    loadOptions.allowOutsidePaths = allowOutsidePaths;
-    OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadGltfScene(modelPath, loadOptions));
+    OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadScene(modelPath, loadOptions));
 
     // The materials the scene's primitives use, in first-use order; a model
     // whose primitives use none falls back to every material of the file.
@@ -363,10 +363,8 @@ int main(int argc, char** argv) {
         app.add_option("--max-ratio", maxRatio, "exit 4 when the octree is over R (>= 0) times the 2D maps on disk")
             ->check(octex::cli::finiteNumber(0.0))
             ->needs(compareOpt);
-    bool allowOutsidePaths = false;
-    app.add_flag("--allow-outside-paths", allowOutsidePaths,
-                 "read buffers and maps the model names outside its folder (absolute or ../ URIs; refused by default)")
-        ->needs(compareOpt);
+    octex::cli::ModelFlags modelFlags;
+    modelFlags.add(app, false, compareOpt);
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         if (!model.empty() && octex::cli::isTextureSet(input)) {
@@ -395,7 +393,7 @@ int main(int argc, char** argv) {
             Report report;
             report["set"] = input;
             if (check) report["check"] = "ok";
-            OCTEX_ASSIGN_OR_RETURN(report["compare_2d"], compare2d(textures, model, allowOutsidePaths));
+            OCTEX_ASSIGN_OR_RETURN(report["compare_2d"], compare2d(textures, model, modelFlags.loadOptions()));
             octex::cli::printReport(ctx, report, {});
             return gateRatio(ctx, report, bool(*maxRatioOpt), maxRatio);
         }
@@ -433,7 +431,7 @@ int main(int argc, char** argv) {
                                                   "'; name the maps to compare with --map");
             }
             OCTEX_ASSIGN_OR_RETURN(report["compare_2d"],
-                                   compare2d({{&*file, role, in->name()}}, model, allowOutsidePaths));
+                                   compare2d({{&*file, role, in->name()}}, model, modelFlags.loadOptions()));
         }
         octex::cli::printReport(ctx, report, {"metadata"});
         return gateRatio(ctx, report, bool(*maxRatioOpt), maxRatio);

@@ -20,11 +20,13 @@
 #include "octex/oct_file.h"
 #include "octex/paint_projection.h"
 #include "octex/scene_geometry.h"
+#include "octex/scene_read.h"
 #include "octex/stream.h"
 #include "octex/texture_file.h"
 #include "octex_cli/command.h"
 #include "octex_cli/history.h"
 #include "octex_cli/json_report.h"
+#include "octex_cli/model_flags.h"
 #include "octex_cli/number_check.h"
 #include "octex_cli/texture_input.h"
 #include "octex_cli/texture_output.h"
@@ -59,7 +61,8 @@ int main(int argc, char** argv) {
     std::string input, model, cameraPath, paintPath, layerPath, output, modeName = "over";
     double opacity = 1.0, frame = 0.0;
     int maxDepth = 0;
-    bool allowOutsidePaths = false, refineVisible = false, noCull = false;
+    octex::cli::ModelFlags modelFlags;
+    bool refineVisible = false, noCull = false;
     octex::cli::TextureInputOptions textureInput;
     octex::cli::TextureOutputOptions textureOutput;
     CLI::App& app = cmd.app();
@@ -94,8 +97,7 @@ int main(int argc, char** argv) {
                  "keep the old colour, and look-ups beside them mix it in: for inspecting the refinement)");
     textureOutput.addCompressOption(app);
     textureInput.addMaxMemoryOption(app);
-    app.add_flag("--allow-outside-paths", allowOutsidePaths,
-                 "read buffers the model names outside its folder (absolute or ../ URIs; refused by default)");
+    modelFlags.add(app);
     paintOpt->needs(cameraOpt);
     cameraOpt->needs(paintOpt);
     paintOpt->excludes(layerOpt);
@@ -143,10 +145,9 @@ int main(int argc, char** argv) {
 
         octex::GltfScene scene;
         if (!model.empty()) {
-            octex::GltfLoadOptions loadOptions;
-            loadOptions.allowOutsidePaths = allowOutsidePaths;
+            octex::GltfLoadOptions loadOptions = modelFlags.loadOptions();
             if (frameOpt->count()) loadOptions.poseSeconds = frame;
-            OCTEX_ASSIGN_OR_RETURN(scene, octex::loadGltfScene(model, loadOptions));
+            OCTEX_ASSIGN_OR_RETURN(scene, octex::loadScene(model, loadOptions));
             for (const std::string& file : scene.files) ctx.noteInput(file);  // the model and its buffers
             if (frameOpt->count() && scene.poseClamped)
                 ctx.warn(model + ": --frame " + std::to_string(frame) + " s is outside the animation (0.." +

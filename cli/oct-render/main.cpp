@@ -21,10 +21,12 @@
 #include "octex/image_io.h"
 #include "octex/render.h"
 #include "octex/scene_geometry.h"
+#include "octex/scene_read.h"
 #include "octex/texture_file.h"
 #include "octex/uv_shader.h"
 #include "octex_cli/command.h"
 #include "octex_cli/json_report.h"
+#include "octex_cli/model_flags.h"
 #include "octex_cli/number_check.h"
 #include "octex_cli/texture_input.h"
 #include "octex_cli/texture_set.h"
@@ -252,9 +254,8 @@ int main(int argc, char** argv) {
     textureInput.addCacheOption(app);
     textureInput.addMaxMemoryOption(app);
 
-    bool allowOutsidePaths = false;
-    app.add_flag("--allow-outside-paths", allowOutsidePaths,
-                 "read buffers and maps the model names outside its folder (absolute or ../ URIs; refused by default)");
+    octex::cli::ModelFlags modelFlags;
+    modelFlags.add(app);
     app.footer(
         "Textures: --texture FILE (or ROLE=FILE, ROLE baseColor, emissive, metallicRoughness or occlusion)\n"
         "is the colour shown, one at most; --texture normal=FILE is a normal texture (the \"normal\"\n"
@@ -285,10 +286,9 @@ int main(int argc, char** argv) {
         int width = 1024, height = 1024;
         if (!size.empty()) OCTEX_RETURN_IF_ERROR(parseSize(size, width, height));
 
-        octex::GltfLoadOptions loadOptions;
+        octex::GltfLoadOptions loadOptions = modelFlags.loadOptions();
         if (frameOpt->count()) loadOptions.poseSeconds = frame;
-        loadOptions.allowOutsidePaths = allowOutsidePaths;
-        OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadGltfScene(model, loadOptions));
+        OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadScene(model, loadOptions));
         for (const std::string& file : scene.files) ctx.noteInput(file);  // the model, its buffers and maps
         if (frameOpt->count() && scene.poseClamped)
             ctx.warn(model + ": --frame " + std::to_string(frame) + " s is outside the animation (0.." +

@@ -17,9 +17,11 @@
 #include "octex/gltf_read.h"
 #include "octex/image_io.h"
 #include "octex/scene_atlas.h"
+#include "octex/scene_read.h"
 #include "octex/texture_file.h"
 #include "octex_cli/command.h"
 #include "octex_cli/json_report.h"
+#include "octex_cli/model_flags.h"
 #include "octex_cli/texture_input.h"
 
 namespace {
@@ -66,7 +68,7 @@ int main(int argc, char** argv) {
     std::string input, model, output, format = "png";
     uint32_t size = 0, padding = 2;
     double texelsPerUnit = 0.0, maxStretch = octex::ParamOptions{}.maxStretch;
-    bool allowOutsidePaths = false;
+    octex::cli::ModelFlags modelFlags;
     octex::cli::TextureInputOptions textureInput;
     CLI::App& app = cmd.app();
     app.add_option("INPUT", input, "texture to bake (.oct or .octr, '-' = stdin)")->required();
@@ -84,8 +86,7 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1.0, 1e6));
     textureInput.addMaxMemoryOption(app);
     textureInput.addCacheOption(app);
-    app.add_flag("--allow-outside-paths", allowOutsidePaths,
-                 "read buffers and images the model names outside its folder (refused by default)");
+    modelFlags.add(app);
     app.footer(
         "The model's triangles (rest pose, moved into the texture's space by the parts its\n"
         "metadata records) are cut into charts, each laid flat (planar or least-squares\n"
@@ -118,11 +119,14 @@ int main(int argc, char** argv) {
         if (format == "exr" && lowerExt == ".glb")
             return octex::cli::usageError(output + ": a .glb carries PNG maps only (--format exr needs .gltf)");
 
-        octex::GltfLoadOptions loadOptions;
-        loadOptions.allowOutsidePaths = allowOutsidePaths;
-        OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadGltfScene(model, loadOptions));
+        octex::GltfLoadOptions loadOptions = modelFlags.loadOptions();
+        OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadScene(model, loadOptions));
         for (const std::string& file : scene.files) ctx.noteInput(file);
         if (scene.triangleCount() == 0) return octex::invalidData(model + ": the model has no triangles");
+        if (scene.format != "gltf" || scene.subdividedPrimitives > 0)
+            return octex::unsupported(model + ": oct2atlas writes its glTF over the source glTF's own primitives: " +
+                                      (scene.format != "gltf" ? "an OBJ model" : "a subdivided model") +
+                                      " is not supported yet");
         if (const std::string clash = inputReplaced(scene.files, output); !clash.empty())
             return octex::cli::usageError(output + ": would replace " + clash + ", which this run reads");
 

@@ -14,10 +14,12 @@
 #include "octex/gltf_bake.h"
 #include "octex/normal_texture.h"
 #include "octex/oct_file.h"
+#include "octex/scene_read.h"
 #include "octex/uv_fit.h"
 #include "octex_cli/command.h"
 #include "octex_cli/history.h"
 #include "octex_cli/json_report.h"
+#include "octex_cli/model_flags.h"
 #include "octex_cli/number_check.h"
 #include "octex_cli/texture_output.h"
 #include "octex_cli/texture_set.h"
@@ -199,15 +201,13 @@ int main(int argc, char** argv) {
                  "average; off by default, since it loses on some models (WaterBottle -1.8, SheenCloth -2.6 dB; "
                  "DESIGN.md section 7) and costs up to 14x the time; local depths are fitted with their held values");
 
-    bool allowOutsidePaths = false;
-    app.add_flag("--allow-outside-paths", allowOutsidePaths,
-                 "read buffers and maps the model names outside its folder (absolute or ../ URIs; refused by default)");
+    octex::cli::ModelFlags modelFlags;
+    modelFlags.add(app);
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         const auto start = std::chrono::steady_clock::now();
-        octex::GltfLoadOptions loadOptions;
-        loadOptions.allowOutsidePaths = allowOutsidePaths;
-        OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadGltfScene(model, loadOptions));
+        octex::GltfLoadOptions loadOptions = modelFlags.loadOptions();
+        OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadScene(model, loadOptions));
         for (const std::string& file : scene.files) ctx.noteInput(file);  // the model, its buffers and maps
         OCTEX_ASSIGN_OR_RETURN(const std::vector<octex::GltfMapRole> roles, mapRoles(mapName, scene, model));
         OCTEX_ASSIGN_OR_RETURN(const std::vector<std::string> outputs, outputPaths(output, roles));
@@ -303,6 +303,7 @@ int main(int argc, char** argv) {
             settings["values"] = fit ? "fitted" : "averages";
             if (adaptive) settings["adaptive"] = {{"tolerance", tolerance}, {"probes", "surface centroids"}};
             octex::cli::Report metadata = {{"source", {{"asset", asset}, {"mesh_fingerprint", scene.meshFingerprint}}}};
+            if (scene.subdividedPrimitives > 0) settings["subdivision"] = octex::cli::subdivisionSettings(scene);
             settings["parts"] = partsName;
             if (grouping != octex::PartGrouping::None)
                 metadata["parts"] = octex::cli::Report::parse(octex::partsToJson(job->parts));

@@ -1,6 +1,7 @@
 // The tinygltf reader adapter (DESIGN.md §10: tinygltf types stay in formats/gltf).
 #include "octex/gltf_read.h"
 
+#include "../scene/scene_finish.h"
 #include "gltf_accessor.h"
 #include "gltf_file_access.h"
 #include "gltf_model_load.h"
@@ -11,7 +12,6 @@
 #include "gltf_uri.h"
 
 #include <tiny_gltf.h>
-#include <xxhash.h>
 
 #include <algorithm>
 #include <cmath>
@@ -373,39 +373,21 @@ private:
     const bool m_meshQuantization;  ///< the file uses KHR_mesh_quantization: integer attributes allowed
 };
 
-void putU64(XXH3_state_t* st, uint64_t v) {
-    unsigned char b[8];
-    for (int i = 0; i < 8; ++i) b[i] = static_cast<unsigned char>(v >> (8 * i));
-    XXH3_64bits_update(st, b, 8);
-}
-
-std::string fingerprint(const GltfScene& scene) {
-    XXH3_state_t* st = XXH3_createState();
-    XXH3_64bits_reset(st);
-    std::vector<unsigned char> buf;
-    for (const GltfPrimitive& p : scene.primitives) {
-        putU64(st, p.mesh.positions.size());
-        putU64(st, p.mesh.triangles.size());
-        buf.clear();
-        buf.reserve(p.mesh.positions.size() * 24);
-        for (const auto& pos : p.mesh.positions)
-            for (float f : pos) {
-                const double d = f;
-                uint64_t bits;
-                std::memcpy(&bits, &d, 8);
-                for (int i = 0; i < 8; ++i) buf.push_back(static_cast<unsigned char>(bits >> (8 * i)));
-            }
-        for (const auto& t : p.mesh.triangles)
-            for (uint32_t v : t)
-                for (int i = 0; i < 4; ++i) buf.push_back(static_cast<unsigned char>(v >> (8 * i)));
-        XXH3_64bits_update(st, buf.data(), buf.size());
-    }
-    const uint64_t h = XXH3_64bits_digest(st);
-    XXH3_freeState(st);
-    static const char kHex[] = "0123456789abcdef";
-    std::string out(16, '0');
-    for (int i = 0; i < 16; ++i) out[static_cast<size_t>(i)] = kHex[(h >> (60 - 4 * i)) & 15];
-    return out;
+/// The scheme a mesh is subdivided by: the request's, else its extras'
+/// {"octex": {"subdivision": NAME}}, else none.
+Result<std::optional<SubdivisionScheme>> subdivisionOf(const tinygltf::Mesh& mesh, int index,
+                                                       const SubdivisionRequest& request) {
+    if (request.scheme) return std::optional<SubdivisionScheme>(request.scheme);
+    if (!mesh.extras.IsObject() || !mesh.extras.Has("octex")) return std::optional<SubdivisionScheme>();
+    const tinygltf::Value& octex = mesh.extras.Get("octex");
+    if (!octex.IsObject() || !octex.Has("subdivision")) return std::optional<SubdivisionScheme>();
+    const tinygltf::Value& name = octex.Get("subdivision");
+    const std::optional<SubdivisionScheme> scheme =
+        name.IsString() ? parseSubdivisionScheme(name.Get<std::string>()) : std::nullopt;
+    if (!scheme)
+        return invalidData("meshes[" + std::to_string(index) +
+                           "].extras.octex.subdivision: not \"catmull-clark\" or \"loop\"");
+    return scheme;
 }
 
 /// World matrices from local ones down the hierarchy; InvalidData on a cycle.
@@ -553,15 +535,19 @@ Result<GltfScene> load(const std::string& path, const GltfLoadOptions& options) 
         for (auto it = node.children.rbegin(); it != node.children.rend(); ++it) stack.push_back(*it);
     }
     if (scene.triangleCount() == 0) return invalidData("no triangles");
-    for (const GltfPrimitive& p : scene.primitives)
-        for (const auto& pos : p.mesh.positions) scene.bounds.extend({{pos[0], pos[1], pos[2]}});
-    scene.meshFingerprint = fingerprint(scene);
-    if (options.poseSeconds) {
-        for (const GltfPrimitive& p : scene.primitives)
-            for (const auto& pos : p.posedPositions) scene.posedBounds.extend({{pos[0], pos[1], pos[2]}});
-    } else {
-        scene.posedBounds = scene.bounds;
+    for (GltfPrimitive& p : scene.primitives) {
+        OCTEX_ASSIGN_OR_RETURN(const std::optional<SubdivisionScheme> scheme,
+                               subdivisionOf(model.meshes[size_t(p.meshIndex)], p.meshIndex, options.subdivision));
+        if (!scheme) continue;
+        SubdivisionOptions subdivision;
+        subdivision.scheme = *scheme;
+        subdivision.level = options.subdivision.level;
+        subdivision.limit = options.subdivision.limit;
+        OCTEX_RETURN_IF_ERROR(scene_detail::subdividePrimitive(p, scene_detail::cageOfTriangles(p), subdivision));
+        ++scene.subdividedPrimitives;
     }
+    scene.subdivision = options.subdivision;
+    scene_detail::finishScene(scene);
     for (int ni : cameraNodes) {
         OCTEX_ASSIGN_OR_RETURN(GltfCamera cam, camera(model, ni, posedWorld.empty() ? world : posedWorld));
         scene.cameras.push_back(std::move(cam));

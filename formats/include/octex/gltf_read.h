@@ -15,6 +15,7 @@
 
 #include "octex/mesh.h"
 #include "octex/status.h"
+#include "octex/subdivision.h"
 
 namespace octex {
 
@@ -81,6 +82,16 @@ struct GltfMaterial {
 
     /// The map of that role, or nullptr.
     const GltfTextureRef* map(GltfMapRole role) const;
+};
+
+/// Which meshes are subdivided on loading (DESIGN.md §9), and how.
+struct SubdivisionRequest {
+    /// Every mesh by this scheme (the tools' --subdiv); when unset, a glTF
+    /// mesh whose extras hold {"octex": {"subdivision": "catmull-clark" or
+    /// "loop"}} by that one, and no other.
+    std::optional<SubdivisionScheme> scheme;
+    int level = 2;       ///< --subdiv-level: uniform refinement levels
+    bool limit = false;  ///< --limit: the refined vertices on the limit surface
 };
 
 /// One triangle primitive in texture space.
@@ -154,6 +165,12 @@ struct GltfScene {
     /// overwrite an input.
     std::vector<std::string> files;
     Aabb bounds;  ///< of all primitives' positions (as stored, float)
+    /// The file's format: "gltf" (.gltf or .glb) or "obj".
+    std::string format = "gltf";
+    /// The primitives refined as subdivision surfaces, and the request they
+    /// were refined by (GltfLoadOptions::subdivision).
+    uint64_t subdividedPrimitives = 0;
+    SubdivisionRequest subdivision;
     /// Primitives not loaded: modes POINTS / LINES / LINE_LOOP / LINE_STRIP, or
     /// a triangle primitive with fewer than three vertices.
     uint64_t skippedPrimitives = 0;
@@ -192,6 +209,13 @@ struct GltfLoadOptions {
     /// Off by default, as a farm converting untrusted assets needs (the
     /// tools' --allow-outside-paths turns it on).
     bool allowOutsidePaths = false;
+    /// Meshes subdivided: each welded into a cage (vertices of equal rest
+    /// position joined, its UV sets face-varying) and refined (refineCage,
+    /// subdivision.h). The primitive then holds the refined triangles, the
+    /// hull points as its rest positions (texture space: one colour for one
+    /// hull point at every level) and the refined surface, posed when posing,
+    /// as posedPositions; no normals or tangents.
+    SubdivisionRequest subdivision;
 };
 
 /// Loads `path` (.gltf, or .glb: recognised by its magic bytes) into texture

@@ -19,7 +19,12 @@ namespace octex::cli {
 Status appendHistory(const Context& ctx, Report& metadata, Report settings);
 
 /// A history entry's record of the model a tool edited with:
-/// {"asset": its file name, "mesh_fingerprint": GltfScene::meshFingerprint}.
+/// {"asset": its file name, "mesh_fingerprint": GltfScene::meshFingerprint},
+/// and "subdivision" (subdivisionSettings) when the model was subdivided.
 Report meshSettings(const std::string& modelPath, const GltfScene& scene);
+
+/// How a loaded scene was subdivided: {"scheme": "catmull-clark", "loop" or
+/// "by the meshes' extras", "level", "limit", "primitives": how many}.
+Report subdivisionSettings(const GltfScene& scene);
 
 }  // namespace octex::cli

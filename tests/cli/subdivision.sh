@@ -1,0 +1,119 @@
+#!/usr/bin/env bash
+# Subdivision surfaces and OBJ input (DESIGN.md §9) on the generated cages
+# (octex-sample-asset --cage):
+#  - the Catmull-Clark cage (quads, pentagons, a triangle, creases) and the Loop cage
+#    convert with uv2oct --subdiv at level 2 and render >= 35 dB against their --uv
+#    renders; the texture made at level 2 renders at levels 1 and 4 and at the limit;
+#    its history records the subdivision; the OBJ without --subdiv converts as polygons;
+#  - a glTF mesh is subdivided by --subdiv or by its extras ({"octex": {"subdivision":
+#    "loop"}}), and the extras' scheme is recorded;
+#  - an OBJ export of a glTF model (tests/tools/gltf_to_obj.py: the sample asset, and
+#    Avocado where ../shared/assets has it) converts to the same texture as the glTF
+#    at depth 8 (oct-diff --mesh at 20000 surface points >= 50 dB);
+#  - bad input: a face of 300 corners, a non-manifold cage, a crease on a missing edge,
+#    an index past the v list, vt on some corners only, bad extras (exit 1, one line);
+#    a bad --subdiv or --subdiv-level (exit 2); oct2atlas refuses OBJ (exit 1).
+# Usage: subdivision.sh BIN_DIR
+set -euo pipefail
+bin=${1:?usage: subdivision.sh BIN_DIR}
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+psnr() { "$bin/oct-diff" "$1" "$2" | sed -n 's/^psnr: //p'; }
+at_least() { python3 -c "import sys; v=sys.argv[1]; sys.exit(0 if v=='inf' or float(v)>=float(sys.argv[2]) else 1)" "$1" "$2"; }
+render=(--view iso --size 384x384 --spp 4 --shading unlit)
+
+"$bin/octex-sample-asset" -q --cage catmull-clark -o "$tmp/cc.obj"
+"$bin/octex-sample-asset" -q --cage loop -o "$tmp/loop.obj"
+for f in cc.obj cc.mtl cc_baseColor.png loop.obj; do [ -s "$tmp/$f" ] || fail "no $f"; done
+
+for scheme in catmull-clark loop; do
+  name=$([ "$scheme" = loop ] && echo loop || echo cc)
+  sub=(--subdiv "$scheme" --subdiv-level 2)
+  "$bin/uv2oct" -q "$tmp/$name.obj" "${sub[@]}" -o "$tmp/$name.oct" || fail "uv2oct $name"
+  "$bin/oct-render" -q "$tmp/$name.obj" "${sub[@]}" --texture "$tmp/$name.oct" "${render[@]}" -o "$tmp/$name.tex.png"
+  "$bin/oct-render" -q "$tmp/$name.obj" "${sub[@]}" --uv "${render[@]}" -o "$tmp/$name.uv.png"
+  p=$(psnr "$tmp/$name.tex.png" "$tmp/$name.uv.png")
+  echo "$scheme cage, level 2: octree render vs --uv render: $p dB"
+  at_least "$p" 35 || fail "$scheme: the octree render is $p dB from the --uv render"
+done
+
+# One texture, every level: it renders at levels 1 and 4 and at the limit.
+for extra in "--subdiv-level 1" "--subdiv-level 4" "--subdiv-level 4 --limit"; do
+  read -r -a more <<<"$extra"
+  "$bin/oct-render" -q "$tmp/cc.obj" --subdiv catmull-clark "${more[@]}" --texture "$tmp/cc.oct" "${render[@]}" \
+    -o "$tmp/level.png" || fail "render at $extra"
+done
+"$bin/oct-info" "$tmp/cc.oct" --json >"$tmp/info.json"
+python3 - "$tmp/info.json" <<'PY' || fail "history: $(cat "$tmp/info.json")"
+import json, sys
+info = json.load(open(sys.argv[1]))
+meta = info["metadata"] if isinstance(info["metadata"], dict) else json.loads(info["metadata"])
+s = meta["history"][-1]["settings"]["subdivision"]
+assert s == {"scheme": "catmull-clark", "level": 2, "limit": False, "primitives": 1}, s
+PY
+"$bin/uv2oct" -q "$tmp/cc.obj" -o "$tmp/polygons.oct" || fail "uv2oct of the OBJ as polygons"
+
+# glTF: --subdiv, and the mesh's extras.
+"$bin/octex-sample-asset" -q -o "$tmp/s.gltf" --size 64 --tessellation 2
+"$bin/uv2oct" -q "$tmp/s.gltf" --subdiv catmull-clark --subdiv-level 1 -o "$tmp/s.oct" || fail "uv2oct glTF --subdiv"
+python3 - "$tmp/s.gltf" "$tmp/extras.gltf" "$tmp/badextras.gltf" <<'PY'
+import json, sys
+doc = json.load(open(sys.argv[1]))
+doc["meshes"][0]["extras"] = {"octex": {"subdivision": "loop"}}
+json.dump(doc, open(sys.argv[2], "w"))
+doc["meshes"][0]["extras"] = {"octex": {"subdivision": "butterfly"}}
+json.dump(doc, open(sys.argv[3], "w"))
+PY
+"$bin/uv2oct" -q "$tmp/extras.gltf" --subdiv-level 1 -o "$tmp/extras.oct" || fail "uv2oct by extras"
+"$bin/oct-info" "$tmp/extras.oct" --json | grep -q "by the meshes' extras" || fail "the extras' subdivision is not recorded"
+
+mkdir -p "$tmp/export"
+for model in "$tmp/s.gltf" "$here/../../../shared/assets/Avocado/Avocado.gltf"; do
+  if [ ! -f "$model" ]; then
+    echo "SKIP: $model (no ../shared/assets)"
+    continue
+  fi
+  name=$(basename "$model" .gltf)
+  python3 "$here/../tools/gltf_to_obj.py" "$model" "$tmp/export/$name.obj" || fail "export $name"
+  "$bin/uv2oct" -q "$model" --depth 8 -o "$tmp/export/$name.gltf.oct" || fail "uv2oct $name.gltf"
+  "$bin/uv2oct" -q "$tmp/export/$name.obj" --depth 8 -o "$tmp/export/$name.obj.oct" || fail "uv2oct $name.obj"
+  p=$("$bin/oct-diff" "$tmp/export/$name.gltf.oct" "$tmp/export/$name.obj.oct" --mesh "$model" --points 20000 |
+    sed -n 's/^psnr: //p')
+  echo "$name: texture from the OBJ export vs from the glTF: $p dB"
+  at_least "$p" 50 || fail "$name: the OBJ export's texture is $p dB from the glTF's"
+done
+
+expect() {  # expect CODE PATTERN TOOL ARGS...
+  local code=$1 pattern=$2 tool=$3
+  shift 3
+  local got=0
+  "$bin/$tool" "$@" 2>"$tmp/err.txt" >/dev/null || got=$?
+  [ "$got" = "$code" ] || fail "$tool $*: exit $got, wanted $code: $(cat "$tmp/err.txt")"
+  [ "$(wc -l <"$tmp/err.txt")" -eq 1 ] || fail "$tool $*: not one line: $(cat "$tmp/err.txt")"
+  grep -q -- "$pattern" "$tmp/err.txt" || fail "$tool $*: no '$pattern' in: $(cat "$tmp/err.txt")"
+}
+mkdir -p "$tmp/bad"
+cp "$tmp/cc_baseColor.png" "$tmp/bad/"
+obj() { printf '%s\n' "$@" >"$tmp/bad/x.obj"; }
+python3 -c "
+import math
+print('\n'.join('v %f %f 0' % (math.cos(i * 0.02), math.sin(i * 0.02)) for i in range(300)))
+print('f ' + ' '.join(str(i + 1) for i in range(300)))" >"$tmp/bad/wide.obj"
+expect 1 'a face of 300 corners' uv2oct "$tmp/bad/wide.obj" -o "$tmp/bad/x.oct"
+obj 'v 0 0 0' 'v 1 0 0' 'v 0 1 0' 'v 0 0 1' 'v 0 -1 0' 'f 1 2 3' 'f 2 1 4' 'f 1 2 5'
+expect 1 'non-manifold' uv2oct "$tmp/bad/x.obj" --subdiv loop -o "$tmp/bad/x.oct"
+obj 'v 0 0 0' 'v 1 0 0' 'v 1 1 0' 'v 0 1 0' 'f 1 2 3 4' 't crease 2/1/0 0 2 5'
+expect 1 'crease on edge 0-2' uv2oct "$tmp/bad/x.obj" --subdiv catmull-clark -o "$tmp/bad/x.oct"
+obj 'v 0 0 0' 'v 1 0 0' 'v 1 1 0' 'f 1 2 7'
+expect 1 'past the 3 v' uv2oct "$tmp/bad/x.obj" -o "$tmp/bad/x.oct"
+obj 'v 0 0 0' 'v 1 0 0' 'v 1 1 0' 'vt 0 0' 'vt 1 0' 'f 1/1 2/2 3'
+expect 1 'vt on 2 of its 3 corners' uv2oct "$tmp/bad/x.obj" -o "$tmp/bad/x.oct"
+expect 1 'extras.octex.subdivision' uv2oct "$tmp/badextras.gltf" -o "$tmp/bad/x.oct"
+expect 2 'subdiv' uv2oct "$tmp/cc.obj" --subdiv butterfly -o "$tmp/bad/x.oct"
+expect 2 'subdiv-level' uv2oct "$tmp/cc.obj" --subdiv loop --subdiv-level 9 -o "$tmp/bad/x.oct"
+expect 1 'OBJ model is not supported' oct2atlas "$tmp/cc.oct" --mesh "$tmp/cc.obj" -o "$tmp/bad/x.gltf"
+rm -f "$tmp/bad/x.obj" "$tmp/bad/wide.obj" "$tmp/bad/cc_baseColor.png"
+[ -z "$(ls -A "$tmp/bad")" ] || fail "bad input left files: $(ls -A "$tmp/bad")"
+echo "subdivision: ok"
