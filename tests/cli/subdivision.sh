@@ -7,6 +7,10 @@
 #    its history records the subdivision; the OBJ without --subdiv converts as polygons;
 #  - a glTF mesh is subdivided by --subdiv or by its extras ({"octex": {"subdivision":
 #    "loop"}}), and the extras' scheme is recorded;
+#  - paint projected onto the level-4 render (oct-paint-merge --subdiv-level 4) lands on the
+#    level-1 render at the same places: at level 4 the square (3 pixels in from its edges,
+#    where cells are part painted) is >= 99 % red, and the red of the two renders overlaps
+#    by >= 75 % (intersection over union: the levels' silhouettes differ);
 #  - an OBJ export of a glTF model (tests/tools/gltf_to_obj.py: the sample asset, and
 #    Avocado where ../shared/assets has it) converts to the same texture as the glTF
 #    at depth 8 (oct-diff --mesh at 20000 surface points >= 50 dB);
@@ -54,6 +58,41 @@ s = meta["history"][-1]["settings"]["subdivision"]
 assert s == {"scheme": "catmull-clark", "level": 2, "limit": False, "primitives": 1}, s
 PY
 "$bin/uv2oct" -q "$tmp/cc.obj" -o "$tmp/polygons.oct" || fail "uv2oct of the OBJ as polygons"
+
+# Paint at level 4, seen at level 1.
+cc=(--subdiv catmull-clark)
+"$bin/oct-render" -q "$tmp/cc.obj" "${cc[@]}" --subdiv-level 4 --texture "$tmp/cc.oct" --view iso --size 384x384 \
+  --camera-out "$tmp/cam.json" -o "$tmp/view4.png"
+python3 - "$tmp/paint.png" <<'PY'
+import struct, sys, zlib
+w = h = 384
+rows = b"".join(b"\0" + b"".join(b"\xff\0\0\xff" if 150 <= x < 225 and 150 <= y < 225 else b"\0\0\0\0"
+                                  for x in range(w)) for y in range(h))
+chunk = lambda t, d: struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xFFFFFFFF)
+open(sys.argv[1], "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 6, 0, 0, 0)) +
+                              chunk(b"IDAT", zlib.compress(rows)) + chunk(b"IEND", b""))
+PY
+"$bin/oct-paint-merge" -q "$tmp/cc.oct" --mesh "$tmp/cc.obj" "${cc[@]}" --subdiv-level 4 --camera "$tmp/cam.json" \
+  --paint "$tmp/paint.png" -o "$tmp/painted.oct" || fail "paint at level 4"
+for level in 1 4; do
+  "$bin/oct-render" -q "$tmp/cc.obj" "${cc[@]}" --subdiv-level "$level" --texture "$tmp/painted.oct" \
+    --camera "$tmp/cam.json" --shading unlit -o "$tmp/painted$level.png"
+  oiiotool "$tmp/painted$level.png" --ch R,G,B -d uint8 -o "$tmp/painted$level.ppm"
+done
+python3 - "$tmp/painted4.ppm" "$tmp/painted1.ppm" <<'PY' || fail "paint across levels"
+import sys
+def red(path):
+    data = open(path, "rb").read().split(maxsplit=4)
+    w, pixels = int(data[1]), data[4]
+    return {(i % w, i // w) for i in range(len(pixels) // 3)
+            if pixels[3 * i] > 200 and pixels[3 * i + 1] < 40 and pixels[3 * i + 2] < 40}
+four, one = red(sys.argv[1]), red(sys.argv[2])
+square = {(x, y) for x in range(153, 222) for y in range(153, 222)}  # 3 pixels in from its edges
+covered = len(four & square) / len(square)
+iou = len(four & one) / max(1, len(four | one))
+print("paint at level 4: %.3f of the square (inside) red at level 4; red at levels 4 and 1 overlap %.3f" % (covered, iou))
+assert covered >= 0.99 and iou >= 0.75, (covered, iou)
+PY
 
 # glTF: --subdiv, and the mesh's extras.
 "$bin/octex-sample-asset" -q -o "$tmp/s.gltf" --size 64 --tessellation 2
