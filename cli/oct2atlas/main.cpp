@@ -123,10 +123,6 @@ int main(int argc, char** argv) {
         OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadScene(model, loadOptions));
         for (const std::string& file : scene.files) ctx.noteInput(file);
         if (scene.triangleCount() == 0) return octex::invalidData(model + ": the model has no triangles");
-        if (scene.format != "gltf" || scene.subdividedPrimitives > 0)
-            return octex::unsupported(model + ": oct2atlas writes its glTF over the source glTF's own primitives: " +
-                                      (scene.format != "gltf" ? "an OBJ model" : "a subdivided model") +
-                                      " is not supported yet");
         if (const std::string clash = inputReplaced(scene.files, output); !clash.empty())
             return octex::cli::usageError(output + ": would replace " + clash + ", which this run reads");
 

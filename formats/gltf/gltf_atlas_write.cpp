@@ -21,6 +21,7 @@
 #include "gltf_file_access.h"
 #include "gltf_model_load.h"
 #include "gltf_output_files.h"
+#include "gltf_scene_model.h"
 #include "gltf_triangles.h"
 #include "gltf_uri.h"
 #include "octex/gltf_write.h"
@@ -538,15 +539,22 @@ Status writeAtlasGltf(const GltfScene& scene, const std::vector<AtlasPrimitiveUv
     const std::string stem = out.stem().string();
     const std::string dir = out.has_parent_path() ? out.parent_path().string() : std::string(".");
 
+    // The source: the glTF file again, or (an OBJ, subdivided meshes) a model of the scene as loaded.
     ModelFileAccess access;
     tinygltf::Model source;
-    OCTEX_RETURN_IF_ERROR(loadTinyGltfModel(scene.path, scene.allowOutsidePaths, access, source)
-                              .withContext(scene.path));
+    GltfScene renumbered;
+    const bool ownPrimitives = scene.format == "gltf" && scene.subdividedPrimitives == 0;
+    if (ownPrimitives)
+        OCTEX_RETURN_IF_ERROR(loadTinyGltfModel(scene.path, scene.allowOutsidePaths, access, source)
+                                  .withContext(scene.path));
+    else
+        source = sceneModel(scene, renumbered);
+    const GltfScene& written = ownPrimitives ? scene : renumbered;
     std::vector<std::vector<bool>> reversed;
-    for (size_t i = 0; i < scene.primitives.size(); ++i) {
+    for (size_t i = 0; i < written.primitives.size(); ++i) {
         OCTEX_ASSIGN_OR_RETURN(std::vector<bool> r,
-                               reversedTriangles(source, scene.primitives[i],
-                                                 scene.path + ": " + primitiveName(scene.primitives[i], i)));
+                               reversedTriangles(source, written.primitives[i],
+                                                 scene.path + ": " + primitiveName(written.primitives[i], i)));
         reversed.push_back(std::move(r));
     }
 
@@ -554,10 +562,10 @@ Status writeAtlasGltf(const GltfScene& scene, const std::vector<AtlasPrimitiveUv
     if (!glb)
         for (size_t j = 0; j < maps.size(); ++j)
             mapNames.push_back(stem + "_atlas" + std::to_string(j) + "." + mapExtension(maps[j].mimeType));
-    AtlasModel builder(source, scene, role);
+    AtlasModel builder(source, written, role);
     builder.addMaps(maps, mapNames);
     OCTEX_RETURN_IF_ERROR(builder.embedImageFiles(access.baseDir));
-    for (size_t i = 0; i < scene.primitives.size(); ++i)
+    for (size_t i = 0; i < written.primitives.size(); ++i)
         OCTEX_RETURN_IF_ERROR(builder.addPrimitive(i, primitives[i], reversed[i]));
     const std::string binName = stem + ".bin";
     const tinygltf::Model model = builder.finish(glb ? std::string() : encodeUri(binName));

@@ -16,7 +16,10 @@
 #    at depth 8 (oct-diff --mesh at 20000 surface points >= 50 dB);
 #  - bad input: a face of 300 corners, a non-manifold cage, a crease on a missing edge,
 #    an index past the v list, vt on some corners only, bad extras (exit 1, one line);
-#    a bad --subdiv or --subdiv-level (exit 2); oct2atlas refuses OBJ (exit 1).
+#    a bad --subdiv or --subdiv-level (exit 2);
+#  - oct2atlas bakes the subdivided cage and a subdivided glTF into an atlas glTF of the
+#    refined surface that renders >= 35 dB against the octree render (and passes the
+#    glTF-Validator where make deps installed it).
 # Usage: subdivision.sh BIN_DIR
 set -euo pipefail
 bin=${1:?usage: subdivision.sh BIN_DIR}
@@ -108,6 +111,25 @@ PY
 "$bin/uv2oct" -q "$tmp/extras.gltf" --subdiv-level 1 -o "$tmp/extras.oct" || fail "uv2oct by extras"
 "$bin/oct-info" "$tmp/extras.oct" --json | grep -q "by the meshes' extras" || fail "the extras' subdivision is not recorded"
 
+# oct2atlas over subdivided models: the OBJ cage at level 2 and the glTF sample asset at level 1.
+validator=${OCTEX_GLTF_VALIDATOR:-}
+mkdir -p "$tmp/atlas"
+for case in "cc.obj cc.oct 2" "s.gltf s.oct 1"; do
+  read -r model texture level <<<"$case"
+  sub=(--subdiv catmull-clark --subdiv-level "$level")
+  "$bin/oct2atlas" -q "$tmp/$texture" --mesh "$tmp/$model" "${sub[@]}" -o "$tmp/atlas/$model.gltf" ||
+    fail "oct2atlas $model"
+  "$bin/oct-render" -q "$tmp/atlas/$model.gltf" --uv "${render[@]}" -o "$tmp/atlas/uv.png"
+  "$bin/oct-render" -q "$tmp/$model" "${sub[@]}" --texture "$tmp/$texture" "${render[@]}" -o "$tmp/atlas/octree.png"
+  p=$(psnr "$tmp/atlas/uv.png" "$tmp/atlas/octree.png")
+  echo "$model at level $level: atlas render vs octree render: $p dB"
+  at_least "$p" 35 || fail "$model: the atlas render is $p dB from the octree render"
+  if [ -n "$validator" ] && [ -f "$validator/package.json" ] && command -v node >/dev/null 2>&1; then
+    node "$here/../tools/gltf_validate.mjs" "$tmp/atlas/$model.gltf" --validator "$validator" >"$tmp/v.txt" 2>&1 ||
+      fail "glTF-Validator on the $model atlas: $(cat "$tmp/v.txt")"
+  fi
+done
+
 mkdir -p "$tmp/export"
 for model in "$tmp/s.gltf" "$here/../../../shared/assets/Avocado/Avocado.gltf"; do
   if [ ! -f "$model" ]; then
@@ -152,7 +174,6 @@ expect 1 'vt on 2 of its 3 corners' uv2oct "$tmp/bad/x.obj" -o "$tmp/bad/x.oct"
 expect 1 'extras.octex.subdivision' uv2oct "$tmp/badextras.gltf" -o "$tmp/bad/x.oct"
 expect 2 'subdiv' uv2oct "$tmp/cc.obj" --subdiv butterfly -o "$tmp/bad/x.oct"
 expect 2 'subdiv-level' uv2oct "$tmp/cc.obj" --subdiv loop --subdiv-level 9 -o "$tmp/bad/x.oct"
-expect 1 'OBJ model is not supported' oct2atlas "$tmp/cc.oct" --mesh "$tmp/cc.obj" -o "$tmp/bad/x.gltf"
 rm -f "$tmp/bad/x.obj" "$tmp/bad/wide.obj" "$tmp/bad/cc_baseColor.png"
 [ -z "$(ls -A "$tmp/bad")" ] || fail "bad input left files: $(ls -A "$tmp/bad")"
 echo "subdivision: ok"

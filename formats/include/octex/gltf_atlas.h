@@ -46,7 +46,10 @@ struct AtlasMapFile {
 };
 
 /// Writes `scene`'s file again to `outPath` (.gltf, or .glb by its extension,
-/// any case) with the atlas:
+/// any case) with the atlas. An OBJ scene, or one with subdivided meshes, is
+/// written from the scene as loaded instead (a node and mesh per primitive,
+/// its geometry the refined surface where subdivided, its UV sets, the
+/// materials with their factors and maps; nothing else of the file):
 ///  - every primitive written as TRIANGLES over its new vertices, in the file's
 ///    own winding (loadGltfScene reversed the triangles of mirrored nodes:
 ///    they are reversed back), split into one primitive per atlas map its
