@@ -72,9 +72,35 @@ private:
     bool m_allowOutside;
 };
 
+// Whether `token` is a face corner: v, v/vt, v//vn or v/vt/vn, each a
+// non-zero integer of at most 9 digits (what tinyobjloader reads exactly).
+bool isCorner(const std::string& token) {
+    std::vector<std::string> parts(1);
+    for (const char c : token) {
+        if (c == '/')
+            parts.emplace_back();
+        else
+            parts.back() += c;
+    }
+    if (parts.size() > 3) return false;
+    for (size_t i = 0; i < parts.size(); ++i) {
+        const std::string& part = parts[i];
+        if (part.empty()) {
+            if (i == 1 && parts.size() == 3) continue;  // v//vn
+            return false;
+        }
+        const size_t first = part[0] == '-' ? 1 : 0;
+        if (first == part.size() || part.size() - first > 9) return false;
+        if (part.find_first_not_of("0123456789", first) != std::string::npos) return false;
+        if (part.find_first_not_of('0', first) == std::string::npos) return false;  // 0 names no vertex
+    }
+    return true;
+}
+
 // What tinyobjloader would pass over unseen, from the text itself: a face's
-// corner count outside 3..kMaxCageFaceEdges (it keeps the count in a byte),
-// and a `v` or `vt` number that is not finite (it reads "nan" as 0).
+// corner count outside 3..kMaxCageFaceEdges (it keeps the count in a byte), a
+// corner index it would overflow, and a `v` or `vt` number that is not finite
+// (it reads "nan" as 0).
 Status checkText(const std::string& text) {
     size_t line = 1;
     for (size_t at = 0; at < text.size(); ++line) {
@@ -90,9 +116,15 @@ Status checkText(const std::string& text) {
         at = end + 1;
         if (tokens.empty()) continue;
         const std::string where = "line " + std::to_string(line) + ": ";
-        if (tokens[0] == "f" && (tokens.size() < 4 || tokens.size() - 1 > kMaxCageFaceEdges))
-            return invalidData(where + "a face of " + std::to_string(tokens.size() - 1) + " corners (3.." +
-                               std::to_string(kMaxCageFaceEdges) + ")");
+        if (tokens[0] == "f") {
+            if (tokens.size() < 4 || tokens.size() - 1 > kMaxCageFaceEdges)
+                return invalidData(where + "a face of " + std::to_string(tokens.size() - 1) + " corners (3.." +
+                                   std::to_string(kMaxCageFaceEdges) + ")");
+            for (size_t k = 1; k < tokens.size(); ++k)
+                if (!isCorner(tokens[k]))
+                    return invalidData(where + "face corner '" + tokens[k] +
+                                       "' is not v, v/vt, v//vn or v/vt/vn of indices in range");
+        }
         if (tokens[0] == "v" || tokens[0] == "vt")
             for (size_t k = 1; k < tokens.size(); ++k) {
                 char* stop = nullptr;
@@ -207,9 +239,11 @@ Result<GltfScene> loadObjScene(const std::string& path, const GltfLoadOptions& o
                 for (size_t k = firstCorner[f]; k < firstCorner[f + 1]; ++k) {
                     const tinyobj::index_t& index = mesh.indices[k];
                     if (index.vertex_index < 0 || size_t(index.vertex_index) >= vertexCount)
-                        return invalidData(object + " face " + std::to_string(f) + ": vertex " +
-                                           std::to_string(index.vertex_index + 1) + " is past the " +
-                                           std::to_string(vertexCount) + " v");
+                        return invalidData(object + " face " + std::to_string(f) + ": " +
+                                           (index.vertex_index < 0
+                                                ? std::string("a vertex before the first v")
+                                                : "vertex " + std::to_string(index.vertex_index + 1) + " is past the " +
+                                                      std::to_string(vertexCount) + " v"));
                     if (index.texcoord_index >= 0 && size_t(index.texcoord_index) >= uvCount)
                         return invalidData(object + " face " + std::to_string(f) + ": vt " +
                                            std::to_string(index.texcoord_index + 1) + " is past the " +

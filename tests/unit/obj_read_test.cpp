@@ -129,6 +129,22 @@ TEST(ObjRead, BadFilesFailInOneLineNamingTheThing) {
     EXPECT_NE(loadError(dir.path, "mtllib missing.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").find("missing.mtl"),
               std::string::npos);
     EXPECT_NE(loadError(dir.path, "v 0 0 0\n").find("no triangles"), std::string::npos);
+    EXPECT_NE(loadError(dir.path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999999999999\n")
+                  .find("line 4: face corner '99999999999999999999'"),
+              std::string::npos);
+    EXPECT_NE(loadError(dir.path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/2/3/4 2 3\n").find("face corner '1/2/3/4'"),
+              std::string::npos);
+    EXPECT_NE(loadError(dir.path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -9\n").find("a vertex before the first v"),
+              std::string::npos);
+    // Bytes of every value, lines of every length: refused, never a crash.
+    std::string noise;
+    uint32_t state = 12345;
+    for (int i = 0; i < 200000; ++i) {
+        state = state * 1664525u + 1013904223u;
+        const char c = char(state >> 24);
+        noise += (state >> 8) % 7 == 0 ? std::string(i % 3 == 0 ? "\nf " : "\nv ") : std::string(1, c);
+    }
+    EXPECT_FALSE(loadError(dir.path, noise).empty());
 }
 
 }  // namespace
