@@ -18,6 +18,7 @@
 
 #include "../image/regular_file.h"
 #include "gltf_accessor.h"
+#include "gltf_compact.h"
 #include "gltf_file_access.h"
 #include "gltf_model_load.h"
 #include "gltf_output_files.h"
@@ -339,6 +340,7 @@ public:
             }
             m_out.meshes[static_cast<size_t>(mesh)].primitives = std::move(primitives);
         }
+        dropUnreferencedData(m_out);  // the rebuilt primitives' old vertex data
         m_out.buffers[0].uri = bufferUri;
         m_out.asset.generator = std::string("octex ") + octexVersion() + " oct2atlas";
         return std::move(m_out);

@@ -303,6 +303,25 @@ TEST_P(GltfAtlasGenerated, WritesTheAtlasAndKeepsTheRest) {
     EXPECT_EQ(out.meshes.size(), src.meshes.size() + 1);  // the mirrored instance's copy
     EXPECT_NE(out.nodes[0].mesh, out.nodes[1].mesh);
     EXPECT_EQ(out.buffers.size(), 1u);
+    // Nothing left unreferenced: the rebuilt primitives' old vertex data is dropped.
+    std::set<int> accessors, views;
+    for (const tinygltf::Mesh& mesh : out.meshes)
+        for (const tinygltf::Primitive& p : mesh.primitives) {
+            accessors.insert(p.indices);
+            for (const auto& [semantic, a] : p.attributes) accessors.insert(a);
+            for (const auto& target : p.targets)
+                for (const auto& [semantic, a] : target) accessors.insert(a);
+        }
+    for (const tinygltf::Skin& skin : out.skins) accessors.insert(skin.inverseBindMatrices);
+    for (const tinygltf::Animation& animation : out.animations)
+        for (const tinygltf::AnimationSampler& sampler : animation.samplers)
+            accessors.insert({sampler.input, sampler.output});
+    accessors.erase(-1);
+    EXPECT_EQ(accessors.size(), out.accessors.size());
+    for (const tinygltf::Accessor& a : out.accessors) views.insert(a.bufferView);
+    for (const tinygltf::Image& image : out.images) views.insert(image.bufferView);
+    views.erase(-1);
+    EXPECT_EQ(views.size(), out.bufferViews.size());
     for (int node : {0, 1}) {
         const tinygltf::Mesh& mesh = out.meshes[size_t(out.nodes[size_t(node)].mesh)];
         ASSERT_EQ(mesh.primitives.size(), 2u);  // split by map

@@ -66,8 +66,10 @@ struct AtlasMapFile {
 ///  - the atlas maps as files beside a .gltf (NAME_atlas0.png, ...) or
 ///    inside a .glb; buffers of a .gltf in NAME.bin.
 /// Every buffer of the source is copied into the output's one buffer (a .glb
-/// holds only one) and the rebuilt primitives' data appended: the source
-/// primitives' old accessors stay, unreferenced. The source's image files
+/// holds only one) and the rebuilt primitives' data appended; then the
+/// accessors and buffer data nothing refers to any more (the rebuilt
+/// primitives' old vertex data) are dropped, unless the file uses an
+/// extension that may refer to buffer views itself (gltf_compact.h). The source's image files
 /// are copied into that buffer too (buffer views with their MIME type), so
 /// the output is whole without the source's folder; data URIs stay.
 /// Everything is written in a temporary folder beside `outPath` and renamed
