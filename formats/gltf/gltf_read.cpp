@@ -543,7 +543,9 @@ Result<GltfScene> load(const std::string& path, const GltfLoadOptions& options) 
         subdivision.scheme = *scheme;
         subdivision.level = options.subdivision.level;
         subdivision.limit = options.subdivision.limit;
-        OCTEX_RETURN_IF_ERROR(scene_detail::subdividePrimitive(p, scene_detail::cageOfTriangles(p), subdivision));
+        const GltfMaterial* material = p.material >= 0 ? &scene.materials[size_t(p.material)] : nullptr;
+        OCTEX_RETURN_IF_ERROR(scene_detail::subdividePrimitive(p, scene_detail::cageOfTriangles(p), subdivision,
+                                                               material));
         ++scene.subdividedPrimitives;
     }
     scene.subdivision = options.subdivision;

@@ -316,7 +316,10 @@ Result<GltfScene> loadObjScene(const std::string& path, const GltfLoadOptions& o
                 subdivision.scheme = *options.subdivision.scheme;
                 subdivision.level = options.subdivision.level;
                 subdivision.limit = options.subdivision.limit;
-                OCTEX_RETURN_IF_ERROR(scene_detail::subdividePrimitive(p, cage, subdivision));
+                OCTEX_RETURN_IF_ERROR(scene_detail::subdividePrimitive(p, cage, subdivision,
+                                                                       p.material >= 0
+                                                                           ? &scene.materials[size_t(p.material)]
+                                                                           : nullptr));
                 ++scene.subdividedPrimitives;
             } else {
                 // Fans from each face's first corner, a vertex per (v, vt) pair.

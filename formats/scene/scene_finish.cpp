@@ -1,8 +1,11 @@
 // finishScene, cageOfTriangles, subdividePrimitive (scene_finish.h).
 #include "scene_finish.h"
 
+#include "../gltf/gltf_tangents.h"
+
 #include <xxhash.h>
 
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <string>
@@ -51,6 +54,31 @@ std::string fingerprint(const GltfScene& scene) {
 
 std::array<double, 3> toDouble(const std::array<float, 3>& p) { return {double(p[0]), double(p[1]), double(p[2])}; }
 
+// Unit vertex normals: the area-weighted sum of the normals of the triangles
+// at each position (vertices of equal position share it), (0, 0, 1) where
+// that sum vanishes.
+std::vector<std::array<float, 3>> hullNormals(const TriangleMesh& mesh) {
+    std::map<std::array<float, 3>, std::array<double, 3>> sums;
+    for (const auto& t : mesh.triangles) {
+        const std::array<double, 3> a = toDouble(mesh.positions[t[0]]), b = toDouble(mesh.positions[t[1]]),
+                                    c = toDouble(mesh.positions[t[2]]);
+        const std::array<double, 3> u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        const std::array<double, 3> n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+        for (uint32_t corner : t) {
+            std::array<double, 3>& sum = sums[mesh.positions[corner]];
+            for (size_t k = 0; k < 3; ++k) sum[k] += n[k];
+        }
+    }
+    std::vector<std::array<float, 3>> normals(mesh.positions.size(), {0.0f, 0.0f, 1.0f});
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+        const std::array<double, 3>& s = sums[mesh.positions[v]];
+        const double length = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+        if (length > 0.0 && std::isfinite(length))
+            normals[v] = {float(s[0] / length), float(s[1] / length), float(s[2] / length)};
+    }
+    return normals;
+}
+
 }  // namespace
 
 void finishScene(GltfScene& scene) {
@@ -96,7 +124,8 @@ PolygonCage cageOfTriangles(const GltfPrimitive& primitive) {
     return cage;
 }
 
-Status subdividePrimitive(GltfPrimitive& primitive, const PolygonCage& cage, const SubdivisionOptions& options) {
+Status subdividePrimitive(GltfPrimitive& primitive, const PolygonCage& cage, const SubdivisionOptions& options,
+                          const GltfMaterial* material) {
     Result<RefinedSurface> refined = refineCage(cage, options);
     if (!refined)
         return refined.status().withContext("mesh " + std::to_string(primitive.meshIndex) + " primitive " +
@@ -104,10 +133,14 @@ Status subdividePrimitive(GltfPrimitive& primitive, const PolygonCage& cage, con
     RefinedSurface& r = *refined;
     primitive.mesh.positions = std::move(r.hullPositions);
     primitive.mesh.triangles = std::move(r.triangles);
-    primitive.mesh.normals.clear();
+    primitive.mesh.normals = hullNormals(primitive.mesh);
     primitive.mesh.uvs.clear();
     primitive.uvSets = std::move(r.uvSets);
     primitive.tangents.clear();
+    const GltfTextureRef* normalMap = material != nullptr ? material->map(GltfMapRole::Normal) : nullptr;
+    if (normalMap && size_t(normalMap->uvSet()) < primitive.uvSets.size())
+        primitive.tangents = gltf_detail::generateTangents(primitive.mesh, primitive.uvSets[size_t(normalMap->uvSet())],
+                                                           normalMap->transform ? &*normalMap->transform : nullptr);
     primitive.posedPositions = r.posedPositions.empty() ? std::move(r.surfacePositions) : std::move(r.posedPositions);
     primitive.posedNormals.clear();
     return Status::ok();

@@ -20,8 +20,12 @@ PolygonCage cageOfTriangles(const GltfPrimitive& primitive);
 /// The primitive's geometry replaced by `cage` refined (refineCage): the hull
 /// points as its rest positions (texture space), the refined surface (posed
 /// when the cage is) as posedPositions, the refined UV sets and triangles;
-/// normals and tangents dropped. Errors are refineCage's, naming the
-/// primitive ("mesh 0 primitive 1: ...").
-Status subdividePrimitive(GltfPrimitive& primitive, const PolygonCage& cage, const SubdivisionOptions& options);
+/// normals the hull's (area-weighted over the triangles at each hull point,
+/// across UV seams); tangents generated from the normal map's UV set when
+/// `material` (the primitive's, or null) has a normal map, else none; no
+/// posed normals. Errors are refineCage's, naming the primitive ("mesh 0
+/// primitive 1: ...").
+Status subdividePrimitive(GltfPrimitive& primitive, const PolygonCage& cage, const SubdivisionOptions& options,
+                          const GltfMaterial* material);
 
 }  // namespace octex::scene_detail

@@ -11,6 +11,8 @@
 #    level-1 render at the same places: at level 4 the square (3 pixels in from its edges,
 #    where cells are part painted) is >= 99 % red, and the red of the two renders overlaps
 #    by >= 75 % (intersection over union: the levels' silhouettes differ);
+#  - normal maps on a subdivided model (WaterBottle at level 1, where ../shared/assets has
+#    it): its baseColor and normal textures, lit, render >= 35 dB against its --uv render;
 #  - an OBJ export of a glTF model (tests/tools/gltf_to_obj.py: the sample asset, and
 #    Avocado where ../shared/assets has it) converts to the same texture as the glTF
 #    at depth 8 (oct-diff --mesh at 20000 surface points >= 50 dB);
@@ -129,6 +131,21 @@ for case in "cc.obj cc.oct 2" "s.gltf s.oct 1"; do
       fail "glTF-Validator on the $model atlas: $(cat "$tmp/v.txt")"
   fi
 done
+
+# A normal map on a subdivided model.
+bottle=$here/../../../shared/assets/WaterBottle/WaterBottle.gltf
+if [ -f "$bottle" ]; then
+  sub=(--subdiv catmull-clark --subdiv-level 1)
+  lit=(--view iso --size 384x384 --spp 16 --shading lambert)
+  "$bin/uv2oct" -q "$bottle" "${sub[@]}" --map baseColor,normal -o "$tmp/bottle.{role}.oct" || fail "uv2oct bottle"
+  "$bin/oct-render" -q "$bottle" "${sub[@]}" --texture-set "$tmp/bottle.{role}.oct" "${lit[@]}" -o "$tmp/bottle.png"
+  "$bin/oct-render" -q "$bottle" "${sub[@]}" --uv "${lit[@]}" -o "$tmp/bottle.uv.png"
+  p=$(psnr "$tmp/bottle.png" "$tmp/bottle.uv.png")
+  echo "WaterBottle at level 1, baseColor and normal textures, lit: $p dB against --uv"
+  at_least "$p" 35 || fail "WaterBottle subdivided with its normal map: $p dB from the --uv render"
+else
+  echo "SKIP: WaterBottle (no ../shared/assets)"
+fi
 
 mkdir -p "$tmp/export"
 for model in "$tmp/s.gltf" "$here/../../../shared/assets/Avocado/Avocado.gltf"; do

@@ -214,7 +214,10 @@ struct GltfLoadOptions {
     /// subdivision.h). The primitive then holds the refined triangles, the
     /// hull points as its rest positions (texture space: one colour for one
     /// hull point at every level) and the refined surface, posed when posing,
-    /// as posedPositions; no normals or tangents.
+    /// as posedPositions; the hull's smooth normals, tangents generated where
+    /// the material has a normal map (the renderer carries texture-space
+    /// normals onto the refined surface triangle by triangle), no posed
+    /// normals.
     SubdivisionRequest subdivision;
 };
 
