@@ -7,6 +7,9 @@
 #    its history records the subdivision; the OBJ without --subdiv converts as polygons;
 #  - a glTF mesh is subdivided by --subdiv or by its extras ({"octex": {"subdivision":
 #    "loop"}}), and the extras' scheme is recorded;
+#  - where the geometry coincides at every level (a cube cage whose every edge and corner
+#    is infinitely sharp: its surface is its hull), one texture renders at levels 1, 2
+#    and 4 within 40 dB of its render at the limit;
 #  - paint projected onto the level-4 render (oct-paint-merge --subdiv-level 4) lands on the
 #    level-1 render at the same places: at level 4 the square (3 pixels in from its edges,
 #    where cells are part painted) is >= 99 % red, and the red of the two renders overlaps
@@ -63,6 +66,30 @@ s = meta["history"][-1]["settings"]["subdivision"]
 assert s == {"scheme": "catmull-clark", "level": 2, "limit": False, "primitives": 1}, s
 PY
 "$bin/uv2oct" -q "$tmp/cc.obj" -o "$tmp/polygons.oct" || fail "uv2oct of the OBJ as polygons"
+
+# Where the geometry coincides: a cube cage, every edge and corner infinitely sharp.
+python3 - "$tmp/cube.obj" <<'PY'
+import sys
+faces = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
+lines = ["mtllib cc.mtl", "usemtl cage"] + ["v %d %d %d" % (x, y, z) for z in (-1, 1) for y in (-1, 1) for x in (-1, 1)]
+edges = sorted({(min(f[k], f[(k + 1) % 4]), max(f[k], f[(k + 1) % 4])) for f in faces for k in range(4)})
+for n, f in enumerate(faces):
+    lines += ["vt %.6f %.6f" % ((n % 3 + 0.1 + 0.8 * a) / 3, 1 - (n // 3 + 0.1 + 0.8 * b) / 2)
+              for a, b in ((0, 0), (1, 0), (1, 1), (0, 1))]
+lines += ["f " + " ".join("%d/%d" % (f[k] + 1, 4 * n + k + 1) for k in range(4)) for n, f in enumerate(faces)]
+lines += ["t crease 2/1/0 %d %d 10" % e for e in edges] + ["t corner 1/1/0 %d 10" % v for v in range(8)]
+open(sys.argv[1], "w").write("\n".join(lines) + "\n")
+PY
+"$bin/uv2oct" -q "$tmp/cube.obj" --subdiv catmull-clark --subdiv-level 2 -o "$tmp/cube.oct" || fail "uv2oct cube"
+"$bin/oct-render" -q "$tmp/cube.obj" --subdiv catmull-clark --subdiv-level 4 --limit --texture "$tmp/cube.oct" \
+  "${render[@]}" -o "$tmp/cube.limit.png"
+for level in 1 2 4; do
+  "$bin/oct-render" -q "$tmp/cube.obj" --subdiv catmull-clark --subdiv-level "$level" --texture "$tmp/cube.oct" \
+    "${render[@]}" -o "$tmp/cube.$level.png"
+  p=$(psnr "$tmp/cube.$level.png" "$tmp/cube.limit.png")
+  echo "creased cube: level $level vs the limit: $p dB"
+  at_least "$p" 40 || fail "creased cube: level $level renders $p dB from the limit"
+done
 
 # Paint at level 4, seen at level 1.
 cc=(--subdiv catmull-clark)
