@@ -10,6 +10,8 @@
 #  - where the geometry coincides at every level (a cube cage whose every edge and corner
 #    is infinitely sharp: its surface is its hull), one texture renders at levels 1, 2
 #    and 4 within 40 dB of its render at the limit;
+#  - oct-cull of the level-2 texture with the cage at levels 1 and 2 removes no leaf (the
+#    hull is one surface at every level) and oct-diff --mesh of the two is inf dB;
 #  - paint projected onto the level-4 render (oct-paint-merge --subdiv-level 4) lands on the
 #    level-1 render at the same places: at level 4 the square (3 pixels in from its edges,
 #    where cells are part painted) is >= 99 % red, and the red of the two renders overlaps
@@ -90,6 +92,16 @@ for level in 1 2 4; do
   echo "creased cube: level $level vs the limit: $p dB"
   at_least "$p" 40 || fail "creased cube: level $level renders $p dB from the limit"
 done
+
+# oct-cull and oct-diff --mesh through the cage: the hull is the same surface at every level.
+for level in 1 2; do
+  "$bin/oct-cull" -q "$tmp/cc.oct" --mesh "$tmp/cc.obj" --subdiv catmull-clark --subdiv-level "$level" \
+    -o "$tmp/culled.oct" --json >"$tmp/cull.json" || fail "oct-cull at level $level"
+  python3 -c "import json,sys; r=json.load(open(sys.argv[1])); sys.exit(0 if r['removed']['leaves'] == 0 else 1)" \
+    "$tmp/cull.json" || fail "oct-cull at level $level removed leaves: $(cat "$tmp/cull.json")"
+done
+p=$("$bin/oct-diff" "$tmp/cc.oct" "$tmp/culled.oct" --mesh "$tmp/cc.obj" --subdiv catmull-clark | sed -n 's/^psnr: //p')
+[ "$p" = inf ] || fail "oct-diff --mesh --subdiv of a texture and its cull: $p dB"
 
 # Paint at level 4, seen at level 1.
 cc=(--subdiv catmull-clark)
