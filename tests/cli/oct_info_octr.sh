@@ -41,7 +41,7 @@ expect "$tmp/d4.z.octr" 0
 grep -q '^encoding: zstd$' "$tmp/out" || fail "compressed tiles not reported as zstd"
 "$bin/oct-info" - <"$tmp/d4.octr" >"$tmp/piped" || fail "pipe"
 grep -q '^file: <stdin>$' "$tmp/piped" || fail "pipe: file not named <stdin>"
-"$bin/oct-info" "$tmp/d4.oct" | grep -q '^format: oct$' || fail ".oct is no longer reported as oct"
+grep -q '^format: oct$' <<<"$("$bin/oct-info" "$tmp/d4.oct")" || fail ".oct is no longer reported as oct"
 "$bin/oct-info" --json "$tmp/d4.octr" >"$tmp/j.json"
 "$bin/oct-info" --json "$tmp/d4.oct" >"$tmp/oj.json"
 python3 - "$tmp/j.json" "$tmp/oj.json" "$(stat -c %s "$tmp/d4.octr")" <<'PY' || fail "--json report"
@@ -60,9 +60,9 @@ m = r["minification"]
 assert m == {"invalid_nodes": 1, "invalid_per_depth": [1, 0, 0, 0, 0], "validity": "stored"}, m
 assert r["version"] == "2.0" and o["minification"] == "no mip values", (r["version"], o["minification"])
 PY
-"$bin/oct-info" "$tmp/d4.octr" | grep -qx 'minification.invalid_per_depth: 1 0 0 0 0' ||
+grep -qx 'minification.invalid_per_depth: 1 0 0 0 0' <<<"$("$bin/oct-info" "$tmp/d4.octr")" ||
   fail "text report lacks invalid nodes per depth: $("$bin/oct-info" "$tmp/d4.octr")"
-"$bin/oct-info" "$tmp/d4.oct" | grep -qx 'minification: no mip values' || fail ".oct without mip values"
+grep -qx 'minification: no mip values' <<<"$("$bin/oct-info" "$tmp/d4.oct")" || fail ".oct without mip values"
 "$bin/oct-pack" --unpack "$tmp/d4.octr" -o "$tmp/d4.mip.oct"
 "$bin/oct-info" --json "$tmp/d4.mip.oct" >"$tmp/mj.json"
 python3 - "$tmp/mj.json" <<'PY' || fail ".oct with mip values: $(cat "$tmp/mj.json")"

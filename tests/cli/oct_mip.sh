@@ -64,7 +64,7 @@ PY
   mip "$tmp/$tex.mip.oct" -o "$tmp/again.oct"
   cmp -s "$tmp/again.oct" "$tmp/$tex.mip.oct" || fail "$tex: oct-mip of its output changed the bytes"
   mip "$tmp/$tex.oct" -o "$tmp/z1.oct" --compress
-  "$bin/oct-info" "$tmp/z1.oct" | grep -qx 'encoding: zstd' || fail "$tex: --compress is not zstd"
+  grep -qx 'encoding: zstd' <<<"$("$bin/oct-info" "$tmp/z1.oct")" || fail "$tex: --compress is not zstd"
   mip "$tmp/z1.oct" -o "$tmp/z2.oct" --compress
   cmp -s "$tmp/z1.oct" "$tmp/z2.oct" || fail "$tex: oct-mip --compress of its output changed the bytes"
   mip "$tmp/z1.oct" -o "$tmp/raw.oct"
@@ -116,7 +116,7 @@ PY
   fail "--bleed-tolerance: $(cat "$tmp/pt.json" "$tmp/c.json")"
 cmp -s "$tmp/pi.oct" "$tmp/pi2.oct" || fail "oct-mip of a texture with bleed_tolerance changed the bytes"
 "$bin/oct-pack" "$tmp/pi.oct" -o "$tmp/pi.octr"
-"$bin/oct-info" "$tmp/pi.octr" | grep -qx 'minification.invalid_per_depth: 0 0 0 0 0 0' ||
+grep -qx 'minification.invalid_per_depth: 0 0 0 0 0 0' <<<"$("$bin/oct-info" "$tmp/pi.octr")" ||
   fail "oct-pack did not take the metadata's bleed_tolerance: $("$bin/oct-info" "$tmp/pi.octr" | grep minif)"
 
 # No point look-up changes.

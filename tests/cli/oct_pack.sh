@@ -17,7 +17,7 @@ pack() { "$bin/oct-pack" "$@"; }
 # directions are the identity on bytes.
 pack "$tmp/a.oct" -o "$tmp/a.octr" || fail "pack"
 pack --unpack "$tmp/a.octr" -o "$tmp/b.oct" || fail "unpack"
-"$bin/oct-info" --check "$tmp/b.oct" | grep -q '^mip_values: [1-9]' || fail "unpacked file has no mip values"
+grep -q '^mip_values: [1-9]' <<<"$("$bin/oct-info" --check "$tmp/b.oct")" || fail "unpacked file has no mip values"
 cmp -s "$tmp/a.oct" "$tmp/b.oct" && fail "the input had no mip values, the output should"
 for depth in 1 3 5; do
   for z in "" --compress; do
@@ -33,7 +33,7 @@ cmp -s "$tmp/b.octr" "$tmp/a.octr" || fail "automatic tile depth: .octr of the u
 
 # --unpack --compress writes a compressed .oct holding the same tree.
 pack --unpack "$tmp/a.octr" -o "$tmp/z.oct" --compress || fail "unpack --compress"
-"$bin/oct-info" "$tmp/z.oct" | grep -q '^encoding: zstd$' || fail "unpack --compress is not compressed"
+grep -q '^encoding: zstd$' <<<"$("$bin/oct-info" "$tmp/z.oct")" || fail "unpack --compress is not compressed"
 pack "$tmp/z.oct" -o "$tmp/z.octr" && cmp -s "$tmp/z.octr" "$tmp/a.octr" || fail "compressed .oct packs differently"
 
 # Pipes, both ways, and the same bytes for any --threads.
@@ -62,7 +62,7 @@ python3 -c 'import json,sys; assert json.load(open(sys.argv[1]))["output"] == "<
 # is invalid; at 1 (the whole range) or inf none is. The metadata's "bleed_tolerance" (set by
 # oct-mip) is the default, --bleed-tolerance overrides it, and unpacking restores every mip value.
 valid() {  # FILE.octr INVALID_NODES: oct-info's per-depth count
-  "$bin/oct-info" "$1" | grep -qx "minification.invalid_per_depth: $2" ||
+  grep -qx "minification.invalid_per_depth: $2" <<<"$("$bin/oct-info" "$1")" ||
     fail "$1: wanted invalid nodes per depth '$2': $("$bin/oct-info" "$1" | grep minification)"
 }
 invalidNodes() {  # JSON INVALID TOLERANCE
@@ -76,7 +76,7 @@ PY
 pack "$tmp/b.oct" -o "$tmp/v.octr" --json >"$tmp/v.json"
 invalidNodes "$tmp/v.json" 1 0.00392156862745098
 valid "$tmp/v.octr" "1 0 0 0 0 0"
-"$bin/oct-info" "$tmp/v.octr" | grep -qx 'minification.validity: stored' || fail "validity not reported as stored"
+grep -qx 'minification.validity: stored' <<<"$("$bin/oct-info" "$tmp/v.octr")" || fail "validity not reported as stored"
 pack "$tmp/b.oct" -o "$tmp/v1.octr" --bleed-tolerance 0.00392156862745098
 cmp -s "$tmp/v.octr" "$tmp/v1.octr" || fail "--bleed-tolerance 1/255 differs from the default"
 pack "$tmp/b.oct" -o "$tmp/vinf.octr" --bleed-tolerance inf --json >"$tmp/vinf.json"

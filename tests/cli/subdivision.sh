@@ -150,7 +150,8 @@ doc["meshes"][0]["extras"] = {"octex": {"subdivision": "butterfly"}}
 json.dump(doc, open(sys.argv[3], "w"))
 PY
 "$bin/uv2oct" -q "$tmp/extras.gltf" --subdiv-level 1 -o "$tmp/extras.oct" || fail "uv2oct by extras"
-"$bin/oct-info" "$tmp/extras.oct" --json | grep -q "by the meshes' extras" || fail "the extras' subdivision is not recorded"
+"$bin/oct-info" "$tmp/extras.oct" --json >"$tmp/extras.json"
+grep -q "by the meshes' extras" "$tmp/extras.json" || fail "the extras' subdivision is not recorded"
 
 # oct2atlas over subdivided models: the OBJ cage at level 2 and the glTF sample asset at level 1.
 validator=${OCTEX_GLTF_VALIDATOR:-}

@@ -84,14 +84,15 @@ PY
 
 # --compress: the body as a zstd frame, the same texture.
 "$bin/oct-procedural" -q --depth 3 --compress -o "$tmp/pz.oct"
-"$bin/oct-info" "$tmp/pz.oct" | grep -qx 'encoding: zstd' || fail "oct-procedural --compress: not zstd"
+grep -qx 'encoding: zstd' <<<"$("$bin/oct-info" "$tmp/pz.oct")" || fail "oct-procedural --compress: not zstd"
 "$bin/oct-pack" -q --unpack --compress "$tmp/s.octr" -o "$tmp/backz.oct"
-"$bin/oct-info" "$tmp/backz.oct" | grep -qx 'encoding: zstd' || fail "oct-pack --unpack --compress: not zstd"
+grep -qx 'encoding: zstd' <<<"$("$bin/oct-info" "$tmp/backz.oct")" || fail "oct-pack --unpack --compress: not zstd"
 "$bin/oct-sample" "$tmp/backz.oct" --points "$tmp/points.txt" -o "$tmp/z.txt"
 "$bin/oct-sample" "$tmp/s.oct" --points "$tmp/points.txt" -o "$tmp/raw.txt"
 cmp -s "$tmp/z.txt" "$tmp/raw.txt" || fail "--compress changed the texture"
 for tool in uv2oct oct-procedural oct-pack; do
-    "$bin/$tool" --help | grep -q -- '--compress' || fail "$tool: no --compress"
+    help=$("$bin/$tool" --help)  # not piped into grep -q: the tool would die of SIGPIPE when grep stops reading
+    grep -q -- '--compress' <<<"$help" || fail "$tool: no --compress"
 done
 
 # --max-memory-mb: one declaration, one help line, one meaning.

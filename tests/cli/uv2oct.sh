@@ -167,7 +167,7 @@ assert abs(settings["adaptive"]["tolerance"] - 1 / 255) < 1e-12, settings
 print(f"adaptive --depth 7: leaves {u['leaves']} -> {ad['leaves']} (1/255), {ad3['leaves']} (0.02); "
       f"bytes {u['bytes']} -> {ad['bytes']}")
 PY
-"$bin/oct-info" "$tmp/u7.oct" | grep -q adaptive && fail "a uniform bake records adaptive settings"
+grep -q adaptive <<<"$("$bin/oct-info" "$tmp/u7.oct")" && fail "a uniform bake records adaptive settings"
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --parts triangle
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --max-ratio-2d -1
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --max-ratio-2d 1
@@ -196,8 +196,8 @@ python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['depth'] =
 # of --parts none (the metadata differs: it records the part).
 "$bin/uv2oct" "$tmp/s.gltf" -o "$tmp/p1.oct" --depth 6 --parts material -q || fail "--parts material"
 "$bin/uv2oct" "$tmp/s.gltf" -o "$tmp/p0.oct" --depth 6 --parts none -q || fail "--parts none"
-"$bin/oct-info" "$tmp/p1.oct" | grep -q '^parts.count: 1$' || fail "oct-info lists no part"
-"$bin/oct-info" "$tmp/p0.oct" | grep -q '^parts: none' || fail "oct-info lists parts of a --parts none texture"
+grep -q '^parts.count: 1$' <<<"$("$bin/oct-info" "$tmp/p1.oct")" || fail "oct-info lists no part"
+grep -q '^parts: none' <<<"$("$bin/oct-info" "$tmp/p0.oct")" || fail "oct-info lists parts of a --parts none texture"
 "$bin/oct-diff" "$tmp/p1.oct" "$tmp/p0.oct" --mesh "$tmp/s.gltf" --points 20000 --max-rmse 0 -q ||
   fail "one part and no parts differ"
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --adaptive --tolerance -0.001
