@@ -7,17 +7,11 @@
 
 namespace octex::cli {
 
-void ModelFlags::add(CLI::App& app, bool subdivision, CLI::Option* needs) {
+void ModelFlags::add(CLI::App& app, CLI::Option* needs) {
     std::vector<CLI::Option*> added;
     added.push_back(app.add_flag("--allow-outside-paths", allowOutsidePaths,
                                  "read files the model names outside its folder (buffers, maps, material files: "
                                  "absolute or ../ paths; refused by default)"));
-    if (subdivision) addSubdivision(app, added);
-    if (needs != nullptr)
-        for (CLI::Option* o : added) o->needs(needs);
-}
-
-void ModelFlags::addSubdivision(CLI::App& app, std::vector<CLI::Option*>& added) {
     added.push_back(
         app.add_option(
                "--subdiv", subdiv,
@@ -28,6 +22,8 @@ void ModelFlags::addSubdivision(CLI::App& app, std::vector<CLI::Option*>& added)
     added.push_back(app.add_option("--subdiv-level", subdivLevel, "uniform subdivision levels (default 2)")
                         ->check(CLI::Range(1, kMaxSubdivisionLevel)));
     added.push_back(app.add_flag("--limit", limit, "place the subdivided vertices (and UVs) on the limit surface"));
+    if (needs != nullptr)
+        for (CLI::Option* o : added) o->needs(needs);
 }
 
 GltfLoadOptions ModelFlags::loadOptions() const {

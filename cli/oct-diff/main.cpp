@@ -265,7 +265,7 @@ int main(int argc, char** argv) {
     CLI::Option* meshOpt =
         app.add_option("--mesh", mesh, "compare two textures at points on this model's rest surface (glTF/glb)");
     octex::cli::ModelFlags modelFlags;
-    modelFlags.add(app, true, meshOpt);
+    modelFlags.add(app, meshOpt);
     app.add_option("--points", points, "surface points to compare textures at")
         ->check(CLI::Range(uint64_t(1), uint64_t(1) << 40))
         ->capture_default_str();

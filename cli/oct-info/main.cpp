@@ -364,7 +364,7 @@ int main(int argc, char** argv) {
             ->check(octex::cli::finiteNumber(0.0))
             ->needs(compareOpt);
     octex::cli::ModelFlags modelFlags;
-    modelFlags.add(app, false, compareOpt);
+    modelFlags.add(app, compareOpt);
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         if (!model.empty() && octex::cli::isTextureSet(input)) {

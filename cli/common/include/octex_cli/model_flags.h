@@ -11,23 +11,20 @@
 
 namespace octex::cli {
 
-/// --allow-outside-paths, and with subdivision --subdiv catmull-clark|loop,
-/// --subdiv-level N (1..8, default 2) and --limit.
+/// --allow-outside-paths, --subdiv catmull-clark|loop, --subdiv-level N
+/// (1..8, default 2) and --limit.
 struct ModelFlags {
     bool allowOutsidePaths = false;
     std::string subdiv;
     int subdivLevel = 2;
     bool limit = false;
 
-    /// Declares the flags on `app` (the subdivision ones when `subdivision`),
-    /// each needing `needs` when given (the option that names the model).
-    void add(CLI::App& app, bool subdivision = true, CLI::Option* needs = nullptr);
+    /// Declares the flags on `app`, each needing `needs` when given (the
+    /// option that names the model).
+    void add(CLI::App& app, CLI::Option* needs = nullptr);
     /// The load options they ask for (--subdiv-level and --limit without
     /// --subdiv apply to the glTF meshes whose extras ask for subdivision).
     GltfLoadOptions loadOptions() const;
-
-private:
-    void addSubdivision(CLI::App& app, std::vector<CLI::Option*>& added);
 };
 
 }  // namespace octex::cli
