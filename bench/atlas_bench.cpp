@@ -47,26 +47,16 @@ void atlas(benchmark::State& state) {
                                     (s.dir / "atlas.gltf").string(), "-j", "2", "--json", "-q"},
                                    s.dir);
         if (!run.error.empty()) return state.SkipWithError(run.error.c_str());
-        state.SetIterationTime(run.seconds);
-        state.counters["seconds"] = run.seconds;
-        state.counters["cpu_seconds"] = run.cpuSeconds;
-        state.counters["peak_MiB"] = run.peakBytes / (1024.0 * 1024.0);
+        octex::bench::countRun(state, run);
         state.counters["vs_goal_seconds"] = run.seconds / kGoalSeconds;
-        const nlohmann::json report = nlohmann::json::parse(run.out, nullptr, false);
-        if (report.is_discarded() || !report.is_object())
-            return state.SkipWithError("oct2atlas --json printed no JSON report");
-        for (const auto& [phase, seconds] : report["phase_seconds"].items())
-            state.counters[phase] = seconds.get<double>();
-        state.counters["charts"] = report.value("charts", 0.0);
-        state.counters["size"] = report.value("size", 0.0);
-        state.counters["utilization"] = report.value("utilization", 0.0);
+        const std::optional<nlohmann::json> report = octex::bench::countReport(state, run, "oct2atlas");
+        if (!report) return;
+        state.counters["charts"] = report->value("charts", 0.0);
+        state.counters["size"] = report->value("size", 0.0);
+        state.counters["utilization"] = report->value("utilization", 0.0);
     }
 }
 
-const bool registered = [] {
-    for (const char* row : {"oct2atlas/flighthelmet_defaults/run1", "oct2atlas/flighthelmet_defaults/run2"})
-        benchmark::RegisterBenchmark(row, atlas)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1);
-    return true;
-}();
+const bool registered = octex::bench::registerTwoRuns("oct2atlas/flighthelmet_defaults", atlas);
 
 }  // namespace

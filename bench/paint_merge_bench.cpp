@@ -84,27 +84,16 @@ void paintMerge(benchmark::State& state) {
                         (s.dir / "T2.oct").string(), "-j", "2", "--json", "-q"},
                        s.dir);
         if (!run.error.empty()) return state.SkipWithError(run.error.c_str());
-        state.SetIterationTime(run.seconds);
-        state.counters["seconds"] = run.seconds;
-        state.counters["cpu_seconds"] = run.cpuSeconds;
-        state.counters["peak_MiB"] = run.peakBytes / (1024.0 * 1024.0);
+        octex::bench::countRun(state, run);
         state.counters["vs_goal_seconds"] = run.seconds / kGoalSeconds;
         state.counters["vs_goal_memory"] = run.peakBytes / kGoalBytes;
-        const nlohmann::json report = nlohmann::json::parse(run.out, nullptr, false);
-        if (report.is_discarded() || !report.is_object())
-            return state.SkipWithError("oct-paint-merge --json printed no JSON report");
-        if (report.contains("phase_seconds"))
-            for (const auto& [phase, seconds] : report["phase_seconds"].items())
-                state.counters[phase] = seconds.get<double>();
-        state.counters["cells"] = report["source"].value("cells", 0.0);
-        state.counters["leaves_after"] = report.value("leaves_after", 0.0);
+        const std::optional<nlohmann::json> report = octex::bench::countReport(state, run, "oct-paint-merge");
+        if (!report) return;
+        state.counters["cells"] = (*report)["source"].value("cells", 0.0);
+        state.counters["leaves_after"] = report->value("leaves_after", 0.0);
     }
 }
 
-const bool registered = [] {
-    for (const char* row : {"paint_merge/waterbottle_d10_2048/run1", "paint_merge/waterbottle_d10_2048/run2"})
-        benchmark::RegisterBenchmark(row, paintMerge)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1);
-    return true;
-}();
+const bool registered = octex::bench::registerTwoRuns("paint_merge/waterbottle_d10_2048", paintMerge);
 
 }  // namespace

@@ -72,13 +72,6 @@ void cageAgainstTriangles(benchmark::State& state) {
     }
 }
 
-const bool registered = [] {
-    for (const char* row : {"uv2oct/cage_level2_vs_triangles/run1", "uv2oct/cage_level2_vs_triangles/run2"})
-        benchmark::RegisterBenchmark(row, cageAgainstTriangles)
-            ->Unit(benchmark::kMillisecond)
-            ->UseManualTime()
-            ->Iterations(1);
-    return true;
-}();
+const bool registered = octex::bench::registerTwoRuns("uv2oct/cage_level2_vs_triangles", cageAgainstTriangles);
 
 }  // namespace

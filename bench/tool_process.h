@@ -10,9 +10,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <benchmark/benchmark.h>
+
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -107,6 +111,40 @@ const ToolBenchSetup& sharedSetup() {
     static const bool built = (build(s), true);
     (void)built;
     return s;
+}
+
+/// A tool row's time (the process's wall seconds) and counters seconds,
+/// cpu_seconds and peak_MiB, from `run`.
+inline void countRun(benchmark::State& state, const Run& run) {
+    state.SetIterationTime(run.seconds);
+    state.counters["seconds"] = run.seconds;
+    state.counters["cpu_seconds"] = run.cpuSeconds;
+    state.counters["peak_MiB"] = run.peakBytes / (1024.0 * 1024.0);
+}
+
+/// The --json report `run` printed, its phase_seconds made counters; nothing
+/// (and the row skipped, naming `toolName`) when it printed no JSON object.
+inline std::optional<nlohmann::json> countReport(benchmark::State& state, const Run& run, const std::string& toolName) {
+    nlohmann::json report = nlohmann::json::parse(run.out, nullptr, false);
+    if (report.is_discarded() || !report.is_object()) {
+        state.SkipWithError((toolName + " --json printed no JSON report").c_str());
+        return std::nullopt;
+    }
+    if (report.contains("phase_seconds"))
+        for (const auto& [phase, seconds] : report["phase_seconds"].items())
+            state.counters[phase] = seconds.get<double>();
+    return report;
+}
+
+/// Registers rows NAME/run1 and NAME/run2 of `row`, one iteration each,
+/// timed by the process: two runs, for a shared machine.
+inline bool registerTwoRuns(const std::string& name, void (*row)(benchmark::State&)) {
+    for (const char* run : {"/run1", "/run2"})
+        benchmark::RegisterBenchmark((name + run).c_str(), row)
+            ->Unit(benchmark::kMillisecond)
+            ->UseManualTime()
+            ->Iterations(1);
+    return true;
 }
 
 /// The path of a tool in the build's bin folder.
