@@ -151,6 +151,7 @@ Status openOctrDirectory(OctrFile::Impl& f) {
     f.info.leafDepth = hd.leafDepth > 0 ? hd.leafDepth : -1;
     // SPEC §9.4: tile 0, checked at open.
     OCTEX_ASSIGN_OR_RETURN(f.top, f.decode(0));
+    f.cache = std::make_unique<octr::TileCache>(hd.tileCount, f.options.cacheBytes);
     return Status::ok();
 }
 

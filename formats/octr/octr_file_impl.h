@@ -2,16 +2,14 @@
 #pragma once
 
 #include <cstdint>
-#include <list>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "octex/input_file.h"
 #include "octex/octr_file.h"
 #include "octr_tile.h"
+#include "octr_tile_cache.h"
 
 namespace octex {
 
@@ -41,18 +39,8 @@ struct OctrFile::Impl {
     /// Decodes and verifies tile `tile` outside the cache; errors say "tile K: ...".
     /// (Errors here never name the file: the public entry points add it.)
     Result<std::shared_ptr<const octr::DecodedTile>> decode(uint32_t tile) const;
-    /// Tile `tile` (1..N) from the cache, decoding it on a miss.
-    Result<std::shared_ptr<const octr::DecodedTile>> load(uint32_t tile) const;
-
-    // The cache of tiles 1..N: a map and a least-recently-used list, under one mutex.
-    struct CacheEntry {
-        std::shared_ptr<const octr::DecodedTile> tile;
-        std::list<uint32_t>::iterator lru;
-    };
-    mutable std::mutex mutex;
-    mutable std::unordered_map<uint32_t, CacheEntry> cache;
-    mutable std::list<uint32_t> lru;  // most recently used first
-    mutable OctrCacheStats stats;
+    /// The cache of tiles 1..N (made once the index is read).
+    mutable std::unique_ptr<octr::TileCache> cache;
 };
 
 /// Parses and checks the header (SPEC.md §3) from the file's first `available`

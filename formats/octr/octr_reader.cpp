@@ -1,4 +1,5 @@
 // OctrFile: opening (a file read by tiles, or a stream read whole), the tile cache and look-up sessions.
+#include <algorithm>
 #include <cstring>
 
 #include "../io/little_endian.h"
@@ -52,48 +53,15 @@ Result<std::shared_ptr<const octr::DecodedTile>> OctrFile::Impl::decode(uint32_t
     return decoded;
 }
 
-Result<std::shared_ptr<const octr::DecodedTile>> OctrFile::Impl::load(uint32_t tile) const {
-    {
-        std::lock_guard<std::mutex> lock(mutex);
-        const auto found = cache.find(tile);
-        if (found != cache.end()) {
-            lru.splice(lru.begin(), lru, found->second.lru);
-            ++stats.hits;
-            return found->second.tile;
-        }
-    }
-    // Decoded outside the lock, so other threads' look-ups go on; two threads
-    // missing the same tile both decode it, and the first to insert wins.
-    OCTEX_ASSIGN_OR_RETURN(std::shared_ptr<const octr::DecodedTile> decoded, decode(tile));
-    std::lock_guard<std::mutex> lock(mutex);
-    const auto found = cache.find(tile);
-    if (found != cache.end()) {
-        lru.splice(lru.begin(), lru, found->second.lru);
-        return found->second.tile;
-    }
-    lru.push_front(tile);
-    cache.emplace(tile, CacheEntry{decoded, lru.begin()});
-    ++stats.tilesLoaded;
-    ++stats.residentTiles;
-    stats.residentBytes += decoded->memoryBytes();
-    while (stats.residentBytes > options.cacheBytes && lru.size() > 1) {
-        const auto victim = cache.find(lru.back());
-        stats.residentBytes -= victim->second.tile->memoryBytes();
-        --stats.residentTiles;
-        ++stats.evictions;
-        cache.erase(victim);
-        lru.pop_back();
-    }
-    return decoded;
-}
-
 namespace {
 
-/// A Sampler's view: tile 0, and every tile it was given since release()
-/// (the Sampler bounds them through heldBlocks()).
+/// A Sampler's view: tile 0, and every tile it was given since release(),
+/// pinned in the file's cache (the Sampler bounds them through heldBlocks()).
 class OctrSession final : public NodeSession {
 public:
-    explicit OctrSession(const OctrFile::Impl& file) : m_file(file) {}
+    explicit OctrSession(const OctrFile::Impl& file)
+        : m_file(file), m_decode([&file](uint32_t tile) { return file.decode(tile); }) {}
+    ~OctrSession() override { release(); }
 
     const NodeBlock& top() override { return m_file.top->block; }
 
@@ -102,29 +70,67 @@ public:
             return invalidData(m_file.name + ": link " + std::to_string(link) + " names no tile");
         const uint32_t tile = link + 1;
         if (m_last && m_lastNumber == tile) return &m_last->block;
-        const auto found = m_pins.find(tile);
-        if (found != m_pins.end()) {
-            m_last = found->second.get();
+        if (const octr::DecodedTile* held = find(tile)) {
+            m_last = held;
         } else {
-            auto loaded = m_file.load(tile);
-            if (!loaded) return loaded.status().withContext(m_file.name);
-            m_last = loaded->get();
-            m_pins.emplace(tile, std::move(loaded).value());
+            bool hit = false;
+            auto pinned = m_file.cache->pin(tile, m_decode, hit);
+            if (!pinned) return pinned.status().withContext(m_file.name);
+            m_hits += hit;
+            m_last = *pinned;
+            insert(tile, m_last);
         }
         m_lastNumber = tile;
         return &m_last->block;
     }
 
-    size_t heldBlocks() const override { return m_pins.size(); }
+    size_t heldBlocks() const override { return m_held.size(); }
 
     void release() override {
-        m_pins.clear();
+        for (const uint32_t tile : m_held) m_file.cache->unpin(tile);
+        if (!m_held.empty()) m_file.cache->trim();
+        m_file.cache->addHits(m_hits);
+        m_hits = 0;
+        m_held.clear();
+        std::fill(m_table.begin(), m_table.end(), Entry{});
         m_last = nullptr;
     }
 
 private:
+    // The tiles held, by number: open addressing, at most half full.
+    struct Entry {
+        uint32_t tile = 0;  // 0: a free entry (tile 0 is never linked)
+        const octr::DecodedTile* decoded = nullptr;
+    };
+    size_t home(uint32_t tile) const { return (tile * 2654435761u) & (m_table.size() - 1); }
+    const octr::DecodedTile* find(uint32_t tile) const {
+        if (m_table.empty()) return nullptr;
+        for (size_t i = home(tile);; i = (i + 1) & (m_table.size() - 1)) {
+            if (m_table[i].tile == tile) return m_table[i].decoded;
+            if (m_table[i].tile == 0) return nullptr;
+        }
+    }
+    void insert(uint32_t tile, const octr::DecodedTile* decoded) {
+        m_held.push_back(tile);
+        if (2 * m_held.size() > m_table.size()) {  // grow, and put every held tile back
+            std::vector<Entry> old = std::move(m_table);
+            m_table.assign(std::max<size_t>(64, 2 * old.size()), Entry{});
+            for (const Entry& e : old)
+                if (e.tile != 0) place(e.tile, e.decoded);
+        }
+        place(tile, decoded);
+    }
+    void place(uint32_t tile, const octr::DecodedTile* decoded) {
+        size_t i = home(tile);
+        while (m_table[i].tile != 0) i = (i + 1) & (m_table.size() - 1);
+        m_table[i] = {tile, decoded};
+    }
+
     const OctrFile::Impl& m_file;
-    std::unordered_map<uint32_t, std::shared_ptr<const octr::DecodedTile>> m_pins;
+    const octr::TileCache::Decode m_decode;
+    std::vector<uint32_t> m_held;  // in the order pinned
+    std::vector<Entry> m_table;
+    uint64_t m_hits = 0;                        // pins the cache answered, not yet added to its count
     const octr::DecodedTile* m_last = nullptr;  // the tile linked() returned last
     uint32_t m_lastNumber = 0;
 };
@@ -204,9 +210,6 @@ const std::vector<OctrTileEntry>& OctrFile::tiles() const { return m_impl->tiles
 uint64_t OctrFile::fileBytes() const { return m_impl->size; }
 uint64_t OctrFile::checksum() const { return m_impl->checksum; }
 
-OctrCacheStats OctrFile::cacheStats() const {
-    std::lock_guard<std::mutex> lock(m_impl->mutex);
-    return m_impl->stats;
-}
+OctrCacheStats OctrFile::cacheStats() const { return m_impl->cache->stats(); }
 
 }  // namespace octex

@@ -129,14 +129,18 @@ struct OctrCacheStats {
     uint64_t evictions = 0;    ///< tiles dropped to stay under the budget
     uint64_t residentTiles = 0;
     uint64_t residentBytes = 0;  ///< decoded bytes of the tiles in the cache
+    /// Times a session took the cache's lock (to load a tile, or to find one
+    /// that another session was loading), and of those the times it had to
+    /// wait for another thread to let go: a pin of a resident tile takes none.
+    uint64_t lockAcquisitions = 0, lockWaits = 0;
 };
 
 struct OctrReadOptions {
     /// Decoded bytes the tile cache keeps (tiles 1..N). A tile a session
     /// holds (NodeSession pins what it returned until release(); a Sampler
-    /// releases past Sampler::kMaxHeldBlocks) stays alive when evicted, so the
-    /// memory in use may exceed the budget by those tiles. The cache keeps at
-    /// least the tile loaded last, whatever the budget.
+    /// releases past Sampler::kMaxHeldBlocks) is not evicted, so the memory
+    /// in use may exceed the budget by those tiles. The cache keeps at least
+    /// the tile loaded last, whatever the budget.
     size_t cacheBytes = size_t(256) << 20;
     /// The largest decoded tile accepted (a crafted index cannot make the
     /// reader allocate more than this for one tile).
