@@ -762,10 +762,13 @@ TEST(LookupInvariants, PointsOutsideTheRootCubeHaveNoColour) {
 // The same texture seen without its "every leaf at one depth" promise takes
 // the general descent: the shortcut must give the same bits, on a coherent
 // walk (its own cache) and point by point.
-class WithoutLeafDepth final : public TextureAccess {
+// A texture as another, its info changed: a shortcut's promise taken away, so
+// that look-ups take the general descent.
+class WithInfo final : public TextureAccess {
 public:
-    explicit WithoutLeafDepth(const TextureAccess& inner) : m_inner(inner), m_info(inner.info()) {
-        m_info.leafDepth = -1;
+    template <typename Change>
+    WithInfo(const TextureAccess& inner, Change change) : m_inner(inner), m_info(inner.info()) {
+        change(m_info);
     }
     const TextureInfo& info() const override { return m_info; }
     std::unique_ptr<NodeSession> newSession() const override { return m_inner.newSession(); }
@@ -789,7 +792,7 @@ TEST(LookupInvariants, UniformDepthShortcutEqualsTheGeneralDescentBitForBit) {
     const OctreeAccess shortcut(tree);
     ASSERT_EQ(shortcut.info().leafDepth, 6);
     ASSERT_FALSE(shortcut.info().hasHeldValues);
-    const WithoutLeafDepth general(shortcut);
+    const WithInfo general(shortcut, [](TextureInfo& i) { i.leafDepth = -1; });
     const std::vector<Point> walk = coherentWalk(rng, m, 4000);
     size_t coloured = 0;
     for (Filter f : {Filter::Smooth, Filter::Quartic}) {
@@ -803,6 +806,82 @@ TEST(LookupInvariants, UniformDepthShortcutEqualsTheGeneralDescentBitForBit) {
         EXPECT_GT(a.stats().levelsReused, a.stats().levelsComputed);
     }
     EXPECT_GT(coloured, walk.size());  // most of the walk is near the surface
+}
+
+// A shell whose colour begins at depth 6 (leaves at 6, 7 and 8, held values on
+// the refined leaves' nodes), u8 sRGB: the look-ups above depth 5 take the
+// ancestor boxes (TextureInfo::colourDepth).
+Model deepColourModel(std::mt19937& rng) {
+    Model m(srgb8(), RootCube{{-0.5, -0.5, -0.5}, 1.0}, 8);
+    fillDepth(
+        m, 6,
+        [](const Point& u) {
+            const double r = std::hypot(u[0] - 0.5, u[1] - 0.5, u[2] - 0.5);
+            return r > 0.3 && r < 0.33;
+        },
+        [&](const CellCoord&, const Point&) { return randomColor(rng); });
+    refineRandomly(m, rng, 400, 0.0, 1.0, 3);
+    refineRandomly(m, rng, 400, 0.0, 1.0, 5);
+    return m;
+}
+
+// 100k points of a renderer-like walk, then 100k uniform in the shell's box.
+std::vector<Point> deepColourPoints(std::mt19937& rng, const Model& m) {
+    std::vector<Point> points = coherentWalk(rng, m, 100000);
+    for (int n = 0; n < 100000; ++n) points.push_back(randomIn(rng, m.root(), 0.15, 0.85));
+    return points;
+}
+
+TEST(LookupInvariants, ColourDepthShortcutEqualsTheGeneralDescentBitForBit) {
+    std::mt19937 rng(79);
+    const Model m = deepColourModel(rng);
+    const Octree tree = buildTree(m);
+    const OctreeAccess shortcut(tree);
+    ASSERT_EQ(shortcut.info().colourDepth, 6);
+    ASSERT_TRUE(shortcut.info().hasHeldValues);
+    ASSERT_EQ(shortcut.info().leafDepth, -1);
+    const WithInfo general(shortcut, [](TextureInfo& i) { i.colourDepth = 0; });
+    const std::vector<Point> points = deepColourPoints(rng, m);
+    for (Filter f : {Filter::Smooth, Filter::Quartic}) {
+        Sampler a(shortcut), b(general);
+        size_t coloured = 0;
+        for (const Point& p : points) {
+            const std::vector<float> x = look(a, p, f), y = look(b, p, f);
+            ASSERT_EQ(std::memcmp(x.data(), y.data(), x.size() * sizeof(float)), 0)
+                << toString(f) << " at " << p[0] << " " << p[1] << " " << p[2];
+            coloured += !std::isnan(x[0]);
+        }
+        EXPECT_GT(coloured, points.size() / 4);
+        EXPECT_GT(a.stats().levelsReused, 0u);
+    }
+}
+
+// FNV-1a over the bits of every look-up (NaN written as one pattern).
+uint64_t lookupDigest(const TextureAccess& texture, const std::vector<Point>& points, Filter f) {
+    Sampler s(texture);
+    uint64_t h = 1469598103934665603ull;
+    for (const Point& p : points) {
+        for (float v : look(s, p, f)) {
+            uint32_t bits = 0x7fc00000u;
+            if (!std::isnan(v)) std::memcpy(&bits, &v, 4);
+            for (int b = 0; b < 4; ++b) h = (h ^ ((bits >> (8 * b)) & 0xffu)) * 1099511628211ull;
+        }
+    }
+    return h;
+}
+
+// The look-ups of the deep-colour shell at its 200k points, as octex 0.1.0
+// computed them before the descent's speed-ups of issue 17 (recorded at
+// commit a8db016): an optimisation of the look-up changes no bit.
+TEST(LookupInvariants, LookupsAreTheValuesRecordedBeforeTheSpeedUps) {
+    std::mt19937 rng(79);
+    const Model m = deepColourModel(rng);
+    const Octree tree = buildTree(m);
+    const OctreeAccess access(tree);
+    const std::vector<Point> points = deepColourPoints(rng, m);
+    EXPECT_EQ(lookupDigest(access, points, Filter::Smooth), 9237324323591998233ull);
+    EXPECT_EQ(lookupDigest(access, points, Filter::Quartic), 7116658832578138579ull);
+    EXPECT_EQ(lookupDigest(access, points, Filter::Nearest), 16627240572951169049ull);
 }
 
 }  // namespace

@@ -118,6 +118,12 @@ struct TextureInfo {
     /// bit, at a fraction of the work); a leaf or node found at a depth that
     /// contradicts it is an InvalidData error.
     int leafDepth = -1;
+    /// No leaf and no held value lies shallower than this depth (1..maxDepth),
+    /// or 0 when unknown. Above it a look-up needs only the nodes holding the
+    /// cells around the point at that depth, not a neighbourhood per level
+    /// (the same answer, bit for bit); a leaf or a held value found above it
+    /// is an InvalidData error.
+    int colourDepth = 0;
 };
 
 /// One reader's view of a texture's node blocks. Every block it returns stays

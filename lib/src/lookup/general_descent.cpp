@@ -33,6 +33,32 @@ void startLevel(SamplerState& s, Level<N>& level) {
     level.sparse = false;
 }
 
+// Level d (the colour depth - 1) from the ancestor boxes: the nodes holding
+// the cells of level d + 1 around the point, the main parents of the next
+// step; no cell has colour, so the level is sparse.
+template <int N>
+void boxLevel(SamplerState& s, const AncestorBox& box, Level<N>& level, int d) {
+    constexpr int R = N / 2;
+    for (int a = 0; a < 3; ++a) level.centre[size_t(a)] = s.q[size_t(a)] >> (s.depth - d);
+    for (Cell& c : level.cells) setEmpty(c);
+    bool anyNode = false;
+    for (int z = 0; z < box.size[2]; ++z)
+        for (int y = 0; y < box.size[1]; ++y)
+            for (int x = 0; x < box.size[0]; ++x) {
+                const PathNode& node = box.cells[x + 3 * y + 9 * z];
+                if (!node.block) continue;
+                const int64_t at[3] = {box.lo[0] + x, box.lo[1] + y, box.lo[2] + z};
+                int index = 0;
+                for (int a = 3; a-- > 0;) index = N * index + int(at[a] - (level.centre[size_t(a)] - R));
+                level.cells[index].block = node.block;
+                level.cells[index].node = node.node;
+                anyNode = true;
+            }
+    level.anyNode = anyNode;
+    level.anyColour = false;
+    level.sparse = true;
+}
+
 // Whether a kid of level d + 1 is a leaf or a node with a held value,
 // given that level d has no colour (so virtual kids have none).
 template <int N>
@@ -167,18 +193,27 @@ bool step(SamplerState& s, const Level<N>& parents, Level<N>& kids, int d) {
 template <int N>
 Status GeneralDescent<N>::lookup(SamplerState& s, float* out) {
     if (m_levels.empty()) m_levels.resize(size_t(s.depth) + 1);
-    int d;
-    if (m_top < 0) {
-        startLevel(s, m_levels[0]);
-        d = 0;
-        ++s.stats.levelsComputed;
-    } else {
+    // The first level kept as a neighbourhood: C - 1, or the root's.
+    const int first = s.info.colourDepth >= 2 ? s.info.colourDepth - 1 : 0;
+    int d = -1;
+    if (m_top >= 0) {
         const int shared = s.sharedDepth(m_q);
         d = std::min(shared, m_top);
         // A sparse level kept only the main parents toward the last point's
         // next cell; where the next cell differs, rebuild it.
         if (d == shared && shared < s.depth && m_levels[size_t(d)].sparse) --d;
-        s.stats.levelsReused += uint64_t(d) + 1;
+        if (d >= first) s.stats.levelsReused += uint64_t(d - first) + 1;
+    }
+    if (d < first) {
+        m_top = -1;  // until the descent below completes
+        if (first == 0) {
+            startLevel(s, m_levels[0]);
+        } else {
+            if (!m_boxes.descend<N>(s, first + 1, "colour depth")) return s.failure;
+            boxLevel(s, m_boxes.box(first), m_levels[size_t(first)], first);
+        }
+        d = first;
+        ++s.stats.levelsComputed;
     }
     m_top = -1;  // until the descent below completes
     m_q = s.q;

@@ -63,7 +63,9 @@ OctreeAccess::OctreeAccess(const Octree& tree, double bleedTolerance)
     : m_info{tree.layout(), tree.root(), tree.maxDepth(), tree.nodeBlock().heldValues != nullptr,
              uniformLeafDepth(tree)},
       m_block(tree.nodeBlock()) {
-    if (m_block.heldValues) m_block.colourDepth = shallowestColourDepth(tree);
+    const int colourDepth = shallowestColourDepth(tree);
+    if (colourDepth <= m_info.maxDepth) m_info.colourDepth = colourDepth;
+    if (m_block.heldValues) m_block.colourDepth = colourDepth;
     if (!m_block.mipValues) return;
     const Minifiability rule = minifiableNodes(tree, bleedTolerance);
     if (rule.invalid == 0) return;

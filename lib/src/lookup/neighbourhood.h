@@ -13,10 +13,6 @@ namespace octex::lookup {
 // What a look-up writes in every channel where there is no colour.
 inline constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-// Four floats in one vector register (GCC and Clang vector extensions): the
-// channels of a cell are weighted and summed together.
-typedef float Float4 __attribute__((vector_size(16)));
-
 // A node and the block holding it.
 struct PathNode {
     const NodeBlock* block;
@@ -46,9 +42,7 @@ struct Level {
 
 // A leaf (or a held value): its decoded channels, full coverage, no node.
 inline void setLeaf(Cell& c, const ValueDecoder& decoder, const uint8_t* value) {
-    float decoded[4] = {0.0f, 0.0f, 0.0f, 0.0f};  // the channels a layout lacks stay 0
-    decoder.decode(value, decoded);
-    c.v = Float4{decoded[0], decoded[1], decoded[2], decoded[3]};
+    c.v = decoder.decode4(value);  // the channels a layout lacks stay 0
     c.w = 1.0f;
     c.block = nullptr;
 }

@@ -8,6 +8,10 @@
 
 namespace octex {
 
+/// Four floats in one vector register (GCC and Clang vector extensions): the
+/// channels of a value are weighted and summed together.
+typedef float Float4 __attribute__((vector_size(16)));
+
 /// Decodes stored values to linear floats exactly as decodeValue() does, an
 /// 8-bit sample by table look-up instead of the sRGB curve.
 class ValueDecoder {
@@ -38,6 +42,24 @@ public:
             return;
         }
         decodeValue(m_layout, stored, out);
+    }
+
+    /// decode() into the lanes of a vector, the lanes past the layout's channels 0.
+    /// (Built lane by lane from the tables: a vector loaded from four floats
+    /// just stored one by one would wait for the stores to land.)
+    Float4 decode4(const uint8_t* stored) const {
+        if (m_layout.type == SampleType::U8) {
+            const std::array<const float*, 4>& t = m_table;
+            switch (m_layout.channels) {
+                case 1: return Float4{t[0][stored[0]], 0.0f, 0.0f, 0.0f};
+                case 2: return Float4{t[0][stored[0]], t[1][stored[1]], 0.0f, 0.0f};
+                case 3: return Float4{t[0][stored[0]], t[1][stored[1]], t[2][stored[2]], 0.0f};
+                default: return Float4{t[0][stored[0]], t[1][stored[1]], t[2][stored[2]], t[3][stored[3]]};
+            }
+        }
+        float decoded[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+        decodeValue(m_layout, stored, decoded);
+        return Float4{decoded[0], decoded[1], decoded[2], decoded[3]};
     }
 
 private:
