@@ -161,6 +161,7 @@ octex::Result<Report> describeOctr(const octex::OctrFile& f) {
     r["max_depth"] = h.maxDepth;
     r["tile_depth"] = h.tileDepth;
     r["leaf_depth"] = h.leafDepth;
+    r["colour_depth"] = h.colourDepth;  // 0: not said (a file before 2.1) or colour from the root
     r["encoding"] = zstdTiles == 0 ? "raw" : zstdTiles == h.tileCount ? "zstd" : "mixed";
     r["root"] = {{"origin", h.root.origin}, {"edge", h.root.edge}};
     r["nodes"] = h.nodeCount;

@@ -43,9 +43,9 @@ Status decodeHeaderStart(HeaderBytes& bytes, const HeaderFormat& format, HeaderS
                            " is not readable by this octex (reads 1.x up to " +
                            formatVersion(format.versionMajor, format.versionMinor) + ")");
     // oct SPEC §3.3 (V5), octr SPEC §9.1 (R5): the header size; the whole header, extension included, must be there.
-    if (hd.headerSize < format.headerSize || hd.headerSize > kMaxHeaderSize)
+    if (hd.headerSize < format.minHeaderSize || hd.headerSize > kMaxHeaderSize)
         return invalidData("header size " + std::to_string(hd.headerSize) + " is not " +
-                           std::to_string(format.headerSize) + ".." + std::to_string(kMaxHeaderSize));
+                           std::to_string(format.minHeaderSize) + ".." + std::to_string(kMaxHeaderSize));
     OCTEX_RETURN_IF_ERROR(bytes.need(hd.headerSize, "header"));
     d = bytes.data();
     // oct SPEC §3.4 (V6-V9), octr SPEC §9.1 (R6-R8): channel flags, layout, maximum depth.

@@ -50,7 +50,8 @@ struct HeaderFormat {
     const char* badMagic;                 ///< "not an .oct file (bad magic number)"
     const char* otherFormat;              ///< "this is an .octr render file, not an .oct editing file"
     uint16_t versionMajor, versionMinor;  ///< the version this library writes and reads up to
-    uint32_t headerSize;                  ///< the bytes this version writes, the fewest a reader accepts
+    uint32_t headerSize;                  ///< the bytes this version writes
+    uint32_t minHeaderSize;               ///< the fewest a reader accepts (the first version's of the major)
 };
 
 /// The shared fields as read.
@@ -96,7 +97,7 @@ public:
 /// rules give (.oct V1-V12, .octr R1-R11): the magic (naming the other format
 /// when it is its magic), the version (InvalidData for major 0, Unsupported
 /// naming both versions for a newer major), the header size
-/// (format.headerSize..kMaxHeaderSize), the whole header readable, the
+/// (format.minHeaderSize..kMaxHeaderSize), the whole header readable, the
 /// channel flags and layout, the maximum depth (1..kMaxDepth), then
 /// `formatFields` on the header (the format's own bytes 22-23 and reserved
 /// fields, which its SPEC checks before the root cube), then the root cube.

@@ -33,6 +33,7 @@ inline constexpr container::HeaderFormat kHeaderFormat{container::kOctMagic,
                                                        "this is an .octr render file, not an .oct editing file",
                                                        kOctVersionMajor,
                                                        kOctVersionMinor,
+                                                       kHeaderSize,
                                                        kHeaderSize};
 
 /// Node record flags byte: bits 0-5 normal flags, then:

@@ -50,6 +50,18 @@ Status parseOctrHeader(const uint8_t* d, uint64_t available, const OctrReadOptio
         if (hd.leafDepth > start.maxDepth)
             return invalidData("header: leaf depth " + str(uint64_t(hd.leafDepth)) + " is over the maximum depth");
         if (le::get<uint64_t>(h + kOffReserved1) != 0) return invalidData("header: reserved fields are not zero");
+        // SPEC §9.1 R17: the extension of 2.1.
+        if (start.versionMajor == 2 && start.versionMinor >= 1) {
+            if (start.headerSize < kHeaderSize)
+                return invalidData("header: a 2." + str(start.versionMinor) + " header holds at least " +
+                                   str(kHeaderSize) + " bytes, not " + str(start.headerSize));
+            hd.colourDepth = h[kOffColourDepth];
+            if (hd.colourDepth > start.maxDepth)
+                return invalidData("header: colour depth " + str(uint64_t(hd.colourDepth)) +
+                                   " is over the maximum depth");
+            for (size_t b = kOffReserved2; b < kHeaderSize; ++b)
+                if (h[b] != 0) return invalidData("header: reserved fields are not zero");
+        }
         return Status::ok();
     }));
     container::copyHeaderStart(start, hd);
@@ -149,6 +161,7 @@ Status openOctrDirectory(OctrFile::Impl& f) {
     f.info.maxDepth = hd.maxDepth;
     f.info.hasHeldValues = hd.heldCount > 0;
     f.info.leafDepth = hd.leafDepth > 0 ? hd.leafDepth : -1;
+    f.info.colourDepth = hd.colourDepth;
     // SPEC §9.4: tile 0, checked at open.
     OCTEX_ASSIGN_OR_RETURN(f.top, f.decode(0));
     f.cache = std::make_unique<octr::TileCache>(hd.tileCount, f.options.cacheBytes);

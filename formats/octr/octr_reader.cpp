@@ -37,6 +37,7 @@ octr::TileShape OctrFile::Impl::shape(uint32_t tile) const {
     s.links = header.tileCount - 1;
     s.leafDepth = header.leafDepth;
     s.heldValues = header.heldCount > 0;
+    s.colourDepth = header.colourDepth;
     s.derivesValidity = header.versionMajor == 1;
     s.maxTileBytes = options.maxTileBytes;
     return s;
@@ -158,7 +159,7 @@ Result<std::unique_ptr<OctrFile>> OctrFile::open(std::unique_ptr<InputFile> file
 
 Result<std::unique_ptr<OctrFile>> OctrFile::read(InputStream& in, const OctrReadOptions& options) {
     const std::string& name = in.name();
-    std::vector<uint8_t> bytes(octrwire::kHeaderSize);
+    std::vector<uint8_t> bytes(octrwire::kMinHeaderSize);
     OCTEX_ASSIGN_OR_RETURN(size_t got, readUpTo(in, bytes.data(), bytes.size()));
     if (got == bytes.size()) {  // a header longer than this version's (a later minor version)
         const uint32_t headerSize = le::get<uint32_t>(bytes.data() + container::kOffHeaderSize);

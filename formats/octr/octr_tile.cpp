@@ -217,7 +217,7 @@ Status buildTile(const TileShape& s, DecodedTile& t) {
         uint64_t children = 0, levelLeaves = 0, levelHeld = 0, levelInvalid = 0;
         for (const uint64_t end = n + count; n < end; ++n) {
             NodeHeader& h = headers[n];
-            // SPEC §9.4 T9: the prefix counts (SPEC §7.4); T10-T13, T17, T18: the node's record (SPEC §7.3).
+            // SPEC §9.4 T9: the prefix counts (SPEC §7.4); T10-T13, T17-T19: the node's record (SPEC §7.3).
             if (n % kPrefixBlock == 0) {
                 const uint8_t* q = prefix + 4 * kPrefixFields * (n / kPrefixBlock);
                 if (le::get<uint32_t>(q) != interiorBefore || le::get<uint32_t>(q + 4) != leavesBefore ||
@@ -233,6 +233,12 @@ Status buildTile(const TileShape& s, DecodedTile& t) {
             }
             if (h.hasHeld() && !s.heldValues)
                 return invalidData("node " + str(n) + " has a held value, the header says none has");
+            if (h.hasHeld() && depth < s.colourDepth)
+                return invalidData("node " + str(n) + " has a held value at depth " + str(uint64_t(depth)) +
+                                   ", the header says none lies above depth " + str(uint64_t(s.colourDepth)));
+            if (h.leafMask && depth + 1 < s.colourDepth)
+                return invalidData("node " + str(n) + " has leaves at depth " + str(uint64_t(depth + 1)) +
+                                   ", the header says none lies above depth " + str(uint64_t(s.colourDepth)));
             if (h.leafMask && s.leafDepth && depth + 1 != s.leafDepth)
                 return invalidData("node " + str(n) + " has leaves at depth " + str(uint64_t(depth + 1)) +
                                    ", the header says every leaf is at depth " + str(uint64_t(s.leafDepth)));

@@ -36,6 +36,7 @@ struct TileShape {
     uint32_t links = 0;      ///< tile 0: the number of other tiles
     int leafDepth = 0;       ///< the depth of every leaf, or 0: any
     bool heldValues = true;  ///< whether nodes may have held values
+    int colourDepth = 0;     ///< no leaf or held value above this depth, or 0: anywhere
     /// A 1.x file: flags bit 7 must be set (T12), and validity is derived
     /// from the normal flags (SPEC.md §7.3).
     bool derivesValidity = false;

@@ -13,8 +13,10 @@ namespace octex::octrwire {
 /// SPEC.md §8: the trailer, the end mark and the directory's checksum.
 inline constexpr size_t kTrailerSize = 16;
 
-/// Header size written by this version, and the fewest bytes a reader accepts.
-inline constexpr uint32_t kHeaderSize = 128;
+/// Header size written by this version (2.1: 128 bytes and the extension of
+/// SPEC.md §3), and the fewest bytes a reader accepts (2.0's).
+inline constexpr uint32_t kHeaderSize = 136;
+inline constexpr uint32_t kMinHeaderSize = 128;
 
 /// Byte offsets of the .octr header's own fields (SPEC.md §3); bytes 0-21 and
 /// 24-55 are the shared start (container::Offset).
@@ -31,6 +33,9 @@ enum Offset : size_t {
     kOffTilesOffset = 104,
     kOffTilesBytes = 112,
     kOffReserved1 = 120,
+    // The extension of 2.1 (SPEC.md §3): readers of 2.0 skip it.
+    kOffColourDepth = 128,
+    kOffReserved2 = 129,  // 7 bytes
 };
 
 /// What tells a .octr header from a .oct one (SPEC.md §3).
@@ -40,7 +45,8 @@ inline constexpr container::HeaderFormat kHeaderFormat{container::kOctrMagic,
                                                        "this is an .oct editing file, not an .octr render file",
                                                        kOctrVersionMajor,
                                                        kOctrVersionMinor,
-                                                       kHeaderSize};
+                                                       kHeaderSize,
+                                                       kMinHeaderSize};
 
 /// SPEC.md §6: one index entry.
 inline constexpr size_t kIndexEntrySize = 32;

@@ -6,6 +6,7 @@
 #include "../io/hashed_io.h"
 #include "../io/little_endian.h"
 #include "../oct/oct_metadata.h"
+#include "octex/lookup.h"
 #include "octex/octr_file.h"
 #include "octr_tile.h"
 #include "octr_wire.h"
@@ -40,6 +41,7 @@ void encodeHeader(const Octree& tree, int tileDepth, uint32_t tileCount, uint32_
             ++depths;
         }
     if (depths != 1) h[kOffLeafDepth] = 0;
+    h[kOffColourDepth] = uint8_t(colourDepthOf(tree));  // SPEC §3: 0 when no depth qualifies
     le::put<uint64_t>(h + kOffNodeCount, s.nodes);
     le::put<uint64_t>(h + kOffLeafCount, s.leaves);
     le::put<uint64_t>(h + kOffHeldCount, s.heldValues);

@@ -58,7 +58,7 @@ assert abs(r["bytes_per_leaf"]["on_disk"] - r["bytes"]["on_disk"] / r["leaves"])
 # direction and colours far from its mip value); a .oct without mip values says so.
 m = r["minification"]
 assert m == {"invalid_nodes": 1, "invalid_per_depth": [1, 0, 0, 0, 0], "validity": "stored"}, m
-assert r["version"] == "2.0" and o["minification"] == "no mip values", (r["version"], o["minification"])
+assert r["version"] == "2.1" and o["minification"] == "no mip values", (r["version"], o["minification"])
 PY
 grep -qx 'minification.invalid_per_depth: 1 0 0 0 0' <<<"$("$bin/oct-info" "$tmp/d4.octr")" ||
   fail "text report lacks invalid nodes per depth: $("$bin/oct-info" "$tmp/d4.octr")"
@@ -85,7 +85,7 @@ for patch in "1:58" "8:03"; do
   printf "\\x${patch#*:}" | dd of="$tmp/bad.octr" bs=1 seek="${patch%:*}" conv=notrunc status=none
   expect "$tmp/bad.octr" 1
 done
-grep -q 'version 3.0' "$tmp/err" || fail "newer version not named: $(cat "$tmp/err")"
+grep -q 'version 3.1' "$tmp/err" || fail "newer version not named: $(cat "$tmp/err")"
 : >"$tmp/empty.octr"
 expect "$tmp/empty.octr" 1
 

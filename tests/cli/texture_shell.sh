@@ -112,7 +112,7 @@ grep -q "^oct-sample: error: <stdin>: " "$tmp/err" || fail "oct-sample past --ma
 
 # --version lists the formats each tool reads or writes.
 for tool in oct-sample oct-render oct-pack oct-info; do
-    "$bin/$tool" --version | grep -qx "$tool $release (liboctex $release) formats: oct 1.0 octr 2.0" ||
+    "$bin/$tool" --version | grep -qx "$tool $release (liboctex $release) formats: oct 1.0 octr 2.1" ||
         fail "$tool --version: $("$bin/$tool" --version)"
 done
 for tool in uv2oct oct-procedural; do

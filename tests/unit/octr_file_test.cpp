@@ -24,7 +24,7 @@ namespace {
 // Header and index offsets of SPEC.md §3 and §6.
 constexpr size_t kOffVersionMajor = 8, kOffHeaderSize = 12, kOffNodeCount = 56, kOffLeafCount = 64, kOffHeldCount = 72,
                  kOffMipCount = 80, kOffTileCount = 88, kOffMetadataBytes = 92, kOffIndexOffset = 96,
-                 kOffTilesOffset = 104, kOffTilesBytes = 112, kHeaderSize = 128, kEntry = 32;
+                 kOffTilesOffset = 104, kOffTilesBytes = 112, kHeaderSize = 136, kEntry = 32;
 
 uint64_t get64(const std::vector<uint8_t>& b, size_t at) {
     uint64_t v = 0;
@@ -200,16 +200,18 @@ TEST(OctrFile, ReadsANewerMinorVersionWithALargerHeaderAndRefusesANewerMajor) {
     const auto bytes = pack(tree, 2);
     auto newer = bytes;
     newer[kOffVersionMajor] = kOctrVersionMajor + 1;
+    put(newer, 10, 0, 2);
     fixDirectory(newer);
     auto r = open(newer);
     EXPECT_EQ(r.status().code(), Errc::Unsupported);
     EXPECT_NE(r.status().message().find(std::to_string(kOctrVersionMajor + 1) + ".0"), std::string::npos);
 
-    // A 2.1 file whose header grew by 16 bytes: every later offset moves by 16.
+    // A later minor version whose header grew by 16 bytes past this version's:
+    // every later offset moves by 16.
     std::vector<uint8_t> grown(bytes.begin(), bytes.begin() + kHeaderSize);
     grown.insert(grown.end(), 16, 0xab);
     grown.insert(grown.end(), bytes.begin() + kHeaderSize, bytes.end());
-    put(grown, 10, 1, 2);
+    put(grown, 10, kOctrVersionMinor + 1, 2);
     put(grown, kOffHeaderSize, kHeaderSize + 16, 4);
     put(grown, kOffIndexOffset, get64(grown, kOffIndexOffset) + 16, 8);
     put(grown, kOffTilesOffset, get64(grown, kOffTilesOffset) + 16, 8);
@@ -221,7 +223,7 @@ TEST(OctrFile, ReadsANewerMinorVersionWithALargerHeaderAndRefusesANewerMajor) {
     fixDirectory(grown);
     auto g = open(grown);
     ASSERT_TRUE(g) << g.status().message();
-    EXPECT_EQ((*g)->header().versionMinor, 1);
+    EXPECT_EQ((*g)->header().versionMinor, kOctrVersionMinor + 1);
     EXPECT_TRUE(*(*g)->toOctree() == tree);
 }
 
@@ -388,6 +390,53 @@ TEST(OctrFile, TheLeafDepthAndHeldValuePromisesAreStoredAndHeld) {
     const Status h = openAndVerify(noHeld);
     EXPECT_EQ(h.code(), Errc::InvalidData);
     EXPECT_NE(h.message().find("held value"), std::string::npos) << h.message();
+}
+
+TEST(OctrFile, TheColourDepthPromiseIsStoredAndHeld) {
+    // Leaves at depth 5 only, then held values on nodes at depth 3 (randomTree
+    // puts leaves at depth 3 and deeper): the header says the shallowest.
+    Octree shell = makeSphereShellTexture(5).value();
+    computeMipValues(shell);
+    const auto bytes = pack(shell, 2);
+    EXPECT_EQ(bytes[128], 5);  // SPEC §3: colour_depth
+    for (size_t b = 129; b < 136; ++b) EXPECT_EQ(bytes[b], 0) << "reserved byte " << b;
+    auto f = open(bytes);
+    ASSERT_TRUE(f);
+    EXPECT_EQ((*f)->header().colourDepth, 5);
+    EXPECT_EQ((*f)->info().colourDepth, 5);
+    const Octree mixed = randomTree(3, ChannelLayout{}, 5);
+    auto m = open(pack(mixed, 2));
+    ASSERT_TRUE(m);
+    EXPECT_EQ((*m)->info().colourDepth, colourDepthOf(mixed));
+    EXPECT_EQ(OctreeAccess(mixed).info().colourDepth, colourDepthOf(mixed));
+
+    // A header saying colour begins deeper than it does is refused when the
+    // tile that contradicts it loads; one past the maximum depth at open.
+    auto lying = bytes;
+    lying[128] = 6;
+    fixDirectory(lying);
+    EXPECT_EQ(open(lying).status().code(), Errc::InvalidData);
+    EXPECT_NE(open(lying).status().message().find("colour depth 6 is over the maximum depth"), std::string::npos);
+    const Octree shallow = randomTree(5, ChannelLayout{}, 6);
+    const int truth = colourDepthOf(shallow);
+    ASSERT_GE(truth, 1);
+    auto deeper = pack(shallow, 2);
+    deeper[128] = uint8_t(truth + 1);
+    fixDirectory(deeper);
+    const Status s = openAndVerify(deeper);
+    EXPECT_EQ(s.code(), Errc::InvalidData);
+    EXPECT_NE(s.message().find("none lies above depth " + std::to_string(truth + 1)), std::string::npos) << s.message();
+    auto reserved = bytes;
+    reserved[131] = 1;
+    fixDirectory(reserved);
+    EXPECT_EQ(open(reserved).status().code(), Errc::InvalidData);
+    // Version 2.0 has no extension: its colour depth is unknown (0), whatever follows byte 127.
+    auto older = bytes;
+    put(older, 10, 0, 2);
+    fixDirectory(older);
+    auto o = open(older);
+    ASSERT_TRUE(o) << o.status().message();
+    EXPECT_EQ((*o)->info().colourDepth, 0);
 }
 
 TEST(OctrFile, AbsurdCountsFailCleanlyWithoutHugeAllocations) {

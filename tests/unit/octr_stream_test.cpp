@@ -69,7 +69,7 @@ TEST(OctrStream, ZerosAreRefusedAfterTheHeaderWithoutReadingOn) {
 
 TEST(OctrStream, AHeaderOverTheLimitIsRefusedAtOnce) {
     std::vector<uint8_t> bytes = shellOctr();
-    bytes.resize(128);
+    bytes.resize(136);  // the 2.1 header
     for (int i = 0; i < 8; ++i) bytes[kOffTilesBytes + size_t(i)] = uint8_t((uint64_t(1) << 40) >> (8 * i));
     TrickleStream lying(bytes, 0);
     const auto f = OctrFile::read(lying);  // the default limit: 16 GiB
@@ -153,7 +153,7 @@ TEST(OctrStream, OpenTextureFileRefusesAnEndlessPipeOfZerosAtOnce) {
     }
     // A .octr header claiming 1 TiB, then zeros: refused from the header.
     std::vector<uint8_t> header = shellOctr();
-    header.resize(128);
+    header.resize(136);  // the 2.1 header
     for (int i = 0; i < 8; ++i) header[kOffTilesBytes + size_t(i)] = uint8_t((uint64_t(1) << 40) >> (8 * i));
     const std::string lying = dir.file("lying");
     {

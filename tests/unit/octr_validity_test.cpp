@@ -335,5 +335,70 @@ TEST(OctrValidity, TheCommitted10FileReadsAsTheOctItWasPackedFrom) {
     EXPECT_EQ(again.bytes(), octBytes);
 }
 
+// A 2.0 file (tests/data/octr-2.0, written by the 2.0 writer: mixed depths,
+// held values, zstd tiles) reads under 2.1: no colour depth said, so look-ups
+// take the general descent from the root, and equal the .oct's in memory,
+// which take the ancestor boxes above its colour depth.
+TEST(OctrValidity, TheCommitted20FileReadsAsTheOctItWasPackedFrom) {
+    const std::string dir = std::string(OCTEX_SOURCE_DIR) + "/tests/data/octr-2.0/";
+    const std::vector<uint8_t> octBytes = readFile(dir + "mixed-held.oct");
+    MemoryInputStream octIn(octBytes);
+    auto oct = readOct(octIn);
+    ASSERT_TRUE(oct) << oct.status().message();
+    const Octree& tree = oct->tree;
+    auto opened = OctrFile::open(dir + "mixed-held.octr");
+    ASSERT_TRUE(opened) << opened.status().message();
+    const OctrFile& f = **opened;
+    EXPECT_EQ(f.header().versionMajor, 2);
+    EXPECT_EQ(f.header().versionMinor, 0);
+    EXPECT_EQ(f.header().headerSize, 128u);
+    EXPECT_EQ(f.info().colourDepth, 0);
+    ASSERT_TRUE(f.verifyAllTiles());
+    const OctreeAccess memory(tree);
+    EXPECT_EQ(memory.info().colourDepth, 5);
+    EXPECT_GT(tree.stats().heldValues, 0u);
+
+    // Points within a few finest cells of random leaves.
+    struct Centres {
+        const RootCube& root;
+        std::vector<std::array<double, 3>> at;
+        void node(Octree::NodeIndex, const CellCoord&) {}
+        void leaf(Octree::NodeIndex, int, const CellCoord& c, const uint8_t*) { at.push_back(root.cellCenter(c)); }
+    };
+    Centres leaves{tree.root(), {}};
+    tree.visitDepthFirst(leaves);
+    std::mt19937 rng(23);
+    const double reach = 3.0 * tree.root().cellEdge(tree.maxDepth());
+    std::uniform_real_distribution<double> jitter(-reach, reach);
+    Sampler fromFile(f), fromMemory(memory);
+    for (const Filter filter : {Filter::Nearest, Filter::Smooth, Filter::Quartic}) {
+        size_t coloured = 0;
+        for (int n = 0; n < 20000; ++n) {
+            std::array<double, 3> p = leaves.at[rng() % leaves.at.size()];
+            for (double& x : p) x += jitter(rng);
+            float a[3], b[3];
+            ASSERT_TRUE(fromFile.sample(p, filter, a));
+            ASSERT_TRUE(fromMemory.sample(p, filter, b));
+            ASSERT_EQ(std::memcmp(a, b, sizeof a), 0) << toString(filter);
+            coloured += !std::isnan(a[0]);
+        }
+        EXPECT_GT(coloured, 100u) << toString(filter);
+    }
+
+    // Unpacking gives the original tree, and the .oct's bytes; packed again it is a 2.1 file.
+    auto back = f.toOctree();
+    ASSERT_TRUE(back) << back.status().message();
+    EXPECT_TRUE(*back == tree);
+    MemoryOutputStream again;
+    ASSERT_TRUE(writeOct(again, *back, f.metadata()));
+    EXPECT_EQ(again.bytes(), octBytes);
+    MemoryOutputStream repacked;
+    ASSERT_TRUE(writeOctr(repacked, *back, f.metadata()));
+    auto newer = OctrFile::fromBytes(repacked.release(), "repacked.octr");
+    ASSERT_TRUE(newer) << newer.status().message();
+    EXPECT_EQ((*newer)->header().versionMinor, kOctrVersionMinor);
+    EXPECT_EQ((*newer)->info().colourDepth, 5);
+}
+
 }  // namespace
 }  // namespace octex

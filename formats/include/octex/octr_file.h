@@ -41,7 +41,7 @@ namespace octex {
 /// file's validity for minification is derived from its normal flags when a
 /// tile is decoded (SPEC.md §7.3).
 inline constexpr uint16_t kOctrVersionMajor = 2;
-inline constexpr uint16_t kOctrVersionMinor = 0;
+inline constexpr uint16_t kOctrVersionMinor = 1;
 
 /// How one tile is stored.
 enum class OctrTileEncoding : uint8_t {
@@ -95,6 +95,8 @@ struct OctrHeader {
     int maxDepth = 0;
     int tileDepth = 0;
     int leafDepth = 0;  ///< the depth of every leaf, or 0 when they are at several depths (or none)
+    /// No leaf and no held value lies above this depth (2.1 on; TextureInfo::colourDepth), or 0: not said.
+    int colourDepth = 0;
     uint64_t nodeCount = 0, leafCount = 0, heldCount = 0, mipCount = 0;
     uint32_t tileCount = 0;  ///< tiles, tile 0 included (>= 1)
     uint32_t metadataBytes = 0;

@@ -126,6 +126,10 @@ struct TextureInfo {
     int colourDepth = 0;
 };
 
+/// The shallowest depth holding a leaf or a held value (TextureInfo::
+/// colourDepth), or 0 when the root holds a held value or nothing has colour.
+int colourDepthOf(const Octree& tree);
+
 /// One reader's view of a texture's node blocks. Every block it returns stays
 /// valid (pinned) until release() or destruction, since a Sampler's cached
 /// neighbourhoods point into them; the Sampler calls release() (and forgets

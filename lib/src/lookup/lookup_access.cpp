@@ -35,22 +35,24 @@ private:
 };
 }  // namespace
 
-namespace {
-// The shallowest depth holding a leaf or a held value (NodeBlock::colourDepth).
-int shallowestColourDepth(const Octree& tree) {
-    struct Find {
+int colourDepthOf(const Octree& tree) {
+    const OctreeStats stats = tree.stats();
+    struct Shallowest {
         const Octree& tree;
         int depth;
         void node(Octree::NodeIndex n, const CellCoord& c) {
             if (tree.hasHeldValue(n)) depth = std::min(depth, c.depth);
         }
-        void leaf(Octree::NodeIndex, int, const CellCoord& c, const uint8_t*) { depth = std::min(depth, c.depth); }
+        void leaf(Octree::NodeIndex, int, const CellCoord&, const uint8_t*) {}
     };
-    Find find{tree, kMaxDepth + 1};
-    tree.visitDepthFirst(find);
-    return find.depth;
+    Shallowest found{tree, kMaxDepth + 1};
+    for (int d = 1; d <= tree.maxDepth() && found.depth > kMaxDepth; ++d)
+        if (stats.leavesPerDepth[size_t(d)] > 0) found.depth = d;
+    if (stats.heldValues > 0) tree.visitDepthFirst(found);
+    return found.depth > kMaxDepth ? 0 : found.depth;
 }
 
+namespace {
 // The depth of every leaf when they are all at one depth, else -1.
 int uniformLeafDepth(const Octree& tree) {
     const OctreeStats stats = tree.stats();
@@ -63,9 +65,8 @@ OctreeAccess::OctreeAccess(const Octree& tree, double bleedTolerance)
     : m_info{tree.layout(), tree.root(), tree.maxDepth(), tree.nodeBlock().heldValues != nullptr,
              uniformLeafDepth(tree)},
       m_block(tree.nodeBlock()) {
-    const int colourDepth = shallowestColourDepth(tree);
-    if (colourDepth <= m_info.maxDepth) m_info.colourDepth = colourDepth;
-    if (m_block.heldValues) m_block.colourDepth = colourDepth;
+    m_info.colourDepth = colourDepthOf(tree);
+    if (m_block.heldValues) m_block.colourDepth = m_info.colourDepth;
     if (!m_block.mipValues) return;
     const Minifiability rule = minifiableNodes(tree, bleedTolerance);
     if (rule.invalid == 0) return;

@@ -60,10 +60,10 @@ public:
     void addThreads();
     /// Adds `--json`: a machine-readable report (see json_report.h).
     void addJson();
-    /// What --version lists after `formats:`, e.g. "oct 1.0 octr 2.0".
+    /// What --version lists after `formats:`, e.g. "oct 1.0 octr 2.1".
     void setFormatVersions(std::string versions);
     /// setFormatVersions with the versions this library reads and writes of
-    /// `formats`: {Oct, Octr} lists "oct 1.0 octr 2.0".
+    /// `formats`: {Oct, Octr} lists "oct 1.0 octr 2.1".
     void setFormats(std::initializer_list<TextureFormat> formats);
 
     /// Runs the tool and returns its exit code, for main() to return:
