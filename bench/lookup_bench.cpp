@@ -12,6 +12,12 @@
 //    (the *_defaults rows);
 //  - OpenImageIO TextureSystem bilinear look-ups (no MIP mapping) at the same
 //    points' UVs on the same baseColor map, made tiled with maketx (make_texture);
+//    and bicubic ones (issue 17's second baseline: the quality class of the C¹
+//    B-spline), every octex point row giving vs_oiio_bicubic beside vs_oiio;
+//  - sampleBatch from the default bake's .octr on 1, 2 and 4 threads (wall
+//    clock, the file opened afresh and its tiles loaded by an untimed pass):
+//    vs_one_thread (issue 17's goal: >= 1.8 at 2 threads), the machine's
+//    cores, and the tile cache's lock acquisitions and waits;
 //  - a dense 3D RGB8 array trilinear at the texture's depth (the floor: memory
 //    traffic and 8 taps, no sRGB decode), over the leaves' bounding box rather
 //    than the whole root cube (WaterBottle at depth 10: 562 MB instead of 3.2 GB);
@@ -41,12 +47,14 @@
 #include <benchmark/benchmark.h>
 #include <stdlib.h>
 #include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 #include <time.h>
 
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/texture.h>
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -54,6 +62,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "octex/gltf_bake.h"
@@ -222,7 +231,10 @@ void timeLookups(benchmark::State& state, const std::string& key, size_t n, Pass
 
 const char* orderName(bool coherent) { return coherent ? "coherent" : "random"; }
 
-void oiioBilinear(benchmark::State& state, bool coherent) {
+/// OpenImageIO's TextureSystem at the points' UVs, no MIP mapping: bilinear
+/// (the baseline of issue 4's goals) or bicubic (`bicubic`: the quality class
+/// of the C¹ tri-quadratic B-spline, issue 17's second baseline).
+void oiioPoint(benchmark::State& state, bool coherent, bool bicubic) {
     const Setup& s = setup();
     if (!s.skip.empty()) return state.SkipWithError(s.skip.c_str());
     OIIO::TextureSystem* ts = OIIO::TextureSystem::create(false);
@@ -230,13 +242,13 @@ void oiioBilinear(benchmark::State& state, bool coherent) {
     OIIO::TextureSystem::Perthread* thread = ts->get_perthread_info();
     OIIO::TextureSystem::TextureHandle* handle = ts->get_texture_handle(OIIO::ustring(s.tx.string()), thread);
     OIIO::TextureOpt opt;
-    opt.interpmode = OIIO::TextureOpt::InterpBilinear;
+    opt.interpmode = bicubic ? OIIO::TextureOpt::InterpBicubic : OIIO::TextureOpt::InterpBilinear;
     opt.mipmode = OIIO::TextureOpt::MipModeNoMIP;
     opt.swrap = opt.twrap = OIIO::TextureOpt::WrapPeriodic;  // glTF's default sampler
     const auto& pts = pointsIn(s, coherent);
     bool failed = false;
     // OpenImageIO's (s, t) = (0, 0) is the image's top-left corner, as glTF's (u, v).
-    timeLookups(state, std::string("oiio/") + orderName(coherent), pts.size(), [&] {
+    timeLookups(state, std::string(bicubic ? "oiio-bicubic/" : "oiio/") + orderName(coherent), pts.size(), [&] {
         int64_t none = 0;
         float rgb[3];
         for (const auto& uv : pts.uv) {
@@ -269,6 +281,16 @@ void oiioBilinear(benchmark::State& state, bool coherent) {
     OIIO::TextureSystem::destroy(ts, true);
 }
 
+/// vs_oiio and vs_oiio_bicubic: a row's ns per look-up over OpenImageIO's
+/// bilinear and bicubic rows' in the same order, where they ran.
+void setRatios(benchmark::State& state, bool coherent) {
+    for (const auto& [baseline, counter] : {std::pair<std::string, std::string>{"oiio/", "vs_oiio"},
+                                            std::pair<std::string, std::string>{"oiio-bicubic/", "vs_oiio_bicubic"}}) {
+        const auto found = measured().find(baseline + orderName(coherent));
+        if (found != measured().end()) state.counters[counter] = state.counters["ns_per_lookup"] / found->second;
+    }
+}
+
 /// Which texture a look-up row reads.
 enum class Source { Octr, Memory, DefaultsOctr };
 
@@ -296,8 +318,7 @@ void octexLookups(benchmark::State& state, octex::Filter filter, bool coherent, 
         return none;
     });
     if (!status) return state.SkipWithError(status.message().c_str());
-    const auto oiio = measured().find(std::string("oiio/") + orderName(coherent));
-    if (oiio != measured().end()) state.counters["vs_oiio"] = state.counters["ns_per_lookup"] / oiio->second;
+    setRatios(state, coherent);
     if (stats.levelsComputed + stats.levelsReused > 0)
         state.counters["levels_reused"] =
             double(stats.levelsReused) / double(stats.levelsComputed + stats.levelsReused);
@@ -320,8 +341,57 @@ void octexBatch(benchmark::State& state, bool coherent) {
         return int64_t(-1);
     });
     if (!status) return state.SkipWithError(status.message().c_str());
-    const auto oiio = measured().find(std::string("oiio/") + orderName(coherent));
-    if (oiio != measured().end()) state.counters["vs_oiio"] = state.counters["ns_per_lookup"] / oiio->second;
+    setRatios(state, coherent);
+}
+
+/// sampleBatch on `threads` threads (a oneTBB arena of that many) from the
+/// .octr of uv2oct's default bake, opened afresh, in wall-clock time: one
+/// pass loads the tiles (untimed), then the timed passes. Counters:
+/// ns_per_lookup (wall), cores (of the machine), vs_one_thread (throughput
+/// over the 1-thread row's: issue 17's goal >= 1.8 at 2 threads), and the
+/// tile cache's lock: acquisitions and waits in the timed passes (a pin of a
+/// resident tile takes none) and in the loading pass.
+void octexBatchThreads(benchmark::State& state, int threads, bool coherent) {
+    const Setup& s = setup();
+    if (!s.skip.empty()) return state.SkipWithError(s.skip.c_str());
+    auto opened = octex::OctrFile::open((s.dir / "defaults.octr").string());
+    if (!opened) return state.SkipWithError(opened.status().message().c_str());
+    const octex::OctrFile& octr = **opened;
+    const auto& pts = pointsIn(s, coherent);
+    std::vector<double> xyz;
+    for (const auto& p : pts.xyz) xyz.insert(xyz.end(), p.begin(), p.end());
+    std::vector<float> out(pts.size() * octr.info().layout.channels);
+    tbb::task_arena arena(threads);
+    octex::Status status;
+    const auto pass = [&] {
+        arena.execute([&] {
+            status = octex::sampleBatch(octr, xyz.data(), pts.size(), octex::Filter::Smooth, out.data());
+        });
+        benchmark::DoNotOptimize(out.data());
+    };
+    pass();
+    const octex::OctrCacheStats loaded = octr.cacheStats();
+    double seconds = 0.0;
+    for (auto _ : state) {
+        const auto t0 = std::chrono::steady_clock::now();
+        pass();
+        seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    if (!status) return state.SkipWithError(status.message().c_str());
+    const octex::OctrCacheStats after = octr.cacheStats();
+    const double ns = seconds * 1e9 / (double(state.iterations()) * double(pts.size()));
+    const std::string key = "batch-threads-" + std::to_string(threads) + "/" + orderName(coherent);
+    measured()[key] = ns;
+    state.counters["ns_per_lookup"] = ns;
+    state.counters["threads"] = threads;
+    state.counters["cores"] = double(std::thread::hardware_concurrency());
+    const auto one = measured().find(std::string("batch-threads-1/") + orderName(coherent));
+    if (one != measured().end()) state.counters["vs_one_thread"] = one->second / ns;
+    state.counters["lock_acquisitions"] = double(after.lockAcquisitions - loaded.lockAcquisitions);
+    state.counters["lock_waits"] = double(after.lockWaits - loaded.lockWaits);
+    state.counters["loading_lock_acquisitions"] = double(loaded.lockAcquisitions);
+    state.counters["loading_lock_waits"] = double(loaded.lockWaits);
+    state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(pts.size()));
 }
 
 /// The filtered rows' footprint: `cells` finest cells of the texture across.
@@ -610,7 +680,8 @@ const bool registered = [] {
     reg("convert/uv2oct_all_maps", convertAllMaps)->Iterations(1);
     for (const bool coherent : {false, true}) {
         const std::string order = orderName(coherent);
-        reg("oiio_bilinear/" + order, [coherent](benchmark::State& st) { oiioBilinear(st, coherent); });
+        reg("oiio_bilinear/" + order, [coherent](benchmark::State& st) { oiioPoint(st, coherent, false); });
+        reg("oiio_bicubic/" + order, [coherent](benchmark::State& st) { oiioPoint(st, coherent, true); });
         reg("octex_smooth_octr/" + order,
             [coherent](benchmark::State& st) { octexLookups(st, octex::Filter::Smooth, coherent, Source::Octr); });
         reg("octex_smooth_octr_defaults/" + order, [coherent](benchmark::State& st) {
@@ -627,6 +698,10 @@ const bool registered = [] {
             octexLookups(st, octex::Filter::Quartic, coherent, Source::DefaultsOctr);
         });
         reg("dense_trilinear/" + order, [coherent](benchmark::State& st) { denseTrilinear(st, coherent); });
+        for (const int threads : {1, 2, 4})
+            reg("octex_smooth_octr_defaults_batch_threads/" + std::to_string(threads) + "/" + order,
+                [threads, coherent](benchmark::State& st) { octexBatchThreads(st, threads, coherent); })
+                ->UseRealTime();
     }
     for (const bool coherent : {false, true}) {
         const std::string order = orderName(coherent);

@@ -2,8 +2,9 @@
 // uv2oct texture at --match-texels (from its .octr, smooth look-ups) and with its own baseColor
 // maps through OpenImageIO's TextureSystem (--uv), in the same run, one thread. Counters:
 // rays_per_second, and vs_uv = the octree row's time per ray over the --uv row's (the goal:
-// <= 1, the octree texture costs no more than the 2D maps). Skipped with a message when
-// ../shared/assets/FlightHelmet is absent.
+// <= 1, the octree texture costs no more than the 2D maps). The octree row again on 2 threads,
+// in wall-clock time (render_threads/2: vs_one_thread, issue 17's goal >= 1.8, with the
+// machine's cores). Skipped with a message when ../shared/assets/FlightHelmet is absent.
 #include <benchmark/benchmark.h>
 #include <stdlib.h>
 #include <tbb/global_control.h>
@@ -14,6 +15,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 
 #include "octex/gltf_bake.h"
 #include "octex/mip.h"
@@ -100,10 +102,10 @@ std::map<std::string, double>& secondsPerRay() {
     return m;
 }
 
-void renderRow(benchmark::State& state, bool octree) {
+void renderRow(benchmark::State& state, bool octree, int threads = 1) {
     const RenderSetup& s = setup();
     if (!s.skip.empty()) return state.SkipWithError(s.skip.c_str());
-    tbb::global_control oneThread(tbb::global_control::max_allowed_parallelism, 1);
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
     octex::RenderOptions options;
     options.samplesPerPixel = kSpp;
     double seconds = 0.0;
@@ -117,8 +119,15 @@ void renderRow(benchmark::State& state, bool octree) {
         state.counters["no_colour"] = stats.hits ? double(stats.noColour) / double(stats.hits) : 0.0;
     }
     const double perRay = seconds / double(rays);
-    secondsPerRay()[octree ? "octree" : "uv"] = perRay;
     state.counters["rays_per_second"] = 1.0 / perRay;
+    if (threads > 1) {  // stats.seconds is wall-clock time
+        state.counters["threads"] = threads;
+        state.counters["cores"] = double(std::thread::hardware_concurrency());
+        const auto one = secondsPerRay().find("octree");
+        if (one != secondsPerRay().end()) state.counters["vs_one_thread"] = one->second / perRay;
+        return;
+    }
+    secondsPerRay()[octree ? "octree" : "uv"] = perRay;
     const auto uv = secondsPerRay().find("uv");
     if (octree && uv != secondsPerRay().end()) state.counters["vs_uv"] = perRay / uv->second;
 }
@@ -130,6 +139,11 @@ const bool registered = [] {
     benchmark::RegisterBenchmark("render/flighthelmet_octree", [](benchmark::State& st) { renderRow(st, true); })
         ->Unit(benchmark::kMillisecond)
         ->Iterations(1);
+    benchmark::RegisterBenchmark("render/flighthelmet_octree_threads/2",
+                                 [](benchmark::State& st) { renderRow(st, true, 2); })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1)
+        ->UseRealTime();
     return true;
 }();
 
