@@ -14,6 +14,8 @@
 //    points' UVs on the same baseColor map, made tiled with maketx (make_texture);
 //    and bicubic ones (issue 17's second baseline: the quality class of the C¹
 //    B-spline), every octex point row giving vs_oiio_bicubic beside vs_oiio;
+//  - every tile of the default bake's .octr decoded (raw and zstd tiles): ns
+//    per leaf against the random smooth look-up's ns (issue 17's goal 4);
 //  - sampleBatch from the default bake's .octr on 1, 2 and 4 threads (wall
 //    clock, the file opened afresh and its tiles loaded by an untimed pass):
 //    vs_one_thread (issue 17's goal: >= 1.8 at 2 threads), the machine's
@@ -96,6 +98,7 @@ struct Setup {
     std::unique_ptr<octex::OctreeAccess> memory;
     std::unique_ptr<octex::OctrFile> octr;
     std::unique_ptr<octex::OctrFile> defaultsOctr;  ///< uv2oct's default bake
+    std::unique_ptr<octex::OctrFile> defaultsZstd;  ///< the same, zstd tiles
     fs::path tx;                                    ///< the baseColor map, tiled by maketx
     std::string mapPath;
     octex::bench::SurfacePoints random, coherent;
@@ -117,13 +120,16 @@ octex::UvBakePlan uv2octPlan(bool defaults) {
     return plan;
 }
 
-/// Writes `tree` (given mip values) as `path` and opens it; an error message, or "".
-std::string writeAndOpen(octex::Octree tree, const fs::path& path, std::unique_ptr<octex::OctrFile>& opened) {
+/// Writes `tree` (given mip values) as `path` (zstd tiles with `compress`) and opens it; an error message, or "".
+std::string writeAndOpen(octex::Octree tree, const fs::path& path, std::unique_ptr<octex::OctrFile>& opened,
+                         bool compress = false) {
     octex::computeMipValues(tree);
     std::FILE* f = std::fopen(path.c_str(), "wb");
     if (!f) return "cannot write " + path.string();
     octex::FileOutputStream out(f, path.string());
-    const octex::Status written = octex::writeOctr(out, tree, "{}");
+    octex::OctrWriteOptions options;
+    options.compress = compress;
+    const octex::Status written = octex::writeOctr(out, tree, "{}", options);
     const octex::Status flushed = out.flush();
     std::fclose(f);
     if (!written) return written.message();
@@ -164,6 +170,8 @@ void build(Setup& s) {
         return void(s.skip = "WaterBottle's parts moved: the two bakes' texture spaces differ");
     auto defaultsTree = octex::bakeUvMaps((*defaultsJob)->input());
     if (!defaultsTree) return void(s.skip = defaultsTree.status().message());
+    if (std::string e = writeAndOpen(*defaultsTree, s.dir / "defaults-zstd.octr", s.defaultsZstd, true); !e.empty())
+        return void(s.skip = e);
     if (std::string e = writeAndOpen(std::move(defaultsTree).value(), s.dir / "defaults.octr", s.defaultsOctr);
         !e.empty())
         return void(s.skip = e);
@@ -392,6 +400,29 @@ void octexBatchThreads(benchmark::State& state, int threads, bool coherent) {
     state.counters["loading_lock_acquisitions"] = double(loaded.lockAcquisitions);
     state.counters["loading_lock_waits"] = double(loaded.lockWaits);
     state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(pts.size()));
+}
+
+/// Every tile of the default bake's .octr decoded and verified as a load does
+/// (verifyAllTiles), raw or zstd: decode_ns_per_leaf, and its ratio to the
+/// smooth random look-up's ns from the same file (vs_random_lookup: a tile
+/// decodes faster than its first look-ups while a leaf costs less than a
+/// look-up, issue 17's goal 4).
+void tileDecode(benchmark::State& state, bool zstd) {
+    const Setup& s = setup();
+    if (!s.skip.empty()) return state.SkipWithError(s.skip.c_str());
+    const octex::OctrFile& octr = zstd ? *s.defaultsZstd : *s.defaultsOctr;
+    double seconds = 0.0;
+    for (auto _ : state) {
+        const double t0 = cpuSeconds();
+        const octex::Status verified = octr.verifyAllTiles();
+        seconds += cpuSeconds() - t0;
+        if (!verified) return state.SkipWithError(verified.message().c_str());
+    }
+    const double ns = seconds * 1e9 / (double(state.iterations()) * double(octr.header().leafCount));
+    state.counters["decode_ns_per_leaf"] = ns;
+    state.counters["bytes_per_leaf"] = double(octr.fileBytes()) / double(octr.header().leafCount);
+    const auto lookup = measured().find("smooth-defaults/random");
+    if (lookup != measured().end()) state.counters["vs_random_lookup"] = ns / lookup->second;
 }
 
 /// The filtered rows' footprint: `cells` finest cells of the texture across.
@@ -698,6 +729,10 @@ const bool registered = [] {
             octexLookups(st, octex::Filter::Quartic, coherent, Source::DefaultsOctr);
         });
         reg("dense_trilinear/" + order, [coherent](benchmark::State& st) { denseTrilinear(st, coherent); });
+        if (!coherent)
+            for (const bool zstd : {false, true})
+                reg(std::string("tile_decode/") + (zstd ? "zstd" : "raw"),
+                    [zstd](benchmark::State& st) { tileDecode(st, zstd); });
         for (const int threads : {1, 2, 4})
             reg("octex_smooth_octr_defaults_batch_threads/" + std::to_string(threads) + "/" + order,
                 [threads, coherent](benchmark::State& st) { octexBatchThreads(st, threads, coherent); })
