@@ -5,10 +5,12 @@
 #include <tbb/global_control.h>
 #include <xxhash.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <random>
 #include <set>
+#include <thread>
 
 #include "octex/lookup.h"
 #include "octex/mip.h"
@@ -585,6 +587,48 @@ TEST(OctrFile, ACacheSmallerThanTheTextureStillAnswersCorrectly) {
     ASSERT_TRUE(sampleBatch(**f, xyz.data(), points.size(), Filter::Smooth, batch.data(), o));
     ASSERT_TRUE(sampleBatch(memory, xyz.data(), points.size(), Filter::Smooth, single.data(), o));
     EXPECT_EQ(std::memcmp(batch.data(), single.data(), batch.size() * 4), 0);
+}
+
+// Threads pinning, releasing and evicting tiles of one cache far smaller than
+// the texture all get the in-memory tree's values: a pinned tile is never
+// freed under a look-up (octr_tile_cache.h; the same run under ThreadSanitizer
+// reports nothing, and reports use-after-free when eviction ignores the pins).
+TEST(OctrFile, ThreadsSharingATinyCacheAlwaysReadLiveTiles) {
+    Octree tree = makeSphereShellTexture(7).value();
+    computeMipValues(tree);
+    const OctreeAccess memory(tree);
+    OctrReadOptions tiny;
+    tiny.cacheBytes = 48 << 10;
+    auto f = open(pack(tree, 3), tiny);
+    ASSERT_TRUE(f);
+    std::atomic<int> mismatches{0}, failures{0};
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 4; ++t)
+        threads.emplace_back([&, t] {
+            std::mt19937 rng{uint32_t(t)};
+            std::normal_distribution<double> n;
+            Sampler fromFile(**f), fromMemory(memory);
+            for (int i = 0; i < 6000; ++i) {
+                std::array<double, 3> p{n(rng), n(rng), n(rng)};
+                const double r = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+                for (double& x : p) x /= r;
+                float a[3], b[3];
+                if (!fromFile.sample(p, Filter::Smooth, a) || !fromMemory.sample(p, Filter::Smooth, b)) {
+                    ++failures;
+                    continue;
+                }
+                mismatches += std::memcmp(a, b, sizeof a) != 0;
+                if (i % 1000 == 999) fromFile.reset();  // lets go of its pins: evictions follow
+            }
+        });
+    for (std::thread& t : threads) t.join();
+    EXPECT_EQ(failures.load(), 0);
+    EXPECT_EQ(mismatches.load(), 0);
+    const OctrCacheStats s = (*f)->cacheStats();
+    EXPECT_GT(s.evictions, 100u);
+    EXPECT_LE(s.residentBytes, tiny.cacheBytes + (64u << 10));  // over the budget by pinned tiles at most
+    EXPECT_GT(s.hits, 0u);
+    EXPECT_GT(s.lockAcquisitions, 0u);
 }
 
 TEST(OctrFile, ALookUpLoadsOnlyTheTilesItTouches) {
