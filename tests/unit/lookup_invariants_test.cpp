@@ -614,15 +614,22 @@ TEST(LookupInvariants, RefinementBesideEmptyCellsIsBoundedAndMeasured) {
 // ---------------------------------------------------------------------------------------------
 // The cache, batches, points outside the cube.
 
-Model shellModel(std::mt19937& rng) {
-    Model m(srgb8(), RootCube{{-0.5, -0.5, -0.5}, 1.0}, 7);
+// u8 sRGB leaves of random colours at `depth` where the unit cube's centred
+// shell between radii r0 and r1 is, in a tree of maxDepth levels.
+Model randomShell(std::mt19937& rng, int maxDepth, int depth, double r0, double r1) {
+    Model m(srgb8(), RootCube{{-0.5, -0.5, -0.5}, 1.0}, maxDepth);
     fillDepth(
-        m, 4,
-        [](const Point& u) {
+        m, depth,
+        [&](const Point& u) {
             const double r = std::hypot(u[0] - 0.5, u[1] - 0.5, u[2] - 0.5);
-            return r > 0.2 && r < 0.3;
+            return r > r0 && r < r1;
         },
         [&](const CellCoord&, const Point&) { return randomColor(rng); });
+    return m;
+}
+
+Model shellModel(std::mt19937& rng) {
+    Model m = randomShell(rng, 7, 4, 0.2, 0.3);
     refineRandomly(m, rng, 200, 0.0, 1.0, 3);
     return m;
 }
@@ -780,14 +787,7 @@ private:
 
 TEST(LookupInvariants, UniformDepthShortcutEqualsTheGeneralDescentBitForBit) {
     std::mt19937 rng(73);
-    Model m(srgb8(), RootCube{{-0.5, -0.5, -0.5}, 1.0}, 6);
-    fillDepth(
-        m, 6,
-        [](const Point& u) {
-            const double r = std::hypot(u[0] - 0.5, u[1] - 0.5, u[2] - 0.5);
-            return r > 0.3 && r < 0.33;
-        },
-        [&](const CellCoord&, const Point&) { return randomColor(rng); });
+    const Model m = randomShell(rng, 6, 6, 0.3, 0.33);
     const Octree tree = buildTree(m);
     const OctreeAccess shortcut(tree);
     ASSERT_EQ(shortcut.info().leafDepth, 6);
@@ -812,36 +812,35 @@ TEST(LookupInvariants, UniformDepthShortcutEqualsTheGeneralDescentBitForBit) {
 // the refined leaves' nodes), u8 sRGB: the look-ups above depth 5 take the
 // ancestor boxes (TextureInfo::colourDepth).
 Model deepColourModel(std::mt19937& rng) {
-    Model m(srgb8(), RootCube{{-0.5, -0.5, -0.5}, 1.0}, 8);
-    fillDepth(
-        m, 6,
-        [](const Point& u) {
-            const double r = std::hypot(u[0] - 0.5, u[1] - 0.5, u[2] - 0.5);
-            return r > 0.3 && r < 0.33;
-        },
-        [&](const CellCoord&, const Point&) { return randomColor(rng); });
+    Model m = randomShell(rng, 8, 6, 0.3, 0.33);
     refineRandomly(m, rng, 400, 0.0, 1.0, 3);
     refineRandomly(m, rng, 400, 0.0, 1.0, 5);
     return m;
 }
 
-// 100k points of a renderer-like walk, then 100k uniform in the shell's box.
-std::vector<Point> deepColourPoints(std::mt19937& rng, const Model& m) {
-    std::vector<Point> points = coherentWalk(rng, m, 100000);
-    for (int n = 0; n < 100000; ++n) points.push_back(randomIn(rng, m.root(), 0.15, 0.85));
-    return points;
-}
+// The deep-colour shell's tree and 200k points: 100k of a renderer-like walk,
+// then 100k uniform in the shell's box.
+struct DeepColour {
+    std::mt19937 rng{79};
+    Model model = deepColourModel(rng);
+    Octree tree = buildTree(model);
+    std::vector<Point> points = walkThenUniform();
+
+    std::vector<Point> walkThenUniform() {
+        std::vector<Point> p = coherentWalk(rng, model, 100000);
+        for (int n = 0; n < 100000; ++n) p.push_back(randomIn(rng, model.root(), 0.15, 0.85));
+        return p;
+    }
+};
 
 TEST(LookupInvariants, ColourDepthShortcutEqualsTheGeneralDescentBitForBit) {
-    std::mt19937 rng(79);
-    const Model m = deepColourModel(rng);
-    const Octree tree = buildTree(m);
-    const OctreeAccess shortcut(tree);
+    const DeepColour deep;
+    const OctreeAccess shortcut(deep.tree);
     ASSERT_EQ(shortcut.info().colourDepth, 6);
     ASSERT_TRUE(shortcut.info().hasHeldValues);
     ASSERT_EQ(shortcut.info().leafDepth, -1);
     const WithInfo general(shortcut, [](TextureInfo& i) { i.colourDepth = 0; });
-    const std::vector<Point> points = deepColourPoints(rng, m);
+    const std::vector<Point>& points = deep.points;
     for (Filter f : {Filter::Smooth, Filter::Quartic}) {
         Sampler a(shortcut), b(general);
         size_t coloured = 0;
@@ -874,11 +873,9 @@ uint64_t lookupDigest(const TextureAccess& texture, const std::vector<Point>& po
 // computed them before the descent's speed-ups of issue 17 (recorded at
 // commit a8db016): an optimisation of the look-up changes no bit.
 TEST(LookupInvariants, LookupsAreTheValuesRecordedBeforeTheSpeedUps) {
-    std::mt19937 rng(79);
-    const Model m = deepColourModel(rng);
-    const Octree tree = buildTree(m);
-    const OctreeAccess access(tree);
-    const std::vector<Point> points = deepColourPoints(rng, m);
+    const DeepColour deep;
+    const OctreeAccess access(deep.tree);
+    const std::vector<Point>& points = deep.points;
     EXPECT_EQ(lookupDigest(access, points, Filter::Smooth), 9237324323591998233ull);
     EXPECT_EQ(lookupDigest(access, points, Filter::Quartic), 7116658832578138579ull);
     EXPECT_EQ(lookupDigest(access, points, Filter::Nearest), 16627240572951169049ull);

@@ -12,6 +12,8 @@
 #include <functional>
 #include <iterator>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <random>
 
 #include "octex/lookup.h"
@@ -291,16 +293,42 @@ std::vector<std::array<double, 3>> shellPoints(size_t count) {
     return points;
 }
 
-TEST(OctrValidity, TheCommitted10FileReadsAsTheOctItWasPackedFrom) {
-    const std::string dir = std::string(OCTEX_SOURCE_DIR) + "/tests/data/octr-1.0/";
-    const std::vector<uint8_t> octBytes = readFile(dir + "sphere-d5.oct");
-    MemoryInputStream octIn(octBytes);
+// A .octr of tests/data and the .oct it was packed from (NAME.oct, NAME.octr in `folder`).
+struct CommittedPair {
+    std::vector<uint8_t> octBytes;
+    std::optional<OctFile> oct;
+    std::unique_ptr<OctrFile> octr;
+};
+
+CommittedPair openCommitted(const std::string& folder, const std::string& name) {
+    const std::string dir = std::string(OCTEX_SOURCE_DIR) + "/tests/data/" + folder + "/";
+    CommittedPair pair;
+    pair.octBytes = readFile(dir + name + ".oct");
+    MemoryInputStream octIn(pair.octBytes);
     auto oct = readOct(octIn);
-    ASSERT_TRUE(oct) << oct.status().message();
-    const Octree& tree = oct->tree;
-    auto opened = OctrFile::open(dir + "sphere-d5.octr");
-    ASSERT_TRUE(opened) << opened.status().message();
-    const OctrFile& f = **opened;
+    EXPECT_TRUE(oct) << oct.status().message();
+    if (oct) pair.oct.emplace(std::move(oct).value());
+    auto opened = OctrFile::open(dir + name + ".octr");
+    EXPECT_TRUE(opened) << opened.status().message();
+    if (opened) pair.octr = std::move(opened).value();
+    return pair;
+}
+
+// Unpacking gives the original tree, and the .oct's bytes.
+void expectUnpacksToTheOct(const CommittedPair& pair) {
+    auto back = pair.octr->toOctree();
+    ASSERT_TRUE(back) << back.status().message();
+    EXPECT_TRUE(*back == pair.oct->tree);
+    MemoryOutputStream again;
+    ASSERT_TRUE(writeOct(again, *back, pair.octr->metadata()));
+    EXPECT_EQ(again.bytes(), pair.octBytes);
+}
+
+TEST(OctrValidity, TheCommitted10FileReadsAsTheOctItWasPackedFrom) {
+    const CommittedPair pair = openCommitted("octr-1.0", "sphere-d5");
+    ASSERT_TRUE(pair.oct && pair.octr);
+    const Octree& tree = pair.oct->tree;
+    const OctrFile& f = *pair.octr;
     EXPECT_EQ(f.header().versionMajor, 1);
     EXPECT_EQ(f.header().versionMinor, 0);
     ASSERT_TRUE(f.verifyAllTiles());
@@ -326,13 +354,7 @@ TEST(OctrValidity, TheCommitted10FileReadsAsTheOctItWasPackedFrom) {
         }
     }
 
-    // Unpacking gives the original tree, and the .oct's bytes.
-    auto back = f.toOctree();
-    ASSERT_TRUE(back) << back.status().message();
-    EXPECT_TRUE(*back == tree);
-    MemoryOutputStream again;
-    ASSERT_TRUE(writeOct(again, *back, f.metadata()));
-    EXPECT_EQ(again.bytes(), octBytes);
+    expectUnpacksToTheOct(pair);
 }
 
 // A 2.0 file (tests/data/octr-2.0, written by the 2.0 writer: mixed depths,
@@ -340,15 +362,10 @@ TEST(OctrValidity, TheCommitted10FileReadsAsTheOctItWasPackedFrom) {
 // take the general descent from the root, and equal the .oct's in memory,
 // which take the ancestor boxes above its colour depth.
 TEST(OctrValidity, TheCommitted20FileReadsAsTheOctItWasPackedFrom) {
-    const std::string dir = std::string(OCTEX_SOURCE_DIR) + "/tests/data/octr-2.0/";
-    const std::vector<uint8_t> octBytes = readFile(dir + "mixed-held.oct");
-    MemoryInputStream octIn(octBytes);
-    auto oct = readOct(octIn);
-    ASSERT_TRUE(oct) << oct.status().message();
-    const Octree& tree = oct->tree;
-    auto opened = OctrFile::open(dir + "mixed-held.octr");
-    ASSERT_TRUE(opened) << opened.status().message();
-    const OctrFile& f = **opened;
+    const CommittedPair pair = openCommitted("octr-2.0", "mixed-held");
+    ASSERT_TRUE(pair.oct && pair.octr);
+    const Octree& tree = pair.oct->tree;
+    const OctrFile& f = *pair.octr;
     EXPECT_EQ(f.header().versionMajor, 2);
     EXPECT_EQ(f.header().versionMinor, 0);
     EXPECT_EQ(f.header().headerSize, 128u);
@@ -385,15 +402,10 @@ TEST(OctrValidity, TheCommitted20FileReadsAsTheOctItWasPackedFrom) {
         EXPECT_GT(coloured, 100u) << toString(filter);
     }
 
-    // Unpacking gives the original tree, and the .oct's bytes; packed again it is a 2.1 file.
-    auto back = f.toOctree();
-    ASSERT_TRUE(back) << back.status().message();
-    EXPECT_TRUE(*back == tree);
-    MemoryOutputStream again;
-    ASSERT_TRUE(writeOct(again, *back, f.metadata()));
-    EXPECT_EQ(again.bytes(), octBytes);
+    // Unpacking gives the original tree and the .oct's bytes; packed again it is a 2.1 file.
+    expectUnpacksToTheOct(pair);
     MemoryOutputStream repacked;
-    ASSERT_TRUE(writeOctr(repacked, *back, f.metadata()));
+    ASSERT_TRUE(writeOctr(repacked, tree, f.metadata()));
     auto newer = OctrFile::fromBytes(repacked.release(), "repacked.octr");
     ASSERT_TRUE(newer) << newer.status().message();
     EXPECT_EQ((*newer)->header().versionMinor, kOctrVersionMinor);
