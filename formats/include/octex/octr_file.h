@@ -6,15 +6,17 @@
 // stored breadth-first and cut at the tile depth T: tile 0 holds depths
 // 0..T-1, and every interior node at depth T roots one more tile holding its
 // whole subtree. Every interior node has a mip value, so the first levels
-// alone are a valid coarser texture, and (format 2.0) its flags bit 7 says
-// whether minification may use it (mip.h, minifiableNodes). Each tile carries
+// alone are a valid coarser texture, and (format 2.0 on) its flags bit 7 says
+// whether minification may use it (mip.h, minifiableNodes); the header (2.1
+// on) says at which depth colour begins (TextureInfo::colourDepth). Each tile carries
 // its own XXH3-64 in the index, verified (with the tile's structure) when the
 // tile is loaded.
 //
 // The reader verifies the directory and decodes tile 0 when it opens; tiles
 // 1..N are read (pread, into a buffer of their own: the file is never mapped)
-// and decoded on first touch into node blocks (node_block.h) held in an LRU
-// cache under a byte budget. A stream (stdin, a pipe) cannot be read by tiles:
+// and decoded on first touch into node blocks (node_block.h) held in a cache
+// under a byte budget (clock eviction of unpinned tiles; a pin of a resident
+// tile takes no lock). A stream (stdin, a pipe) cannot be read by tiles:
 // it is read whole, under a limit. It is a TextureAccess: Samplers on any
 // number of threads share it.
 #pragma once
