@@ -21,13 +21,7 @@ __attribute__((always_inline)) inline bool boxChild(SamplerState& s, const Ances
                                 std::to_string(depth));
         return false;
     }
-    if (!s.interiorChild(parent.block, parent.node, c, d, cell)) return false;
-    if (cell.block->nodes[cell.node].hasHeld()) {
-        s.failure = invalidData("a held value at depth " + std::to_string(d + 1) + " above the texture's " + promise +
-                                " " + std::to_string(depth));
-        return false;
-    }
-    return true;
+    return s.interiorChild(parent.block, parent.node, c, d, cell);
 }
 
 // The box one level down: each cell the child of its parent in `parents`.

@@ -29,8 +29,10 @@ class AncestorBoxes {
 public:
     // The boxes 0..depth-1 for the N×N×N cells around the point's cell at
     // `depth` (1..the texture's depth). False with state.failure set when a
-    // block cannot be loaded or the tree breaks the promise: a leaf or a held
-    // value above `depth` (`promise` names it in the message: "leaf depth").
+    // block cannot be loaded or the tree breaks the promise with a leaf above
+    // `depth` (`promise` names it in the message: "leaf depth"). Held values
+    // above it are refused where the promise is made: exact for a tree in
+    // memory, checked on every .octr tile as it loads (rules T18, T19).
     template <int N>
     bool descend(SamplerState& state, int depth, const char* promise);
     // Box `level` (0..depth-1) of the last descend().

@@ -205,7 +205,6 @@ Status GeneralDescent<N>::lookup(SamplerState& s, float* out) {
         if (d >= first) s.stats.levelsReused += uint64_t(d - first) + 1;
     }
     if (d < first) {
-        m_top = -1;  // until the descent below completes
         if (first == 0) {
             startLevel(s, m_levels[0]);
         } else {

@@ -33,10 +33,9 @@ public:
 private:
     NodeBlock m_block;
 };
-}  // namespace
 
-int colourDepthOf(const Octree& tree) {
-    const OctreeStats stats = tree.stats();
+// colourDepthOf() from the tree's stats.
+int colourDepthFrom(const Octree& tree, const OctreeStats& stats) {
     struct Shallowest {
         const Octree& tree;
         int depth;
@@ -52,20 +51,21 @@ int colourDepthOf(const Octree& tree) {
     return found.depth > kMaxDepth ? 0 : found.depth;
 }
 
-namespace {
 // The depth of every leaf when they are all at one depth, else -1.
-int uniformLeafDepth(const Octree& tree) {
-    const OctreeStats stats = tree.stats();
+int uniformLeafDepth(const OctreeStats& stats) {
     if (stats.leaves == 0) return -1;
     return stats.leavesPerDepth[size_t(stats.deepestLeaf)] == stats.leaves ? stats.deepestLeaf : -1;
 }
 }  // namespace
 
+int colourDepthOf(const Octree& tree) { return colourDepthFrom(tree, tree.stats()); }
+
 OctreeAccess::OctreeAccess(const Octree& tree, double bleedTolerance)
-    : m_info{tree.layout(), tree.root(), tree.maxDepth(), tree.nodeBlock().heldValues != nullptr,
-             uniformLeafDepth(tree)},
+    : m_info{tree.layout(), tree.root(), tree.maxDepth(), tree.nodeBlock().heldValues != nullptr},
       m_block(tree.nodeBlock()) {
-    m_info.colourDepth = colourDepthOf(tree);
+    const OctreeStats stats = tree.stats();
+    m_info.leafDepth = uniformLeafDepth(stats);
+    m_info.colourDepth = colourDepthFrom(tree, stats);
     if (m_block.heldValues) m_block.colourDepth = m_info.colourDepth;
     if (!m_block.mipValues) return;
     const Minifiability rule = minifiableNodes(tree, bleedTolerance);
