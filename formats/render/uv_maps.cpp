@@ -3,10 +3,13 @@
 
 #include <OpenImageIO/imagecache.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 
 #include "../image/encoded_image.h"
+#include "octex/channels.h"
 #include "octex/image_io.h"
 
 namespace octex::detail {
@@ -82,6 +85,7 @@ Result<std::unique_ptr<UvMaps>> UvMaps::open(const GltfScene& scene, GltfMapRole
     struct OpenedMap {
         OIIO::TextureSystem::TextureHandle* handle;
         std::string name;
+        int width, height;
     };
     std::map<int, OpenedMap> opened;  // by glTF image: each map checked and opened once
     for (uint32_t p = 0; p < scene.primitives.size(); ++p) {
@@ -96,9 +100,16 @@ Result<std::unique_ptr<UvMaps>> UvMaps::open(const GltfScene& scene, GltfMapRole
                                              ? scene.path + ": image " + std::to_string(ref->image) + " (embedded)"
                                              : ref->imagePath;
                 OCTEX_ASSIGN_OR_RETURN(OIIO::TextureSystem::TextureHandle * handle, maps->openMap(*ref, name));
-                found = opened.emplace(ref->image, OpenedMap{handle, name}).first;
+                int resolution[2] = {0, 0};
+                if (!ts->get_texture_info(handle, nullptr, 0, OIIO::ustring("resolution"),
+                                          OIIO::TypeDesc(OIIO::TypeDesc::INT, 2), resolution) ||
+                    resolution[0] < 1 || resolution[1] < 1)
+                    return invalidData(name + ": " + firstLine(ts->geterror()));
+                found = opened.emplace(ref->image, OpenedMap{handle, name, resolution[0], resolution[1]}).first;
             }
             map.handle = found->second.handle;
+            map.width = found->second.width;
+            map.height = found->second.height;
             map.name = found->second.name;
             map.ref = ref;
             map.uvs = &prim.uvSets[size_t(ref->uvSet())];
@@ -111,7 +122,7 @@ Result<std::unique_ptr<UvMaps>> UvMaps::open(const GltfScene& scene, GltfMapRole
 UvMaps::Reader::Reader(const UvMaps& maps) : m_maps(maps), m_thread(maps.m_ts->create_thread_info()) {}
 UvMaps::Reader::~Reader() { m_maps.m_ts->destroy_thread_info(m_thread); }
 
-Status UvMaps::Reader::texel(const SurfaceHit& hit, float* rgb) {
+Status UvMaps::Reader::texel(const SurfaceHit& hit, bool srgb, float* rgb) {
     const PrimitiveMap& map = m_maps.m_maps[hit.mesh];
     const std::array<uint32_t, 3>& tri = m_maps.m_scene.primitives[hit.mesh].mesh.triangles[hit.triangle];
     const double w0 = 1.0 - double(hit.u) - double(hit.v);
@@ -121,13 +132,28 @@ Status UvMaps::Reader::texel(const SurfaceHit& hit, float* rgb) {
                         double(hit.v) * (*map.uvs)[tri[2]][size_t(a)];
     if (map.ref->transform) uv = map.ref->transform->apply(uv);
     OIIO::TextureOpt opt;
-    opt.interpmode = OIIO::TextureOpt::InterpBilinear;
+    opt.interpmode = OIIO::TextureOpt::InterpClosest;
     opt.mipmode = OIIO::TextureOpt::MipModeNoMIP;
     opt.swrap = wrapOf(map.ref->wrapS);
     opt.twrap = wrapOf(map.ref->wrapT);
-    // OpenImageIO's (s, t) = (0, 0) is the image's top-left corner, as glTF's (u, v).
-    if (!m_maps.m_ts->texture(map.handle, m_thread, opt, float(uv[0]), float(uv[1]), 0, 0, 0, 0, 3, rgb))
-        return invalidData(map.name + ": " + firstLine(m_maps.m_ts->geterror()));
+    // The four texels around the UV (texel centres at ((x + 0.5) / width, (y + 0.5) / height)), each
+    // read at its centre; OpenImageIO's (s, t) = (0, 0) is the image's top-left corner, as glTF's (u, v).
+    const double x = uv[0] * double(map.width) - 0.5, y = uv[1] * double(map.height) - 0.5;
+    const double x0 = std::floor(x), y0 = std::floor(y);
+    const double fx = x - x0, fy = y - y0;
+    double sum[3] = {0.0, 0.0, 0.0};
+    for (int dy = 0; dy < 2; ++dy)
+        for (int dx = 0; dx < 2; ++dx) {
+            const double weight = (dx ? fx : 1.0 - fx) * (dy ? fy : 1.0 - fy);
+            const float s = float((x0 + double(dx) + 0.5) / double(map.width));
+            const float t = float((y0 + double(dy) + 0.5) / double(map.height));
+            float texel[3];
+            if (!m_maps.m_ts->texture(map.handle, m_thread, opt, s, t, 0, 0, 0, 0, 3, texel))
+                return invalidData(map.name + ": " + firstLine(m_maps.m_ts->geterror()));
+            for (int c = 0; c < 3; ++c)
+                sum[c] += weight * double(srgb ? srgbToLinear(std::clamp(texel[c], 0.0f, 1.0f)) : texel[c]);
+        }
+    for (int c = 0; c < 3; ++c) rgb[c] = float(sum[c]);
     return Status::ok();
 }
 

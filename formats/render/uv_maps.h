@@ -46,10 +46,16 @@ public:
         Reader(const Reader&) = delete;
         Reader& operator=(const Reader&) = delete;
         /// The first three channels of the hit primitive's map at the hit's
-        /// interpolated (and transformed) UV, filtered as stored, scaled to
-        /// [0,1] (not decoded from sRGB). Requires has(hit.mesh). InvalidData
+        /// interpolated (and transformed) UV, bilinear in linear light: the
+        /// four texels around it read as stored (OpenImageIO's closest texel,
+        /// through the sampler's wrap modes), scaled to [0,1], decoded from
+        /// sRGB when `srgb`, then blended. So an sRGB map is filtered as a GPU
+        /// filters an sRGB texture and as uv2oct reads its maps
+        /// (TextureMap::sampleBilinear); OpenImageIO's own bilinear would
+        /// blend the encoded values, brighter or darker than linear light at
+        /// every edge between texels. Requires has(hit.mesh). InvalidData
         /// naming the map when OpenImageIO fails.
-        Status texel(const SurfaceHit& hit, float* rgb);
+        Status texel(const SurfaceHit& hit, bool srgb, float* rgb);
 
     private:
         const UvMaps& m_maps;
@@ -61,6 +67,7 @@ private:
         OIIO::TextureSystem::TextureHandle* handle = nullptr;  // nullptr: no map
         const GltfTextureRef* ref = nullptr;
         std::string name;  // the map file, or "MODEL: image N (embedded)", for messages
+        int width = 0, height = 0;
         const std::vector<std::array<float, 2>>* uvs = nullptr;
     };
 

@@ -34,7 +34,7 @@ Result<bool> UvNormalContext::normal(const SurfaceHit& hit, std::array<double, 3
     const TriangleMesh& mesh = prim.mesh;
     if (!m_maps.has(hit.mesh) || prim.tangents.size() != mesh.positions.size()) return false;
     float texel[3];
-    OCTEX_RETURN_IF_ERROR(m_reader.texel(hit, texel));
+    OCTEX_RETURN_IF_ERROR(m_reader.texel(hit, /*srgb=*/false, texel));
     const std::array<uint32_t, 3>& tri = mesh.triangles[hit.triangle];
     const double w[3] = {1.0 - double(hit.u) - double(hit.v), double(hit.u), double(hit.v)};
     Vec3d normal{0.0, 0.0, 0.0};

@@ -1,9 +1,6 @@
 // makeUvShader: the colour of a role's maps at interpolated UVs (uv_maps.h).
 #include "octex/uv_shader.h"
 
-#include <algorithm>
-
-#include "octex/channels.h"
 #include "uv_maps.h"
 
 namespace octex {
@@ -52,9 +49,8 @@ Result<bool> UvShadingContext::shade(const SurfaceHit& hit, float* rgb) {
         return true;
     }
     float texel[3];
-    OCTEX_RETURN_IF_ERROR(m_reader.texel(hit, texel));
-    for (int c = 0; c < 3; ++c)
-        rgb[c] = (m_shader.m_srgb ? srgbToLinear(std::clamp(texel[c], 0.0f, 1.0f)) : texel[c]) * factor[size_t(c)];
+    OCTEX_RETURN_IF_ERROR(m_reader.texel(hit, m_shader.m_srgb, texel));
+    for (int c = 0; c < 3; ++c) rgb[c] = texel[c] * factor[size_t(c)];
     return true;
 }
 

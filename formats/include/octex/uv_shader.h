@@ -13,9 +13,11 @@
 namespace octex {
 
 /// A shader reading each primitive's `role` map through its UVs with
-/// OpenImageIO's TextureSystem: bilinear, no MIP mapping (as the octree's point
-/// look-up), the sampler's wrap modes and KHR_texture_transform, decoded to
-/// linear after filtering (sRGB maps) and multiplied by the material's factor
+/// OpenImageIO's TextureSystem: bilinear in linear light (the four texels
+/// around the UV read through the sampler's wrap modes, decoded from sRGB
+/// before they are blended, as a GPU filters an sRGB texture and as uv2oct
+/// reads the maps), no MIP mapping (as the octree's point look-up),
+/// KHR_texture_transform, and multiplied by the material's factor
 /// (baseColorFactor / emissiveFactor). Render mesh m must be scene.primitives[m]
 /// (same vertices). A primitive without the map shades with the factor alone.
 /// The scene must outlive the shader: a map embedded in the file (a data URI
