@@ -111,6 +111,55 @@ double lookupError(const Octree& tree, const Job& job, size_t count = 20000) {
 
 double psnr(double mse) { return 10.0 * std::log10(1.0 / mse); }
 
+// What a render's pixels see where the map's detail is finer than the cells:
+// the mean colour over patches of the quad (of `patches`² in UV, each about a
+// cell or two wide). Mean squared error, over the RGB channels in the sRGB
+// encoding scaled to [0,1], between each patch's mean linear look-up and the
+// map's mean at the same random points, both encoded.
+double patchMeanError(const Octree& tree, const Job& job, int patches, int pointsPerPatch = 64) {
+    const OctreeAccess access(tree);
+    Sampler sampler(access);
+    const std::vector<std::array<float, 3>>& p = job.mesh.positions;  // quad()'s four corners
+    uint64_t state = 12345;
+    auto uniform = [&] {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return double(state >> 11) / double(1ull << 53);
+    };
+    double sum = 0.0;
+    size_t n = 0;
+    for (int py = 0; py < patches; ++py)
+        for (int px = 0; px < patches; ++px) {
+            double got[3] = {0, 0, 0}, want[3] = {0, 0, 0};
+            int counted = 0;
+            for (int q = 0; q < pointsPerPatch; ++q) {
+                const double u = (px + uniform()) / patches, v = (py + uniform()) / patches;
+                // quad(): triangle (0, 1, 2) where u >= v, (0, 2, 3) elsewhere, affine in UV.
+                const double w[4] = {u >= v ? 1.0 - u : 1.0 - v, u >= v ? u - v : 0.0, u >= v ? v : u,
+                                     u >= v ? 0.0 : v - u};
+                std::array<double, 3> at{};
+                for (int c = 0; c < 4; ++c)
+                    for (int a = 0; a < 3; ++a) at[size_t(a)] += w[c] * double(p[size_t(c)][size_t(a)]);
+                float look[4], map[4];
+                EXPECT_TRUE(sampler.sample(at, Filter::Smooth, look).isOk());
+                if (std::isnan(look[0])) continue;
+                job.map.sampleBilinear(u, v, WrapMode::Repeat, WrapMode::Repeat, map);
+                for (int c = 0; c < 3; ++c) {
+                    got[c] += double(look[c]);
+                    want[c] += double(map[c]);
+                }
+                ++counted;
+            }
+            if (counted == 0) continue;
+            for (int c = 0; c < 3; ++c) {
+                const double e = double(linearToSrgb(std::clamp(float(got[c] / counted), 0.0f, 1.0f))) -
+                                 double(linearToSrgb(std::clamp(float(want[c] / counted), 0.0f, 1.0f)));
+                sum += e * e;
+                ++n;
+            }
+        }
+    return n ? sum / double(n) : 0.0;
+}
+
 std::vector<CellCoord> cellsOf(const Octree& tree) {
     std::vector<CellCoord> cells;
     for (const LeafSample& l : collectLeaves(tree)) cells.push_back(l.cell);
@@ -169,6 +218,24 @@ TEST(UvFit, LowersTheErrorOfAHardEdgedMapAndKeepsTheLeaves) {
                 (unsigned long long)report.leaves, (unsigned long long)report.samples, report.iterations, psnr(before),
                 psnr(after));
     EXPECT_GT(psnr(after), psnr(before) + 1.0);
+}
+
+TEST(UvFit, DetailFinerThanTheCellsKeepsItsMeanColour) {
+    // A checker of 80 squares a side on cells of 1/32: several squares of a
+    // dark and a light colour in every cell (a tiled map under the size
+    // budget). No spline of these cells reproduces the squares; what a render
+    // shows is each region's mean, which the averages hold. The fit must not
+    // trade it away: with each residual weighted by the sRGB slope at its own
+    // sample's colour, the dark samples (weight up to 12.92², against 0.19 at
+    // white) pulled every cell darker than its mean (2.6 dB lost on SheenCloth).
+    const Job job(quad(), checker(512, 80), 5);
+    Result<Octree> baked = bakeUvMaps(job.input);
+    ASSERT_TRUE(baked.isOk()) << baked.status().message();
+    Result<Octree> fitted = fitUvMaps(baked.value(), job.input);
+    ASSERT_TRUE(fitted.isOk()) << fitted.status().message();
+    const double before = patchMeanError(baked.value(), job, 16), after = patchMeanError(fitted.value(), job, 16);
+    std::printf("fine checker: patch-mean PSNR %.2f → %.2f dB\n", psnr(before), psnr(after));
+    EXPECT_GT(psnr(after), psnr(before) - 0.2);
 }
 
 TEST(UvFit, SameBytesForAnyThreadCount) {

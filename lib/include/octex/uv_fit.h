@@ -11,8 +11,14 @@
 // The objective. Surface samples s (a lattice of centroids over each
 // triangle, about `samplesPerCell` per cell² of surface, each weighted by its
 // share of the triangle's area in cell² units, α_s) each carry the colour g_s
-// the bake reads there (the same material and map sampling as bakeUvMaps) and
-// see the 27 cells of their Smooth stencil with the look-up's own weights
+// of the map over the sample's own piece of the triangle: the bake's material
+// and map sampling (bakeUvMaps') at the centroids of that piece split k × k,
+// k enough that they lie at most a texel of the finest map apart (at most 8).
+// Where a texel spans the piece that is the map at the centroid; where the map
+// is finer than the lattice (a tiled map under the size budget) it is what the
+// map looks like at the lattice's spacing, as a cell average is, where point
+// samples would alias its detail into the values. Each sample sees the 27
+// cells of its Smooth stencil with the look-up's own weights
 // (smoothStencilAt, lookup.h). Coverage is fixed: a leaf has coverage 1, an
 // empty cell 0, so the look-up at s is Σ φ_si v_i with φ_si the weights of the
 // present leaves normalised to sum 1, linear in the values v. Per channel the
@@ -20,22 +26,30 @@
 //     Σ_s α_s w_s (Σ_i φ_si v_i − g_s)² + λ Σ_i (v_i − a_i)²
 // over the linear-light values v_i, with a_i the bake's average. w_s weighs
 // the residual as the stored encoding sees it: on an sRGB colour channel the
-// square of the sRGB curve's slope at g_s (12.92² near black, about 0.19 at
-// white), so the fit minimises, to first order, the error in the 8-bit code
-// values a render shows; 1 on alpha, on linear layouts, and with
-// `encodedError` off. (Unweighted, the fit spends its freedom on the bright
-// side of an edge, where linear error is large but invisible, and rings on
-// the dark side: -0.1 to +0.3 dB on the charts against +2.5 to +5.4 dB weighted, see
-// DESIGN.md §7.) The regularisation keeps a leaf that few
-// samples see (a corner the surface grazes) at its average instead of letting
-// it swing to whatever its neighbours want, and damps the overshoot a
-// least-squares spline makes beside a hard edge.
+// square of the sRGB curve's slope at the look-up there (first of the
+// averages, then of the first solve's values: `steps` solves in all, each
+// reweighted at the last one's look-up), so the fit minimises, to first order,
+// the error in the 8-bit code values of the colour a small patch of surface
+// shows (a pixel is the linear mean of its samples, encoded); 1 on alpha, on
+// linear layouts, and with `encodedError` off. The weight is the slope where
+// the look-up is, not where the sample's own colour is: a cell that cannot
+// show its map's detail (a tiled map under the size budget, text finer than
+// the cells) is then fitted to its mean, where weighing each sample by the
+// slope at its own colour (12.92 near black, 0.42 at white) let its dark
+// samples pull it darker than the mean a render shows (SheenCloth lost 2.6
+// dB, WaterBottle 1.8; DESIGN.md §7). (Unweighted, the fit spends its freedom
+// on the bright side of an edge, where linear error is large but invisible,
+// and rings on the dark side.) The regularisation keeps a leaf that few samples see (a corner the surface
+// grazes) at its average instead of letting it swing to whatever its
+// neighbours want, and damps the overshoot a least-squares spline makes
+// beside a hard edge.
 //
-// The solver. The normal equations (AᵀWA + λI) v = AᵀWg + λa are assembled row
+// The solver. Each solve's normal equations (AᵀWA + λI) v = AᵀWg + λa are assembled row
 // by row (a leaf's row has the leaves within two cells of it) and solved by
 // conjugate gradients (Eigen's, Jacobi preconditioner), started from the
-// averages, to a relative residual of `tolerance` or `maxIterations`. With
-// the weights, each sRGB channel has its own matrix (one shared otherwise). The
+// last solve's values (the averages, first), to a relative residual of `tolerance` or
+// `maxIterations`. With the weights, each sRGB channel has its own matrix
+// (one shared otherwise). The
 // values are clamped to the sample type's range ([0, 1] for integers, ±65504
 // for f16) and encoded with encodeValue(). The leaves, the tree's shape and
 // its normal flags do not change.
@@ -60,7 +74,7 @@
 // shallower than the input's depth.
 //
 // Cost. Memory, released on return: the leaves' neighbour table (112 bytes
-// per leaf), the samples (136 bytes each, about samplesPerCell per leaf), the
+// per leaf), the samples (168 bytes each, about samplesPerCell per leaf), the
 // normal matrices (12 bytes per entry, up to 125 per row, about 60 on a
 // surface; one per channel with the weights, each entry's value 8 bytes more
 // per further channel) built from per-chunk rows (so about twice that while
@@ -96,6 +110,10 @@ struct FitOptions {
     /// sample counts as much as its 8-bit code values do). Alpha and linear
     /// layouts are unweighted.
     bool encodedError = true;
+    /// Solves with encodedError, each weighted at the last one's look-up
+    /// (the averages', first; see above). Without encodedError the weights
+    /// do not change, so one is made whatever this says.
+    int steps = 2;
     /// Samples per cell² of surface (each triangle gets at least one).
     double samplesPerCell = 4.0;
     /// Conjugate-gradient stop: relative residual ‖r‖ / ‖b‖ per channel.
@@ -112,9 +130,10 @@ struct FitReport {
     int iterations = 0;     ///< the most any channel took
     double residual = 0.0;  ///< the largest relative residual at the end
     uint64_t clamped = 0;   ///< channel values clamped to the sample type's range
-    /// The objective's data term, Σ α w (look-up − g)² / Σ α, summed over the
-    /// channels (w as above: in the stored encoding's units with encodedError,
-    /// in linear light without): with the averages, and with the fitted values
+    /// The error at the samples, Σ α e² / Σ α summed over the channels, e the
+    /// look-up's error against the sample's colour in the stored encoding
+    /// (srgb(look-up) − srgb(g) on an sRGB channel with encodedError; in
+    /// linear light otherwise): with the averages, and with the fitted values
     /// as stored (after clamping and encoding).
     double errorBefore = 0.0, errorAfter = 0.0;
 };

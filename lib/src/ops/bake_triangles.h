@@ -31,6 +31,9 @@ struct BakeTriangles {
 /// or tangents not one per vertex.
 Result<BakeTriangles> bakeTriangles(const BakeInput& input);
 
+/// The longest edge of a triangle's UVs.
+double longestUvEdge(const std::array<std::array<double, 2>, 3>& uv);
+
 /// The colour of each sample for each texture x (ColorSource's order) from
 /// its triangle's material in inputs[x]: offset + scale · map(uv), the map
 /// sampled bilinearly through the material's wrap modes (white without a

@@ -237,11 +237,6 @@ Result<BakeTriangles> bakeTriangles(const BakeInput& input) {
     return out;
 }
 
-}  // namespace detail
-
-namespace {
-
-// The longest edge of a triangle's UVs.
 double longestUvEdge(const std::array<std::array<double, 2>, 3>& uv) {
     double longest = 0.0;
     for (int e = 0; e < 3; ++e)
@@ -249,6 +244,10 @@ double longestUvEdge(const std::array<std::array<double, 2>, 3>& uv) {
                                                uv[size_t((e + 1) % 3)][1] - uv[size_t(e)][1]));
     return longest;
 }
+
+}  // namespace detail
+
+namespace {
 
 bool finiteUvs(const std::array<std::array<double, 2>, 3>& uv) {
     for (const auto& c : uv)
@@ -303,7 +302,7 @@ Result<std::vector<Octree>> bakeUvMapSet(const std::vector<BakeInput>& inputs, R
     for (size_t t = 0; t < raster.cornerUvs.size(); ++t)
         for (size_t x = 1; x < flat.size() && finiteUvs(raster.cornerUvs[t]); ++x)
             if (!finiteUvs(flat[x].cornerUvs[t]) ||
-                longestUvEdge(flat[x].cornerUvs[t]) > longestUvEdge(raster.cornerUvs[t]))
+                detail::longestUvEdge(flat[x].cornerUvs[t]) > detail::longestUvEdge(raster.cornerUvs[t]))
                 raster.cornerUvs[t] = flat[x].cornerUvs[t];
     std::vector<const BakeInput*> inputPointers;
     std::vector<const detail::BakeTriangles*> trianglePointers;

@@ -33,6 +33,7 @@ struct Sample {
     uint32_t present;  // bit n: stencil cell n is a leaf
     float alpha;       // area in cell² units
     float colour[4];   // linear RGBA
+    float weight[4];   // the residual's weight (residualWeight())
     float phi[27];     // weights of the present cells, summing to 1; 0 elsewhere
 };
 
@@ -103,6 +104,74 @@ bool isOneDepthBake(const Octree& tree, const BakeInput& input) {
 
 // The samples of one triangle: n × n centroids of congruent sub-triangles (as
 // the rasterizer integrates), written from `first` on.
+constexpr int kMaxSubsamplesPerEdge = 8;
+
+struct LatticeScratch {
+    std::vector<SurfaceSample> centres, points;
+    std::vector<float> pointColours, colours;
+};
+
+// A surface point of triangle t at (s, t) parameters (ps, pt): barycentrics (1 - ps - pt, ps, pt).
+SurfaceSample surfacePoint(const RasterTriangle& tri, uint32_t t, double ps, double pt) {
+    SurfaceSample s;
+    s.triangle = t;
+    s.bary = {1.0 - ps - pt, ps, pt};
+    for (int a = 0; a < 3; ++a)
+        s.position[size_t(a)] =
+            s.bary[0] * tri[0][size_t(a)] + s.bary[1] * tri[1][size_t(a)] + s.bary[2] * tri[2][size_t(a)];
+    return s;
+}
+
+// Row i of triangle t's sample lattice (n per edge: the centroids of its n × n
+// sub-triangles, 2(n − i) − 1 in the row) into `centres`, and into `colours`
+// (4 per sample) each one's colour: the mean of the map over its own
+// sub-triangle, at the centroids of that sub-triangle split k × k, k enough
+// that they lie at most half the finest map's texel apart in UV (the bake's
+// own spacing, uv_bake.cpp), at most kMaxSubsamplesPerEdge. So where the map
+// is finer than the lattice (a tiled map under the size budget) a sample is
+// what the map looks like at the lattice's spacing, as a cell average is,
+// not a point that aliases its detail; where a texel spans the sub-triangle,
+// k = 1 and the colour is the map at the centroid.
+void latticeRow(const detail::BakeTriangles& tris, const detail::MaterialColorSource& colour, uint32_t t, int n, int i,
+                std::vector<SurfaceSample>& centres, std::vector<SurfaceSample>& points,
+                std::vector<float>& pointColours, std::vector<float>& colours) {
+    const RasterTriangle& tri = tris.triangles[t];
+    int k = 1;
+    if (tris.finestMap > 0) {
+        const double want = std::ceil(detail::longestUvEdge(tris.cornerUvs[t]) / double(n) * tris.finestMap);
+        k = int(std::clamp(want, 1.0, double(kMaxSubsamplesPerEdge)));
+    }
+    const double inv = 1.0 / (double(n) * double(k));
+    centres.clear();
+    points.clear();
+    // Sub-triangle (a0, b0) + (1, 0), (0, 1) up, or (a0, b0) − (1, 0), (0, 1) down, in lattice units.
+    auto add = [&](double a0, double b0, double sign) {
+        centres.push_back(surfacePoint(tri, t, (a0 + sign / 3.0) / double(n), (b0 + sign / 3.0) / double(n)));
+        for (int a = 0; a < k; ++a)
+            for (int b = 0; a + b < k; ++b) {
+                const double ua = double(a) + 1.0 / 3.0, ub = double(b) + 1.0 / 3.0;
+                points.push_back(surfacePoint(tri, t, (a0 * k + sign * ua) * inv, (b0 * k + sign * ub) * inv));
+                if (a + b <= k - 2)
+                    points.push_back(surfacePoint(tri, t, (a0 * k + sign * (ua + 1.0 / 3.0)) * inv,
+                                                  (b0 * k + sign * (ub + 1.0 / 3.0)) * inv));
+            }
+    };
+    for (int j = 0; i + j < n; ++j) {
+        add(double(i), double(j), 1.0);
+        if (i + j <= n - 2) add(double(i + 1), double(j + 1), -1.0);
+    }
+    pointColours.assign(4 * points.size(), 0.0f);
+    colour.sample(points.data(), points.size(), pointColours.data());
+    const size_t group = size_t(k) * size_t(k);
+    colours.assign(4 * centres.size(), 0.0f);
+    for (size_t q = 0; q < centres.size(); ++q) {
+        double sum[4] = {0, 0, 0, 0};
+        for (size_t p = q * group; p < (q + 1) * group; ++p)
+            for (int c = 0; c < 4; ++c) sum[c] += double(pointColours[4 * p + size_t(c)]);
+        for (int c = 0; c < 4; ++c) colours[4 * q + size_t(c)] = float(sum[c] / double(group));
+    }
+}
+
 class SampleMaker {
 public:
     SampleMaker(const detail::BakeTriangles& tris, const BakeInput& input, const LeafIndex& leaves,
@@ -110,34 +179,18 @@ public:
         : m_tris(tris), m_input(input), m_leaves(leaves), m_colour(colour) {}
 
     // Row i of triangle t's lattice (n per edge): 2(n − i) − 1 samples.
-    void row(uint32_t t, int n, int i, double alpha, Sample* out, std::vector<SurfaceSample>& scratch,
-             std::vector<float>& colours) const {
-        const RasterTriangle& tri = m_tris.triangles[t];
-        scratch.clear();
-        const double inv = 1.0 / double(n);
-        auto add = [&](double ps, double pt) {
-            SurfaceSample s;
-            s.triangle = t;
-            s.bary = {1.0 - ps - pt, ps, pt};
-            for (int a = 0; a < 3; ++a)
-                s.position[size_t(a)] =
-                    s.bary[0] * tri[0][size_t(a)] + s.bary[1] * tri[1][size_t(a)] + s.bary[2] * tri[2][size_t(a)];
-            scratch.push_back(s);
-        };
-        for (int j = 0; i + j < n; ++j) {
-            add((i + 1.0 / 3.0) * inv, (j + 1.0 / 3.0) * inv);
-            if (i + j <= n - 2) add((i + 2.0 / 3.0) * inv, (j + 2.0 / 3.0) * inv);
-        }
-        colours.assign(4 * scratch.size(), 0.0f);
-        m_colour.sample(scratch.data(), scratch.size(), colours.data());
-        for (size_t q = 0; q < scratch.size(); ++q) {
+    void row(uint32_t t, int n, int i, double alpha, Sample* out, LatticeScratch& scratch) const {
+        latticeRow(m_tris, m_colour, t, n, i, scratch.centres, scratch.points, scratch.pointColours, scratch.colours);
+        const std::vector<SurfaceSample>& centres = scratch.centres;
+        const std::vector<float>& colours = scratch.colours;
+        for (size_t q = 0; q < centres.size(); ++q) {
             Sample& s = out[q];
             s = Sample{};
             s.leaf = kNone;
             s.alpha = float(alpha);
             for (int c = 0; c < 4; ++c) s.colour[c] = colours[4 * q + size_t(c)];
             SmoothStencil stencil;
-            if (!smoothStencilAt(m_input.root, m_input.depth, scratch[q].position, stencil)) continue;
+            if (!smoothStencilAt(m_input.root, m_input.depth, centres[q].position, stencil)) continue;
             const uint32_t leaf = m_leaves.find(stencil.centre);
             if (leaf == kNone) continue;
             s.leaf = leaf;
@@ -159,14 +212,25 @@ private:
     const detail::MaterialColorSource& m_colour;
 };
 
-// The weight of a residual on channel c of a sample whose colour is g: 1 in
-// linear light, or the square of the sRGB curve's slope at g for an sRGB
-// channel when the fit minimises the error in the stored encoding.
-double residualWeight(const ChannelLayout& layout, bool encoded, int c, float g) {
+// The sRGB curve's slope at linear x (clamped to [0, 1]).
+double srgbSlope(double x) {
+    x = std::clamp(x, 0.0, 1.0);
+    return x <= 0.0031308 ? 12.92 : 1.055 / 2.4 * std::pow(x, 1.0 / 2.4 - 1.0);
+}
+
+// The weight of the residual of channel c at a sample where the look-up of
+// the last step's values is v0: 1 in linear light (alpha, linear layouts,
+// encodedError off), else the square of the sRGB curve's slope at v0 (uv_fit.h).
+double residualWeight(const ChannelLayout& layout, bool encoded, int c, double v0) {
     if (!encoded || !layout.isSrgbChannel(c)) return 1.0;
-    const double x = std::clamp(double(g), 0.0, 1.0);
-    const double slope = x <= 0.0031308 ? 12.92 : 1.055 / 2.4 * std::pow(x, 1.0 / 2.4 - 1.0);
+    const double slope = srgbSlope(v0);
     return slope * slope;
+}
+
+// The error of look-up v against colour g on channel c (uv_fit.h's e).
+double residual(const ChannelLayout& layout, bool encoded, int c, double v, float g) {
+    if (!encoded || !layout.isSrgbChannel(c)) return v - double(g);
+    return double(linearToSrgb(float(std::clamp(v, 0.0, 1.0)))) - double(linearToSrgb(std::clamp(g, 0.0f, 1.0f)));
 }
 
 // Σ error / Σ weight of what add(q, error, weight) adds for samples q in
@@ -187,7 +251,7 @@ double chunkedMeanError(size_t count, AddSample&& add) {
     return w > 0.0 ? e / w : 0.0;
 }
 
-// Σ α w (Σ φ v − g)² / Σ α over the channels (w: residualWeight), for values v (leaf-major, `channels` each).
+// Σ α e(Σ φ v, g)² / Σ α over the channels (e: residual()), for values v (leaf-major, `channels` each).
 double dataError(const std::vector<Sample>& samples, const std::vector<double>& values, const ChannelLayout& layout,
                  bool encoded, const LeafIndex& leaves) {
     const int channels = layout.channels;
@@ -199,15 +263,15 @@ double dataError(const std::vector<Sample>& samples, const std::vector<double>& 
             for (int n = 0; n < 27; ++n)
                 if (s.present >> n & 1u)
                     v += double(s.phi[n]) * values[size_t(channels) * leaves.neighbour(s.leaf, n) + size_t(c)];
-            const double e = v - double(s.colour[c]);
-            error += double(s.alpha) * residualWeight(layout, encoded, c, s.colour[c]) * e * e;
+            const double e = residual(layout, encoded, c, v, s.colour[c]);
+            error += double(s.alpha) * e * e;
         }
         weight += double(s.alpha);
     });
 }
 
 // One chunk of rows of the normal matrices (one per weighting, see
-// residualWeight), in CSR pieces: the same columns, values per matrix.
+// residualWeight()), in CSR pieces: the same columns, values per matrix.
 struct RowChunk {
     std::vector<int> columns;
     std::vector<double> values[4];
@@ -303,8 +367,8 @@ struct MixedSample {
     uint64_t first;
     uint32_t count;
     float alpha;
-    float colour[4];
-    double weight[4];  // residualWeight() per channel
+    float colour[4];  // linear RGBA
+    float weight[4];  // the residual's weight (residualWeight())
 };
 
 struct MixedTerm {
@@ -314,9 +378,10 @@ struct MixedTerm {
 
 constexpr size_t kTrianglesPerChunk = 64;
 
-// Σ α w (Σ φ v − g)² / Σ α over the channels, for values v (unknown-major).
+// Σ α e(Σ φ v, g)² / Σ α over the channels (e: residual()), for values v (unknown-major).
 double mixedError(const std::vector<MixedSample>& samples, const std::vector<MixedTerm>& terms,
-                  const std::vector<double>& values, int channels) {
+                  const std::vector<double>& values, const ChannelLayout& layout, bool encoded) {
+    const int channels = layout.channels;
     return chunkedMeanError(samples.size(), [&](size_t q, double& error, double& weight) {
         const MixedSample& s = samples[q];
         if (s.count == 0) return;
@@ -324,8 +389,8 @@ double mixedError(const std::vector<MixedSample>& samples, const std::vector<Mix
             double v = 0.0;
             for (uint64_t t = s.first; t < s.first + s.count; ++t)
                 v += double(terms[t].phi) * values[size_t(channels) * terms[t].unknown + size_t(c)];
-            const double e = v - double(s.colour[c]);
-            error += double(s.alpha) * s.weight[c] * e * e;
+            const double e = residual(layout, encoded, c, v, s.colour[c]);
+            error += double(s.alpha) * e * e;
         }
         weight += double(s.alpha);
     });
@@ -393,8 +458,7 @@ Result<Octree> fitMixedDepths(const Octree& baked, const BakeInput& input, const
         tbb::parallel_for(size_t(0), triChunks, [&](size_t chunk) {
             SmoothStoredStencil stencils(baked);
             std::vector<StoredWeight> stencil;
-            std::vector<SurfaceSample> scratch;
-            std::vector<float> colours;
+            LatticeScratch scratch;
             std::vector<MixedSample>& out = chunkSamples[chunk];
             std::vector<MixedTerm>& terms = chunkTerms[chunk];
             const size_t end = std::min(tris.triangles.size(), (chunk + 1) * kTrianglesPerChunk);
@@ -404,42 +468,29 @@ Result<Octree> fitMixedDepths(const Octree& baked, const BakeInput& input, const
                 const RasterTriangle& tri = tris.triangles[t];
                 const double alpha =
                     triangleArea(tri[0], tri[1], tri[2]) / (double(n) * double(n) * cellOf[t] * cellOf[t]);
-                const double inv = 1.0 / double(n);
-                scratch.clear();
-                auto add = [&](double ps, double pt) {
-                    SurfaceSample s;
-                    s.triangle = uint32_t(t);
-                    s.bary = {1.0 - ps - pt, ps, pt};
-                    for (int a = 0; a < 3; ++a)
-                        s.position[size_t(a)] = s.bary[0] * tri[0][size_t(a)] + s.bary[1] * tri[1][size_t(a)] +
-                                                s.bary[2] * tri[2][size_t(a)];
-                    scratch.push_back(s);
-                };
-                for (int i = 0; i < n; ++i)
-                    for (int j = 0; i + j < n; ++j) {
-                        add((i + 1.0 / 3.0) * inv, (j + 1.0 / 3.0) * inv);
-                        if (i + j <= n - 2) add((i + 2.0 / 3.0) * inv, (j + 2.0 / 3.0) * inv);
-                    }
-                colours.assign(4 * scratch.size(), 0.0f);
-                colour.sample(scratch.data(), scratch.size(), colours.data());
-                for (size_t q = 0; q < scratch.size(); ++q) {
-                    MixedSample s{};
-                    s.first = terms.size();
-                    s.alpha = float(alpha);
-                    for (int c = 0; c < 4; ++c) s.colour[c] = colours[4 * q + size_t(c)];
-                    for (int c = 0; c < channels; ++c) s.weight[c] = residualWeight(layout, encoded, c, s.colour[c]);
-                    // Dropped: a point whose own cell is not inside a leaf (on a cell face the bake gave the
-                    // other side), or where the look-up has no colour.
-                    const auto own = baked.locate(scratch[q].position, baked.maxDepth());
-                    if (own && own->kind == Octree::Location::Kind::Leaf &&
-                        stencils.stencil(scratch[q].position, stencil)) {
-                        for (const StoredWeight& w : stencil) {
-                            const uint32_t u = w.value < leafCount ? w.value : heldUnknown[w.value - leafCount];
-                            terms.push_back({u, float(w.weight)});
+                for (int i = 0; i < n; ++i) {
+                    latticeRow(tris, colour, uint32_t(t), n, i, scratch.centres, scratch.points, scratch.pointColours,
+                               scratch.colours);
+                    const std::vector<SurfaceSample>& centres = scratch.centres;
+                    const std::vector<float>& colours = scratch.colours;
+                    for (size_t q = 0; q < centres.size(); ++q) {
+                        MixedSample s{};
+                        s.first = terms.size();
+                        s.alpha = float(alpha);
+                        for (int c = 0; c < 4; ++c) s.colour[c] = colours[4 * q + size_t(c)];
+                        // Dropped: a point whose own cell is not inside a leaf (on a cell face the bake gave the
+                        // other side), or where the look-up has no colour.
+                        const auto own = baked.locate(centres[q].position, baked.maxDepth());
+                        if (own && own->kind == Octree::Location::Kind::Leaf &&
+                            stencils.stencil(centres[q].position, stencil)) {
+                            for (const StoredWeight& w : stencil) {
+                                const uint32_t u = w.value < leafCount ? w.value : heldUnknown[w.value - leafCount];
+                                terms.push_back({u, float(w.weight)});
+                            }
+                            s.count = uint32_t(terms.size() - s.first);
                         }
-                        s.count = uint32_t(terms.size() - s.first);
+                        out.push_back(s);
                     }
-                    out.push_back(s);
                 }
             }
         });
@@ -467,7 +518,6 @@ Result<Octree> fitMixedDepths(const Octree& baked, const BakeInput& input, const
             std::vector<MixedTerm>().swap(chunkTerms[c]);
         }
     }
-
     // Which samples see each unknown (sample, term), in sample order: a counting sort.
     std::vector<uint32_t> seenFirst(unknowns + 1, 0);
     uint64_t dropped = 0;
@@ -484,70 +534,89 @@ Result<Octree> fitMixedDepths(const Octree& baked, const BakeInput& input, const
                 seen[next[terms[t].unknown]++] = {uint32_t(q), uint32_t(t)};
     }
 
-    // The normal equations, row by row: row u sums, over the samples that see
-    // u in sample order, α w φ_u φ_m into column m of each unknown m they see.
-    const int matrices = encoded ? channels : 1;
-    const size_t rowChunks = (unknowns + kRowsPerChunk - 1) / kRowsPerChunk;
-    std::vector<RowChunk> chunks(rowChunks);
-    std::vector<double> rhs(unknowns * size_t(channels));
-    tbb::enumerable_thread_specific<RowScratch> scratches;
-    tbb::parallel_for(size_t(0), rowChunks, [&](size_t chunk) {
-        RowScratch& scratch = scratches.local();
-        if (scratch.stamp.empty()) {
-            for (int mat = 0; mat < matrices; ++mat) scratch.acc[mat].assign(unknowns, 0.0);
-            scratch.stamp.assign(unknowns, kNone);
-        }
-        RowChunk& out = chunks[chunk];
-        const size_t end = std::min(unknowns, (chunk + 1) * kRowsPerChunk);
-        for (size_t row = chunk * kRowsPerChunk; row < end; ++row) {
-            const uint32_t u = uint32_t(row);
-            scratch.touched.clear();
-            auto touch = [&](uint32_t m) {
-                if (scratch.stamp[m] != u) {
-                    scratch.stamp[m] = u;
-                    scratch.touched.push_back(m);
-                }
-            };
-            double b[4] = {0, 0, 0, 0};
-            for (uint32_t e = seenFirst[u]; e < seenFirst[u + 1]; ++e) {
-                const MixedSample& s = samples[seen[e].first];
-                const double w = double(s.alpha) * double(terms[seen[e].second].phi);
-                double wc[4] = {0, 0, 0, 0};
-                for (int ch = 0; ch < channels; ++ch) {
-                    wc[ch] = w * s.weight[ch];
-                    b[ch] += wc[ch] * double(s.colour[ch]);
-                }
-                for (uint64_t t = s.first; t < s.first + s.count; ++t) {
-                    const uint32_t m = terms[t].unknown;
-                    touch(m);
-                    for (int mat = 0; mat < matrices; ++mat) scratch.acc[mat][m] += wc[mat] * double(terms[t].phi);
-                }
-            }
-            touch(u);
-            for (int mat = 0; mat < matrices; ++mat) scratch.acc[mat][u] += options.lambda;
-            for (int ch = 0; ch < channels; ++ch)
-                rhs[size_t(channels) * u + size_t(ch)] =
-                    b[ch] + options.lambda * average[size_t(channels) * u + size_t(ch)];
-            std::sort(scratch.touched.begin(), scratch.touched.end());
-            for (uint32_t m : scratch.touched) {
-                out.columns.push_back(int(m));
-                for (int mat = 0; mat < matrices; ++mat) {
-                    out.values[mat].push_back(scratch.acc[mat][m]);
-                    scratch.acc[mat][m] = 0.0;
-                }
-            }
-            out.rowEntries.push_back(int(scratch.touched.size()));
-        }
-    });
-    scratches.clear();
-    std::vector<std::pair<uint32_t, uint32_t>>().swap(seen);
-    std::vector<uint32_t>().swap(seenFirst);
-
-    std::vector<double> fitted;
+    std::vector<double> fitted = average;
     std::vector<int> iterations;
     std::vector<double> residual;
-    OCTEX_RETURN_IF_ERROR(solveNormalEquations(chunks, unknowns, matrices, channels, rhs, average, options, fitted,
-                                               iterations, residual));
+    // options.steps solves: each residual weighted at the look-up of the last
+    // solve's values (the averages, first), the normal equations made and
+    // solved, started from those values.
+    for (int step = 0; step < (encoded ? options.steps : 1); ++step) {
+        const std::vector<double> current = fitted;
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, samples.size(), kSamplesPerChunk),
+                          [&](const tbb::blocked_range<size_t>& r) {
+                              for (size_t q = r.begin(); q != r.end(); ++q) {
+                                  MixedSample& s = samples[q];
+                                  for (int c = 0; c < channels; ++c) {
+                                      double v0 = 0.0;
+                                      for (uint64_t t = s.first; t < s.first + s.count; ++t)
+                                          v0 += double(terms[t].phi) *
+                                                current[size_t(channels) * terms[t].unknown + size_t(c)];
+                                      s.weight[c] = float(residualWeight(layout, encoded, c, v0));
+                                  }
+                              }
+                          });
+
+        // The normal equations, row by row: row u sums, over the samples that see
+        // u in sample order, α w φ_u φ_m into column m of each unknown m they see.
+        const int matrices = encoded ? channels : 1;
+        const size_t rowChunks = (unknowns + kRowsPerChunk - 1) / kRowsPerChunk;
+        std::vector<RowChunk> chunks(rowChunks);
+        std::vector<double> rhs(unknowns * size_t(channels));
+        tbb::enumerable_thread_specific<RowScratch> scratches;
+        tbb::parallel_for(size_t(0), rowChunks, [&](size_t chunk) {
+            RowScratch& scratch = scratches.local();
+            if (scratch.stamp.empty()) {
+                for (int mat = 0; mat < matrices; ++mat) scratch.acc[mat].assign(unknowns, 0.0);
+                scratch.stamp.assign(unknowns, kNone);
+            }
+            RowChunk& out = chunks[chunk];
+            const size_t end = std::min(unknowns, (chunk + 1) * kRowsPerChunk);
+            for (size_t row = chunk * kRowsPerChunk; row < end; ++row) {
+                const uint32_t u = uint32_t(row);
+                scratch.touched.clear();
+                auto touch = [&](uint32_t m) {
+                    if (scratch.stamp[m] != u) {
+                        scratch.stamp[m] = u;
+                        scratch.touched.push_back(m);
+                    }
+                };
+                double b[4] = {0, 0, 0, 0};
+                for (uint32_t e = seenFirst[u]; e < seenFirst[u + 1]; ++e) {
+                    const MixedSample& s = samples[seen[e].first];
+                    const double w = double(s.alpha) * double(terms[seen[e].second].phi);
+                    double wc[4] = {0, 0, 0, 0};
+                    for (int ch = 0; ch < channels; ++ch) {
+                        wc[ch] = w * s.weight[ch];
+                        b[ch] += wc[ch] * double(s.colour[ch]);
+                    }
+                    for (uint64_t t = s.first; t < s.first + s.count; ++t) {
+                        const uint32_t m = terms[t].unknown;
+                        touch(m);
+                        for (int mat = 0; mat < matrices; ++mat) scratch.acc[mat][m] += wc[mat] * double(terms[t].phi);
+                    }
+                }
+                touch(u);
+                for (int mat = 0; mat < matrices; ++mat) scratch.acc[mat][u] += options.lambda;
+                for (int ch = 0; ch < channels; ++ch)
+                    rhs[size_t(channels) * u + size_t(ch)] =
+                        b[ch] + options.lambda * average[size_t(channels) * u + size_t(ch)];
+                std::sort(scratch.touched.begin(), scratch.touched.end());
+                for (uint32_t m : scratch.touched) {
+                    out.columns.push_back(int(m));
+                    for (int mat = 0; mat < matrices; ++mat) {
+                        out.values[mat].push_back(scratch.acc[mat][m]);
+                        scratch.acc[mat][m] = 0.0;
+                    }
+                }
+                out.rowEntries.push_back(int(scratch.touched.size()));
+            }
+        });
+        scratches.clear();
+        OCTEX_RETURN_IF_ERROR(solveNormalEquations(chunks, unknowns, matrices, channels, rhs, current, options, fitted,
+                                                   iterations, residual));
+    }
+    std::vector<std::pair<uint32_t, uint32_t>>().swap(seen);
+    std::vector<uint32_t>().swap(seenFirst);
 
     // Clamp, encode into a copy of the tree (same shape), and the error of the values as stored.
     Octree tree = baked;
@@ -573,8 +642,8 @@ Result<Octree> fitMixedDepths(const Octree& baked, const BakeInput& input, const
         report->iterations = *std::max_element(iterations.begin(), iterations.end());
         report->residual = *std::max_element(residual.begin(), residual.end());
         report->clamped = clamped;
-        report->errorBefore = mixedError(samples, terms, average, channels);
-        report->errorAfter = mixedError(samples, terms, stored, channels);
+        report->errorBefore = mixedError(samples, terms, average, layout, encoded);
+        report->errorAfter = mixedError(samples, terms, stored, layout, encoded);
     }
     return tree;
 }
@@ -588,6 +657,7 @@ Result<Octree> fitUvMaps(const Octree& baked, const BakeInput& input, const FitO
         return invalidArgument("fit: samplesPerCell must be in (0, 1024]");
     if (!(options.tolerance > 0.0) || options.maxIterations < 1)
         return invalidArgument("fit: tolerance must be > 0 and maxIterations >= 1");
+    if (options.steps < 1 || options.steps > 8) return invalidArgument("fit: steps must be in 1..8");
     OCTEX_RETURN_IF_ERROR(checkInput(baked, input));
     if (!isOneDepthBake(baked, input)) return fitMixedDepths(baked, input, options, report);
     OCTEX_ASSIGN_OR_RETURN(const detail::BakeTriangles tris, detail::bakeTriangles(input));
@@ -626,12 +696,10 @@ Result<Octree> fitUvMaps(const Octree& baked, const BakeInput& input, const FitO
             const RasterTriangle& tri = tris.triangles[t];
             const double alpha = triangleArea(tri[0], tri[1], tri[2]) / (double(n) * double(n) * cell * cell);
             tbb::parallel_for(tbb::blocked_range<int>(0, n, 16), [&](const tbb::blocked_range<int>& rows) {
-                std::vector<SurfaceSample> scratch;
-                std::vector<float> colours;
+                LatticeScratch scratch;
                 for (int i = rows.begin(); i != rows.end(); ++i)
                     maker.row(uint32_t(t), n, i, alpha,
-                              samples.data() + first[t] + uint64_t(2 * n * i) - uint64_t(i) * uint64_t(i), scratch,
-                              colours);
+                              samples.data() + first[t] + uint64_t(2 * n * i) - uint64_t(i) * uint64_t(i), scratch);
             });
         });
     }
@@ -660,73 +728,93 @@ Result<Octree> fitUvMaps(const Octree& baked, const BakeInput& input, const FitO
         decodeValue(layout, collected[leaves.collected(u)].value.data(), v);
         for (int c = 0; c < channels; ++c) average[size_t(channels) * u + size_t(c)] = double(v[c]);
     }
-
-    // The normal equations, row by row: row u gathers the samples of the
-    // leaves around it (those whose stencil holds u); its columns are the
-    // leaves within two cells, accumulated in a 5×5×5 block in sample order.
-    // With the error in the stored encoding, each sRGB channel has its own
-    // weights, so its own matrix; otherwise one matrix serves every channel.
     const bool encoded = options.encodedError && layout.space == ColorSpace::Srgb;
-    const int matrices = encoded ? channels : 1;
-    const size_t rowChunks = (leafCount + kRowsPerChunk - 1) / kRowsPerChunk;
-    std::vector<RowChunk> chunks(rowChunks);
-    std::vector<double> rhs(leafCount * size_t(channels));
-    tbb::parallel_for(size_t(0), rowChunks, [&](size_t chunk) {
-        RowChunk& out = chunks[chunk];
-        double acc[4][125];
-        uint32_t column[125];
-        std::pair<uint32_t, int> entries[125];
-        const size_t end = std::min(leafCount, (chunk + 1) * kRowsPerChunk);
-        for (size_t row = chunk * kRowsPerChunk; row < end; ++row) {
-            const uint32_t u = uint32_t(row);
-            for (int mat = 0; mat < matrices; ++mat) std::fill(acc[mat], acc[mat] + 125, 0.0);
-            std::fill(column, column + 125, kNone);
-            double b[4] = {0, 0, 0, 0};
-            for (int n = 0; n < 27; ++n) {
-                const uint32_t c = leaves.neighbour(u, n);
-                if (c == kNone) continue;
-                const int dx = n % 3 - 1, dy = n / 3 % 3 - 1, dz = n / 9 - 1;
-                const int self = 26 - n;  // u in c's stencil
-                for (uint32_t q = leafFirst[c]; q < leafFirst[c + 1]; ++q) {
-                    const Sample& s = samples[byLeaf[q]];
-                    const double w = double(s.alpha) * double(s.phi[self]);
-                    double wc[4] = {0, 0, 0, 0};
-                    for (int ch = 0; ch < channels; ++ch) {
-                        wc[ch] = w * residualWeight(layout, encoded, ch, s.colour[ch]);
-                        b[ch] += wc[ch] * double(s.colour[ch]);
-                    }
-                    for (int m = 0; m < 27; ++m) {
-                        if (!(s.present >> m & 1u)) continue;
-                        const int slot = (dx + m % 3 + 1) + 5 * (dy + m / 3 % 3 + 1) + 25 * (dz + m / 9 + 1);
-                        for (int mat = 0; mat < matrices; ++mat) acc[mat][slot] += wc[mat] * double(s.phi[m]);
-                        column[slot] = leaves.neighbour(c, m);
-                    }
-                }
-            }
-            for (int mat = 0; mat < matrices; ++mat) acc[mat][62] += options.lambda;
-            column[62] = u;
-            for (int ch = 0; ch < channels; ++ch)
-                rhs[size_t(channels) * u + size_t(ch)] =
-                    b[ch] + options.lambda * average[size_t(channels) * u + size_t(ch)];
-            int count = 0;
-            for (int slot = 0; slot < 125; ++slot)
-                if (column[slot] != kNone) entries[count++] = {column[slot], slot};
-            std::sort(entries, entries + count);
-            for (int e = 0; e < count; ++e) {
-                out.columns.push_back(int(entries[e].first));
-                for (int mat = 0; mat < matrices; ++mat) out.values[mat].push_back(acc[mat][entries[e].second]);
-            }
-            out.rowEntries.push_back(count);
-        }
-    });
-    std::vector<uint32_t>().swap(byLeaf);
-    std::vector<uint32_t>().swap(leafFirst);
-
-    std::vector<double> fitted;
+    std::vector<double> fitted = average;
     std::vector<int> iterations;
     std::vector<double> residual;
-    OCTEX_RETURN_IF_ERROR(solveNormalEquations(chunks, leafCount, matrices, channels, rhs, average, options, fitted,
-                                               iterations, residual));
+    // options.steps solves: each residual weighted at the look-up of the last
+    // solve's values (the averages, first), the normal equations made and
+    // solved, started from those values.
+    for (int step = 0; step < (encoded ? options.steps : 1); ++step) {
+        const std::vector<double> current = fitted;
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, samples.size(), kSamplesPerChunk),
+                          [&](const tbb::blocked_range<size_t>& r) {
+                              for (size_t q = r.begin(); q != r.end(); ++q) {
+                                  Sample& s = samples[q];
+                                  if (s.leaf == kNone) continue;
+                                  for (int c = 0; c < channels; ++c) {
+                                      double v0 = 0.0;
+                                      for (int n = 0; n < 27; ++n)
+                                          if (s.present >> n & 1u)
+                                              v0 += double(s.phi[n]) *
+                                                    current[size_t(channels) * leaves.neighbour(s.leaf, n) + size_t(c)];
+                                      s.weight[c] = float(residualWeight(layout, encoded, c, v0));
+                                  }
+                              }
+                          });
+
+        // The normal equations, row by row: row u gathers the samples of the
+        // leaves around it (those whose stencil holds u); its columns are the
+        // leaves within two cells, accumulated in a 5×5×5 block in sample order.
+        // With the error in the stored encoding, each sRGB channel has its own
+        // weights, so its own matrix; otherwise one matrix serves every channel.
+        const int matrices = encoded ? channels : 1;
+        const size_t rowChunks = (leafCount + kRowsPerChunk - 1) / kRowsPerChunk;
+        std::vector<RowChunk> chunks(rowChunks);
+        std::vector<double> rhs(leafCount * size_t(channels));
+        tbb::parallel_for(size_t(0), rowChunks, [&](size_t chunk) {
+            RowChunk& out = chunks[chunk];
+            double acc[4][125];
+            uint32_t column[125];
+            std::pair<uint32_t, int> entries[125];
+            const size_t end = std::min(leafCount, (chunk + 1) * kRowsPerChunk);
+            for (size_t row = chunk * kRowsPerChunk; row < end; ++row) {
+                const uint32_t u = uint32_t(row);
+                for (int mat = 0; mat < matrices; ++mat) std::fill(acc[mat], acc[mat] + 125, 0.0);
+                std::fill(column, column + 125, kNone);
+                double b[4] = {0, 0, 0, 0};
+                for (int n = 0; n < 27; ++n) {
+                    const uint32_t c = leaves.neighbour(u, n);
+                    if (c == kNone) continue;
+                    const int dx = n % 3 - 1, dy = n / 3 % 3 - 1, dz = n / 9 - 1;
+                    const int self = 26 - n;  // u in c's stencil
+                    for (uint32_t q = leafFirst[c]; q < leafFirst[c + 1]; ++q) {
+                        const Sample& s = samples[byLeaf[q]];
+                        const double w = double(s.alpha) * double(s.phi[self]);
+                        double wc[4] = {0, 0, 0, 0};
+                        for (int ch = 0; ch < channels; ++ch) {
+                            wc[ch] = w * double(s.weight[ch]);
+                            b[ch] += wc[ch] * double(s.colour[ch]);
+                        }
+                        for (int m = 0; m < 27; ++m) {
+                            if (!(s.present >> m & 1u)) continue;
+                            const int slot = (dx + m % 3 + 1) + 5 * (dy + m / 3 % 3 + 1) + 25 * (dz + m / 9 + 1);
+                            for (int mat = 0; mat < matrices; ++mat) acc[mat][slot] += wc[mat] * double(s.phi[m]);
+                            column[slot] = leaves.neighbour(c, m);
+                        }
+                    }
+                }
+                for (int mat = 0; mat < matrices; ++mat) acc[mat][62] += options.lambda;
+                column[62] = u;
+                for (int ch = 0; ch < channels; ++ch)
+                    rhs[size_t(channels) * u + size_t(ch)] =
+                        b[ch] + options.lambda * average[size_t(channels) * u + size_t(ch)];
+                int count = 0;
+                for (int slot = 0; slot < 125; ++slot)
+                    if (column[slot] != kNone) entries[count++] = {column[slot], slot};
+                std::sort(entries, entries + count);
+                for (int e = 0; e < count; ++e) {
+                    out.columns.push_back(int(entries[e].first));
+                    for (int mat = 0; mat < matrices; ++mat) out.values[mat].push_back(acc[mat][entries[e].second]);
+                }
+                out.rowEntries.push_back(count);
+            }
+        });
+        OCTEX_RETURN_IF_ERROR(solveNormalEquations(chunks, leafCount, matrices, channels, rhs, current, options, fitted,
+                                                   iterations, residual));
+    }
+    std::vector<uint32_t>().swap(byLeaf);
+    std::vector<uint32_t>().swap(leafFirst);
 
     // Clamp, encode, and the error of the values as stored.
     uint64_t clamped = 0;
