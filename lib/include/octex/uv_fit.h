@@ -37,7 +37,7 @@
 // the cells) is then fitted to its mean, where weighing each sample by the
 // slope at its own colour (12.92 near black, 0.42 at white) let its dark
 // samples pull it darker than the mean a render shows (SheenCloth lost 2.6
-// dB, WaterBottle 1.8; DESIGN.md §7). (Unweighted, the fit spends its freedom
+// dB; DESIGN.md §7). (Unweighted, the fit spends its freedom
 // on the bright side of an edge, where linear error is large but invisible,
 // and rings on the dark side.) The regularisation keeps a leaf that few samples see (a corner the surface
 // grazes) at its average instead of letting it swing to whatever its
@@ -114,7 +114,11 @@ struct FitOptions {
     /// (the averages', first; see above). Without encodedError the weights
     /// do not change, so one is made whatever this says.
     int steps = 2;
-    /// Samples per cell² of surface (each triangle gets at least one).
+    /// Samples per cell² of surface (each triangle gets at least one). Four
+    /// is too few on a curved surface: the fit then matches its samples and
+    /// misses between them (WaterBottle at depth 8: −0.6 dB against the
+    /// averages with 4, +0.6 with 9, +0.7 with 16; DESIGN.md §7), but the
+    /// fit's memory grows with the samples.
     double samplesPerCell = 4.0;
     /// Conjugate-gradient stop: relative residual ‖r‖ / ‖b‖ per channel.
     double tolerance = 1e-5;
