@@ -197,9 +197,10 @@ int main(int argc, char** argv) {
     bool fit = false;
     app.add_flag("--fit,!--no-fit", fit,
                  "fit the leaf values so the smooth look-up reproduces the map over the surface (least squares, "
-                 "a sharper texture at the same leaves: +2.5 to +5.4 dB on the charts) instead of each cell's "
-                 "average; off by default, since it loses on some models (WaterBottle -1.8, SheenCloth -2.6 dB; "
-                 "DESIGN.md section 7) and costs up to 14x the time; local depths are fitted with their held values");
+                 "a sharper texture at the same leaves: +2.8 to +7.3 dB on seven of the shared models) instead of "
+                 "each cell's average; off by default, since it loses on curved surfaces whose samples are too few "
+                 "(WaterBottle, Avocado; DESIGN.md section 7) and costs up to 20x the time and 12 GB; local depths "
+                 "are fitted with their held values");
 
     octex::cli::ModelFlags modelFlags;
     modelFlags.add(app);
