@@ -227,6 +227,19 @@ double residualWeight(const ChannelLayout& layout, bool encoded, int c, double v
     return slope * slope;
 }
 
+// Each sample's residual weights (residualWeight) at the look-up there of
+// the last solve's values, `lookUp(sample, channel)`.
+template <typename SampleType, typename LookUp>
+void weighAtLookUp(std::vector<SampleType>& samples, const ChannelLayout& layout, bool encoded, LookUp&& lookUp) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, samples.size(), kSamplesPerChunk),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t q = r.begin(); q != r.end(); ++q)
+                              for (int c = 0; c < layout.channels; ++c)
+                                  samples[q].weight[c] =
+                                      float(residualWeight(layout, encoded, c, lookUp(samples[q], c)));
+                      });
+}
+
 // The error of look-up v against colour g on channel c (uv_fit.h's e).
 double residual(const ChannelLayout& layout, bool encoded, int c, double v, float g) {
     if (!encoded || !layout.isSrgbChannel(c)) return v - double(g);
@@ -541,20 +554,12 @@ Result<Octree> fitMixedDepths(const Octree& baked, const BakeInput& input, const
     // solve's values (the averages, first), the normal equations made and
     // solved, started from those values.
     for (int step = 0; step < (encoded ? options.steps : 1); ++step) {
-        const std::vector<double> current = fitted;
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, samples.size(), kSamplesPerChunk),
-                          [&](const tbb::blocked_range<size_t>& r) {
-                              for (size_t q = r.begin(); q != r.end(); ++q) {
-                                  MixedSample& s = samples[q];
-                                  for (int c = 0; c < channels; ++c) {
-                                      double v0 = 0.0;
-                                      for (uint64_t t = s.first; t < s.first + s.count; ++t)
-                                          v0 += double(terms[t].phi) *
-                                                current[size_t(channels) * terms[t].unknown + size_t(c)];
-                                      s.weight[c] = float(residualWeight(layout, encoded, c, v0));
-                                  }
-                              }
-                          });
+        weighAtLookUp(samples, layout, encoded, [&](const MixedSample& s, int c) {
+            double v = 0.0;
+            for (uint64_t t = s.first; t < s.first + s.count; ++t)
+                v += double(terms[t].phi) * fitted[size_t(channels) * terms[t].unknown + size_t(c)];
+            return v;
+        });
 
         // The normal equations, row by row: row u sums, over the samples that see
         // u in sample order, α w φ_u φ_m into column m of each unknown m they see.
@@ -612,6 +617,7 @@ Result<Octree> fitMixedDepths(const Octree& baked, const BakeInput& input, const
             }
         });
         scratches.clear();
+        const std::vector<double> current = fitted;  // the guess; fitted is the result
         OCTEX_RETURN_IF_ERROR(solveNormalEquations(chunks, unknowns, matrices, channels, rhs, current, options, fitted,
                                                    iterations, residual));
     }
@@ -736,22 +742,14 @@ Result<Octree> fitUvMaps(const Octree& baked, const BakeInput& input, const FitO
     // solve's values (the averages, first), the normal equations made and
     // solved, started from those values.
     for (int step = 0; step < (encoded ? options.steps : 1); ++step) {
-        const std::vector<double> current = fitted;
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, samples.size(), kSamplesPerChunk),
-                          [&](const tbb::blocked_range<size_t>& r) {
-                              for (size_t q = r.begin(); q != r.end(); ++q) {
-                                  Sample& s = samples[q];
-                                  if (s.leaf == kNone) continue;
-                                  for (int c = 0; c < channels; ++c) {
-                                      double v0 = 0.0;
-                                      for (int n = 0; n < 27; ++n)
-                                          if (s.present >> n & 1u)
-                                              v0 += double(s.phi[n]) *
-                                                    current[size_t(channels) * leaves.neighbour(s.leaf, n) + size_t(c)];
-                                      s.weight[c] = float(residualWeight(layout, encoded, c, v0));
-                                  }
-                              }
-                          });
+        weighAtLookUp(samples, layout, encoded, [&](const Sample& s, int c) {
+            double v = 0.0;
+            if (s.leaf != kNone)
+                for (int n = 0; n < 27; ++n)
+                    if (s.present >> n & 1u)
+                        v += double(s.phi[n]) * fitted[size_t(channels) * leaves.neighbour(s.leaf, n) + size_t(c)];
+            return v;
+        });
 
         // The normal equations, row by row: row u gathers the samples of the
         // leaves around it (those whose stencil holds u); its columns are the
@@ -810,6 +808,7 @@ Result<Octree> fitUvMaps(const Octree& baked, const BakeInput& input, const FitO
                 out.rowEntries.push_back(count);
             }
         });
+        const std::vector<double> current = fitted;  // the guess; fitted is the result
         OCTEX_RETURN_IF_ERROR(solveNormalEquations(chunks, leafCount, matrices, channels, rhs, current, options, fitted,
                                                    iterations, residual));
     }
