@@ -74,14 +74,14 @@
 // shallower than the input's depth.
 //
 // Cost. Memory, released on return: the leaves' neighbour table (112 bytes
-// per leaf), the samples (168 bytes each, about samplesPerCell per leaf), the
+// per leaf), the samples (152 bytes each, about samplesPerCell per leaf), the
 // normal matrices (12 bytes per entry, up to 125 per row, about 60 on a
 // surface; one per channel with the weights, each entry's value 8 bytes more
 // per further channel) built from per-chunk rows (so about twice that while
 // they are built), and a few vectors per channel: the peak was measured at
 // about 1.3 kB per leaf over the bake's with one matrix (TextureTransformTest,
 // 157 k leaves: 154 → 355 MB), not yet with three. Time: DESIGN.md §7.
-// Mixed depths: the samples (64 bytes each), their stencils (8 bytes per
+// Mixed depths: the samples (48 bytes each), their stencils (8 bytes per
 // weight, 27 or more per sample), the inverted index (8 bytes per weight), a
 // dense row per thread (8 bytes per unknown per matrix) and the normal
 // matrices: measured on the sample asset (1.08 M leaves, three matrices) at

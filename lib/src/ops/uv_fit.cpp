@@ -123,18 +123,21 @@ SurfaceSample surfacePoint(const RasterTriangle& tri, uint32_t t, double ps, dou
 }
 
 // Row i of triangle t's sample lattice (n per edge: the centroids of its n × n
-// sub-triangles, 2(n − i) − 1 in the row) into `centres`, and into `colours`
+// sub-triangles, 2(n − i) − 1 in the row) into scratch.centres, and into scratch.colours
 // (4 per sample) each one's colour: the mean of the map over its own
 // sub-triangle, at the centroids of that sub-triangle split k × k, k enough
-// that they lie at most half the finest map's texel apart in UV (the bake's
-// own spacing, uv_bake.cpp), at most kMaxSubsamplesPerEdge. So where the map
+// that they lie at most a texel of the finest map apart in UV, at most
+// kMaxSubsamplesPerEdge. So where the map
 // is finer than the lattice (a tiled map under the size budget) a sample is
 // what the map looks like at the lattice's spacing, as a cell average is,
 // not a point that aliases its detail; where a texel spans the sub-triangle,
 // k = 1 and the colour is the map at the centroid.
 void latticeRow(const detail::BakeTriangles& tris, const detail::MaterialColorSource& colour, uint32_t t, int n, int i,
-                std::vector<SurfaceSample>& centres, std::vector<SurfaceSample>& points,
-                std::vector<float>& pointColours, std::vector<float>& colours) {
+                LatticeScratch& scratch) {
+    std::vector<SurfaceSample>& centres = scratch.centres;
+    std::vector<SurfaceSample>& points = scratch.points;
+    std::vector<float>& pointColours = scratch.pointColours;
+    std::vector<float>& colours = scratch.colours;
     const RasterTriangle& tri = tris.triangles[t];
     int k = 1;
     if (tris.finestMap > 0) {
@@ -180,7 +183,7 @@ public:
 
     // Row i of triangle t's lattice (n per edge): 2(n − i) − 1 samples.
     void row(uint32_t t, int n, int i, double alpha, Sample* out, LatticeScratch& scratch) const {
-        latticeRow(m_tris, m_colour, t, n, i, scratch.centres, scratch.points, scratch.pointColours, scratch.colours);
+        latticeRow(m_tris, m_colour, t, n, i, scratch);
         const std::vector<SurfaceSample>& centres = scratch.centres;
         const std::vector<float>& colours = scratch.colours;
         for (size_t q = 0; q < centres.size(); ++q) {
@@ -482,8 +485,7 @@ Result<Octree> fitMixedDepths(const Octree& baked, const BakeInput& input, const
                 const double alpha =
                     triangleArea(tri[0], tri[1], tri[2]) / (double(n) * double(n) * cellOf[t] * cellOf[t]);
                 for (int i = 0; i < n; ++i) {
-                    latticeRow(tris, colour, uint32_t(t), n, i, scratch.centres, scratch.points, scratch.pointColours,
-                               scratch.colours);
+                    latticeRow(tris, colour, uint32_t(t), n, i, scratch);
                     const std::vector<SurfaceSample>& centres = scratch.centres;
                     const std::vector<float>& colours = scratch.colours;
                     for (size_t q = 0; q < centres.size(); ++q) {
