@@ -12,6 +12,7 @@
 
 #include "octex/adaptive.h"
 #include "octex/gltf_bake.h"
+#include "octex/interpolate_averages.h"
 #include "octex/normal_texture.h"
 #include "octex/oct_file.h"
 #include "octex/scene_read.h"
@@ -194,19 +195,29 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"material", "mesh", "node", "none"}))
         ->capture_default_str();
 
-    bool fit = false;
-    app.add_flag("--fit,!--no-fit", fit,
-                 "fit the leaf values so the smooth look-up reproduces the map over the surface (least squares, "
-                 "a sharper texture at the same leaves: +2.8 to +7.3 dB on seven of the shared models) instead of "
-                 "each cell's average; off by default, since it loses on curved surfaces whose samples are too few "
-                 "(WaterBottle, Avocado; DESIGN.md section 7) and costs up to 20x the time and 12 GB; local depths "
-                 "are fitted with their held values");
+    std::string values = "interpolate";
+    CLI::Option* valuesOption =
+        app.add_option("--values", values,
+                       "what the leaves hold: the map's average over the surface in the cell (average, the paper's), "
+                       "values whose smooth look-up at each cell's centroid of surface gives back that average "
+                       "(interpolate: sharper at the same leaves and bytes, +0.3 to +6.1 dB on every shared model, "
+                       "about 1.5x the time of averages), or values fitted by least squares to the map over the "
+                       "surface (fit: sharper still on hard-edged charts, but it loses on curved surfaces whose "
+                       "samples are too few and costs up to 20x the time and 12 GB; DESIGN.md section 7)")
+            ->check(CLI::IsMember({"average", "interpolate", "fit"}))
+            ->capture_default_str();
+    bool fitFlag = false, noFitFlag = false;
+    app.add_flag("--fit", fitFlag, "the same as --values fit")->excludes(valuesOption);
+    app.add_flag("--no-fit", noFitFlag, "the same as --values average")->excludes(valuesOption)->excludes("--fit");
 
     octex::cli::ModelFlags modelFlags;
     modelFlags.add(app);
 
     return cmd.run(argc, argv, [&](octex::cli::Context& ctx) -> octex::Status {
         const auto start = std::chrono::steady_clock::now();
+        if (fitFlag) values = "fit";
+        if (noFitFlag) values = "average";
+        const bool fit = values == "fit", interpolate = values == "interpolate";
         octex::GltfLoadOptions loadOptions = modelFlags.loadOptions();
         OCTEX_ASSIGN_OR_RETURN(octex::GltfScene scene, octex::loadScene(model, loadOptions));
         for (const std::string& file : scene.files) ctx.noteInput(file);  // the model, its buffers and maps
@@ -248,10 +259,15 @@ int main(int argc, char** argv) {
             outs.push_back(std::move(out));
         }
         octex::RasterReport raster;
+        // One centroid per leaf of the bake (every texture of the set has the same
+        // leaves): the points interpolated values are interpolated at, and the
+        // probes --adaptive checks.
+        std::vector<std::array<double, 3>> centroids;
         octex::cli::Progress progress = ctx.progress("rasterizing", scene.triangleCount());
         OCTEX_ASSIGN_OR_RETURN(std::vector<octex::Octree> trees,
-                               octex::bakeUvMapSet(job->inputs, &raster,
-                                                   [&](uint64_t done, uint64_t) { progress.update(done); }));
+                               octex::bakeUvMapSet(
+                                   job->inputs, &raster, [&](uint64_t done, uint64_t) { progress.update(done); },
+                                   interpolate || adaptive ? &centroids : nullptr));
         progress.finish();
         if (raster.skippedDegenerate + raster.skippedNonFinite == raster.triangles)
             return octex::invalidData(model + ": no surface to texture: all " + std::to_string(raster.triangles) +
@@ -284,9 +300,13 @@ int main(int argc, char** argv) {
             if (fit) {
                 OCTEX_ASSIGN_OR_RETURN(tree, octex::fitUvMaps(tree, input, {}, &fitted));
             }
+            octex::InterpolateReport interpolated;
+            if (interpolate) {
+                OCTEX_ASSIGN_OR_RETURN(tree, octex::interpolateAverages(tree, centroids, {}, &interpolated));
+            }
             octex::AdaptiveReport merged;
             if (adaptive) {
-                OCTEX_ASSIGN_OR_RETURN(const auto probes, octex::surfaceCentroids(input));
+                const auto& probes = centroids;
                 octex::AdaptiveOptions adaptiveOptions;
                 adaptiveOptions.tolerance = tolerance;
                 OCTEX_ASSIGN_OR_RETURN(tree, octex::mergeAdaptive(tree, probes, adaptiveOptions, &merged));
@@ -301,7 +321,7 @@ int main(int argc, char** argv) {
                                            {"maps", job->mapNames[x]}};
             if (roles.size() > 1) settings["set"] = roleNames;  // the depths see every role's maps
             if (!depth) settings["depths"] = oneDepth ? "one" : "local";
-            settings["values"] = fit ? "fitted" : "averages";
+            settings["values"] = fit ? "fitted" : interpolate ? "interpolated" : "averages";
             if (adaptive) settings["adaptive"] = {{"tolerance", tolerance}, {"probes", "surface centroids"}};
             octex::cli::Report metadata = {{"source", {{"asset", asset}, {"mesh_fingerprint", scene.meshFingerprint}}}};
             if (scene.subdividedPrimitives > 0) settings["subdivision"] = octex::cli::subdivisionSettings(scene);
@@ -322,6 +342,11 @@ int main(int argc, char** argv) {
                          std::to_string(fitted.iterations) + " iterations; mean squared error at the samples " +
                          shortNumber(fitted.errorBefore) + " with averages, " + shortNumber(fitted.errorAfter) +
                          " fitted");
+            if (interpolate)
+                ctx.info("interpolate: " + role + ": " + std::to_string(interpolated.points) + " cell centroids, " +
+                         std::to_string(interpolated.clamped) + " values clamped; mean error of the look-up at them " +
+                         shortNumber(interpolated.errorBefore) + " with averages, " +
+                         shortNumber(interpolated.errorAfter) + " interpolated");
             if (adaptive)
                 ctx.info("adaptive: " + role + ": " + std::to_string(merged.leavesBefore) + " leaves before, " +
                          std::to_string(merged.leavesAfter) + " after; largest look-up change at the " +
@@ -332,6 +357,12 @@ int main(int argc, char** argv) {
             octex::cli::Report entry = {{"map", role},      {"output", out.name()}, {"depth", tree.maxDepth()},
                                         {"levels", levels}, {"nodes", s.nodes},     {"leaves", s.leaves},
                                         {"bytes", bytes}};
+            if (interpolate)
+                entry["interpolate"] = {{"points", interpolated.points},
+                                        {"unsampled", interpolated.unsampled},
+                                        {"clamped", interpolated.clamped},
+                                        {"error_before", interpolated.errorBefore},
+                                        {"error_after", interpolated.errorAfter}};
             if (fit)
                 entry["fit"] = {{"samples", fitted.samples},        {"dropped_samples", fitted.droppedSamples},
                                 {"iterations", fitted.iterations},  {"residual", fitted.residual},
@@ -395,6 +426,7 @@ int main(int argc, char** argv) {
                 {"textures", textures},
                 {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
             if (first.contains("fit")) report["fit"] = first["fit"];
+            if (first.contains("interpolate")) report["interpolate"] = first["interpolate"];
             if (first.contains("adaptive")) report["adaptive"] = first["adaptive"];
             octex::cli::printJsonReport(ctx, report);
         }

@@ -250,6 +250,33 @@ print(f"fit, local depths: {f['leaves']} leaves, {r['samples']} samples, {r['ite
       f"error {r['error_before']:.3g} -> {r['error_after']:.3g}")
 PY
 
+# --values: interpolate is the default (recorded, reported, the error at the
+# centroids lower, the same cells as averages, other bytes, the same bytes for
+# any --threads); --values average is --no-fit; --values and --fit exclude each other.
+uv "$tmp/s.gltf" -o "$tmp/v1.oct" --threads 1 --json >"$tmp/v.json" 2>"$tmp/err" || fail "defaults: $(cat "$tmp/err")"
+uv "$tmp/s.gltf" -o "$tmp/v2.oct" --values interpolate --threads 2 2>/dev/null || fail "--values interpolate"
+cmp -s "$tmp/v1.oct" "$tmp/v2.oct" || fail "--values interpolate: not the default, or --threads 1 and 2 differ"
+uv "$tmp/s.gltf" -o "$tmp/va.oct" --values average --json >"$tmp/va.json" 2>/dev/null || fail "--values average"
+uv "$tmp/s.gltf" -o "$tmp/vn.oct" --no-fit 2>/dev/null || fail "--no-fit"
+cmp -s "$tmp/va.oct" "$tmp/vn.oct" || fail "--no-fit is not --values average"
+cmp -s "$tmp/v1.oct" "$tmp/va.oct" && fail "--values interpolate and average give the same bytes"
+"$bin/oct-info" "$tmp/v1.oct" --check --json >"$tmp/vinfo.json" 2>"$tmp/err" || fail "interpolated --check: $(cat "$tmp/err")"
+code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --values fit --fit
+code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --values sharpest
+code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --fit --no-fit
+python3 - "$tmp/v.json" "$tmp/va.json" "$tmp/vinfo.json" <<'PY' || fail "--values report: $(cat "$tmp/v.json")"
+import json, sys
+v, va, info = (json.load(open(p)) for p in sys.argv[1:4])
+assert v["leaves"] == va["leaves"] and v["nodes"] == va["nodes"], (v["leaves"], va["leaves"])
+r = v["interpolate"]
+assert "interpolate" not in va, va
+assert r["points"] + r["unsampled"] == v["leaves"] and r["points"] > 0.99 * v["leaves"], r
+assert r["error_after"] < 0.8 * r["error_before"], r
+meta = info["metadata"] if isinstance(info["metadata"], dict) else json.loads(info["metadata"])
+assert meta["history"][-1]["settings"]["values"] == "interpolated", meta["history"][-1]
+print(f"interpolate: {v['leaves']} leaves, error at the centroids {r['error_before']:.3g} -> {r['error_after']:.3g}")
+PY
+
 # Every model of ../shared/assets: --depth 8 and --match-texels. Models that
 # take too long for the suite (Release, 2 cores: SheenCloth ~100 s at depth 8
 # and ~200 s at depth 12; Avocado, WaterBottle ~10 s, CesiumMan, NegativeScaleTest

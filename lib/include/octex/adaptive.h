@@ -99,9 +99,10 @@ Result<Octree> mergeAdaptive(const Octree& tree, const std::vector<std::array<do
                              const OctreeLimits& limits = {});
 
 /// One probe per leaf a bake of `input` makes (its depths, triangleDepths()): the
-/// area-weighted centroid of the surface inside it (exact for flat pieces; on
-/// a curved one it lies within the sagitta of the surface), in depth-first
-/// order of the cells. The rasterizer's errors.
+/// area-weighted centroid of the surface inside it (rasterizeSurfaces'
+/// centroids: exact for flat pieces; on a curved one it lies within the
+/// sagitta of the surface), in the bake's leaf order. bakeUvMapSet() gives
+/// the same points from the bake itself. The rasterizer's errors.
 Result<std::vector<std::array<double, 3>>> surfaceCentroids(const BakeInput& input, const OctreeLimits& limits = {});
 
 }  // namespace octex

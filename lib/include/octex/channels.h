@@ -42,6 +42,11 @@ enum class Role : uint8_t {
 /// Bytes of one sample of type `t`.
 size_t sampleBytes(SampleType t);
 
+/// The range a value solved for (fitted or interpolated values) is clamped
+/// to before encodeValue(): [0, 1] for U8 and U16 (what they store), ±65504
+/// for F16 and F32 (the half range, so the value fits either float type).
+void storableRange(SampleType t, double& lo, double& hi);
+
 /// Names as used in reports and metadata: "u8", "srgb", "baseColor", ...
 const char* toString(SampleType t);
 const char* toString(ColorSpace s);

@@ -150,8 +150,16 @@ Result<Octree> rasterizeSurface(const RasterInput& input, const RasterOptions& o
 /// rasterizeSurface for 1 + input.moreLayouts.size() textures at once, one
 /// tree per layout (input.layout's first): each the bytes rasterizeSurface
 /// makes of a colour source giving that texture's colours alone. The work
-/// is shared: one rasterization serves every texture.
+/// is shared: one rasterization serves every texture. `centroids`, when
+/// given, gets one point per leaf in the trees' leaf order
+/// (Octree::leafValue's): the area-weighted centroid, in texture space, of
+/// the surface in the leaf's cell (the centroid rule on each fan
+/// sub-triangle, exact for a position; on a curved surface it lies within
+/// the sagitta of the surface), inside the cell as RootCube::cellAt finds
+/// it (where rounding puts it on a face just outside, moved the least step
+/// toward the cell's centre that brings it in).
 Result<std::vector<Octree>> rasterizeSurfaces(const RasterInput& input, const RasterOptions& options,
-                                              RasterReport* report = nullptr);
+                                              RasterReport* report = nullptr,
+                                              std::vector<std::array<double, 3>>* centroids = nullptr);
 
 }  // namespace octex

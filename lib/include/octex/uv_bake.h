@@ -159,7 +159,13 @@ Result<Octree> bakeUvMaps(const BakeInput& input, RasterReport* report = nullptr
 /// bakeUvMaps' bytes. InvalidArgument for no inputs, or inputs that differ in
 /// their primitives' meshes or surfaces, root cube, depth or localDepthLimit;
 /// as bakeUvMaps otherwise. The conflict report is the first input's.
+/// `centroids`, when given, gets one point per leaf in leaf order
+/// (Octree::leafValue's; the textures share their cells): the area-weighted
+/// centroid of the surface in the leaf's cell, from this rasterization's
+/// samples (the centroid rule is exact for a position), so the points
+/// interpolateAverages() and mergeAdaptive() want cost no second pass.
 Result<std::vector<Octree>> bakeUvMapSet(const std::vector<BakeInput>& inputs, RasterReport* report = nullptr,
-                                         std::function<void(uint64_t done, uint64_t total)> progress = {});
+                                         std::function<void(uint64_t done, uint64_t total)> progress = {},
+                                         std::vector<std::array<double, 3>>* centroids = nullptr);
 
 }  // namespace octex

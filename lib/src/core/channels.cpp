@@ -19,6 +19,12 @@ size_t sampleBytes(SampleType t) {
     return 0;
 }
 
+void storableRange(SampleType t, double& lo, double& hi) {
+    const bool integer = t == SampleType::U8 || t == SampleType::U16;
+    lo = integer ? 0.0 : -65504.0;
+    hi = integer ? 1.0 : 65504.0;
+}
+
 const char* toString(SampleType t) {
     switch (t) {
         case SampleType::U8: return "u8";

@@ -35,7 +35,8 @@ struct Record {
 // Per-thread scratch space.
 struct Scratch {
     std::vector<Record> records;
-    std::vector<double> moreColours;  // 4 per record per texture past the first, in record order
+    std::vector<double> moreColours;   // 4 per record per texture past the first, in record order
+    std::vector<double> centroidSums;  // with centroids: 3 per record, ∫ position dA over the part, in record order
     std::vector<SurfaceSample> samples;
     std::vector<float> colours;
 };
@@ -86,8 +87,9 @@ std::vector<uint64_t> nodeCells(const RasterInput& in, const std::vector<uint32_
 class TriangleRasterizer {
 public:
     // `nodeCells`: sorted cellKey()s of the cells that are nodes (nodeCells() below).
-    TriangleRasterizer(const RasterInput& in, const RasterOptions& opt, const std::vector<uint64_t>& nodeCells)
-        : m_in(in), m_opt(opt), m_nodeCells(nodeCells) {}
+    TriangleRasterizer(const RasterInput& in, const RasterOptions& opt, const std::vector<uint64_t>& nodeCells,
+                       bool centroids)
+        : m_in(in), m_opt(opt), m_nodeCells(nodeCells), m_centroids(centroids) {}
 
     // Works in cell units (inCellUnits), so that which cell holds a part of
     // the surface agrees with Octree::locate bit for bit. A cell at the
@@ -122,10 +124,13 @@ private:
         const size_t more = m_in.moreLayouts.size();
         r.more = uint32_t(s.records.size());
         s.moreColours.resize(4 * more * (s.records.size() + 1), 0.0);
-        if (integrate(t, part, r, s))
+        if (m_centroids) s.centroidSums.resize(3 * (s.records.size() + 1), 0.0);
+        if (integrate(t, part, r, s)) {
             s.records.push_back(r);
-        else
+        } else {
             s.moreColours.resize(4 * more * s.records.size());
+            if (m_centroids) s.centroidSums.resize(3 * s.records.size());
+        }
     }
 
     SurfaceSample sampleAt(uint32_t t, const std::array<double, 3>& bary) const {
@@ -172,6 +177,12 @@ private:
                 const ClipVertex& v2 = poly.vertices[f + 1];
                 const double area = triangleArea(v0.position, v1.position, v2.position);
                 if (!(area > 0.0)) continue;
+                if (m_centroids) {  // the centroid rule, exact for a position
+                    std::array<double, 3> b;
+                    for (int a = 0; a < 3; ++a) b[a] = (v0.bary[a] + v1.bary[a] + v2.bary[a]) / 3.0;
+                    const std::array<double, 3> p = sampleAt(t, b).position;
+                    for (int a = 0; a < 3; ++a) s.centroidSums[3 * size_t(r.more) + size_t(a)] += area * p[a];
+                }
                 const int n = samplesPerEdge(t, v0, v1, v2);
                 // Centroids of the n × n sub-triangles, in the fan triangle's (s, t) parameters.
                 s.samples.clear();
@@ -207,6 +218,7 @@ private:
     const RasterInput& m_in;
     const RasterOptions& m_opt;
     const std::vector<uint64_t>& m_nodeCells;
+    bool m_centroids;
 };
 
 Status validate(const RasterInput& in, const RasterOptions& opt) {
@@ -263,10 +275,24 @@ bool cellConflicts(const std::vector<CellSurface>& surfaces, uint8_t flags, cons
     return false;
 }
 
+// p, or the point nearest it toward the cell's centre that cellAt finds in
+// the cell: rounding can leave a centroid just outside its cell (a triangle
+// in a cell's boundary plane belongs to the cell above the plane).
+std::array<double, 3> insideCell(const RootCube& root, const CellCoord& cell, const std::array<double, 3>& p) {
+    const std::array<double, 3> centre = root.cellCenter(cell);
+    std::array<double, 3> q = p;
+    for (double t = 1e-12; t < 1.0; t *= 16.0) {
+        const std::optional<CellCoord> at = root.cellAt(q, cell.depth);
+        if (at && *at == cell) return q;
+        for (size_t a = 0; a < 3; ++a) q[a] = p[a] + t * (centre[a] - p[a]);
+    }
+    return centre;
+}
+
 }  // namespace
 
 Result<std::vector<Octree>> rasterizeSurfaces(const RasterInput& input, const RasterOptions& options,
-                                              RasterReport* report) {
+                                              RasterReport* report, std::vector<std::array<double, 3>>* centroids) {
     OCTEX_RETURN_IF_ERROR(validate(input, options));
     RasterReport rep;
     rep.triangles = input.triangles.size();
@@ -292,7 +318,7 @@ Result<std::vector<Octree>> rasterizeSurfaces(const RasterInput& input, const Ra
 
     // Records, in parallel; their order across threads does not matter (sorted below).
     const std::vector<uint64_t> nodes = nodeCells(input, valid);
-    const TriangleRasterizer rasterizer(input, options, nodes);
+    const TriangleRasterizer rasterizer(input, options, nodes, centroids != nullptr);
     tbb::enumerable_thread_specific<Scratch> scratch;
     std::atomic<uint64_t> done{0};
     tbb::parallel_for(tbb::blocked_range<size_t>(0, valid.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
@@ -303,7 +329,7 @@ Result<std::vector<Octree>> rasterizeSurfaces(const RasterInput& input, const Ra
     });
     const size_t more = input.moreLayouts.size();
     std::vector<Record> records;
-    std::vector<double> moreColours;
+    std::vector<double> moreColours, centroidSums;
     {
         size_t total = 0;
         for (const Scratch& s : scratch) total += s.records.size();
@@ -312,6 +338,7 @@ Result<std::vector<Octree>> rasterizeSurfaces(const RasterInput& input, const Ra
                                  std::to_string(more + 1) + " textures");
         records.reserve(total);
         moreColours.reserve(4 * more * total);
+        if (centroids) centroidSums.reserve(3 * total);
         for (Scratch& s : scratch) {
             const uint32_t offset = uint32_t(records.size());
             for (Record r : s.records) {
@@ -319,8 +346,10 @@ Result<std::vector<Octree>> rasterizeSurfaces(const RasterInput& input, const Ra
                 records.push_back(r);
             }
             moreColours.insert(moreColours.end(), s.moreColours.begin(), s.moreColours.end());
+            centroidSums.insert(centroidSums.end(), s.centroidSums.begin(), s.centroidSums.end());
             std::vector<Record>().swap(s.records);
             std::vector<double>().swap(s.moreColours);
+            std::vector<double>().swap(s.centroidSums);
         }
     }
     // (cell, triangle) pairs are unique, so this order is total and the reduction below fixed.
@@ -338,6 +367,9 @@ Result<std::vector<Octree>> rasterizeSurfaces(const RasterInput& input, const Ra
     rep.surfaceArea.assign(surfaceCount, 0.0);
     rep.conflictArea.assign(surfaceCount, 0.0);
     std::vector<CellSurface> cellSurfaces;
+    // With centroids: each cell of leaves[0] and its centroid, in that order.
+    std::vector<CellCoord> cells;
+    std::vector<std::array<double, 3>> cellCentroids;
     for (size_t b = 0; b < records.size();) {
         size_t e = b;
         double area = 0.0;
@@ -372,6 +404,16 @@ Result<std::vector<Octree>> rasterizeSurfaces(const RasterInput& input, const Ra
         LeafSample leaf;
         leaf.cell = cellFromKey(records[b].key);
         leaf.normalFlags = flags;
+        if (centroids) {
+            std::array<double, 3> moment{};
+            for (size_t r = b; r < e; ++r)
+                for (int a = 0; a < 3; ++a) moment[size_t(a)] += centroidSums[3 * size_t(records[r].more) + size_t(a)];
+            std::array<double, 3> centroid = input.root.cellCenter(leaf.cell);
+            if (area > 0.0)
+                for (int a = 0; a < 3; ++a) centroid[size_t(a)] = moment[size_t(a)] / area;
+            cells.push_back(leaf.cell);
+            cellCentroids.push_back(insideCell(input.root, leaf.cell, centroid));
+        }
         for (size_t x = 0; x <= more; ++x) {
             double moreSum[4] = {0.0, 0.0, 0.0, 0.0}, moreTouch[4] = {0.0, 0.0, 0.0, 0.0};
             if (x > 0)
@@ -391,6 +433,7 @@ Result<std::vector<Octree>> rasterizeSurfaces(const RasterInput& input, const Ra
     rep.cells = leaves[0].size();
     std::vector<Record>().swap(records);
     std::vector<double>().swap(moreColours);
+    std::vector<double>().swap(centroidSums);
 
     std::vector<Octree> trees;
     for (size_t x = 0; x <= more; ++x) {
@@ -398,6 +441,17 @@ Result<std::vector<Octree>> rasterizeSurfaces(const RasterInput& input, const Ra
                                                         input.depth, std::move(leaves[x]), options.limits));
         if (!nodes.empty()) holdValuesBesideLeaves(tree);
         trees.push_back(std::move(tree));
+    }
+    if (centroids) {  // into the trees' leaf order
+        const Octree& tree = trees[0];
+        centroids->assign(tree.leafCount(), {0.0, 0.0, 0.0});
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, cells.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t i = r.begin(); i != r.end(); ++i) {
+                const Octree::Location at = tree.locate(cells[i]);
+                if (at.kind == Octree::Location::Kind::Leaf)
+                    (*centroids)[tree.leafIndex(at.node, at.child)] = cellCentroids[i];
+            }
+        });
     }
     if (report != nullptr) *report = rep;
     return trees;

@@ -381,13 +381,10 @@ Result<Octree> Merger::run(const std::vector<Vec3>& probes, AdaptiveReport& repo
     return tree;
 }
 
-// The rasterizer's colour source giving each surface sample its position.
-class PositionSource final : public ColorSource {
+// A colour source for a rasterization wanted only for its centroids.
+class NoColourSource final : public ColorSource {
 public:
-    void sample(const SurfaceSample* samples, size_t count, float* out) const override {
-        for (size_t i = 0; i < count; ++i)
-            for (int c = 0; c < 3; ++c) out[4 * i + size_t(c)] = float(samples[i].position[size_t(c)]);
-    }
+    void sample(const SurfaceSample*, size_t, float*) const override {}
 };
 
 }  // namespace
@@ -419,25 +416,13 @@ Result<std::vector<Vec3>> surfaceCentroids(const BakeInput& input, const OctreeL
     raster.root = input.root;
     raster.triangleDepths = triangleDepths(input);
     raster.depth = deepestDepth(input);
-    const PositionSource source;
+    const NoColourSource source;
     raster.color = &source;
     RasterOptions options;
-    options.samplesPerEdge = 1;  // the centroid rule is exact for a position, linear over each piece
+    options.samplesPerEdge = 1;  // the colour is not wanted: the fewest samples
     options.limits = limits;
-    OCTEX_ASSIGN_OR_RETURN(const Octree centroids, rasterizeSurface(raster, options));
     std::vector<Vec3> out;
-    out.reserve(centroids.leafCount());
-    struct Collector {
-        const ChannelLayout& layout;
-        std::vector<Vec3>& out;
-        void node(Octree::NodeIndex, const CellCoord&) {}
-        void leaf(Octree::NodeIndex, int, const CellCoord&, const uint8_t* value) {
-            float p[3];
-            decodeValue(layout, value, p);
-            out.push_back({p[0], p[1], p[2]});
-        }
-    };
-    centroids.visitDepthFirst(Collector{centroids.layout(), out});
+    OCTEX_RETURN_IF_ERROR(rasterizeSurfaces(raster, options, nullptr, &out).status());
     return out;
 }
 

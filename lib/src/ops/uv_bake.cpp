@@ -278,7 +278,8 @@ Result<Octree> bakeUvMaps(const BakeInput& input, RasterReport* report,
 }
 
 Result<std::vector<Octree>> bakeUvMapSet(const std::vector<BakeInput>& inputs, RasterReport* report,
-                                         std::function<void(uint64_t done, uint64_t total)> progress) {
+                                         std::function<void(uint64_t done, uint64_t total)> progress,
+                                         std::vector<std::array<double, 3>>* centroids) {
     OCTEX_RETURN_IF_ERROR(checkSet(inputs));
     std::vector<detail::BakeTriangles> flat;
     int finestMap = 0;
@@ -316,7 +317,8 @@ Result<std::vector<Octree>> bakeUvMapSet(const std::vector<BakeInput>& inputs, R
     options.conflictTolerance = inputs[0].conflictTolerance;
     if (finestMap > 0) options.uvSpacing = 0.5 / finestMap;
     options.progress = std::move(progress);
-    return rasterizeSurfaces(raster, options, report);
+    OCTEX_ASSIGN_OR_RETURN(std::vector<Octree> trees, rasterizeSurfaces(raster, options, report, centroids));
+    return trees;
 }
 
 }  // namespace octex

@@ -349,11 +349,11 @@ Status solveNormalEquations(std::vector<RowChunk>& chunks, size_t count, int mat
     return Status::ok();
 }
 
-// x clamped to the sample type's range ([0, 1] for integers, ±65504 for
-// f16), or `average` where x is not finite.
+// x clamped to the sample type's range (storableRange, channels.h), or
+// `average` where x is not finite.
 double clampToSampleType(const ChannelLayout& layout, double x, double average) {
-    const double lo = layout.type == SampleType::U8 || layout.type == SampleType::U16 ? 0.0 : -65504.0;
-    const double hi = layout.type == SampleType::U8 || layout.type == SampleType::U16 ? 1.0 : 65504.0;
+    double lo, hi;
+    storableRange(layout.type, lo, hi);
     return std::isfinite(x) ? std::clamp(x, lo, hi) : average;
 }
 
