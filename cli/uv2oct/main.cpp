@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "octex/normal_texture.h"
 #include "octex/oct_file.h"
 #include "octex/scene_read.h"
+#include "octex/stream.h"
 #include "octex/uv_fit.h"
 #include "octex_cli/command.h"
 #include "octex_cli/history.h"
@@ -26,6 +28,45 @@
 #include "octex_cli/texture_set.h"
 
 namespace {
+
+// Merging to the size budget (DESIGN.md section 7): where the budget caps the
+// depths, cells finer than the texels are baked within this many times the
+// budget, and merged where flat (merging took 2.5-3x off the shared models' bakes at the
+// default tolerance), the result kept when it fits the budget.
+constexpr double kMergeHeadroom = 4.0;
+// ... and with cells this many levels finer than the texels (normal maps keep
+// their own extra levels): the quadratic B-spline over cells of half a texel
+// keeps 66% of the texels' Nyquist frequency, against 16% at one texel.
+constexpr int kMergeExtraDepth = 1;
+// ... unless that bake's estimated raw size passes this: its peak memory is
+// about 100 bytes per leaf, 20x its raw size, so about 1.3 GB here.
+constexpr double kMergeGuardBytes = 64.0 * 1024 * 1024;
+
+// One job baked: one tree per role, with the reports of each step.
+struct BakedSet {
+    std::vector<octex::Octree> trees;
+    octex::RasterReport raster;
+    std::vector<octex::FitReport> fitted;
+    std::vector<octex::InterpolateReport> interpolated;
+    std::vector<octex::AdaptiveReport> merges;
+    bool merged = false;  // merged where flat (--adaptive, or to the budget)
+};
+
+// What merging to the budget did.
+struct MergeAttempt {
+    bool tried = false, kept = false;
+    int depth = 0;                // the deepest depth of the bake before the merge
+    double estimatedBytes = 0.0;  // its estimated raw size
+    double bytes = 0.0;           // the merged textures' raw .oct size
+    int cappedDepth = 0;          // when kept: the deepest depth the budget alone gave
+};
+
+// The raw (uncompressed) .oct size of `tree`, its metadata aside.
+octex::Result<uint64_t> rawOctBytes(const octex::Octree& tree) {
+    octex::CountingOutputStream counter;
+    OCTEX_RETURN_IF_ERROR(octex::writeOct(counter, tree, "{}"));
+    return counter.bytesWritten();
+}
 
 struct PartConflict {
     std::string part;
@@ -206,6 +247,11 @@ int main(int argc, char** argv) {
                        "samples are too few and costs up to 20x the time and 12 GB; DESIGN.md section 7)")
             ->check(CLI::IsMember({"average", "interpolate", "fit"}))
             ->capture_default_str();
+    bool mergeToBudget = true;
+    app.add_flag("--merge-to-budget,!--no-merge-to-budget", mergeToBudget,
+                 "where the size budget caps the automatic depths, first bake the texels' depths within 4x the "
+                 "budget (up to an estimated 64 MB), merge them where flat as --adaptive does, and keep that "
+                 "when it fits the budget (the default; DESIGN.md section 7)");
     bool fitFlag = false, noFitFlag = false;
     app.add_flag("--fit", fitFlag, "the same as --values fit")->excludes(valuesOption);
     app.add_flag("--no-fit", noFitFlag, "the same as --values average")->excludes(valuesOption)->excludes("--fit");
@@ -231,25 +277,6 @@ int main(int argc, char** argv) {
         plan.localDepths = !oneDepth;
         plan.normalExtraDepth = normalExtraDepth;
         OCTEX_ASSIGN_OR_RETURN(auto job, octex::prepareUvBake(scene, roles, depth, plan));
-        const octex::DepthBudget& budget = job->budget;
-        if (budget.capped()) {
-            const std::string line =
-                model + ": the size budget (--max-ratio-2d " + shortNumber(maxRatio2d) + ") caps the depth at " +
-                std::to_string(budget.chosenDepth) + ": depth " + std::to_string(budget.wantedDepth) +
-                (budget.baseDepth < budget.chosenDepth ? " (local depths from " + std::to_string(budget.baseDepth) + ")"
-                                                       : "") +
-                (budget.wantedDepth > budget.texelDepth
-                     ? " (normal maps " + std::to_string(normalExtraDepth) + " levels deeper than their texels)"
-                     : "") +
-                " would take about " + megabytes(budget.wantedBytes) + ", against " + megabytes(budget.mapBytes) +
-                " of maps (about " + megabytes(budget.estimatedBytes) +
-                " now; --depth or --max-ratio-2d 0 to go deeper)";
-            // A warning when the texels themselves ask for more; only the normal maps' extra levels: with -v.
-            if (budget.chosenDepth < budget.texelDepth)
-                ctx.warn(line);
-            else
-                ctx.info(line);
-        }
         for (octex::BakeInput& in : job->inputs) in.conflictTolerance = tolerance;
         // Opened once the model's files are known, before the work: an output
         // that would replace one of them is refused at once.
@@ -258,20 +285,116 @@ int main(int argc, char** argv) {
             OCTEX_ASSIGN_OR_RETURN(auto out, ctx.openOutput(path, true));
             outs.push_back(std::move(out));
         }
-        octex::RasterReport raster;
-        // One centroid per leaf of the bake (every texture of the set has the same
-        // leaves): the points interpolated values are interpolated at, and the
-        // probes --adaptive checks.
-        std::vector<std::array<double, 3>> centroids;
-        octex::cli::Progress progress = ctx.progress("rasterizing", scene.triangleCount());
-        OCTEX_ASSIGN_OR_RETURN(std::vector<octex::Octree> trees,
-                               octex::bakeUvMapSet(
-                                   job->inputs, &raster, [&](uint64_t done, uint64_t) { progress.update(done); },
-                                   interpolate || adaptive ? &centroids : nullptr));
-        progress.finish();
-        if (raster.skippedDegenerate + raster.skippedNonFinite == raster.triangles)
-            return octex::invalidData(model + ": no surface to texture: all " + std::to_string(raster.triangles) +
-                                      " triangles are degenerate or not finite");
+
+        // A job baked: rasterized, its values (--values), merged where flat when `merge`.
+        auto bakeSet = [&](const octex::UvBakeJob& j, const octex::GltfScene& s,
+                           bool merge) -> octex::Result<BakedSet> {
+            BakedSet b;
+            b.merged = merge;
+            // One centroid per leaf of the bake (every texture of the set has the same
+            // leaves): the points interpolated values are interpolated at, and the
+            // probes the merge checks.
+            std::vector<std::array<double, 3>> centroids;
+            octex::cli::Progress progress = ctx.progress("rasterizing", s.triangleCount());
+            OCTEX_ASSIGN_OR_RETURN(b.trees,
+                                   octex::bakeUvMapSet(
+                                       j.inputs, &b.raster, [&](uint64_t done, uint64_t) { progress.update(done); },
+                                       interpolate || merge ? &centroids : nullptr));
+            progress.finish();
+            if (b.raster.skippedDegenerate + b.raster.skippedNonFinite == b.raster.triangles)
+                return octex::invalidData(model + ": no surface to texture: all " + std::to_string(b.raster.triangles) +
+                                          " triangles are degenerate or not finite");
+            b.fitted.resize(b.trees.size());
+            b.interpolated.resize(b.trees.size());
+            b.merges.resize(b.trees.size());
+            for (size_t x = 0; x < b.trees.size(); ++x) {
+                octex::Octree& tree = b.trees[x];
+                if (fit) {
+                    OCTEX_ASSIGN_OR_RETURN(tree, octex::fitUvMaps(tree, j.inputs[x], {}, &b.fitted[x]));
+                }
+                if (interpolate) {
+                    OCTEX_ASSIGN_OR_RETURN(tree, octex::interpolateAverages(tree, centroids, {}, &b.interpolated[x]));
+                }
+                if (merge) {
+                    octex::AdaptiveOptions adaptiveOptions;
+                    adaptiveOptions.tolerance = tolerance;
+                    OCTEX_ASSIGN_OR_RETURN(tree, octex::mergeAdaptive(tree, centroids, adaptiveOptions, &b.merges[x]));
+                }
+            }
+            return b;
+        };
+
+        // Where the budget caps the depths: the texels' depths within kMergeHeadroom
+        // times the budget, merged where flat, kept when that fits the budget.
+        MergeAttempt attempt;
+        std::unique_ptr<octex::GltfScene> mergedScene;  // what the merged job's meshes point into
+        std::optional<BakedSet> baked;
+        // Not with --values fit unless asked: the fit of the deeper bake costs 20x its time.
+        const bool tryMerge = mergeToBudget && (!fit || app.count("--merge-to-budget") > 0);
+        if (tryMerge && !depth && maxRatio2d > 0.0 && job->budget.capped()) {
+            mergedScene = std::make_unique<octex::GltfScene>();
+            OCTEX_ASSIGN_OR_RETURN(*mergedScene, octex::loadScene(model, loadOptions));
+            octex::UvBakePlan roomier = plan;
+            roomier.maxRatio2d = maxRatio2d * kMergeHeadroom;
+            roomier.colourExtraDepth = kMergeExtraDepth;
+            OCTEX_ASSIGN_OR_RETURN(auto deeper, octex::prepareUvBake(*mergedScene, roles, 0, roomier));
+            attempt.depth = deeper->budget.chosenDepth;
+            attempt.estimatedBytes = deeper->budget.estimatedBytes;
+            if (deeper->budget.estimatedBytes > job->budget.estimatedBytes &&
+                deeper->budget.estimatedBytes <= kMergeGuardBytes) {
+                for (octex::BakeInput& in : deeper->inputs) in.conflictTolerance = tolerance;
+                OCTEX_ASSIGN_OR_RETURN(BakedSet b, bakeSet(*deeper, *mergedScene, true));
+                attempt.tried = true;
+                for (const octex::Octree& tree : b.trees) {
+                    OCTEX_ASSIGN_OR_RETURN(const uint64_t bytes, rawOctBytes(tree));
+                    attempt.bytes += double(bytes);
+                }
+                attempt.kept = attempt.bytes <= maxRatio2d * job->budget.mapBytes;
+                ctx.info(model + ": cells one level finer than the texels within " + shortNumber(kMergeHeadroom) +
+                         "x the size budget (depth " + std::to_string(attempt.depth) + "), merged where flat: " +
+                         megabytes(attempt.bytes) + (attempt.kept ? ", within" : ", over") + " the budget of " +
+                         megabytes(maxRatio2d * job->budget.mapBytes) + (attempt.kept ? ": kept" : ": not kept"));
+                if (attempt.kept) {
+                    attempt.cappedDepth = job->budget.chosenDepth;
+                    job = std::move(deeper);
+                    baked = std::move(b);
+                }
+            }
+        }
+        if (!baked) {
+            OCTEX_ASSIGN_OR_RETURN(BakedSet b, bakeSet(*job, scene, adaptive));
+            baked = std::move(b);
+        }
+        const octex::RasterReport& raster = baked->raster;
+        std::vector<octex::Octree>& trees = baked->trees;
+        const bool merged = baked->merged;
+
+        const octex::DepthBudget& budget = job->budget;
+        if (budget.capped()) {
+            std::string finer;  // why the depth asked for is deeper than the texels'
+            if (budget.wantedDepth > budget.texelDepth) {
+                const bool normals = std::find(roles.begin(), roles.end(), octex::GltfMapRole::Normal) != roles.end();
+                finer = std::string(" (cells finer than the texels: ") +
+                        (attempt.kept ? "one level, to merge where flat" : "") + (attempt.kept && normals ? ", " : "") +
+                        (normals ? "normal maps " + std::to_string(normalExtraDepth) + " levels" : "") + ")";
+            }
+            const std::string line =
+                model + ": the size budget (--max-ratio-2d " + shortNumber(maxRatio2d) + ") caps the depth at " +
+                std::to_string(budget.chosenDepth) + ": depth " + std::to_string(budget.wantedDepth) +
+                (budget.baseDepth < budget.chosenDepth ? " (local depths from " + std::to_string(budget.baseDepth) + ")"
+                                                       : "") +
+                finer + " would take about " + megabytes(budget.wantedBytes) + ", against " +
+                megabytes(budget.mapBytes) + " of maps (about " +
+                megabytes(attempt.kept ? attempt.bytes : budget.estimatedBytes) +
+                (attempt.kept ? ", merged where flat from a bake within " + shortNumber(kMergeHeadroom) + "x the budget"
+                              : " now") +
+                "; --depth or --max-ratio-2d 0 to go deeper)";
+            // A warning when the texels themselves ask for more; only the normal maps' extra levels: with -v.
+            if (budget.chosenDepth < budget.texelDepth)
+                ctx.warn(line);
+            else
+                ctx.info(line);
+        }
         if (raster.skippedDegenerate + raster.skippedNonFinite > 0)
             ctx.warn(model + ": skipped " + std::to_string(raster.skippedDegenerate) + " degenerate and " +
                      std::to_string(raster.skippedNonFinite) + " non-finite triangles");
@@ -296,33 +419,25 @@ int main(int argc, char** argv) {
             octex::Octree& tree = trees[x];
             const octex::BakeInput& input = job->inputs[x];
             const std::string role = octex::toString(roles[x]);
-            octex::FitReport fitted;
-            if (fit) {
-                OCTEX_ASSIGN_OR_RETURN(tree, octex::fitUvMaps(tree, input, {}, &fitted));
-            }
-            octex::InterpolateReport interpolated;
-            if (interpolate) {
-                OCTEX_ASSIGN_OR_RETURN(tree, octex::interpolateAverages(tree, centroids, {}, &interpolated));
-            }
-            octex::AdaptiveReport merged;
-            if (adaptive) {
-                const auto& probes = centroids;
-                octex::AdaptiveOptions adaptiveOptions;
-                adaptiveOptions.tolerance = tolerance;
-                OCTEX_ASSIGN_OR_RETURN(tree, octex::mergeAdaptive(tree, probes, adaptiveOptions, &merged));
-            }
+            const octex::FitReport& fitted = baked->fitted[x];
+            const octex::InterpolateReport& interpolated = baked->interpolated[x];
+            const octex::AdaptiveReport& adaptiveReport = baked->merges[x];
 
             octex::cli::Report settings = {{"map", role},
                                            {"depth", tree.maxDepth()},
-                                           {"depth_from", depth                                    ? "--depth"
-                                                          : budget.capped()                        ? "--max-ratio-2d"
+                                           {"depth_from", depth             ? "--depth"
+                                                          : attempt.kept    ? "--max-ratio-2d, merged"
+                                                          : budget.capped() ? "--max-ratio-2d"
                                                           : budget.wantedDepth < job->matchedDepth ? "--max-depth"
                                                                                                    : "texels"},
                                            {"maps", job->mapNames[x]}};
             if (roles.size() > 1) settings["set"] = roleNames;  // the depths see every role's maps
             if (!depth) settings["depths"] = oneDepth ? "one" : "local";
             settings["values"] = fit ? "fitted" : interpolate ? "interpolated" : "averages";
-            if (adaptive) settings["adaptive"] = {{"tolerance", tolerance}, {"probes", "surface centroids"}};
+            if (merged)
+                settings["adaptive"] = {{"tolerance", tolerance},
+                                        {"probes", "surface centroids"},
+                                        {"by", attempt.kept ? "the size budget" : "--adaptive"}};
             octex::cli::Report metadata = {{"source", {{"asset", asset}, {"mesh_fingerprint", scene.meshFingerprint}}}};
             if (scene.subdividedPrimitives > 0) settings["subdivision"] = octex::cli::subdivisionSettings(scene);
             settings["parts"] = partsName;
@@ -347,10 +462,11 @@ int main(int argc, char** argv) {
                          std::to_string(interpolated.clamped) + " values clamped; mean error of the look-up at them " +
                          shortNumber(interpolated.errorBefore) + " with averages, " +
                          shortNumber(interpolated.errorAfter) + " interpolated");
-            if (adaptive)
-                ctx.info("adaptive: " + role + ": " + std::to_string(merged.leavesBefore) + " leaves before, " +
-                         std::to_string(merged.leavesAfter) + " after; largest look-up change at the " +
-                         std::to_string(merged.probes) + " probes " + std::to_string(merged.maxLookupChange));
+            if (merged)
+                ctx.info("adaptive: " + role + ": " + std::to_string(adaptiveReport.leavesBefore) + " leaves before, " +
+                         std::to_string(adaptiveReport.leavesAfter) + " after; largest look-up change at the " +
+                         std::to_string(adaptiveReport.probes) + " probes " +
+                         std::to_string(adaptiveReport.maxLookupChange));
             octex::cli::Report levels = octex::cli::Report::array();
             for (int d = 0; d <= std::max(s.deepestLeaf, 0); ++d)
                 levels.push_back({{"nodes", s.nodesPerDepth[size_t(d)]}, {"leaves", s.leavesPerDepth[size_t(d)]}});
@@ -368,9 +484,9 @@ int main(int argc, char** argv) {
                                 {"iterations", fitted.iterations},  {"residual", fitted.residual},
                                 {"clamped", fitted.clamped},        {"error_before", fitted.errorBefore},
                                 {"error_after", fitted.errorAfter}, {"held_values", fitted.heldValues}};
-            if (adaptive) {
+            if (merged) {
                 octex::cli::Report merges = octex::cli::Report::array();
-                for (const octex::AdaptiveLevel& l : merged.levels)
+                for (const octex::AdaptiveLevel& l : adaptiveReport.levels)
                     merges.push_back({{"depth", l.depth},
                                       {"candidates", l.candidates},
                                       {"value_rejected", l.valueRejected},
@@ -378,12 +494,12 @@ int main(int argc, char** argv) {
                                       {"merged", l.merged},
                                       {"passes", l.passes}});
                 entry["adaptive"] = {{"tolerance", tolerance},
-                                     {"leaves_before", merged.leavesBefore},
-                                     {"leaves_after", merged.leavesAfter},
-                                     {"held_values_added", merged.heldValuesAdded},
-                                     {"probes", merged.probes},
-                                     {"max_lookup_change", merged.maxLookupChange},
-                                     {"mean_lookup_change", merged.meanLookupChange},
+                                     {"leaves_before", adaptiveReport.leavesBefore},
+                                     {"leaves_after", adaptiveReport.leavesAfter},
+                                     {"held_values_added", adaptiveReport.heldValuesAdded},
+                                     {"probes", adaptiveReport.probes},
+                                     {"max_lookup_change", adaptiveReport.maxLookupChange},
+                                     {"mean_lookup_change", adaptiveReport.meanLookupChange},
                                      {"levels", merges}};
             }
             textures.push_back(entry);
@@ -411,7 +527,14 @@ int main(int argc, char** argv) {
                   {"wanted_bytes", budget.wantedBytes},
                   {"normal_extra_depth", normalExtraDepth},
                   {"extra_depth", budget.extraDepth},
-                  {"texel_depth", budget.texelDepth}}},
+                  {"texel_depth", budget.texelDepth},
+                  {"merge",
+                   {{"tried", attempt.tried},
+                    {"kept", attempt.kept},
+                    {"depth", attempt.depth},
+                    {"estimated_bytes", attempt.estimatedBytes},
+                    {"bytes", attempt.bytes},
+                    {"capped_depth", attempt.cappedDepth}}}}},
                 {"median_texel", job->texelSize},
                 {"triangles", raster.triangles},
                 {"skipped",

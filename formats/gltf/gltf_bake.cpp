@@ -329,7 +329,7 @@ Result<std::unique_ptr<UvBakeJob>> prepareUvBake(GltfScene& scene, const std::ve
     for (GltfMapRole role : roles) {
         job->mapNames.emplace_back();
         OCTEX_ASSIGN_OR_RETURN(BakeInput in, roleInput(scene, role, surfaceOf, decoder, job->mapNames.back()));
-        if (in.normals) in.texelDepthOffset = std::max(plan.normalExtraDepth, 0);
+        in.texelDepthOffset = std::max(in.normals ? plan.normalExtraDepth : plan.colourExtraDepth, 0);
         job->inputs.push_back(std::move(in));
     }
     std::vector<BakeInput>& inputs = job->inputs;

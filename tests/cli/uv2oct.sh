@@ -2,9 +2,11 @@
 # uv2oct: the generated sample asset converts and checks, the output is the same
 # bytes for any --threads (also to stdout), the --json report, bad input (one
 # line on stderr naming the file, exit 1, no output left), exit codes 2 and 3,
-# --adaptive, --fit, and every model of ../shared/assets (when present) at --depth 8 and --match-texels.
+# --adaptive, --fit, --values, merging to the size budget, and every model of ../shared/assets
+# (when present) at --depth 8 and --match-texels.
 set -euo pipefail
 bin=$1
+here=$(cd "$(dirname "$0")" && pwd)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
@@ -277,6 +279,51 @@ assert meta["history"][-1]["settings"]["values"] == "interpolated", meta["histor
 print(f"interpolate: {v['leaves']} leaves, error at the centroids {r['error_before']:.3g} -> {r['error_after']:.3g}")
 PY
 
+# Merging to the size budget: a chart (flat colours, hard edges; chart_model.py)
+# whose budget caps the depths is baked finer within 4x the budget, merged where
+# flat, and kept when it fits the budget: deeper, within the budget, closer to
+# its map than the capped bake, the same bytes for any --threads, recorded; not
+# kept (the capped bake's bytes) when the merge does not fit; off with
+# --no-merge-to-budget.
+python3 "$here/chart_model.py" "$tmp/chart.gltf"
+uv "$tmp/chart.gltf" -o "$tmp/m1.oct" --max-ratio-2d 1 -j1 --json >"$tmp/m.json" 2>"$tmp/err" ||
+    fail "merge to the budget: $(cat "$tmp/err")"
+uv "$tmp/chart.gltf" -o "$tmp/m2.oct" --max-ratio-2d 1 -j2 2>/dev/null || fail "merge to the budget -j2"
+cmp -s "$tmp/m1.oct" "$tmp/m2.oct" || fail "merge to the budget: -j1 and -j2 differ"
+uv "$tmp/chart.gltf" -o "$tmp/mc.oct" --max-ratio-2d 1 --no-merge-to-budget --json >"$tmp/mc.json" 2>/dev/null ||
+    fail "--no-merge-to-budget"
+uv "$tmp/chart.gltf" -o "$tmp/mh.oct" --max-ratio-2d 0.5 --json >"$tmp/mh.json" 2>/dev/null || fail "ratio 0.5"
+uv "$tmp/chart.gltf" -o "$tmp/mhc.oct" --max-ratio-2d 0.5 --no-merge-to-budget 2>/dev/null || fail "ratio 0.5, no merge"
+cmp -s "$tmp/mh.oct" "$tmp/mhc.oct" || fail "a merge that does not fit the budget changed the texture"
+"$bin/oct-info" "$tmp/m1.oct" --check --json >"$tmp/minfo.json" 2>"$tmp/err" || fail "merged --check: $(cat "$tmp/err")"
+for t in m1 mc; do
+    "$bin/oct-render" "$tmp/chart.gltf" --texture "$tmp/$t.oct" -o "$tmp/$t.png" --view front --size 128x128 --spp 4 \
+        --shading unlit --filter point -q || fail "render $t"
+done
+"$bin/oct-render" "$tmp/chart.gltf" --uv -o "$tmp/muv.png" --view front --size 128x128 --spp 4 --shading unlit -q ||
+    fail "render --uv"
+merged_psnr=$("$bin/oct-diff" "$tmp/m1.png" "$tmp/muv.png" | sed -n 's/^psnr: //p')
+capped_psnr=$("$bin/oct-diff" "$tmp/mc.png" "$tmp/muv.png" | sed -n 's/^psnr: //p')
+python3 - "$tmp/m.json" "$tmp/mc.json" "$tmp/mh.json" "$tmp/minfo.json" "$merged_psnr" "$capped_psnr" <<'PY' ||
+import json, sys
+m, mc, mh, info = (json.load(open(p)) for p in sys.argv[1:5])
+merged_psnr, capped_psnr = float(sys.argv[5]), float(sys.argv[6])
+b, bc = m["budget"], mc["budget"]
+assert bc["capped"] and not bc["merge"]["tried"], bc
+assert b["merge"]["tried"] and b["merge"]["kept"], b
+assert b["merge"]["bytes"] <= b["map_bytes"], b  # within --max-ratio-2d 1
+assert m["depth"] > mc["depth"] and b["merge"]["capped_depth"] == mc["depth"], (m["depth"], mc["depth"])
+assert m["adaptive"]["leaves_after"] < m["adaptive"]["leaves_before"], m["adaptive"]
+assert mh["budget"]["merge"]["tried"] and not mh["budget"]["merge"]["kept"], mh["budget"]
+meta = info["metadata"] if isinstance(info["metadata"], dict) else json.loads(info["metadata"])
+settings = meta["history"][-1]["settings"]
+assert settings["depth_from"] == "--max-ratio-2d, merged" and settings["adaptive"]["by"] == "the size budget", settings
+assert merged_psnr > capped_psnr + 1.0, (merged_psnr, capped_psnr)
+print(f"merge to the budget: depth {mc['depth']} -> {m['depth']}, {b['merge']['bytes']:.0f} of {b['map_bytes']:.0f} "
+      f"bytes, PSNR {capped_psnr:.2f} -> {merged_psnr:.2f} dB")
+PY
+    fail "merge to the budget: report: $(cat "$tmp/m.json")"
+
 # Every model of ../shared/assets: --depth 8 and --match-texels. Models that
 # take too long for the suite (Release, 2 cores: SheenCloth ~100 s at depth 8
 # and ~200 s at depth 12; Avocado, WaterBottle ~10 s, CesiumMan, NegativeScaleTest
@@ -312,10 +359,16 @@ if sys.argv[3] == "--match-texels":
     b = r["budget"]
     assert b["wanted_depth"] >= r["matched_depth"], r
     assert r["depth"] == b["chosen_depth"] and r["base_depth"] == b["base_depth"] <= r["depth"], r
-    assert b["capped"] or r["base_depth"] == r["matched_depth"], r
-    assert not b["capped"] or b["estimated_bytes"] <= 2.0 * b["map_bytes"], b
     levels = [l["leaves"] for l in r["levels"]]
-    assert sum(levels[:r["base_depth"]]) == 0 and levels[r["depth"]] > 0, levels
+    assert levels[r["depth"]] > 0, levels
+    if b["merge"]["kept"]:
+        # Merged to the budget: baked within 4x it, finer than the texels, merged where flat.
+        assert b["merge"]["bytes"] <= 2.0 * b["map_bytes"], b
+        assert b["estimated_bytes"] <= 8.0 * b["map_bytes"] and r["depth"] > b["merge"]["capped_depth"], b
+    else:
+        assert b["capped"] or r["base_depth"] == r["matched_depth"], r
+        assert not b["capped"] or b["estimated_bytes"] <= 2.0 * b["map_bytes"], b
+        assert sum(levels[:r["base_depth"]]) == 0, levels
 print(f"{sys.argv[2]:24s} {sys.argv[3]:15s} depth {r['depth']:2d} leaves {r['leaves']:9d} "
       f"bytes {r['bytes']:10d} seconds {r['seconds']:.2f}")
 PY

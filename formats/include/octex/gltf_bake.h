@@ -45,6 +45,10 @@ struct UvBakePlan {
     /// §7.2; DepthBudget::extraDepth). In a set the roles share cells, so a
     /// triangle with a normal map takes that depth in every texture.
     int normalExtraDepth = kNormalExtraDepth;
+    /// The other roles' texels are matched this many levels deeper, budgeted
+    /// as the normal maps' extra levels are (uv2oct merging to the budget:
+    /// cells finer than the texels, then merged where flat; DESIGN.md §7).
+    int colourExtraDepth = 0;
 };
 
 /// What the budget did to the automatic depth.

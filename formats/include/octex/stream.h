@@ -71,6 +71,19 @@ private:
     std::vector<uint8_t> m_bytes;
 };
 
+/// Keeps nothing, counts the bytes: the size a writer makes.
+class CountingOutputStream final : public OutputStream {
+public:
+    Status write(const void*, size_t n) override {
+        m_bytes += n;
+        return Status::ok();
+    }
+    uint64_t bytesWritten() const override { return m_bytes; }
+
+private:
+    uint64_t m_bytes = 0;
+};
+
 /// Reads from a byte range the caller keeps alive.
 class MemoryInputStream final : public InputStream {
 public:
