@@ -248,10 +248,11 @@ int main(int argc, char** argv) {
             ->check(CLI::IsMember({"average", "interpolate", "fit"}))
             ->capture_default_str();
     bool mergeToBudget = true;
-    app.add_flag("--merge-to-budget,!--no-merge-to-budget", mergeToBudget,
-                 "where the size budget caps the automatic depths, first bake the texels' depths within 4x the "
-                 "budget (up to an estimated 64 MB), merge them where flat as --adaptive does, and keep that "
-                 "when it fits the budget (the default; DESIGN.md section 7)");
+    app.add_flag(
+        "--merge-to-budget,!--no-merge-to-budget", mergeToBudget,
+        "where the size budget caps the automatic depths, first bake cells one level finer than the "
+        "texels within 4x the budget (up to an estimated 64 MB), merge them where flat as --adaptive does, and keep that "
+        "when it fits the budget (the default, for one map; DESIGN.md section 7)");
     bool fitFlag = false, noFitFlag = false;
     app.add_flag("--fit", fitFlag, "the same as --values fit")->excludes(valuesOption);
     app.add_flag("--no-fit", noFitFlag, "the same as --values average")->excludes(valuesOption)->excludes("--fit");
@@ -330,7 +331,8 @@ int main(int argc, char** argv) {
         std::unique_ptr<octex::GltfScene> mergedScene;  // what the merged job's meshes point into
         std::optional<BakedSet> baked;
         // Not with --values fit unless asked: the fit of the deeper bake costs 20x its time.
-        const bool tryMerge = mergeToBudget && (!fit || app.count("--merge-to-budget") > 0);
+        // Not for a set of maps: the merge is per texture, and a set's textures share their cells.
+        const bool tryMerge = mergeToBudget && roles.size() == 1 && (!fit || app.count("--merge-to-budget") > 0);
         if (tryMerge && !depth && maxRatio2d > 0.0 && job->budget.capped()) {
             mergedScene = std::make_unique<octex::GltfScene>();
             OCTEX_ASSIGN_OR_RETURN(*mergedScene, octex::loadScene(model, loadOptions));

@@ -36,6 +36,7 @@ assert r["roles"] == ["baseColor", "normal"], r["roles"]
 assert [t["map"] for t in r["textures"]] == r["roles"]
 assert [t["output"] for t in r["textures"]] == [sys.argv[2] + "/set.%s.oct" % m for m in r["roles"]]
 assert len({t["leaves"] for t in r["textures"]}) == 1 and r["leaves"] == r["textures"][0]["leaves"]
+assert r["budget"]["capped"] and not r["budget"]["merge"]["tried"], r["budget"]  # a set is not merged to its budget
 PY
 for role in baseColor normal; do
     [ -s "$tmp/set.$role.oct" ] || fail "--map all wrote no $role texture"
