@@ -242,7 +242,7 @@ int main(int argc, char** argv) {
                        "what the leaves hold: the map's average over the surface in the cell (average, the paper's), "
                        "values whose smooth look-up at each cell's centroid of surface gives back that average "
                        "(interpolate: sharper at the same leaves and bytes, +0.3 to +6.1 dB on every shared model, "
-                       "about 1.5x the time of averages), or values fitted by least squares to the map over the "
+                       "about 1.4x the time of averages), or values fitted by least squares to the map over the "
                        "surface (fit: sharper still on hard-edged charts, but it loses on curved surfaces whose "
                        "samples are too few and costs up to 20x the time and 12 GB; DESIGN.md section 7)")
             ->check(CLI::IsMember({"average", "interpolate", "fit"}))
@@ -313,8 +313,10 @@ int main(int argc, char** argv) {
                 if (fit) {
                     OCTEX_ASSIGN_OR_RETURN(tree, octex::fitUvMaps(tree, j.inputs[x], {}, &b.fitted[x]));
                 }
-                if (interpolate) {
-                    OCTEX_ASSIGN_OR_RETURN(tree, octex::interpolateAverages(tree, centroids, {}, &b.interpolated[x]));
+                if (interpolate) {  // its error figures (a pass of look-ups) only for -v and --json
+                    const bool measured = ctx.json() || ctx.verbosity() == octex::cli::Verbosity::Verbose;
+                    OCTEX_ASSIGN_OR_RETURN(tree, octex::interpolateAverages(tree, centroids, {},
+                                                                            measured ? &b.interpolated[x] : nullptr));
                 }
                 if (merge) {
                     octex::AdaptiveOptions adaptiveOptions;

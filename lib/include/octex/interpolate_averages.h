@@ -47,10 +47,12 @@
 // measured, and gained on every shared model (DESIGN.md §7).
 //
 // Cost. Memory, released on return: per leaf the held values' constant and
-// where its terms are (32 bytes) and its stencil's leaf weights (8 bytes each, 27 away
-// from a change of depth), and two value vectors (8 bytes per channel per
-// leaf). Time: one stencil per point, then per sweep one pass over the
-// stencils.
+// where its terms are (24 bytes), its stencil's leaf weights (8 bytes each,
+// 27 away from a change of depth and empty cells), and three value vectors
+// in single precision (4 bytes per channel per leaf; the look-up sums in
+// single precision too). Time: one stencil per leaf, then per sweep one pass
+// over the stencils; the report's errors cost one pass more, so they are
+// measured only when a report is asked for.
 //
 // Determinism: each sweep writes every leaf from its own centroid's stencil
 // into a second vector, every sum runs in the stencil's order, so the result is the same bit for bit for any number of

@@ -21,11 +21,11 @@ namespace {
 
 constexpr size_t kPointsPerChunk = 4096;
 
-// Leaf l's centroid: its stencil's leaf terms [first, first + count) (count
-// 0: no look-up there), and what the held values it reads add, per channel
-// (linear light).
+// Leaf l's centroid: its stencil's leaf terms [first, first + count) in its
+// chunk (count 0: no look-up there), and what the held values it reads add,
+// per channel (linear light).
 struct Point {
-    uint64_t first = 0;
+    uint32_t first = 0;
     uint32_t count = 0;
     float constant[4] = {0, 0, 0, 0};
 };
@@ -35,28 +35,31 @@ struct Term {
     float phi;
 };
 
-struct Stencils {
+// The centroids of leaves [c · kPointsPerChunk, (c + 1) · kPointsPerChunk): the chunk every
+// parallel step below works on.
+struct Chunk {
     std::vector<Point> points;
     std::vector<Term> terms;
 };
+using Stencils = std::vector<Chunk>;
 
-// Every leaf's centroid's stencil, in leaf order (fixed chunks, concatenated).
+// Every leaf's centroid's stencil, in leaf order, by chunk.
 Result<Stencils> makeStencils(const Octree& tree, const std::vector<std::array<double, 3>>& centroids) {
     const ChannelLayout& layout = tree.layout();
     const size_t leafCount = tree.leafCount();
     const size_t chunks = (centroids.size() + kPointsPerChunk - 1) / kPointsPerChunk;
-    std::vector<Stencils> parts(chunks);
+    Stencils parts(chunks);
     tbb::enumerable_thread_specific<std::unique_ptr<SmoothStoredStencil>> stencils([&] {
         return std::make_unique<SmoothStoredStencil>(tree);
     });
     tbb::parallel_for(size_t(0), chunks, [&](size_t chunk) {
         SmoothStoredStencil& stencil = *stencils.local();
         std::vector<StoredWeight> weights;
-        Stencils& out = parts[chunk];
+        Chunk& out = parts[chunk];
         const size_t end = std::min(centroids.size(), (chunk + 1) * kPointsPerChunk);
         for (size_t q = chunk * kPointsPerChunk; q < end; ++q) {
             Point p;
-            p.first = out.terms.size();
+            p.first = uint32_t(out.terms.size());
             if (stencil.stencil(centroids[q], weights)) {
                 for (const StoredWeight& w : weights) {
                     if (w.value < leafCount) {
@@ -72,36 +75,21 @@ Result<Stencils> makeStencils(const Octree& tree, const std::vector<std::array<d
             out.points.push_back(p);
         }
     });
-    Stencils all;
-    size_t points = 0, terms = 0;
-    for (const Stencils& part : parts) {
-        points += part.points.size();
-        terms += part.terms.size();
-    }
-    if (terms * sizeof(Term) + points * sizeof(Point) > OctreeLimits{}.maxMemoryBytes)
-        return limitExceeded("interpolate: " + std::to_string(terms) + " stencil weights are more than it handles");
-    all.points.reserve(points);
-    all.terms.reserve(terms);
-    for (Stencils& part : parts) {
-        const uint64_t offset = all.terms.size();
-        for (Point p : part.points) {
-            p.first += offset;
-            all.points.push_back(p);
-        }
-        all.terms.insert(all.terms.end(), part.terms.begin(), part.terms.end());
-        std::vector<Point>().swap(part.points);
-        std::vector<Term>().swap(part.terms);
-    }
-    return all;
+    size_t bytes = 0;
+    for (const Chunk& part : parts) bytes += part.terms.size() * sizeof(Term) + part.points.size() * sizeof(Point);
+    if (bytes > OctreeLimits{}.maxMemoryBytes)
+        return limitExceeded("interpolate: stencils of " + std::to_string(bytes) + " bytes are more than it handles");
+    return parts;
 }
 
 // L at point p over values x (leaf-major, `channels` each), every channel into v.
-void lookUpAt(const Stencils& s, const Point& p, const std::vector<double>& x, int channels, double* v) {
+template <typename Value>
+void lookUpAt(const Chunk& s, const Point& p, const std::vector<Value>& x, int channels, double* v) {
     for (int c = 0; c < channels; ++c) v[c] = double(p.constant[c]);
-    for (uint64_t t = p.first; t < p.first + p.count; ++t) {
+    for (uint32_t t = p.first; t < p.first + p.count; ++t) {
         const double phi = double(s.terms[t].phi);
-        const double* value = &x[size_t(channels) * s.terms[t].leaf];
-        for (int c = 0; c < channels; ++c) v[c] += phi * value[c];
+        const Value* value = &x[size_t(channels) * s.terms[t].leaf];
+        for (int c = 0; c < channels; ++c) v[c] += phi * double(value[c]);
     }
 }
 
@@ -146,13 +134,13 @@ Result<Octree> interpolateAverages(const Octree& tree, const std::vector<std::ar
     if (centroids.size() != leafCount)
         return invalidArgument("interpolate: " + std::to_string(centroids.size()) + " centroids for " +
                                std::to_string(leafCount) + " leaves");
-    std::vector<double> average(leafCount * size_t(channels));
-    std::vector<float> averageStored(leafCount * size_t(channels));
+    std::vector<float> average(leafCount * size_t(channels));                     // decoded, linear
+    std::vector<float> averageStored(report ? leafCount * size_t(channels) : 0);  // for the report's errors
     forEachLeaf(leafCount, [&](size_t l) {
         float v[4];
         decodeValue(layout, tree.leafValue(uint32_t(l)), v);
-        for (int c = 0; c < channels; ++c) average[size_t(channels) * l + size_t(c)] = double(v[c]);
-        decodeStoredScaled(layout, tree.leafValue(uint32_t(l)), &averageStored[size_t(channels) * l]);
+        std::copy(v, v + channels, &average[size_t(channels) * l]);
+        if (report) decodeStoredScaled(layout, tree.leafValue(uint32_t(l)), &averageStored[size_t(channels) * l]);
     });
     OCTEX_ASSIGN_OR_RETURN(const Stencils s, makeStencils(tree, centroids));
 
@@ -161,22 +149,25 @@ Result<Octree> interpolateAverages(const Octree& tree, const std::vector<std::ar
     const size_t chunks = (leafCount + kPointsPerChunk - 1) / kPointsPerChunk;
     std::vector<uint64_t> sampled(chunks, 0), clamped(chunks, 0);
     std::vector<double> errorBefore(chunks, 0.0), errorAfter(chunks, 0.0);
-    std::vector<double> x = average, next = average;
+    // The iterates in single precision, as the look-up sums (half the memory traffic of the sweeps).
+    std::vector<float> x = average, next = average;
     for (int sweep = 0; sweep < options.sweeps; ++sweep) {
         tbb::parallel_for(size_t(0), chunks, [&](size_t chunk) {
             clamped[chunk] = 0;
             const size_t end = std::min(leafCount, (chunk + 1) * kPointsPerChunk);
             for (size_t l = chunk * kPointsPerChunk; l < end; ++l) {
-                const Point& p = s.points[l];
+                const Chunk& part = s[chunk];
+                const Point& p = part.points[l - chunk * kPointsPerChunk];
                 if (p.count == 0) continue;
                 double v[4];
-                lookUpAt(s, p, x, channels, v);
+                lookUpAt(part, p, x, channels, v);
                 const size_t at = size_t(channels) * l;
-                if (sweep == 0) errorBefore[chunk] += storedError(layout, v, &averageStored[at]);
+                if (sweep == 0 && report) errorBefore[chunk] += storedError(layout, v, &averageStored[at]);
                 for (int c = 0; c < channels; ++c) {
-                    const double want = x[at + size_t(c)] + average[at + size_t(c)] - v[c];
-                    next[at + size_t(c)] = std::clamp(want, lo, hi);
-                    if (next[at + size_t(c)] != want) ++clamped[chunk];
+                    const double want = double(x[at + size_t(c)]) + double(average[at + size_t(c)]) - v[c];
+                    const double kept = std::clamp(want, lo, hi);
+                    next[at + size_t(c)] = float(kept);
+                    if (kept != want) ++clamped[chunk];
                 }
             }
         });
@@ -184,24 +175,26 @@ Result<Octree> interpolateAverages(const Octree& tree, const std::vector<std::ar
     }
 
     Octree out = tree;
-    std::vector<double> stored(x.size());
-    forEachLeaf(leafCount, [&](size_t l) {  // each leaf's own bytes
+    std::vector<float> stored(report ? x.size() : 0);  // the values as stored, for the report
+    forEachLeaf(leafCount, [&](size_t l) {             // each leaf's own bytes
         float v[4];
-        for (int c = 0; c < channels; ++c) v[c] = float(x[size_t(channels) * l + size_t(c)]);
+        for (int c = 0; c < channels; ++c) v[c] = x[size_t(channels) * l + size_t(c)];
         StoredValue value{};
         encodeValue(layout, v, value.data());
         out.setLeafValue(uint32_t(l), value.data());
+        if (stored.empty()) return;
         decodeValue(layout, value.data(), v);
-        for (int c = 0; c < channels; ++c) stored[size_t(channels) * l + size_t(c)] = double(v[c]);
+        std::copy(v, v + channels, &stored[size_t(channels) * l]);
     });
     if (report) {
         tbb::parallel_for(size_t(0), chunks, [&](size_t chunk) {
             const size_t end = std::min(leafCount, (chunk + 1) * kPointsPerChunk);
             for (size_t l = chunk * kPointsPerChunk; l < end; ++l) {
-                const Point& p = s.points[l];
+                const Chunk& part = s[chunk];
+                const Point& p = part.points[l - chunk * kPointsPerChunk];
                 if (p.count == 0) continue;
                 double v[4];
-                lookUpAt(s, p, stored, channels, v);
+                lookUpAt(part, p, stored, channels, v);
                 ++sampled[chunk];
                 errorAfter[chunk] += storedError(layout, v, &averageStored[size_t(channels) * l]);
                 if (options.sweeps == 0) errorBefore[chunk] = errorAfter[chunk];
