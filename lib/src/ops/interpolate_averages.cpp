@@ -93,6 +93,23 @@ void lookUpAt(const Chunk& s, const Point& p, const std::vector<Value>& x, int c
     }
 }
 
+// f(chunk, l, v) for every leaf l with a look-up at its centroid, v that
+// look-up over values x, in parallel over the chunks.
+template <typename Value, typename F>
+void forEachLookUp(const Stencils& s, size_t leafCount, const std::vector<Value>& x, int channels, F&& f) {
+    tbb::parallel_for(size_t(0), s.size(), [&](size_t chunk) {
+        const Chunk& part = s[chunk];
+        const size_t first = chunk * kPointsPerChunk, end = std::min(leafCount, first + kPointsPerChunk);
+        for (size_t l = first; l < end; ++l) {
+            const Point& p = part.points[l - first];
+            if (p.count == 0) continue;
+            double v[4];
+            lookUpAt(part, p, x, channels, v);
+            f(chunk, l, v);
+        }
+    });
+}
+
 // Linear value v of channel c in the stored encoding scaled to [0,1] (DESIGN.md §12.1).
 double storedScaled(const ChannelLayout& layout, int c, double v) {
     return layout.isSrgbChannel(c) ? double(linearToSrgb(float(std::clamp(v, 0.0, 1.0)))) : v;
@@ -152,23 +169,15 @@ Result<Octree> interpolateAverages(const Octree& tree, const std::vector<std::ar
     // The iterates in single precision, as the look-up sums (half the memory traffic of the sweeps).
     std::vector<float> x = average, next = average;
     for (int sweep = 0; sweep < options.sweeps; ++sweep) {
-        tbb::parallel_for(size_t(0), chunks, [&](size_t chunk) {
-            clamped[chunk] = 0;
-            const size_t end = std::min(leafCount, (chunk + 1) * kPointsPerChunk);
-            for (size_t l = chunk * kPointsPerChunk; l < end; ++l) {
-                const Chunk& part = s[chunk];
-                const Point& p = part.points[l - chunk * kPointsPerChunk];
-                if (p.count == 0) continue;
-                double v[4];
-                lookUpAt(part, p, x, channels, v);
-                const size_t at = size_t(channels) * l;
-                if (sweep == 0 && report) errorBefore[chunk] += storedError(layout, v, &averageStored[at]);
-                for (int c = 0; c < channels; ++c) {
-                    const double want = double(x[at + size_t(c)]) + double(average[at + size_t(c)]) - v[c];
-                    const double kept = std::clamp(want, lo, hi);
-                    next[at + size_t(c)] = float(kept);
-                    if (kept != want) ++clamped[chunk];
-                }
+        std::fill(clamped.begin(), clamped.end(), 0);
+        forEachLookUp(s, leafCount, x, channels, [&](size_t chunk, size_t l, const double* v) {
+            const size_t at = size_t(channels) * l;
+            if (sweep == 0 && report) errorBefore[chunk] += storedError(layout, v, &averageStored[at]);
+            for (int c = 0; c < channels; ++c) {
+                const double want = double(x[at + size_t(c)]) + double(average[at + size_t(c)]) - v[c];
+                const double kept = std::clamp(want, lo, hi);
+                next[at + size_t(c)] = float(kept);
+                if (kept != want) ++clamped[chunk];
             }
         });
         x.swap(next);
@@ -187,18 +196,10 @@ Result<Octree> interpolateAverages(const Octree& tree, const std::vector<std::ar
         std::copy(v, v + channels, &stored[size_t(channels) * l]);
     });
     if (report) {
-        tbb::parallel_for(size_t(0), chunks, [&](size_t chunk) {
-            const size_t end = std::min(leafCount, (chunk + 1) * kPointsPerChunk);
-            for (size_t l = chunk * kPointsPerChunk; l < end; ++l) {
-                const Chunk& part = s[chunk];
-                const Point& p = part.points[l - chunk * kPointsPerChunk];
-                if (p.count == 0) continue;
-                double v[4];
-                lookUpAt(part, p, stored, channels, v);
-                ++sampled[chunk];
-                errorAfter[chunk] += storedError(layout, v, &averageStored[size_t(channels) * l]);
-                if (options.sweeps == 0) errorBefore[chunk] = errorAfter[chunk];
-            }
+        forEachLookUp(s, leafCount, stored, channels, [&](size_t chunk, size_t l, const double* v) {
+            ++sampled[chunk];
+            errorAfter[chunk] += storedError(layout, v, &averageStored[size_t(channels) * l]);
+            if (options.sweeps == 0) errorBefore[chunk] = errorAfter[chunk];
         });
         report->leaves = leafCount;
         report->points = total(sampled);
