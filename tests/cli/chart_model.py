@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
-# chart.py OUT.gltf: a unit quad showing a 128 x 128 chart (flat colours, bars two texels
+# chart_model.py OUT.gltf: a unit quad showing a 128 x 128 chart (flat colours, bars two texels
 # wide, a few blocks): hard edges between flat regions, as the test charts have.
-import base64, json, os, struct, sys, zlib
+import base64, json, os, struct, sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from normal_models import write_png  # noqa: E402  (the tests' one PNG writer)
 
 out = sys.argv[1]
 size = 128
@@ -13,14 +16,8 @@ def texel(i, j):
         return (15, 15, 15)
     return (240, 235, 220)
 
-rows = b"".join(b"\0" + bytes(c for i in range(size) for c in texel(i, j)) for j in range(size))
-def chunk(kind, data):
-    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
-png = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", size, size, 8, 2, 0, 0, 0)) +
-       chunk(b"IDAT", zlib.compress(rows, 9)) + chunk(b"IEND", b""))
 stem = os.path.splitext(out)[0]
-with open(stem + ".png", "wb") as f:
-    f.write(png)
+write_png(stem + ".png", size, size, texel)
 
 positions = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)]
 uvs = [(0, 1), (1, 1), (1, 0), (0, 0)]
