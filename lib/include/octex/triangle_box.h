@@ -56,6 +56,20 @@ struct ClippedPolygon {
 ClippedPolygon clipTriangleToBox(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& boxMin,
                                  const Vec3d& boxMax);
 
+/// The steps clipTriangleToBox() takes, for a caller that clips many boxes
+/// sharing planes (triangle_cells.h's forEachCellPart): the vertex buffers
+/// hold kClipBufferVertices (one more than kMaxVertices, for safety).
+inline constexpr size_t kClipBufferVertices = ClippedPolygon::kMaxVertices + 1;
+/// The polygon `in` (n vertices) clipped to the closed half-space of one plane
+/// of the box: plane 2·axis is axis >= boxMin, 2·axis + 1 is axis <= boxMax.
+/// Writes the vertices to `out` and returns their number. clipTriangleToBox
+/// applies planes 0..5 in order, stopping when nothing is left; a new vertex's
+/// coordinates on the earlier axes are kept within the box's bounds there.
+size_t clipToBoxPlane(const ClipVertex* in, size_t n, int plane, const Vec3d& boxMin, const Vec3d& boxMax,
+                      ClipVertex* out);
+/// The clipped polygon of n vertices (at most kMaxVertices of them kept) and its area.
+ClippedPolygon finishClip(const ClipVertex* vertices, size_t n);
+
 /// Whether the part of a triangle clipped to a cell belongs to that cell, with
 /// cells half-open like RootCube::cellAt ([min, max) per axis): the part has
 /// area, and does not lie wholly in one of the cell's upper faces (x, y or z =

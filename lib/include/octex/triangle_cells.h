@@ -20,6 +20,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 
 #include "octex/cell.h"
@@ -54,5 +55,16 @@ std::optional<CellRange> candidateCells(const RasterTriangle& tri, int depth);
 /// rule above. `part`, when given, gets the clipped part on success (and
 /// something unspecified otherwise).
 bool cellHoldsPart(const RasterTriangle& tri, const CellCoord& cell, ClippedPolygon* part = nullptr);
+
+/// Calls visit(cell, part) for every cell of `depth` in `range` that holds
+/// part of `tri` (in the cell units of `depth`), with the part: the cells and
+/// parts cellHoldsPart() gives, bit for bit, in the order of i, then j, then
+/// k. Faster than cellHoldsPart() on each cell of the range: the triangle is
+/// clipped to each slab of cells once (the x planes, then within a slab the y
+/// planes of each row, then the z planes of each cell: clipTriangleToBox's
+/// steps in its order, so the same polygons), each row only over the slab's
+/// part's extent, and the overlap test is made only where a part was kept.
+void forEachCellPart(const RasterTriangle& tri, int depth, const CellRange& range,
+                     const std::function<void(const CellCoord&, const ClippedPolygon&)>& visit);
 
 }  // namespace octex

@@ -100,22 +100,21 @@ public:
         const RasterTriangle tri = inCellUnits(m_in.root, m_in.triangles[t], depth);
         const std::optional<CellRange> range = candidateCells(tri, depth);
         if (!range) return;
-        for (int64_t k = range->lo[2]; k <= range->hi[2]; ++k)
-            for (int64_t j = range->lo[1]; j <= range->hi[1]; ++j)
-                for (int64_t i = range->lo[0]; i <= range->hi[0]; ++i)
-                    visit(t, tri, CellCoord{depth, uint32_t(i), uint32_t(j), uint32_t(k)}, s);
+        forEachCellPart(tri, depth, *range,
+                        [&](const CellCoord& cell, const ClippedPolygon& part) { visit(t, cell, part, s); });
     }
 
 private:
-    // The triangle (`tri` in cell units of cell's depth) in one cell: a record,
-    // or, where the cell is a node, the same for each of its children.
-    void visit(uint32_t t, const RasterTriangle& tri, const CellCoord& cell, Scratch& s) const {
-        ClippedPolygon part;
-        if (!cellHoldsPart(tri, cell, &part)) return;
+    // The triangle's `part` in one cell: a record, or, where the cell is a
+    // node, the same for each of its children that holds part of it.
+    void visit(uint32_t t, const CellCoord& cell, const ClippedPolygon& part, Scratch& s) const {
         const uint64_t key = cellKey(cell);
         if (std::binary_search(m_nodeCells.begin(), m_nodeCells.end(), key)) {
             const RasterTriangle finer = inCellUnits(m_in.root, m_in.triangles[t], cell.depth + 1);
-            for (int c = 0; c < 8; ++c) visit(t, finer, cell.child(c), s);
+            for (int c = 0; c < 8; ++c) {
+                ClippedPolygon childPart;
+                if (cellHoldsPart(finer, cell.child(c), &childPart)) visit(t, cell.child(c), childPart, s);
+            }
             return;
         }
         Record r{};

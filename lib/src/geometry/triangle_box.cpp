@@ -43,51 +43,41 @@ bool triangleBoxOverlap(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Ve
     return true;
 }
 
-ClippedPolygon clipTriangleToBox(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& boxMin,
-                                 const Vec3d& boxMax) {
-    ClippedPolygon poly;
-    // Clipping 3 vertices by 6 planes adds at most one vertex per plane; the
-    // working buffers hold one more than kMaxVertices for safety.
-    std::array<ClipVertex, ClippedPolygon::kMaxVertices + 1> buf[2];
-    size_t n = 3;
-    buf[0][0] = {a, {1.0, 0.0, 0.0}};
-    buf[0][1] = {b, {0.0, 1.0, 0.0}};
-    buf[0][2] = {c, {0.0, 0.0, 1.0}};
-    int cur = 0;
-    for (int plane = 0; plane < 6 && n > 0; ++plane) {
-        const int axis = plane >> 1;
-        const bool isMin = (plane & 1) == 0;
-        const double bound = isMin ? boxMin[axis] : boxMax[axis];
-        // Signed distance inside the half-space (>= 0 is kept: closed boxes).
-        auto dist = [&](const ClipVertex& v) { return isMin ? v.position[axis] - bound : bound - v.position[axis]; };
-        const auto& in = buf[cur];
-        auto& out = buf[cur ^ 1];
-        size_t m = 0;
-        for (size_t i = 0; i < n; ++i) {
-            const ClipVertex& p = in[i];
-            const ClipVertex& q = in[(i + 1) % n];
-            const double dp = dist(p), dq = dist(q);
-            if (dp >= 0.0) out[m++] = p;
-            if ((dp >= 0.0) != (dq >= 0.0)) {
-                // The edge crosses the plane strictly inside (dp, dq of opposite signs, one nonzero).
-                const double t = dp / (dp - dq);
-                ClipVertex v;
-                for (int k = 0; k < 3; ++k) {
-                    v.position[k] = p.position[k] + t * (q.position[k] - p.position[k]);
-                    v.bary[k] = p.bary[k] + t * (q.bary[k] - p.bary[k]);
-                }
-                v.position[axis] = bound;
-                // Keep the rounding inside the planes already clipped against.
-                for (int k = 0; k < axis; ++k) v.position[k] = std::clamp(v.position[k], boxMin[k], boxMax[k]);
-                if (m < out.size()) out[m++] = v;
+size_t clipToBoxPlane(const ClipVertex* in, size_t n, int plane, const Vec3d& boxMin, const Vec3d& boxMax,
+                      ClipVertex* out) {
+    const int axis = plane >> 1;
+    const bool isMin = (plane & 1) == 0;
+    const double bound = isMin ? boxMin[axis] : boxMax[axis];
+    // Signed distance inside the half-space (>= 0 is kept: closed boxes).
+    auto dist = [&](const ClipVertex& v) { return isMin ? v.position[axis] - bound : bound - v.position[axis]; };
+    size_t m = 0;
+    for (size_t i = 0; i < n; ++i) {
+        const ClipVertex& p = in[i];
+        const ClipVertex& q = in[(i + 1) % n];
+        const double dp = dist(p), dq = dist(q);
+        if (dp >= 0.0) out[m++] = p;
+        if ((dp >= 0.0) != (dq >= 0.0)) {
+            // The edge crosses the plane strictly inside (dp, dq of opposite signs, one nonzero).
+            const double t = dp / (dp - dq);
+            ClipVertex v;
+            for (int k = 0; k < 3; ++k) {
+                v.position[k] = p.position[k] + t * (q.position[k] - p.position[k]);
+                v.bary[k] = p.bary[k] + t * (q.bary[k] - p.bary[k]);
             }
+            v.position[axis] = bound;
+            // Keep the rounding inside the planes already clipped against.
+            for (int k = 0; k < axis; ++k) v.position[k] = std::clamp(v.position[k], boxMin[k], boxMax[k]);
+            if (m < kClipBufferVertices) out[m++] = v;
         }
-        n = m;
-        cur ^= 1;
     }
+    return m;
+}
+
+ClippedPolygon finishClip(const ClipVertex* vertices, size_t n) {
+    ClippedPolygon poly;
     n = std::min(n, ClippedPolygon::kMaxVertices);
     poly.count = n;
-    for (size_t i = 0; i < n; ++i) poly.vertices[i] = buf[cur][i];
+    for (size_t i = 0; i < n; ++i) poly.vertices[i] = vertices[i];
     if (n >= 3) {
         Vec3d sum{0.0, 0.0, 0.0};
         const Vec3d& o = poly.vertices[0].position;
@@ -98,6 +88,21 @@ ClippedPolygon clipTriangleToBox(const Vec3d& a, const Vec3d& b, const Vec3d& c,
         poly.area = 0.5 * length(sum);
     }
     return poly;
+}
+
+ClippedPolygon clipTriangleToBox(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& boxMin,
+                                 const Vec3d& boxMax) {
+    ClipVertex buf[2][kClipBufferVertices];
+    size_t n = 3;
+    buf[0][0] = {a, {1.0, 0.0, 0.0}};
+    buf[0][1] = {b, {0.0, 1.0, 0.0}};
+    buf[0][2] = {c, {0.0, 0.0, 1.0}};
+    int cur = 0;
+    for (int plane = 0; plane < 6 && n > 0; ++plane) {
+        n = clipToBoxPlane(buf[cur], n, plane, boxMin, boxMax, buf[cur ^ 1]);
+        cur ^= 1;
+    }
+    return finishClip(buf[cur], n);
 }
 
 bool cellOwnsPart(const ClippedPolygon& part, const Vec3d& boxMax) {
