@@ -42,6 +42,12 @@ constexpr int kMergeExtraDepth = 1;
 // about 100 bytes per leaf, 20x its raw size, so about 1.3 GB here.
 constexpr double kMergeGuardBytes = 64.0 * 1024 * 1024;
 
+// The peak memory of a bake per leaf it makes, for the check before it starts
+// (--max-memory-mb): measured at 181 bytes (average values), 204-268 (interpolated,
+// WaterBottle's decoded map included) and about 2.8 kB (fitted, mixed depths).
+constexpr double kPeakBytesPerLeaf = 256.0;
+constexpr double kFitPeakBytesPerLeaf = 3072.0;
+
 // One job baked: one tree per role, with the reports of each step.
 struct BakedSet {
     std::vector<octex::Octree> trees;
@@ -257,6 +263,13 @@ int main(int argc, char** argv) {
     app.add_flag("--fit", fitFlag, "the same as --values fit")->excludes(valuesOption);
     app.add_flag("--no-fit", noFitFlag, "the same as --values average")->excludes(valuesOption)->excludes("--fit");
 
+    uint64_t maxMemoryMb = 16384;
+    app.add_option("--max-memory-mb", maxMemoryMb,
+                   "refuse a bake estimated, before it starts, to take more than this in memory at its peak (about "
+                   "256 bytes a leaf, 3 kB with --values fit), and stop one whose cells outgrow it")
+        ->check(CLI::Range(uint64_t(1), uint64_t(1) << 30))
+        ->capture_default_str();
+
     octex::cli::ModelFlags modelFlags;
     modelFlags.add(app);
 
@@ -278,7 +291,21 @@ int main(int argc, char** argv) {
         plan.localDepths = !oneDepth;
         plan.normalExtraDepth = normalExtraDepth;
         OCTEX_ASSIGN_OR_RETURN(auto job, octex::prepareUvBake(scene, roles, depth, plan));
-        for (octex::BakeInput& in : job->inputs) in.conflictTolerance = tolerance;
+        const size_t maxMemoryBytes = size_t(maxMemoryMb) << 20;
+        for (octex::BakeInput& in : job->inputs) {
+            in.conflictTolerance = tolerance;
+            in.limits.maxMemoryBytes = maxMemoryBytes;
+        }
+        {  // before any cell is made: a farm job must not find out at 10 GB
+            const double leaves = octex::estimateLeaves(job->inputs);
+            const double perLeaf = fit ? kFitPeakBytesPerLeaf : kPeakBytesPerLeaf;
+            if (leaves * perLeaf > double(maxMemoryBytes))
+                return octex::limitExceeded(model + ": depth " + std::to_string(octex::deepestDepth(job->inputs)) +
+                                            " makes about " + shortNumber(std::round(leaves)) + " leaves, about " +
+                                            megabytes(leaves * perLeaf) + " at the bake's peak, over --max-memory-mb " +
+                                            std::to_string(maxMemoryMb) +
+                                            ": give a smaller --depth (or --max-depth), or a larger --max-memory-mb");
+        }
         // Opened once the model's files are known, before the work: an output
         // that would replace one of them is refused at once.
         std::vector<std::unique_ptr<octex::cli::AtomicOutput>> outs;
@@ -346,7 +373,10 @@ int main(int argc, char** argv) {
             attempt.estimatedBytes = deeper->budget.estimatedBytes;
             if (deeper->budget.estimatedBytes > job->budget.estimatedBytes &&
                 deeper->budget.estimatedBytes <= kMergeGuardBytes) {
-                for (octex::BakeInput& in : deeper->inputs) in.conflictTolerance = tolerance;
+                for (octex::BakeInput& in : deeper->inputs) {
+                    in.conflictTolerance = tolerance;
+                    in.limits.maxMemoryBytes = maxMemoryBytes;
+                }
                 OCTEX_ASSIGN_OR_RETURN(BakedSet b, bakeSet(*deeper, *mergedScene, true));
                 attempt.tried = true;
                 for (const octex::Octree& tree : b.trees) {

@@ -175,6 +175,22 @@ code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --max-ratio-2d -1
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --max-ratio-2d 1
 code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --depth 6 --max-depth 5
 
+# A depth far too deep for the surface is refused at once, before any cell is made
+# (--max-memory-mb against the bake's estimated peak): exit 1, one line, no output.
+deep() {  # deep WANTED_RC [flags...]
+    local want=$1 rc=0
+    shift
+    rm -f "$tmp/deep.oct"
+    timeout 60 "$bin/uv2oct" "$tmp/s.gltf" -q -o "$tmp/deep.oct" "$@" 2>"$tmp/deep.err" || rc=$?
+    [ "$rc" = "$want" ] || fail "uv2oct $*: exit $rc, wanted $want ($(cat "$tmp/deep.err"))"
+}
+deep 1 --depth 14
+[ "$(wc -l <"$tmp/deep.err")" = 1 ] && grep -q -- '--max-memory-mb 16384' "$tmp/deep.err" && [ ! -e "$tmp/deep.oct" ] ||
+  fail "--depth 14: wanted one line naming --max-memory-mb and no output: $(cat "$tmp/deep.err")"
+deep 1 --depth 9 --max-memory-mb 64
+deep 0 --depth 6 --max-memory-mb 64
+code 2 "$tmp/s.gltf" -o "$tmp/x.oct" --max-memory-mb 0
+
 # The size budget: a tiny ratio caps the automatic depth, says so on one line,
 # and reports it; the estimate it compared stays within the ratio.
 "$bin/uv2oct" "$tmp/s.gltf" -o "$tmp/b.oct" --max-ratio-2d 0.05 --json >"$tmp/b.json" 2>"$tmp/b.err" ||

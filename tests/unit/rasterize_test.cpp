@@ -406,6 +406,26 @@ TEST(Rasterize, DegenerateAndNonFiniteTrianglesAreSkipped) {
     EXPECT_EQ(rep.cells, 0u);
 }
 
+TEST(Rasterize, StopsWhenItsRecordsOutgrowTheMemoryLimit) {
+    // Two triangles across the cube at depth 9: about 2 · 512² (cell, triangle) records.
+    const FunctionColorSource colour([](const SurfaceSample&, float* out) { out[0] = 0.5f; });
+    const std::vector<Tri> tris = {{{{0.0, 0.0, 0.3}, {1.0, 0.0, 0.3}, {0.0, 1.0, 0.3}}},
+                                   {{{1.0, 0.0, 0.3}, {1.0, 1.0, 0.3}, {0.0, 1.0, 0.3}}}};
+    RasterOptions small;
+    small.limits.maxMemoryBytes = size_t(4) << 20;
+    auto refused = rasterizeSurface(unitInput(tris, 9, &colour, linearF32(1)), small);
+    ASSERT_FALSE(refused.isOk());
+    EXPECT_EQ(refused.status().code(), Errc::LimitExceeded);
+    EXPECT_NE(refused.status().message().find("memory limit"), std::string::npos) << refused.status().message();
+    // Room for them: the same surface bakes.
+    RasterOptions roomy;
+    roomy.limits.maxMemoryBytes = size_t(512) << 20;
+    RasterReport rep;
+    auto baked = rasterizeSurface(unitInput(tris, 9, &colour, linearF32(1)), roomy, &rep);
+    ASSERT_TRUE(baked.isOk()) << baked.status().message();
+    EXPECT_EQ(rep.cells, 512u * 512u);
+}
+
 TEST(Rasterize, RejectsBadArguments) {
     const FunctionColorSource colour([](const SurfaceSample&, float* out) { out[0] = 0.5f; });
     const Tri good{{{0.1, 0.1, 0.1}, {0.4, 0.1, 0.1}, {0.1, 0.4, 0.1}}};

@@ -117,6 +117,11 @@ struct RasterOptions {
     /// Conflicts (RasterReport): colours of two surfaces in one cell further
     /// apart than this on some channel, in the stored encoding scaled to [0,1].
     double conflictTolerance = 1.0 / 255.0;
+    /// Bounds the trees built (buildOctree) and, before them, the (cell,
+    /// triangle) records the rasterizer keeps: LimitExceeded as soon as those
+    /// would take more than maxMemoryBytes (counted twice, as they are copied
+    /// together once), so a depth far too deep for the surface fails early
+    /// instead of filling the machine.
     OctreeLimits limits;
     /// Called as triangles are done, from worker threads (so it must be
     /// thread-safe), with the triangles done so far and the total; may be empty.

@@ -81,6 +81,7 @@ struct BakeInput {
     /// (triangleDepths()). At or below `depth` (the default 0): one depth.
     int localDepthLimit = 0;
     double conflictTolerance = 1.0 / 255.0;  ///< RasterOptions::conflictTolerance
+    OctreeLimits limits;                     ///< RasterOptions::limits (a set: the first input's)
     /// The maps are tangent-space normal maps (the layout: 3 data channels):
     /// see Normal maps at the top of this file.
     bool normals = false;

@@ -320,13 +320,28 @@ Result<std::vector<Octree>> rasterizeSurfaces(const RasterInput& input, const Ra
     const TriangleRasterizer rasterizer(input, options, nodes, centroids != nullptr);
     tbb::enumerable_thread_specific<Scratch> scratch;
     std::atomic<uint64_t> done{0};
+    // The records' bytes, counted twice: the per-thread ones and their concatenation below.
+    const size_t more = input.moreLayouts.size();
+    const size_t recordBytes = 2 * (sizeof(Record) + sizeof(double) * (4 * more + (centroids ? 3 : 0)));
+    std::atomic<uint64_t> recordCount{0};
+    std::atomic<bool> overLimit{false};
     tbb::parallel_for(tbb::blocked_range<size_t>(0, valid.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
+        if (overLimit.load(std::memory_order_relaxed)) return;
         Scratch& s = scratch.local();
+        const size_t before = s.records.size();
         for (size_t v = r.begin(); v != r.end(); ++v) rasterizer.run(valid[v], s);
+        if ((recordCount += s.records.size() - before) * recordBytes > options.limits.maxMemoryBytes) {
+            overLimit = true;
+            std::vector<Record>().swap(s.records);  // what is made is dropped at once
+            return;
+        }
         const uint64_t now = done += r.size();
         if (options.progress) options.progress(now, valid.size());
     });
-    const size_t more = input.moreLayouts.size();
+    if (overLimit)
+        return limitExceeded("rasterize: the surface's (cell, triangle) pairs take more than " +
+                             std::to_string(options.limits.maxMemoryBytes >> 20) + " MiB (the memory limit) at depth " +
+                             std::to_string(input.depth) + ": a smaller depth, or a larger limit");
     std::vector<Record> records;
     std::vector<double> moreColours, centroidSums;
     {

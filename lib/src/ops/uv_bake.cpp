@@ -315,6 +315,7 @@ Result<std::vector<Octree>> bakeUvMapSet(const std::vector<BakeInput>& inputs, R
     raster.color = &color;
     RasterOptions options;
     options.conflictTolerance = inputs[0].conflictTolerance;
+    options.limits = inputs[0].limits;
     if (finestMap > 0) options.uvSpacing = 0.5 / finestMap;
     options.progress = std::move(progress);
     OCTEX_ASSIGN_OR_RETURN(std::vector<Octree> trees, rasterizeSurfaces(raster, options, report, centroids));
