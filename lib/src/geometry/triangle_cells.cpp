@@ -60,32 +60,36 @@ std::pair<int64_t, int64_t> extentCells(const ClipVertex* v, size_t n, int axis,
     return {std::max<int64_t>(lo, int64_t(std::floor(mn))), std::min<int64_t>(hi, int64_t(std::floor(mx)))};
 }
 
+using ClipBuffers = ClipVertex[2][kClipBufferVertices];
+
+// `in` (n vertices) clipped to the box's two planes across `axis`
+// (clipToBoxPlane's 2·axis, then 2·axis + 1): the vertices in out[0], their number returned.
+size_t clipToAxis(const ClipVertex* in, size_t n, int axis, const Vec3d& bmin, const Vec3d& bmax, ClipBuffers& out) {
+    n = clipToBoxPlane(in, n, 2 * axis, bmin, bmax, out[1]);
+    return n == 0 ? 0 : clipToBoxPlane(out[1], n, 2 * axis + 1, bmin, bmax, out[0]);
+}
+
 }  // namespace
 
 void forEachCellPart(const RasterTriangle& tri, int depth, const CellRange& range,
                      const std::function<void(const CellCoord&, const ClippedPolygon&)>& visit) {
     ClipVertex corners[3] = {{tri[0], {1.0, 0.0, 0.0}}, {tri[1], {0.0, 1.0, 0.0}}, {tri[2], {0.0, 0.0, 1.0}}};
-    ClipVertex slab[2][kClipBufferVertices], row[2][kClipBufferVertices], cell[2][kClipBufferVertices];
+    ClipBuffers slab, row, cell;
     for (int64_t i = range.lo[0]; i <= range.hi[0]; ++i) {
         Vec3d bmin{double(i), 0.0, 0.0}, bmax{double(i + 1), 0.0, 0.0};
-        size_t ns = clipToBoxPlane(corners, 3, 0, bmin, bmax, slab[1]);
-        if (ns == 0) continue;
-        ns = clipToBoxPlane(slab[1], ns, 1, bmin, bmax, slab[0]);
+        const size_t ns = clipToAxis(corners, 3, 0, bmin, bmax, slab);
         if (ns == 0) continue;
         const auto [jlo, jhi] = extentCells(slab[0], ns, 1, range.lo[1], range.hi[1]);
         for (int64_t j = jlo; j <= jhi; ++j) {
             bmin[1] = double(j);
             bmax[1] = double(j + 1);
-            size_t nr = clipToBoxPlane(slab[0], ns, 2, bmin, bmax, row[1]);
-            if (nr == 0) continue;
-            nr = clipToBoxPlane(row[1], nr, 3, bmin, bmax, row[0]);
+            const size_t nr = clipToAxis(slab[0], ns, 1, bmin, bmax, row);
             if (nr == 0) continue;
             const auto [klo, khi] = extentCells(row[0], nr, 2, range.lo[2], range.hi[2]);
             for (int64_t k = klo; k <= khi; ++k) {
                 bmin[2] = double(k);
                 bmax[2] = double(k + 1);
-                size_t nc = clipToBoxPlane(row[0], nr, 4, bmin, bmax, cell[1]);
-                if (nc > 0) nc = clipToBoxPlane(cell[1], nc, 5, bmin, bmax, cell[0]);
+                const size_t nc = clipToAxis(row[0], nr, 2, bmin, bmax, cell);
                 if (nc == 0) continue;
                 const ClippedPolygon part = finishClip(cell[0], nc);
                 if (!cellOwnsPart(part, bmax) || !triangleBoxOverlap(tri[0], tri[1], tri[2], bmin, bmax)) continue;
