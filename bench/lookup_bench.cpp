@@ -33,7 +33,8 @@
 //    sqrt(UV area / surface area), isotropic (dsdx = dtdy, dtdx = dsdy = 0);
 //  - uv2oct against maketx on that map (one iteration each, one thread, process
 //    CPU seconds: decoding the PNG, converting, writing the .tx file / the .oct
-//    to memory), with one depth and with uv2oct's defaults.
+//    to memory), with one depth and with uv2oct's defaults (local depths and
+//    interpolated values).
 // Counters: ns_per_lookup (in the thread's CPU time, as the machine may be shared)
 // for every look-up row; vs_oiio = octex / OpenImageIO ns per look-up in the same
 // order (issue 4's goals: coherent <= 1.0, random <= 1.5; for the filtered rows,
@@ -68,6 +69,7 @@
 #include <vector>
 
 #include "octex/gltf_bake.h"
+#include "octex/interpolate_averages.h"
 #include "octex/lookup.h"
 #include "octex/mip.h"
 #include "octex/oct_file.h"
@@ -652,7 +654,11 @@ void convertUv2oct(benchmark::State& state, bool defaults) {
         const double t0 = cpuSeconds(CLOCK_PROCESS_CPUTIME_ID);
         auto job = octex::prepareUvBake(scene, octex::GltfMapRole::BaseColor, 0, uv2octPlan(defaults));
         if (!job) return state.SkipWithError(job.status().message().c_str());
-        auto tree = octex::bakeUvMaps((*job)->input());
+        // The defaults' values are interpolated (uv2oct --values interpolate) at the bake's centroids.
+        std::vector<std::array<double, 3>> centroids;
+        auto trees = octex::bakeUvMapSet({(*job)->input()}, nullptr, {}, defaults ? &centroids : nullptr);
+        if (!trees) return state.SkipWithError(trees.status().message().c_str());
+        auto tree = defaults ? octex::interpolateAverages(trees->front(), centroids) : std::move(trees->front());
         if (!tree) return state.SkipWithError(tree.status().message().c_str());
         octex::MemoryOutputStream out;
         const octex::Status written = octex::writeOct(out, *tree, "{}");
