@@ -151,4 +151,40 @@ expect 2 "empty" "$bin/oct-pack" "$tmp/t.oct" -o ''
 expect 2 "empty" "$bin/oct-render" "$tmp/s.gltf" --uv -o ''
 expect 2 "\(see 'uv2oct --help'\)$" "$bin/uv2oct" --no-such-flag
 no_temporaries
+
+# Eight runs writing one output at once (depths 3..10, so each file differs): each exits 0,
+# and what is left is one of them whole (its bytes), with no temporary beside it.
+mkdir "$tmp/race"
+for d in 3 4 5 6 7 8 9 10; do "$bin/uv2oct" "$tmp/s.gltf" --depth "$d" -q -o "$tmp/race/ref$d.oct"; done
+pids=()
+for d in 3 4 5 6 7 8 9 10; do
+    "$bin/uv2oct" "$tmp/s.gltf" --depth "$d" -q -o "$tmp/race/one.oct" &
+    pids+=($!)
+done
+for p in "${pids[@]}"; do wait "$p" || fail "a concurrent run writing one output failed"; done
+"$bin/oct-info" --check "$tmp/race/one.oct" >/dev/null || fail "concurrent runs left an invalid output"
+same=0
+for d in 3 4 5 6 7 8 9 10; do cmp -s "$tmp/race/one.oct" "$tmp/race/ref$d.oct" && same=1; done
+[ $same = 1 ] || fail "concurrent runs left an output that is none of theirs"
+[ -z "$(ls -A "$tmp/race" | grep -v -E '^(one|ref[0-9]+)\.oct$' || true)" ] ||
+    fail "concurrent runs left temporaries: $(ls -A "$tmp/race")"
+
+# A full disk (a 64 KiB tmpfs, where this user may mount one): exit 3 naming the output, no
+# partial file, and a file already there untouched.
+full=$tmp/full
+mkdir "$full"
+if mount -t tmpfs -o size=64k tmpfs "$full" 2>/dev/null; then
+    trap 'umount "$full" 2>/dev/null; rm -rf "$tmp" "$tmp.orig"' EXIT
+    printf 'kept\n' >"$full/kept.txt"
+    "$bin/uv2oct" "$tmp/s.gltf" --depth 5 -q -o "$full/small.oct"  # fits
+    expect 3 "full/big\.oct: write failed: No space left on device" "$bin/uv2oct" "$tmp/s.gltf" --depth 8 -o "$full/big.oct"
+    [ "$(ls -A "$full")" = "$(printf 'kept.txt\nsmall.oct')" ] || fail "a full disk left: $(ls -A "$full")"
+    [ "$(cat "$full/kept.txt")" = kept ] && "$bin/oct-info" --check "$full/small.oct" >/dev/null ||
+        fail "a full disk damaged the files already there"
+    expect 3 "small\.oct: write failed: No space left on device" "$bin/uv2oct" "$tmp/s.gltf" --depth 8 -o "$full/small.oct"
+    "$bin/oct-info" --check "$full/small.oct" >/dev/null || fail "a full disk damaged the output it was to replace"
+    umount "$full"
+else
+    echo "outputs: full-disk check skipped: cannot mount a tmpfs here"
+fi
 echo "outputs: ok"
