@@ -6,17 +6,25 @@
 #   make demo           build, then run pipeline_examples/demo.sh
 #   make bench          build, then run the benchmarks (when they are built)
 #   make test-sanitize  configure $(BUILD_SANITIZE) (Debug, ASan+UBSan), build, test
+#   make fuzz-smoke     configure $(BUILD_FUZZ) (clang-14, libFuzzer, ASan+UBSan), build the fuzz
+#                       targets, run each for $(FUZZ_SECONDS) s on a copy of its seeds (tests/fuzz)
 #   make install        build, then install into $(PREFIX)
 #   make format         clang-format every C++ file in place (scripts/format.sh, .clang-format)
 #   make lint           check them, naming each file that differs (ctest runs it: cli.format_lint)
 #   make clean          remove the build folders
 #
-# Overridable: BUILD, BUILD_SANITIZE, PREFIX, JOBS, CTEST_JOBS, GENERATOR,
+# Overridable: BUILD, BUILD_SANITIZE, BUILD_FUZZ, FUZZ_SECONDS, FUZZ_CC, FUZZ_CXX,
+# PREFIX, JOBS, CTEST_JOBS, GENERATOR,
 # CMAKE_ARGS (extra -D flags for both configures), CTEST_ARGS (e.g. -R octree),
 # DETECT_LEAKS (0 to turn LeakSanitizer off), CLANG_FORMAT (the clang-format 14 binary).
 
 BUILD          ?= build
 BUILD_SANITIZE ?= build-sanitize
+BUILD_FUZZ     ?= build-fuzz
+# libFuzzer comes with clang (Debian's clang-14 and libclang-rt-14-dev, scripts/install-deps.sh).
+FUZZ_CC        ?= clang-14
+FUZZ_CXX       ?= clang++-14
+FUZZ_SECONDS   ?= 60
 # Test tools that are not Debian packages (scripts/install-test-tools.sh): the glTF-Validator.
 TEST_TOOLS     ?= $(abspath $(BUILD))/test-tools
 PREFIX         ?= /usr/local
@@ -42,7 +50,7 @@ SANITIZE_ENV    = ASAN_OPTIONS=detect_leaks=$(DETECT_LEAKS):new_delete_type_mism
                   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
 .DEFAULT_GOAL := build
-.PHONY: all build deps configure test demo bench test-sanitize install format lint clean
+.PHONY: all build deps configure test demo bench test-sanitize fuzz-smoke install format lint clean
 
 # run_ctest DIR [ENV...]: every test in DIR, the failures' output shown, and a
 # list of what failed at the end; fails when a test fails or none is found.
@@ -94,6 +102,15 @@ test-sanitize: deps
 	$(CMAKE) --build $(BUILD_SANITIZE) -j $(JOBS)
 	$(call run_ctest,$(BUILD_SANITIZE),$(SANITIZE_ENV))
 
+# Only the fuzz targets and the libraries they link are built (not the tools, nor the tests).
+# tests/fuzz/smoke.sh keeps what a target stops on in $(BUILD_FUZZ)/artifacts.
+fuzz-smoke: deps
+	CC=$(FUZZ_CC) CXX=$(FUZZ_CXX) $(CMAKE) -S . -B $(BUILD_FUZZ) -G "$(GENERATOR)" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_CXX_COMPILER=$(FUZZ_CXX) -DOCTEX_FUZZ=ON -DOCTEX_SANITIZE=fuzzer-no-link,address,undefined \
+	  -DOCTEX_BUILD_TESTS=OFF -DOCTEX_BUILD_BENCH=OFF $(CMAKE_ARGS)
+	$(CMAKE) --build $(BUILD_FUZZ) -j $(JOBS) --target octex_fuzz_targets
+	@$(SANITIZE_ENV) bash tests/fuzz/smoke.sh $(BUILD_FUZZ)/fuzz $(BUILD_FUZZ)/artifacts $(FUZZ_SECONDS)
+
 install: build
 	$(CMAKE) --install $(BUILD) --prefix $(PREFIX)
 
@@ -106,4 +123,4 @@ lint:
 	@CLANG_FORMAT='$(CLANG_FORMAT)' bash scripts/format.sh --check
 
 clean:
-	rm -rf $(BUILD) $(BUILD_SANITIZE)
+	rm -rf $(BUILD) $(BUILD_SANITIZE) $(BUILD_FUZZ)

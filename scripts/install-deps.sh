@@ -12,9 +12,11 @@ packages=(
   libeigen3-dev
   libgtest-dev libbenchmark-dev
   clang-format
+  clang-14 libclang-rt-14-dev
 )
 # clang-format: make format / make lint and ctest's cli.format_lint. .clang-format was tuned
 # with version 14, which is Debian 12's; scripts/format.sh refuses another major version.
+# clang-14, libclang-rt-14-dev: make fuzz-smoke (libFuzzer and the sanitizers' runtimes, tests/fuzz).
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,8 +1,12 @@
 # Unit tests (GoogleTest, one binary) and command-line tests (shell scripts run by ctest).
 include(GoogleTest)
+# fuzz/fuzz_entries.cpp: the fuzz targets' entry functions, which fuzz_replay_test.cpp runs on
+# every input of tests/fuzz/corpus and tests/fuzz/regressions (oct-sample's PointReader: octex_cli).
 file(GLOB OCTEX_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
-add_executable(octex_unit_tests ${OCTEX_UNIT_TESTS})
-target_link_libraries(octex_unit_tests PRIVATE octex octex_subdiv GTest::gtest_main TBB::tbb PkgConfig::XXHASH octex_warnings)
+add_executable(octex_unit_tests ${OCTEX_UNIT_TESTS} fuzz/fuzz_entries.cpp)
+target_include_directories(octex_unit_tests PRIVATE fuzz)
+target_link_libraries(octex_unit_tests PRIVATE octex octex_cli octex_subdiv GTest::gtest_main TBB::tbb PkgConfig::XXHASH
+  octex_warnings)
 target_compile_definitions(octex_unit_tests PRIVATE
   OCTEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}" OCTEX_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
 # Test tools that are not Debian packages (scripts/install-test-tools.sh, run by make deps);

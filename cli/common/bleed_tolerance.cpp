@@ -3,14 +3,12 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <limits>
 
 #include "octex/mip.h"
 
 namespace octex::cli {
 namespace {
 
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr const char* kMember = "bleed_tolerance";
 
 Result<Report> parseObject(const std::string& metadata, const std::string& name) {

@@ -1,0 +1,16 @@
+// libFuzzer target octr_reader (tests/fuzz/README.md): readOctrBytes (fuzz_entries.h), with a
+// mutator that recomputes the .octr checksums after most mutations (resealOctr).
+#include "checksum_reseal.h"
+#include "fuzz_entries.h"
+#include "fuzz_target.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    octex::fuzz::stopOn(octex::fuzz::readOctrBytes(data, size));
+    return 0;
+}
+
+extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t maxSize, unsigned int seed) {
+    size = LLVMFuzzerMutate(data, size, maxSize);
+    if (seed % octex::fuzz::kPlainMutationEvery != 0) octex::fuzz::resealOctr(data, size);
+    return size;
+}
