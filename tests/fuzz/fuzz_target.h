@@ -24,4 +24,13 @@ inline void stopOn(const std::string& problem) {
 /// without recomputing its checksums, so the checksum checks stay covered.
 inline constexpr unsigned kPlainMutationEvery = 8;
 
+/// The checksummed formats' LLVMFuzzerCustomMutator: libFuzzer's own mutation,
+/// then `reseal` (checksum_reseal.h) except once in kPlainMutationEvery.
+inline size_t mutateAndReseal(uint8_t* data, size_t size, size_t maxSize, unsigned int seed,
+                              void (*reseal)(uint8_t*, size_t)) {
+    size = LLVMFuzzerMutate(data, size, maxSize);
+    if (seed % kPlainMutationEvery != 0) reseal(data, size);
+    return size;
+}
+
 }  // namespace octex::fuzz

@@ -10,7 +10,5 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 }
 
 extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t maxSize, unsigned int seed) {
-    size = LLVMFuzzerMutate(data, size, maxSize);
-    if (seed % octex::fuzz::kPlainMutationEvery != 0) octex::fuzz::resealOctr(data, size);
-    return size;
+    return octex::fuzz::mutateAndReseal(data, size, maxSize, seed, octex::fuzz::resealOctr);
 }
