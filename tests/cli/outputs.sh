@@ -174,7 +174,7 @@ for d in 3 4 5 6 7 8 9 10; do cmp -s "$tmp/race/one.oct" "$tmp/race/ref$d.oct" &
 full=$tmp/full
 mkdir "$full"
 if mount -t tmpfs -o size=64k tmpfs "$full" 2>/dev/null; then
-    trap 'umount "$full" 2>/dev/null; rm -rf "$tmp" "$tmp.orig"' EXIT
+    trap 'umount "$full" 2>/dev/null || true; rm -rf "$tmp" "$tmp.orig"' EXIT
     printf 'kept\n' >"$full/kept.txt"
     "$bin/uv2oct" "$tmp/s.gltf" --depth 5 -q -o "$full/small.oct"  # fits
     expect 3 "full/big\.oct: write failed: No space left on device" "$bin/uv2oct" "$tmp/s.gltf" --depth 8 -o "$full/big.oct"
